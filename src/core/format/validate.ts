@@ -1,0 +1,376 @@
+/**
+ * Validation of the character document (docs/character-format.md). `parseCharacter` checks the
+ * whole document, reports every problem with its JSON path, and returns a normalised copy with
+ * defaults filled in. A document with any problem is refused whole: nothing half-loads.
+ */
+import { Checker, ValidationError, describe } from './check';
+import {
+  FORMAT_ID,
+  FORMAT_VERSION,
+  type CharacterDocument,
+  type EmitterDef,
+  type ForcesDef,
+  type HandleDef,
+  type HandleGroupDef,
+  type LayerDef,
+  type RigDef,
+  type RigParams,
+  type SimulationDef,
+} from './types';
+
+export const RIG_PARAM_RANGES = {
+  stretchiness: { min: 0, max: 100 },
+  followStrength: { min: 1, max: 100 },
+  restStrength: { min: 1, max: 100 },
+  /** Frames; null means infinity (never decays). */
+  followReturnDuration: { min: 0, max: Infinity },
+} as const;
+
+export const DEFAULT_SIMULATION: SimulationDef = { fps: 24, substeps: 4, seed: 1, backend: 'planck' };
+export const MAX_SUBSTEPS = 32;
+
+const HANDLE_KINDS = ['control', 'attachment', 'origin', 'response'] as const;
+const TAGS = ['trailing', 'rest', 'collision'] as const;
+const BLENDS = ['normal', 'add', 'multiply', 'screen'] as const;
+/** Handles that inherit primary motion and so may serve as rig origins. */
+const ORIGIN_KINDS = new Set(['origin', 'control', 'attachment']);
+
+export function parseCharacter(input: unknown): CharacterDocument {
+  const c = new Checker();
+  const doc = checkDocument(input, c);
+  if (c.problems.length > 0 || !doc) throw new ValidationError('Character document', c.problems);
+  return doc;
+}
+
+/** Parses JSON text first, so a syntax error is reported the same way as a schema error. */
+export function parseCharacterJson(text: string): CharacterDocument {
+  let json: unknown;
+  try {
+    json = JSON.parse(text);
+  } catch (e) {
+    throw new ValidationError('Character document', [{ path: '(root)', message: `not valid JSON: ${(e as Error).message}` }]);
+  }
+  return parseCharacter(json);
+}
+
+function checkDocument(input: unknown, c: Checker): CharacterDocument | undefined {
+  if (!c.isObject(input, '')) return undefined;
+  c.noUnknownKeys(input, '', ['format', 'version', 'name', 'size', 'background', 'layers', 'handles', 'rigs', 'groups', 'forces', 'emitters', 'simulation']);
+  if (input.format !== FORMAT_ID) c.fail('format', `expected "${FORMAT_ID}", got ${describe(input.format)}`);
+  const version = c.number(input, 'version', '', { integer: true, min: 1 });
+  if (version !== undefined && version > FORMAT_VERSION) {
+    c.fail('version', `this app reads versions up to ${FORMAT_VERSION}; the document is version ${version} (made by a newer app)`);
+  }
+  const name = c.string(input, 'name', '', { optional: true }) ?? 'Untitled';
+  const size = c.vec2(input.size, 'size');
+  if (size && (size[0] < 1 || size[1] < 1 || size[0] > 16384 || size[1] > 16384)) c.fail('size', `expected a width and height from 1 to 16384, got [${size.join(', ')}]`);
+  const background = c.string(input, 'background', '', { optional: true });
+
+  const layers = checkLayers(input.layers, c);
+  const layerIds = new Set(layers.map((l) => l.id));
+  const handles = checkHandles(input.handles, c, layers, layerIds);
+  const handleById = new Map(handles.map((h) => [h.id, h]));
+  const rigs = input.rigs === undefined ? [] : checkRigs(input.rigs, c, handleById);
+  const rigIds = new Set(rigs.map((r) => r.id));
+  const groups = input.groups === undefined ? [] : checkGroups(input.groups, c, handleById, rigIds);
+  const forces = input.forces === undefined ? {} : checkForces(input.forces, c);
+  const emitters = input.emitters === undefined ? [] : checkEmitters(input.emitters, c);
+  const simulation = input.simulation === undefined ? { ...DEFAULT_SIMULATION } : checkSimulation(input.simulation, c);
+  if (!size || !simulation) return undefined;
+  return {
+    format: FORMAT_ID,
+    version: FORMAT_VERSION,
+    name,
+    size,
+    ...(background !== undefined ? { background } : {}),
+    layers,
+    handles,
+    rigs,
+    groups,
+    forces,
+    emitters,
+    simulation,
+  };
+}
+
+function checkLayers(value: unknown, c: Checker): LayerDef[] {
+  if (!c.isArray(value, 'layers')) return [];
+  if (value.length === 0) c.fail('layers', 'expected at least one layer');
+  const out: LayerDef[] = [];
+  const seen = new Map<string, number>();
+  value.forEach((raw, i) => {
+    const p = `layers[${i}]`;
+    if (!c.isObject(raw, p)) return;
+    c.noUnknownKeys(raw, p, ['id', 'name', 'image', 'x', 'y', 'parent', 'order', 'visible', 'opacity', 'blend', 'mesh']);
+    const id = c.string(raw, 'id', p, { nonEmpty: true });
+    if (id !== undefined) {
+      if (seen.has(id)) c.fail(`${p}.id`, `duplicate layer id "${id}" (also layers[${seen.get(id)}])`);
+      seen.set(id, i);
+    }
+    const image = c.string(raw, 'image', p, { nonEmpty: true });
+    const x = c.number(raw, 'x', p);
+    const y = c.number(raw, 'y', p);
+    let parent: string | null = null;
+    if (raw.parent !== null && raw.parent !== undefined) parent = c.string(raw, 'parent', p) ?? null;
+    const order = c.number(raw, 'order', p, { optional: true }) ?? i;
+    const visible = c.boolean(raw, 'visible', p, { optional: true });
+    const opacity = c.number(raw, 'opacity', p, { optional: true, min: 0, max: 1 });
+    const blend = c.oneOf(raw, 'blend', p, BLENDS, { optional: true });
+    let mesh: LayerDef['mesh'];
+    if (raw.mesh !== undefined && c.isObject(raw.mesh, `${p}.mesh`)) {
+      c.noUnknownKeys(raw.mesh, `${p}.mesh`, ['spacing', 'dilate', 'alphaThreshold']);
+      mesh = {};
+      const spacing = c.number(raw.mesh, 'spacing', `${p}.mesh`, { optional: true, min: 2, max: 1000 });
+      const dilate = c.number(raw.mesh, 'dilate', `${p}.mesh`, { optional: true, min: 0, max: 64 });
+      const alphaThreshold = c.number(raw.mesh, 'alphaThreshold', `${p}.mesh`, { optional: true, min: 0, max: 254, integer: true });
+      if (spacing !== undefined) mesh.spacing = spacing;
+      if (dilate !== undefined) mesh.dilate = dilate;
+      if (alphaThreshold !== undefined) mesh.alphaThreshold = alphaThreshold;
+    }
+    if (id === undefined || image === undefined || x === undefined || y === undefined) return;
+    const layer: LayerDef = { id, image, x, y, parent, order };
+    if (typeof raw.name === 'string') layer.name = raw.name;
+    if (visible !== undefined) layer.visible = visible;
+    if (opacity !== undefined) layer.opacity = opacity;
+    if (blend !== undefined) layer.blend = blend;
+    if (mesh) layer.mesh = mesh;
+    out.push(layer);
+  });
+  // The tree: exactly one root, every parent exists, no cycles.
+  const byId = new Map(out.map((l) => [l.id, l]));
+  const index = new Map(out.map((l) => [l.id, value.findIndex((r) => (r as { id?: unknown })?.id === l.id)]));
+  const roots = out.filter((l) => l.parent === null);
+  if (out.length > 0 && roots.length === 0) c.fail('layers', 'no root layer: exactly one layer must have "parent": null');
+  if (roots.length > 1) {
+    c.fail(`layers[${index.get(roots[1].id)}].parent`, `a second root layer ("${roots[1].id}"; "${roots[0].id}" is the root): every layer but the root needs a parent`);
+  }
+  for (const l of out) {
+    if (l.parent === null) continue;
+    const p = `layers[${index.get(l.id)}].parent`;
+    if (l.parent === l.id) c.fail(p, `layer "${l.id}" cannot be its own parent`);
+    else if (!byId.has(l.parent)) c.fail(p, `no layer "${l.parent}"`);
+  }
+  for (const l of out) {
+    const visited = new Set<string>();
+    let cur: LayerDef | undefined = l;
+    while (cur && cur.parent !== null) {
+      if (visited.has(cur.id)) {
+        c.fail(`layers[${index.get(l.id)}].parent`, `layer "${l.id}" is in a parent cycle (${[...visited].join(' → ')})`);
+        break;
+      }
+      visited.add(cur.id);
+      cur = byId.get(cur.parent);
+    }
+  }
+  return out;
+}
+
+function checkHandles(value: unknown, c: Checker, layers: LayerDef[], layerIds: Set<string>): HandleDef[] {
+  if (value === undefined) return [];
+  if (!c.isArray(value, 'handles')) return [];
+  const out: HandleDef[] = [];
+  const seen = new Map<string, number>();
+  const attachmentOf = new Map<string, number>();
+  const layerById = new Map(layers.map((l) => [l.id, l]));
+  value.forEach((raw, i) => {
+    const p = `handles[${i}]`;
+    if (!c.isObject(raw, p)) return;
+    c.noUnknownKeys(raw, p, ['id', 'kind', 'layer', 'x', 'y', 'attach', 'tags', 'name']);
+    const id = c.string(raw, 'id', p, { nonEmpty: true });
+    if (id !== undefined) {
+      if (seen.has(id)) c.fail(`${p}.id`, `duplicate handle id "${id}" (also handles[${seen.get(id)}])`);
+      seen.set(id, i);
+    }
+    const kind = c.oneOf(raw, 'kind', p, HANDLE_KINDS);
+    const layer = c.string(raw, 'layer', p, { nonEmpty: true });
+    if (layer !== undefined && !layerIds.has(layer)) c.fail(`${p}.layer`, `no layer "${layer}"`);
+    const x = c.number(raw, 'x', p);
+    const y = c.number(raw, 'y', p);
+    const h: Partial<HandleDef> = { id, kind, layer, x, y };
+    if (kind === 'attachment') {
+      h.attach = c.oneOf(raw, 'attach', p, ['hinge', 'weld'] as const);
+      if (layer !== undefined && layerById.get(layer)?.parent === null) {
+        c.fail(`${p}.layer`, `attachment on the root layer "${layer}": attachments tie a child layer to its parent`);
+      }
+      if (layer !== undefined) {
+        if (attachmentOf.has(layer)) c.fail(p, `layer "${layer}" already has an attachment (handles[${attachmentOf.get(layer)}]); a layer has one parent and one attachment`);
+        attachmentOf.set(layer, i);
+      }
+    } else if (raw.attach !== undefined) {
+      c.fail(`${p}.attach`, `only attachment handles have "attach" (this is a ${kind ?? 'handle'})`);
+    }
+    if (raw.tags !== undefined) {
+      if (kind !== 'response') c.fail(`${p}.tags`, `only response handles have tags (this is a ${kind ?? 'handle'})`);
+      else if (c.isArray(raw.tags, `${p}.tags`)) {
+        const tags: HandleDef['tags'] = [];
+        raw.tags.forEach((t, j) => {
+          if (!TAGS.includes(t as (typeof TAGS)[number])) c.fail(`${p}.tags[${j}]`, `expected one of ${TAGS.join(', ')}, got ${describe(t)}`);
+          else if (!tags.includes(t as (typeof TAGS)[number])) tags.push(t as (typeof TAGS)[number]);
+        });
+        h.tags = tags;
+      }
+    } else if (kind === 'response') h.tags = [];
+    if (typeof raw.name === 'string') h.name = raw.name;
+    if (id !== undefined && kind !== undefined && layer !== undefined && x !== undefined && y !== undefined) out.push(h as HandleDef);
+  });
+  return out;
+}
+
+function checkParams(value: unknown, c: Checker, p: string): RigParams {
+  const params: RigParams = {};
+  if (value === undefined) return params;
+  if (!c.isObject(value, p)) return params;
+  c.noUnknownKeys(value, p, Object.keys(RIG_PARAM_RANGES));
+  for (const key of ['stretchiness', 'followStrength', 'restStrength'] as const) {
+    const v = c.number(value, key, p, { optional: true, ...RIG_PARAM_RANGES[key] });
+    if (v !== undefined) params[key] = v;
+  }
+  if (value.followReturnDuration === null) params.followReturnDuration = null;
+  else {
+    const v = c.number(value, 'followReturnDuration', p, { optional: true, min: 0 });
+    if (v !== undefined) params.followReturnDuration = v;
+  }
+  return params;
+}
+
+function checkHandleList(value: unknown, c: Checker, p: string, handles: Map<string, HandleDef>, want: (h: HandleDef) => string | null): string[] {
+  if (!c.isArray(value, p)) return [];
+  const out: string[] = [];
+  value.forEach((v, i) => {
+    if (typeof v !== 'string') return c.fail(`${p}[${i}]`, `expected a handle id, got ${describe(v)}`);
+    const h = handles.get(v);
+    if (!h) return c.fail(`${p}[${i}]`, `no handle "${v}"`);
+    if (out.includes(v)) return c.fail(`${p}[${i}]`, `handle "${v}" is listed twice`);
+    const problem = want(h);
+    if (problem) return c.fail(`${p}[${i}]`, problem);
+    out.push(v);
+  });
+  return out;
+}
+
+function checkRigs(value: unknown, c: Checker, handles: Map<string, HandleDef>): RigDef[] {
+  if (!c.isArray(value, 'rigs')) return [];
+  const out: RigDef[] = [];
+  const seen = new Set<string>();
+  const originProblem = (h: HandleDef) => (ORIGIN_KINDS.has(h.kind) ? null : `handle "${h.id}" is a ${h.kind} handle; an origin must be an origin, control or attachment handle`);
+  const responseProblem = (tag: 'trailing' | 'rest' | 'collision') => (h: HandleDef) =>
+    h.kind !== 'response' ? `handle "${h.id}" is a ${h.kind} handle; expected a response handle tagged ${tag}` : h.tags?.includes(tag) ? null : `response handle "${h.id}" is not tagged "${tag}"`;
+  value.forEach((raw, i) => {
+    const p = `rigs[${i}]`;
+    if (!c.isObject(raw, p)) return;
+    const id = c.string(raw, 'id', p, { nonEmpty: true });
+    if (id !== undefined) {
+      if (seen.has(id)) c.fail(`${p}.id`, `duplicate rig id "${id}"`);
+      seen.add(id);
+    }
+    const type = c.oneOf(raw, 'type', p, ['follow', 'rest', 'collision'] as const);
+    const params = checkParams(raw.params, c, `${p}.params`);
+    const enabled = c.boolean(raw, 'enabled', p, { optional: true });
+    const base = { id: id ?? '', params, ...(enabled !== undefined ? { enabled } : {}), ...(typeof raw.name === 'string' ? { name: raw.name } : {}) };
+    if (type === 'follow') {
+      c.noUnknownKeys(raw, p, ['id', 'name', 'type', 'enabled', 'params', 'origin', 'handles']);
+      let origin: string | null = null;
+      if (raw.origin !== null && raw.origin !== undefined) {
+        origin = checkHandleList([raw.origin], c, `${p}.origin`, handles, originProblem)[0] ?? null;
+      }
+      const list = checkHandleList(raw.handles, c, `${p}.handles`, handles, responseProblem('trailing'));
+      if (id !== undefined) out.push({ ...base, type, origin, handles: list });
+    } else if (type === 'rest') {
+      c.noUnknownKeys(raw, p, ['id', 'name', 'type', 'enabled', 'params', 'structure', 'origins', 'handles']);
+      const structure = c.oneOf(raw, 'structure', p, ['lattice', 'rope'] as const);
+      const origins = raw.origins === undefined ? [] : checkHandleList(raw.origins, c, `${p}.origins`, handles, originProblem);
+      const list = checkHandleList(raw.handles, c, `${p}.handles`, handles, responseProblem('rest'));
+      if (id !== undefined && structure) out.push({ ...base, type, structure, origins, handles: list });
+    } else if (type === 'collision') {
+      c.noUnknownKeys(raw, p, ['id', 'name', 'type', 'enabled', 'params', 'closed', 'origins', 'handles']);
+      const closed = c.boolean(raw, 'closed', p);
+      const origins = raw.origins === undefined ? [] : checkHandleList(raw.origins, c, `${p}.origins`, handles, originProblem);
+      const list = checkHandleList(raw.handles, c, `${p}.handles`, handles, responseProblem('collision'));
+      if (closed !== undefined && list.length > 0 && list.length < (closed ? 3 : 2)) {
+        c.fail(`${p}.handles`, `a ${closed ? 'closed' : 'open'} collision rig needs at least ${closed ? 3 : 2} handles, got ${list.length}`);
+      }
+      if (id !== undefined && closed !== undefined) out.push({ ...base, type, closed, origins, handles: list });
+    }
+  });
+  return out;
+}
+
+function checkGroups(value: unknown, c: Checker, handles: Map<string, HandleDef>, rigIds: Set<string>): HandleGroupDef[] {
+  if (!c.isArray(value, 'groups')) return [];
+  const out: HandleGroupDef[] = [];
+  value.forEach((raw, i) => {
+    const p = `groups[${i}]`;
+    if (!c.isObject(raw, p)) return;
+    c.noUnknownKeys(raw, p, ['id', 'name', 'handles', 'overrides']);
+    const id = c.string(raw, 'id', p, { nonEmpty: true });
+    const list = checkHandleList(raw.handles, c, `${p}.handles`, handles, () => null);
+    const overrides: Record<string, RigParams> = {};
+    if (raw.overrides !== undefined && c.isObject(raw.overrides, `${p}.overrides`)) {
+      for (const [rig, params] of Object.entries(raw.overrides)) {
+        if (rig !== '*' && !rigIds.has(rig)) c.fail(`${p}.overrides.${rig}`, `no rig "${rig}" (use a rig id or "*")`);
+        overrides[rig] = checkParams(params, c, `${p}.overrides.${rig}`);
+      }
+    }
+    if (id !== undefined) out.push({ id, handles: list, overrides, ...(typeof raw.name === 'string' ? { name: raw.name } : {}) });
+  });
+  return out;
+}
+
+function checkForces(value: unknown, c: Checker): ForcesDef {
+  const out: ForcesDef = {};
+  if (!c.isObject(value, 'forces')) return out;
+  c.noUnknownKeys(value, 'forces', ['gravity', 'wind']);
+  if (value.gravity !== undefined && c.isObject(value.gravity, 'forces.gravity')) {
+    const magnitude = c.number(value.gravity, 'magnitude', 'forces.gravity', { min: 0, max: 100000 });
+    const direction = c.number(value.gravity, 'direction', 'forces.gravity');
+    if (magnitude !== undefined && direction !== undefined) out.gravity = { magnitude, direction };
+  }
+  if (value.wind !== undefined && c.isObject(value.wind, 'forces.wind')) {
+    const speed = c.number(value.wind, 'speed', 'forces.wind', { min: 0, max: 100000 });
+    const direction = c.number(value.wind, 'direction', 'forces.wind');
+    const randomness = c.number(value.wind, 'randomness', 'forces.wind', { min: 0, max: 1 });
+    if (speed !== undefined && direction !== undefined && randomness !== undefined) out.wind = { speed, direction, randomness };
+  }
+  return out;
+}
+
+function checkEmitters(value: unknown, c: Checker): EmitterDef[] {
+  if (!c.isArray(value, 'emitters')) return [];
+  const out: EmitterDef[] = [];
+  value.forEach((raw, i) => {
+    const p = `emitters[${i}]`;
+    if (!c.isObject(raw, p)) return;
+    c.noUnknownKeys(raw, p, ['id', 'name', 'a', 'b', 'direction', 'speed', 'rate', 'lifetime', 'radius', 'bounce', 'friction', 'image', 'enabled']);
+    const id = c.string(raw, 'id', p, { nonEmpty: true });
+    const a = c.vec2(raw.a, `${p}.a`);
+    const b = c.vec2(raw.b, `${p}.b`);
+    const direction = c.number(raw, 'direction', p);
+    const speed = c.number(raw, 'speed', p, { min: 0, max: 100000 });
+    const rate = c.number(raw, 'rate', p, { min: 0, max: 2000 });
+    const lifetime = c.number(raw, 'lifetime', p, { min: 0, max: 600 });
+    const radius = c.number(raw, 'radius', p, { min: 0.5, max: 500 });
+    const bounce = c.number(raw, 'bounce', p, { optional: true, min: 0, max: 1 });
+    const friction = c.number(raw, 'friction', p, { optional: true, min: 0, max: 1 });
+    const image = c.string(raw, 'image', p, { optional: true });
+    const enabled = c.boolean(raw, 'enabled', p, { optional: true });
+    if (id === undefined || !a || !b || direction === undefined || speed === undefined || rate === undefined || lifetime === undefined || radius === undefined) return;
+    const e: EmitterDef = { id, a, b, direction, speed, rate, lifetime, radius };
+    if (bounce !== undefined) e.bounce = bounce;
+    if (friction !== undefined) e.friction = friction;
+    if (image !== undefined) e.image = image;
+    if (enabled !== undefined) e.enabled = enabled;
+    if (typeof raw.name === 'string') e.name = raw.name;
+    out.push(e);
+  });
+  return out;
+}
+
+function checkSimulation(value: unknown, c: Checker): SimulationDef | undefined {
+  if (!c.isObject(value, 'simulation')) return undefined;
+  c.noUnknownKeys(value, 'simulation', ['fps', 'substeps', 'seed', 'backend']);
+  const fps = c.oneOf(value, 'fps', 'simulation', [24, 30, 60] as const, { optional: true }) ?? DEFAULT_SIMULATION.fps;
+  const substeps = c.number(value, 'substeps', 'simulation', { optional: true, integer: true, min: 1, max: MAX_SUBSTEPS }) ?? DEFAULT_SIMULATION.substeps;
+  const seed = c.number(value, 'seed', 'simulation', { optional: true, integer: true, min: 0, max: 2 ** 32 - 1 }) ?? DEFAULT_SIMULATION.seed;
+  const backend = c.oneOf(value, 'backend', 'simulation', ['planck', 'box2d3'] as const, { optional: true }) ?? DEFAULT_SIMULATION.backend;
+  return { fps, substeps, seed, backend };
+}
