@@ -13,7 +13,9 @@
  *   PNG width, height                ==  viewBox width, height.
  * The script checks this for every layer of character.json, and also checks that every handle
  * lies on an opaque pixel of its layer (attachment handles also on the parent's artwork), that
- * the layers form a tree, and that rigs reference existing handles. Any problem is an error.
+ * the layers form a tree, that rigs reference existing handles, that the document passes the
+ * app's own validator, and that performance.json (if any) drives control handles. Any problem is
+ * an error.
  *
  * SVGs that are not layers (e.g. a particle image such as drop.svg) are rendered the same way.
  * Output is deterministic: no system fonts are loaded and nothing depends on time or locale.
@@ -23,6 +25,7 @@ import { join, basename, dirname, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { Resvg } from '@resvg/resvg-js';
 import type { CharacterDocument } from '../src/core/format/types';
+import { parseCharacterJson } from '../src/core/format/validate';
 
 const here = dirname(fileURLToPath(import.meta.url));
 const examplesDir = resolve(here, '..', 'public', 'examples');
@@ -176,6 +179,23 @@ function checkDocument(name: string, doc: CharacterDocument, rasters: Map<string
   return problems.map((p) => `${name}: ${p}`);
 }
 
+function checkPerformance(name: string, file: string, doc: CharacterDocument): string[] {
+  if (!existsSync(file)) return [];
+  const problems: string[] = [];
+  const perf = JSON.parse(readFileSync(file, 'utf8')) as { fps?: number; tracks?: { handle: string; keys: number[][] }[] };
+  for (const track of perf.tracks ?? []) {
+    const h = doc.handles.find((d) => d.id === track.handle);
+    if (!h || h.kind !== 'control') problems.push(`performance track drives ${track.handle}, which is not a control handle`);
+    let last = -Infinity;
+    for (const k of track.keys) {
+      if (k.length !== 3 || !k.every(Number.isFinite)) problems.push(`performance key ${JSON.stringify(k)} is not [t, x, y]`);
+      else if (k[0] <= last) problems.push(`performance keys of ${track.handle} are not in increasing time at t=${k[0]}`);
+      else last = k[0];
+    }
+  }
+  return problems.map((p) => `${name}: ${p}`);
+}
+
 function rasterizeExample(name: string): string[] {
   const dir = join(examplesDir, name);
   const artDir = join(dir, 'art');
@@ -191,8 +211,16 @@ function rasterizeExample(name: string): string[] {
   const docFile = join(dir, 'character.json');
   let problems: string[] = [];
   if (existsSync(docFile)) {
-    const doc = JSON.parse(readFileSync(docFile, 'utf8')) as CharacterDocument;
+    const text = readFileSync(docFile, 'utf8');
+    const doc = JSON.parse(text) as CharacterDocument;
     problems = checkDocument(name, doc, rasters);
+    try {
+      parseCharacterJson(text);
+    } catch (e) {
+      const details = (e as { problems?: { path: string; message: string }[] }).problems;
+      problems.push(`${name}: character.json is refused by the validator: ${details ? details.map((p) => `${p.path}: ${p.message}`).join('; ') : (e as Error).message}`);
+    }
+    problems.push(...checkPerformance(name, join(dir, 'performance.json'), doc));
   } else {
     problems.push(`${name}: no character.json`);
   }
