@@ -43,16 +43,20 @@ export class Skinner {
       return;
     }
     for (let v = 0, row = 0; v < n; v++, row += h) {
-      let a = 0, b = 0, tx = 0, c = 0, d = 0, ty = 0;
+      let a = 0, b = 0, tx = 0, c = 0, d = 0, ty = 0, sum = 0;
       for (let j = 0, k = 0; j < h; j++, k += 6) {
         const wj = W[row + j];
         if (wj === 0) continue;
+        sum += wj;
         a += wj * A[k]; b += wj * A[k + 1]; tx += wj * A[k + 2];
         c += wj * A[k + 3]; d += wj * A[k + 4]; ty += wj * A[k + 5];
       }
+      // Weights are stored as float32, so rows sum to 1 only to ~1e-7; dividing by the sum keeps
+      // a rest pose exactly at rest (and rigid motions exactly rigid).
       const x = rest[2 * v], y = rest[2 * v + 1];
-      out[2 * v] = a * x + b * y + tx;
-      out[2 * v + 1] = c * x + d * y + ty;
+      const inv = sum > 0 ? 1 / sum : 0;
+      out[2 * v] = (a * x + b * y + tx) * inv;
+      out[2 * v + 1] = (c * x + d * y + ty) * inv;
     }
   }
 
@@ -66,6 +70,7 @@ export class Skinner {
     let a = 0, b = 0, c = 0, d = 0;
     for (let j = 0; j < h; j++) {
       const wj = w.weights[v * h + j];
+      if (wj === 0) continue;
       a += wj * A[6 * j]; b += wj * A[6 * j + 1];
       c += wj * A[6 * j + 3]; d += wj * A[6 * j + 4];
     }

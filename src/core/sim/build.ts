@@ -1,0 +1,108 @@
+/**
+ * Doing a layer's job (prepare.ts): mesh the artwork with the handles as vertices, then bounded
+ * biharmonic weights for its deformers. Pure computation; runs in the prepare worker or in Node.
+ */
+import type { CharacterDocument } from '../format/types';
+import type { AlphaMask, TriMesh } from '../geometry/types';
+import type { WeightMatrix } from '../weights/types';
+import { buildLayerMesh } from '../geometry/layerMesh';
+import { computeBBW } from '../weights/bbw';
+import { assembleCharacter, layerJob, LayerPrepareError, type LayerGeometry, type LayerJob, type PreparedCharacter } from './prepare';
+
+function nearestVertex(mesh: TriMesh, x: number, y: number): number {
+  let best = 0, bd = Infinity;
+  const V = mesh.vertices;
+  for (let v = 0; v < V.length / 2; v++) {
+    const d = (V[2 * v] - x) ** 2 + (V[2 * v + 1] - y) ** 2;
+    if (d < bd) { bd = d; best = v; }
+  }
+  return best;
+}
+
+function meshCentroid(mesh: TriMesh): [number, number] {
+  const V = mesh.vertices;
+  let x = 0, y = 0;
+  const n = V.length / 2;
+  for (let v = 0; v < n; v++) { x += V[2 * v]; y += V[2 * v + 1]; }
+  return [x / n, y / n];
+}
+
+function ones(vertexCount: number): WeightMatrix {
+  return { vertexCount, handleCount: 1, weights: new Float32Array(vertexCount).fill(1) };
+}
+
+function weightsFor(mesh: TriMesh, vertices: number[], progress?: (f: number) => void): WeightMatrix | null {
+  const n = mesh.vertices.length / 2;
+  if (vertices.length === 0) return null;
+  if (vertices.length === 1) return ones(n);
+  const r = computeBBW(mesh, vertices, { onProgress: progress ? (d, t) => progress(d / t) : undefined });
+  return { vertexCount: r.vertexCount, handleCount: r.handleCount, weights: r.weights };
+}
+
+export function runLayerJob(mask: AlphaMask, job: LayerJob, onProgress?: (fraction: number) => void): LayerGeometry {
+  const t0 = typeof performance !== 'undefined' ? performance.now() : Date.now();
+  let built;
+  try {
+    built = buildLayerMesh(mask, {
+      originX: job.originX,
+      originY: job.originY,
+      spacing: job.spacing,
+      ...(job.dilate !== undefined ? { dilate: job.dilate } : {}),
+      ...(job.alphaThreshold !== undefined ? { alphaThreshold: job.alphaThreshold } : {}),
+      points: job.points,
+    });
+  } catch (e) {
+    throw new LayerPrepareError(job.layerId, (e as Error).message);
+  }
+  const { mesh, uv, pointVertex, stats } = built;
+  const deformerVertex: number[] = [];
+  const deformerRest: number[] = [];
+  const labels: string[] = [];
+  if (job.implicitWeld) {
+    const [cx, cy] = meshCentroid(mesh);
+    const v = nearestVertex(mesh, cx, cy);
+    deformerVertex.push(v);
+    deformerRest.push(mesh.vertices[2 * v], mesh.vertices[2 * v + 1]);
+    labels.push('the implicit weld at the layer centre');
+  }
+  for (const i of [...job.primary, ...job.responses]) {
+    const v = pointVertex[i];
+    const clash = deformerVertex.indexOf(v);
+    if (clash >= 0) {
+      throw new LayerPrepareError(job.layerId, `handle "${job.handleIds[i]}" falls on the same mesh vertex as ${labels[clash]}; move them apart or use a denser mesh`);
+    }
+    deformerVertex.push(v);
+    deformerRest.push(job.points[i][0], job.points[i][1]);
+    labels.push(`handle "${job.handleIds[i]}"`);
+  }
+  const primaryCount = job.primary.length + (job.implicitWeld ? 1 : 0);
+  const hasResponses = job.responses.length > 0;
+  const split = hasResponses && primaryCount >= 2;
+  const full = weightsFor(mesh, deformerVertex, onProgress ? (f) => onProgress(split ? f / 2 : f) : undefined);
+  const primary = !hasResponses ? full : weightsFor(mesh, deformerVertex.slice(0, primaryCount), onProgress ? (f) => onProgress(0.5 + f / 2) : undefined);
+  onProgress?.(1);
+  const t1 = typeof performance !== 'undefined' ? performance.now() : Date.now();
+  return {
+    layerId: job.layerId,
+    mesh,
+    uv,
+    pointVertex,
+    deformerRest: new Float64Array(deformerRest),
+    primaryCount,
+    full,
+    primary,
+    stats,
+    seconds: (t1 - t0) / 1000,
+  };
+}
+
+/** Convenience for Node and tests: prepares every layer inline. */
+export function prepareCharacter(doc: CharacterDocument, masks: Map<string, AlphaMask>): PreparedCharacter {
+  const geometries = new Map<string, LayerGeometry>();
+  for (const layer of doc.layers) {
+    const mask = masks.get(layer.id);
+    if (!mask) throw new LayerPrepareError(layer.id, `no image was loaded for "${layer.image}"`);
+    geometries.set(layer.id, runLayerJob(mask, layerJob(doc, layer)));
+  }
+  return assembleCharacter(doc, geometries);
+}

@@ -1,0 +1,83 @@
+/**
+ * Performance scripts: what the performer's hands do, as keyed tracks per control handle.
+ *   {"fps": 24, "tracks": [{"handle": "<control id>", "keys": [[t_seconds, x, y], ...]}]}
+ * Positions are linear between keys and held after the last key (and before the first).
+ */
+import { Checker, ValidationError } from '../format/check';
+import type { CharacterDocument } from '../format/types';
+
+export interface PerformanceTrack {
+  handle: string;
+  keys: [number, number, number][];
+}
+
+export interface PerformanceScript {
+  fps: number;
+  tracks: PerformanceTrack[];
+}
+
+export function parsePerformance(input: unknown, doc?: CharacterDocument): PerformanceScript {
+  const c = new Checker();
+  const out: PerformanceScript = { fps: 24, tracks: [] };
+  if (c.isObject(input, '')) {
+    c.noUnknownKeys(input, '', ['fps', 'tracks', 'name', 'description', 'duration']);
+    out.fps = c.number(input, 'fps', '', { optional: true, min: 1, max: 240 }) ?? 24;
+    if (c.isArray(input.tracks, 'tracks')) {
+      input.tracks.forEach((t, i) => {
+        const p = `tracks[${i}]`;
+        if (!c.isObject(t, p)) return;
+        c.noUnknownKeys(t, p, ['handle', 'keys']);
+        const handle = c.string(t, 'handle', p, { nonEmpty: true });
+        if (handle !== undefined && doc) {
+          const h = doc.handles.find((x) => x.id === handle);
+          if (!h) c.fail(`${p}.handle`, `no handle "${handle}" in character "${doc.name}"`);
+          else if (h.kind !== 'control') c.fail(`${p}.handle`, `handle "${handle}" is a ${h.kind} handle; a track drives a control handle`);
+        }
+        const keys: [number, number, number][] = [];
+        if (c.isArray(t.keys, `${p}.keys`)) {
+          if (t.keys.length === 0) c.fail(`${p}.keys`, 'expected at least one key [t, x, y]');
+          t.keys.forEach((k, j) => {
+            const kp = `${p}.keys[${j}]`;
+            if (!Array.isArray(k) || k.length !== 3) return c.fail(kp, 'expected [t_seconds, x, y]');
+            const tt = c.numberValue(k[0], `${kp}[0]`, { min: 0 });
+            const x = c.numberValue(k[1], `${kp}[1]`);
+            const y = c.numberValue(k[2], `${kp}[2]`);
+            if (tt === undefined || x === undefined || y === undefined) return;
+            if (keys.length > 0 && tt < keys[keys.length - 1][0]) return c.fail(`${kp}[0]`, `key times must not decrease (${tt} after ${keys[keys.length - 1][0]})`);
+            keys.push([tt, x, y]);
+          });
+        }
+        if (handle !== undefined) out.tracks.push({ handle, keys });
+      });
+    }
+  }
+  if (c.problems.length > 0) throw new ValidationError('Performance script', c.problems);
+  return out;
+}
+
+/** Position of a track at time t (seconds). */
+export function sampleTrack(track: PerformanceTrack, t: number, out: [number, number] = [0, 0]): [number, number] {
+  const k = track.keys;
+  if (t <= k[0][0]) { out[0] = k[0][1]; out[1] = k[0][2]; return out; }
+  const last = k[k.length - 1];
+  if (t >= last[0]) { out[0] = last[1]; out[1] = last[2]; return out; }
+  // Binary search for the segment [k[lo], k[lo+1]] containing t.
+  let lo = 0, hi = k.length - 1;
+  while (hi - lo > 1) {
+    const mid = (lo + hi) >> 1;
+    if (k[mid][0] <= t) lo = mid; else hi = mid;
+  }
+  const a = k[lo], b = k[hi];
+  const span = b[0] - a[0];
+  const u = span > 0 ? (t - a[0]) / span : 1;
+  out[0] = a[1] + (b[1] - a[1]) * u;
+  out[1] = a[2] + (b[2] - a[2]) * u;
+  return out;
+}
+
+/** Seconds covered by the script (its last key). */
+export function scriptDuration(script: PerformanceScript): number {
+  let d = 0;
+  for (const t of script.tracks) d = Math.max(d, t.keys[t.keys.length - 1][0]);
+  return d;
+}

@@ -1,0 +1,371 @@
+/**
+ * The per-frame pipeline, one way (DEVELOPERS.md, "Architecture"):
+ *   input -> primary pose -> origins and reference points -> physics step -> response poses
+ *   -> mesh deformation -> (render, outside the core).
+ *
+ * Primary pose (paper, WORKFLOW "Handle deformations"): control handles are placed by the
+ * performer; an attachment handle on a child layer is carried by the parent's deformed mesh at
+ * the attachment point (a weld also takes the parent's local rotation there, a hinge lets the
+ * child swivel: it turns only as its own control handles pull it). A control handle nobody is
+ * moving rides along with its layer's attachment, so moving a parent moves its children.
+ *
+ * Secondary motion runs in the frame of the primary motion. When a parent layer itself has
+ * secondary motion, each child is moved afterwards by the rigid difference between where the
+ * parent's final and primary deformations put its attachment, so children stay attached.
+ */
+import type { PreparedCharacter, PreparedLayer } from './prepare';
+import { Skinner } from '../deform/lbs';
+import { boundAngle, boundPosition } from '../deform/binding';
+import { applyRigid, invertRigidApply, type Rigid } from '../math/pose';
+
+/** What the secondary-motion rigs see of a frame. */
+export interface PrimaryFrame {
+  character: PreparedCharacter;
+  frame: number;
+  /** Seconds per animation frame. */
+  dt: number;
+  /** Primary pose of every document handle, (x, y, angle) interleaved, document order. */
+  primary: Float64Array;
+}
+
+/** The rigs (issue: secondary-motion rigs) plug in here. */
+export interface SecondaryMotion {
+  /** Advances one animation frame; writes the pose of each response handle it drives into `out`. */
+  step(frame: PrimaryFrame, out: Float64Array): void;
+  /** Back to rest at the given primary frame. */
+  reset(frame: PrimaryFrame): void;
+  /** Reference point of each driven response handle, for traces and overlays. */
+  references(): Record<string, [number, number]>;
+  particles(): [number, number][];
+  destroy(): void;
+}
+
+interface LayerState {
+  prep: PreparedLayer;
+  primarySkinner: Skinner | null;
+  fullSkinner: Skinner | null;
+  primaryPoses: Float64Array;
+  fullPoses: Float64Array;
+  primaryVerts: Float64Array;
+  finalVerts: Float64Array;
+  carrier: Rigid;
+  delta: Rigid;
+  /** Document indices of the layer's control handles. */
+  controls: number[];
+  /** Primary angle given to the layer's primary deformers this frame. */
+  angle: number;
+}
+
+export interface SimulationOptions {
+  secondary?: SecondaryMotion | null;
+}
+
+export class Simulation {
+  readonly character: PreparedCharacter;
+  readonly fps: number;
+  readonly dt: number;
+  frame = 0;
+  /** Primary and final pose of every handle, (x, y, angle), document order. */
+  readonly primary: Float64Array;
+  readonly final: Float64Array;
+  private readonly response: Float64Array;
+  private readonly layers: LayerState[];
+  private readonly driven: Uint8Array;
+  private readonly drivenPos: Float64Array;
+  /** A control's position in its layer's carrier frame (rest frame coordinates). */
+  private readonly controlLocal: Float64Array;
+  private secondary: SecondaryMotion | null;
+  private readonly tmp: [number, number] = [0, 0];
+
+  constructor(character: PreparedCharacter, options: SimulationOptions = {}) {
+    this.character = character;
+    this.fps = character.doc.simulation.fps;
+    this.dt = 1 / this.fps;
+    const H = character.doc.handles.length;
+    this.primary = new Float64Array(3 * H);
+    this.final = new Float64Array(3 * H);
+    this.response = new Float64Array(3 * H);
+    this.driven = new Uint8Array(H);
+    this.drivenPos = new Float64Array(2 * H);
+    this.controlLocal = new Float64Array(2 * H);
+    character.doc.handles.forEach((h, i) => {
+      this.controlLocal[2 * i] = h.x;
+      this.controlLocal[2 * i + 1] = h.y;
+    });
+    this.layers = character.layers.map((prep) => {
+      const g = prep.geometry;
+      const n = g.mesh.vertices.length / 2;
+      const P = g.primaryCount;
+      const D = prep.deformerHandles.length;
+      return {
+        prep,
+        primarySkinner: g.primary ? new Skinner(g.primary.handleCount) : null,
+        fullSkinner: g.full ? new Skinner(g.full.handleCount) : null,
+        primaryPoses: new Float64Array(3 * Math.max(P, 1)),
+        fullPoses: new Float64Array(3 * Math.max(D, 1)),
+        primaryVerts: new Float64Array(2 * n),
+        finalVerts: new Float64Array(2 * n),
+        carrier: { fromX: 0, fromY: 0, toX: 0, toY: 0, angle: 0 },
+        delta: { fromX: 0, fromY: 0, toX: 0, toY: 0, angle: 0 },
+        controls: Array.from(prep.handleIndices).filter((hi) => character.doc.handles[hi].kind === 'control'),
+        angle: 0,
+      };
+    });
+    this.secondary = options.secondary ?? null;
+    this.computePrimary();
+    this.secondary?.reset(this.primaryFrame());
+    this.computeFinal(false);
+  }
+
+  setSecondary(secondary: SecondaryMotion | null): void {
+    this.secondary?.destroy();
+    this.secondary = secondary;
+    this.secondary?.reset(this.primaryFrame());
+  }
+
+  /** The performer holds control handle `id` at (x, y) (character space). */
+  setControl(id: string, x: number, y: number): void {
+    const i = this.controlIndex(id);
+    if (!Number.isFinite(x) || !Number.isFinite(y)) throw new Error(`setControl("${id}"): position must be finite, got (${x}, ${y})`);
+    this.driven[i] = 1;
+    this.drivenPos[2 * i] = x;
+    this.drivenPos[2 * i + 1] = y;
+  }
+
+  /** The performer lets go: from here on the handle rides with its layer from where it was left. */
+  releaseControl(id: string): void {
+    const i = this.controlIndex(id);
+    if (!this.driven[i]) return;
+    this.driven[i] = 0;
+    const layer = this.layers[this.character.handleLayer[i]];
+    invertRigidApply(layer.carrier, this.drivenPos[2 * i], this.drivenPos[2 * i + 1], this.tmp);
+    this.controlLocal[2 * i] = this.tmp[0];
+    this.controlLocal[2 * i + 1] = this.tmp[1];
+  }
+
+  isDriven(id: string): boolean {
+    return this.driven[this.controlIndex(id)] === 1;
+  }
+
+  private controlIndex(id: string): number {
+    const i = this.character.handleIndex.get(id);
+    if (i === undefined) throw new Error(`no handle "${id}"`);
+    if (this.character.doc.handles[i].kind !== 'control') throw new Error(`handle "${id}" is a ${this.character.doc.handles[i].kind} handle, not a control handle`);
+    return i;
+  }
+
+  /**
+   * Back to frame 0 with the secondary motion at rest. Without `keepInputs` nothing is held and
+   * every handle returns to its rest pose; with it, the held control handles keep their
+   * positions and the rigs come to rest around that primary pose (how a take starts).
+   */
+  reset(keepInputs = false): void {
+    this.frame = 0;
+    if (!keepInputs) {
+      this.driven.fill(0);
+      this.character.doc.handles.forEach((h, i) => {
+        this.controlLocal[2 * i] = h.x;
+        this.controlLocal[2 * i + 1] = h.y;
+      });
+    }
+    this.computePrimary();
+    this.secondary?.reset(this.primaryFrame());
+    this.computeFinal(false);
+  }
+
+  /** Advances one animation frame. */
+  step(): void {
+    this.frame++;
+    this.computePrimary();
+    this.computeFinal(true);
+  }
+
+  private primaryFrame(): PrimaryFrame {
+    return { character: this.character, frame: this.frame, dt: this.dt, primary: this.primary };
+  }
+
+  private computePrimary(): void {
+    const doc = this.character.doc;
+    const hs = doc.handles;
+    for (const L of this.layers) {
+      const prep = L.prep;
+      const g = prep.geometry;
+      // Carrier: where the parent's primary deformation puts the attachment point.
+      if (prep.parentIndex >= 0 && prep.parentBinding && prep.attachRest) {
+        const parent = this.layers[prep.parentIndex];
+        boundPosition(parent.prep.geometry.mesh, parent.primaryVerts, prep.parentBinding, this.tmp);
+        L.carrier.fromX = prep.attachRest[0];
+        L.carrier.fromY = prep.attachRest[1];
+        L.carrier.toX = this.tmp[0];
+        L.carrier.toY = this.tmp[1];
+        L.carrier.angle = prep.attachType === 'weld' ? boundAngle(parent.prep.geometry.mesh, parent.primaryVerts, prep.parentBinding) : 0;
+      }
+      // Controls: driven ones where the performer holds them, the others ride with the carrier.
+      for (const c of L.controls) {
+        if (this.driven[c]) {
+          this.primary[3 * c] = this.drivenPos[2 * c];
+          this.primary[3 * c + 1] = this.drivenPos[2 * c + 1];
+        } else {
+          applyRigid(L.carrier, this.controlLocal[2 * c], this.controlLocal[2 * c + 1], this.tmp);
+          this.primary[3 * c] = this.tmp[0];
+          this.primary[3 * c + 1] = this.tmp[1];
+        }
+      }
+      L.angle = this.layerAngle(L);
+      // Primary deformers: the attachment (or implicit weld) at the carrier point, then controls.
+      const P = g.primaryCount;
+      for (let k = 0; k < P; k++) {
+        const hi = prep.deformerHandles[k];
+        const isAttach = k === 0 && prep.parentIndex >= 0;
+        L.primaryPoses[3 * k] = isAttach ? L.carrier.toX : this.primary[3 * hi];
+        L.primaryPoses[3 * k + 1] = isAttach ? L.carrier.toY : this.primary[3 * hi + 1];
+        L.primaryPoses[3 * k + 2] = L.angle;
+      }
+      if (g.primary && L.primarySkinner) L.primarySkinner.skin(g.mesh.vertices, g.primary, g.deformerRest, L.primaryPoses, L.primaryVerts);
+      else L.primaryVerts.set(g.mesh.vertices);
+      // Every handle on the layer: its primary pose, read off the primary deformation.
+      for (let k = 0; k < prep.handleIndices.length; k++) {
+        const hi = prep.handleIndices[k];
+        const h = hs[hi];
+        if (h.kind === 'control') {
+          this.primary[3 * hi + 2] = L.angle;
+          continue;
+        }
+        if (h.kind === 'attachment') {
+          this.primary[3 * hi] = L.carrier.toX;
+          this.primary[3 * hi + 1] = L.carrier.toY;
+          this.primary[3 * hi + 2] = L.angle;
+          continue;
+        }
+        // Origins and responses sit on mesh vertices: where the primary deformation takes them.
+        const v = prep.handleVertices[k];
+        const restV = g.mesh.vertices;
+        const offX = h.x - restV[2 * v], offY = h.y - restV[2 * v + 1];
+        const angle = g.primary && L.primarySkinner && g.primary.handleCount > 1 ? L.primarySkinner.angleAt(g.primary, v) : L.angle;
+        const c = Math.cos(angle), s = Math.sin(angle);
+        this.primary[3 * hi] = L.primaryVerts[2 * v] + c * offX - s * offY;
+        this.primary[3 * hi + 1] = L.primaryVerts[2 * v + 1] + s * offX + c * offY;
+        this.primary[3 * hi + 2] = angle;
+      }
+    }
+  }
+
+  /** Rotation a layer's primary deformers take this frame. */
+  private layerAngle(L: LayerState): number {
+    const prep = L.prep;
+    if (prep.attachType === 'weld') return L.carrier.angle;
+    const hs = this.character.doc.handles;
+    if (prep.attachType === 'hinge') {
+      // Swivel about the hinge towards the controls (best-fit rotation about the pivot).
+      let dot = 0, cross = 0;
+      for (const c of L.controls) {
+        const ax = hs[c].x - L.carrier.fromX, ay = hs[c].y - L.carrier.fromY;
+        const bx = this.primary[3 * c] - L.carrier.toX, by = this.primary[3 * c + 1] - L.carrier.toY;
+        dot += ax * bx + ay * by;
+        cross += ax * by - ay * bx;
+      }
+      return Math.abs(dot) + Math.abs(cross) > 1e-9 ? Math.atan2(cross, dot) : 0;
+    }
+    // Root: two or more controls turn it by their best-fit rotation.
+    if (L.controls.length < 2) return 0;
+    let rx = 0, ry = 0, cx = 0, cy = 0;
+    for (const c of L.controls) {
+      rx += hs[c].x; ry += hs[c].y; cx += this.primary[3 * c]; cy += this.primary[3 * c + 1];
+    }
+    const n = L.controls.length;
+    rx /= n; ry /= n; cx /= n; cy /= n;
+    let dot = 0, cross = 0;
+    for (const c of L.controls) {
+      const ax = hs[c].x - rx, ay = hs[c].y - ry;
+      const bx = this.primary[3 * c] - cx, by = this.primary[3 * c + 1] - cy;
+      dot += ax * bx + ay * by;
+      cross += ax * by - ay * bx;
+    }
+    return Math.abs(dot) + Math.abs(cross) > 1e-9 ? Math.atan2(cross, dot) : 0;
+  }
+
+  private computeFinal(advanceSecondary: boolean): void {
+    const hs = this.character.doc.handles;
+    // Responses default to their primary pose; the rigs overwrite the ones they drive.
+    this.response.set(this.primary);
+    // At reset the responses start at their primary pose, which is the rest pose.
+    if (this.secondary && advanceSecondary) {
+      this.secondary.step(this.primaryFrame(), this.response);
+      this.guardResponses();
+    }
+    for (const L of this.layers) {
+      const prep = L.prep;
+      const g = prep.geometry;
+      // Delta: how far the parent's secondary motion moved this layer's attachment.
+      if (prep.parentIndex >= 0 && prep.parentBinding) {
+        const parent = this.layers[prep.parentIndex];
+        boundPosition(parent.prep.geometry.mesh, parent.finalVerts, prep.parentBinding, this.tmp);
+        L.delta.fromX = L.carrier.toX;
+        L.delta.fromY = L.carrier.toY;
+        L.delta.toX = this.tmp[0];
+        L.delta.toY = this.tmp[1];
+        L.delta.angle = prep.attachType === 'weld' ? boundAngle(parent.prep.geometry.mesh, parent.finalVerts, prep.parentBinding) - L.carrier.angle : 0;
+      }
+      const D = prep.deformerHandles.length;
+      for (let k = 0; k < D; k++) {
+        const hi = prep.deformerHandles[k];
+        const src = k < g.primaryCount ? L.primaryPoses : null;
+        const x = src ? src[3 * k] : this.response[3 * hi];
+        const y = src ? src[3 * k + 1] : this.response[3 * hi + 1];
+        const a = src ? src[3 * k + 2] : this.response[3 * hi + 2];
+        applyRigid(L.delta, x, y, this.tmp);
+        L.fullPoses[3 * k] = this.tmp[0];
+        L.fullPoses[3 * k + 1] = this.tmp[1];
+        L.fullPoses[3 * k + 2] = a + L.delta.angle;
+      }
+      if (g.full && L.fullSkinner) L.fullSkinner.skin(g.mesh.vertices, g.full, g.deformerRest, L.fullPoses, L.finalVerts);
+      else L.finalVerts.set(g.mesh.vertices);
+      for (let k = 0; k < prep.handleIndices.length; k++) {
+        const hi = prep.handleIndices[k];
+        const src = hs[hi].kind === 'response' ? this.response : this.primary;
+        applyRigid(L.delta, src[3 * hi], src[3 * hi + 1], this.tmp);
+        this.final[3 * hi] = this.tmp[0];
+        this.final[3 * hi + 1] = this.tmp[1];
+        this.final[3 * hi + 2] = src[3 * hi + 2] + L.delta.angle;
+      }
+    }
+  }
+
+  /** No NaN or Infinity ever reaches the deformation: a bad response pose falls back to primary. */
+  private guardResponses(): void {
+    const r = this.response;
+    let bad = false;
+    for (let i = 0; i < r.length; i++) {
+      if (!Number.isFinite(r[i])) { bad = true; break; }
+    }
+    if (!bad) return;
+    this.response.set(this.primary);
+    this.secondary?.reset(this.primaryFrame());
+  }
+
+  /** Final (drawn) vertices of a layer, x,y interleaved in character space. */
+  layerVertices(layerId: string): Float64Array {
+    const i = this.character.layerIndex.get(layerId);
+    if (i === undefined) throw new Error(`no layer "${layerId}"`);
+    return this.layers[i].finalVerts;
+  }
+
+  handlePose(id: string): [number, number, number] {
+    const i = this.character.handleIndex.get(id);
+    if (i === undefined) throw new Error(`no handle "${id}"`);
+    return [this.final[3 * i], this.final[3 * i + 1], this.final[3 * i + 2]];
+  }
+
+  references(): Record<string, [number, number]> {
+    return this.secondary?.references() ?? {};
+  }
+
+  particles(): [number, number][] {
+    return this.secondary?.particles() ?? [];
+  }
+
+  destroy(): void {
+    this.secondary?.destroy();
+    this.secondary = null;
+  }
+}

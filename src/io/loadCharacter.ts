@@ -1,0 +1,91 @@
+/**
+ * Browser-side loading: a character document and its layer images from URLs; meshes and weights
+ * come from the prepare worker (cached), textures from the same image bytes.
+ */
+import * as Comlink from 'comlink';
+import { Texture } from 'pixi.js';
+import { parseCharacterJson } from '../core/format/validate';
+import type { CharacterDocument } from '../core/format/types';
+import { assembleCharacter, layerJob, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
+import type { PrepareWorkerApi } from '../worker/prepare.worker';
+
+let worker: Comlink.Remote<PrepareWorkerApi> | null = null;
+
+function prepareWorker(): Comlink.Remote<PrepareWorkerApi> {
+  if (!worker) {
+    const w = new Worker(new URL('../worker/prepare.worker.ts', import.meta.url), { type: 'module', name: 'prepare' });
+    worker = Comlink.wrap<PrepareWorkerApi>(w);
+  }
+  return worker;
+}
+
+export interface LoadProgress {
+  layer: string;
+  index: number;
+  count: number;
+  fraction: number;
+  cached?: boolean;
+}
+
+export interface LoadedCharacter {
+  doc: CharacterDocument;
+  prepared: PreparedCharacter;
+  textures: Map<string, Texture>;
+  /** Seconds spent preparing each layer (0 when it came from the cache). */
+  timings: Record<string, { seconds: number; cached: boolean; vertices: number; minAngleDeg: number }>;
+}
+
+async function fetchBytes(url: string): Promise<Uint8Array> {
+  const res = await fetch(url);
+  if (!res.ok) throw new Error(`${url}: HTTP ${res.status}`);
+  return new Uint8Array(await res.arrayBuffer());
+}
+
+export async function fetchDocument(url: string): Promise<CharacterDocument> {
+  const res = await fetch(url);
+  if (!res.ok) throw new Error(`${url}: HTTP ${res.status}`);
+  try {
+    return parseCharacterJson(await res.text());
+  } catch (e) {
+    throw new Error(`${url}: ${(e as Error).message}`);
+  }
+}
+
+export async function textureFromBytes(bytes: Uint8Array, label: string): Promise<Texture> {
+  const blob = new Blob([bytes as Uint8Array<ArrayBuffer>], { type: 'image/png' });
+  let bitmap: ImageBitmap;
+  try {
+    bitmap = await createImageBitmap(blob, { premultiplyAlpha: 'premultiply' });
+  } catch {
+    throw new Error(`${label}: the image could not be decoded`);
+  }
+  return Texture.from(bitmap);
+}
+
+/** Loads a document whose images are relative to `baseUrl`. */
+export async function loadCharacter(doc: CharacterDocument, baseUrl: string, onProgress?: (p: LoadProgress) => void): Promise<LoadedCharacter> {
+  const geometries = new Map<string, LayerGeometry>();
+  const textures = new Map<string, Texture>();
+  const timings: LoadedCharacter['timings'] = {};
+  const api = prepareWorker();
+  let index = 0;
+  for (const layer of doc.layers) {
+    const url = /^data:/.test(layer.image) ? layer.image : new URL(layer.image, baseUrl).href;
+    const bytes = await fetchBytes(url).catch((e: Error) => {
+      throw new Error(`layer "${layer.id}": ${e.message}`);
+    });
+    textures.set(layer.id, await textureFromBytes(bytes, `layer "${layer.id}" (${layer.image})`));
+    const i = index++;
+    onProgress?.({ layer: layer.id, index: i, count: doc.layers.length, fraction: 0 });
+    const t0 = performance.now();
+    const result = await api
+      .prepareLayer(layerJob(doc, layer), bytes, Comlink.proxy((fraction: number) => onProgress?.({ layer: layer.id, index: i, count: doc.layers.length, fraction })))
+      .catch((e: Error) => {
+        throw new Error(e.message.startsWith('layer "') ? e.message : `layer "${layer.id}": ${e.message}`);
+      });
+    geometries.set(layer.id, result.geometry);
+    timings[layer.id] = { seconds: result.cached ? 0 : (performance.now() - t0) / 1000, cached: result.cached, vertices: result.geometry.mesh.vertices.length / 2, minAngleDeg: result.geometry.stats.minAngleDeg };
+    onProgress?.({ layer: layer.id, index: i, count: doc.layers.length, fraction: 1, cached: result.cached });
+  }
+  return { doc, prepared: assembleCharacter(doc, geometries), textures, timings };
+}
