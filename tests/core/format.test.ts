@@ -50,16 +50,18 @@ describe('character document validation', () => {
     expect(p.length).toBeGreaterThanOrEqual(4);
   });
 
-  it('requires exactly one root and no parent cycles', () => {
+  it('hangs top-level layers from the stage and refuses parent cycles', () => {
     const two = base();
     two.layers[1].parent = null;
-    expect(problems(two).some((s) => s.startsWith('layers[1].parent: a second root layer'))).toBe(true);
+    expect(problems(two)).toEqual(['handles[2].layer: attachment on the top-level layer "hat": attachments tie a child layer to its parent layer']);
+    two.handles.splice(2, 1);
+    expect(problems(two)).toEqual([]);
     const cycle = base();
     cycle.layers[0].parent = 'arm';
     cycle.layers[2].parent = 'hat';
     cycle.layers[1].parent = 'body';
     const p = problems(cycle);
-    expect(p.some((s) => s.includes('no root layer'))).toBe(true);
+    expect(p.some((s) => s.includes('no top-level layer'))).toBe(true);
     expect(p.some((s) => s.includes('parent cycle'))).toBe(true);
   });
 
@@ -70,7 +72,7 @@ describe('character document validation', () => {
     d.handles.push({ id: 'hat2', kind: 'attachment', layer: 'hat', x: 40, y: 0, attach: 'hinge' });
     const p = problems(d);
     expect(p).toContain('handles[5].id: duplicate handle id "left" (also handles[0])');
-    expect(p.some((s) => s.startsWith('handles[6].layer: attachment on the root layer'))).toBe(true);
+    expect(p.some((s) => s.startsWith('handles[6].layer: attachment on the top-level layer'))).toBe(true);
     expect(p.some((s) => s.startsWith('handles[7]: layer "hat" already has an attachment'))).toBe(true);
   });
 

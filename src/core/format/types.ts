@@ -51,7 +51,11 @@ export interface LayerDef {
   /** Top-left corner of the image in character space. */
   x: number;
   y: number;
-  /** Parent layer id; exactly one layer (the root) has null. */
+  /**
+   * Parent layer id, or null for a top-level layer. The stage is the root of the layer tree:
+   * top-level layers hang from it (they never move unless their own control handles move them),
+   * every other layer from exactly one layer.
+   */
   parent: string | null;
   /** Draw order: larger draws on top. Ties break by array order. */
   order: number;

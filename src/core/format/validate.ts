@@ -136,14 +136,11 @@ function checkLayers(value: unknown, c: Checker): LayerDef[] {
     if (mesh) layer.mesh = mesh;
     out.push(layer);
   });
-  // The tree: exactly one root, every parent exists, no cycles.
+  // The tree: the stage is its root; top-level layers ("parent": null) hang from the stage, every
+  // other layer from exactly one existing layer, and there are no cycles.
   const byId = new Map(out.map((l) => [l.id, l]));
   const index = new Map(out.map((l) => [l.id, value.findIndex((r) => (r as { id?: unknown })?.id === l.id)]));
-  const roots = out.filter((l) => l.parent === null);
-  if (out.length > 0 && roots.length === 0) c.fail('layers', 'no root layer: exactly one layer must have "parent": null');
-  if (roots.length > 1) {
-    c.fail(`layers[${index.get(roots[1].id)}].parent`, `a second root layer ("${roots[1].id}"; "${roots[0].id}" is the root): every layer but the root needs a parent`);
-  }
+  if (out.length > 0 && !out.some((l) => l.parent === null)) c.fail('layers', 'no top-level layer: at least one layer must have "parent": null (the stage is the root of the tree)');
   for (const l of out) {
     if (l.parent === null) continue;
     const p = `layers[${index.get(l.id)}].parent`;
@@ -190,7 +187,7 @@ function checkHandles(value: unknown, c: Checker, layers: LayerDef[], layerIds: 
     if (kind === 'attachment') {
       h.attach = c.oneOf(raw, 'attach', p, ['hinge', 'weld'] as const);
       if (layer !== undefined && layerById.get(layer)?.parent === null) {
-        c.fail(`${p}.layer`, `attachment on the root layer "${layer}": attachments tie a child layer to its parent`);
+        c.fail(`${p}.layer`, `attachment on the top-level layer "${layer}": attachments tie a child layer to its parent layer`);
       }
       if (layer !== undefined) {
         if (attachmentOf.has(layer)) c.fail(p, `layer "${layer}" already has an attachment (handles[${attachmentOf.get(layer)}]); a layer has one parent and one attachment`);
