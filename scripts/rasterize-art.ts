@@ -13,7 +13,7 @@
  *   PNG width, height                ==  viewBox width, height.
  * The script checks this for every layer of character.json, and also checks that every handle
  * lies on an opaque pixel of its layer (attachment handles also on the parent's artwork), that
- * the layers form a tree, that rigs reference existing handles, that the document passes the
+ * the layers form a tree hanging from the stage (one or more top-level layers), that rigs reference existing handles, that the document passes the
  * app's own validator, and that performance.json (if any) drives control handles. Any problem is
  * an error.
  *
@@ -102,8 +102,9 @@ function checkDocument(name: string, doc: CharacterDocument, rasters: Map<string
   const problems: string[] = [];
   const layers = new Map(doc.layers.map((l) => [l.id, l]));
   if (layers.size !== doc.layers.length) problems.push('duplicate layer ids');
+  // The stage is the root of the layer tree: at least one top-level layer ("parent": null).
   const roots = doc.layers.filter((l) => l.parent === null);
-  if (roots.length !== 1) problems.push(`expected exactly one root layer, found ${roots.length}`);
+  if (roots.length === 0) problems.push('no top-level layer: at least one layer must have "parent": null');
   for (const l of doc.layers) {
     if (l.parent !== null && !layers.has(l.parent)) problems.push(`layer ${l.id}: unknown parent ${l.parent}`);
     // Cycle check: walk up to the root.
@@ -145,7 +146,7 @@ function checkDocument(name: string, doc: CharacterDocument, rasters: Map<string
       if (!h.attach) problems.push(`attachment ${h.id}: needs attach "hinge" or "weld"`);
       const parent = layer.parent ? layers.get(layer.parent) : undefined;
       if (!parent) {
-        problems.push(`attachment ${h.id} is on the root layer ${h.layer}`);
+        problems.push(`attachment ${h.id} is on the top-level layer ${h.layer}`);
       } else {
         const pr = rasters.get(basename(parent.image).replace(/\.png$/, ''));
         if (pr && alphaAt(pr, h.x, h.y) < 128) {
