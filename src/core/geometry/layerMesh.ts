@@ -1,0 +1,480 @@
+/**
+ * Textured triangle mesh for one layer, built from its raster alpha (paper:
+ * WORKFLOW, "Layered representation"). Pipeline:
+ *   threshold alpha → crop to the opaque box (downsample huge images) →
+ *   distance transform → dilate by a radius (merge islands by a larger radius,
+ *   or bridge them along a Voronoi spanning tree) → marching-squares boundary →
+ *   drop tiny holes → greedy simplification + resampling to the target spacing
+ *   (never cutting into the opaque pixels; verified by a scanline check) →
+ *   earcut with Steiner points on a hexagonal lattice and at handle points →
+ *   Lawson flips, Laplacian smoothing, flips → character-space mesh + UVs.
+ *
+ * Handle points (`options.points`):
+ *   - a point inside the shape, at least `max(1, spacing/4)` px from the
+ *     boundary, becomes a mesh vertex exactly at that position (lattice points
+ *     closer than 0.6·spacing to it are removed);
+ *   - a point outside the shape or nearer the boundary than that maps to the
+ *     nearest mesh vertex; when it is within one spacing of the boundary its
+ *     projection onto the boundary is first inserted as a boundary vertex, so
+ *     the nearest vertex is close. `pointVertex[i]` reports the vertex.
+ *   Two points on the same vertex throw MeshError, unless they are identical.
+ *
+ * Fallbacks (recorded in stats.notes):
+ *   - tiny layer (opaque box ≤ 2×2 px, or a traced outline under ~1 px²):
+ *     a quad around the opaque pixels, grown by the dilation radius and
+ *     clamped to the image;
+ *   - huge image (cropped box > 4.2 M px): traced on an OR-pooled downsampled
+ *     grid (at least 1.5 cells of dilation), so time and memory stay bounded;
+ *   - too many vertices for `maxVertices`: the spacing is increased.
+ * Deterministic: no randomness, fixed iteration orders.
+ */
+
+import { MeshError } from './errors';
+import { squaredDistanceTransform } from './distance';
+import { traceContours, ringArea, type Ring } from './contour';
+import { labelComponents, islandSpanningTree, drawBridge } from './islands';
+import { buildWorkGrid, validateMask, type WorkGrid } from './mask';
+import { SegmentGrid } from './segmentGrid';
+import { localMaxLength, simplifyRing } from './simplify';
+import { uncoveredCells } from './coverage';
+import { triangulatePolygon, type Polygon } from './triangulate';
+import { angleStats, boundaryVertices, buildOpposites, delaunayFlips, smoothInterior } from './quality';
+import type { AlphaMask, TriMesh } from './types';
+
+export { MeshError } from './errors';
+
+export interface LayerMeshOptions {
+  /** Character-space position of the image's top-left pixel corner. */
+  originX: number;
+  originY: number;
+  /** Target interior edge length in px (default 24). */
+  spacing?: number;
+  /** Dilation radius in px (default 2). */
+  dilate?: number;
+  /** Pixels with alpha ≥ this (1–255) are opaque (default 8). */
+  alphaThreshold?: number;
+  /** Character-space points (handles) that must become mesh vertices. */
+  points?: ArrayLike<readonly [number, number]>;
+  /** Safety cap on the vertex count (default 20000). */
+  maxVertices?: number;
+}
+
+export interface LayerMeshStats {
+  vertices: number;
+  triangles: number;
+  minAngleDeg: number;
+  meanMinAngleDeg: number;
+  boundaryVertices: number;
+  /** Number of extra opaque islands joined into the main one (0 for a single island). */
+  islandsMerged: number;
+  /** Interior holes kept in the mesh. */
+  holes: number;
+  notes: string[];
+  /** Minimum angle over triangles with no boundary vertex (NaN if there are none). */
+  interiorMinAngleDeg: number;
+  /** Spacing actually used (may be larger than requested because of maxVertices). */
+  spacingUsed: number;
+  /** Dilation radius actually used, px. */
+  dilateUsed: number;
+  /** Image pixels per tracing cell (1 = full resolution). */
+  downsample: number;
+}
+
+export interface LayerMesh {
+  mesh: TriMesh;
+  /** Vertex index for each input point. */
+  pointVertex: Int32Array;
+  /** Per-vertex texture coordinates, 0..1 across the image (u right, v down). */
+  uv: Float32Array;
+  stats: LayerMeshStats;
+}
+
+const DEFAULTS = { spacing: 24, dilate: 2, alphaThreshold: 8, maxVertices: 20000 };
+/** Largest cropped area traced at full resolution. */
+const MAX_TRACE_CELLS = 2100 * 2100;
+
+function checkNumber(name: string, v: unknown, min: number, max = Infinity, minExclusive = false): number {
+  if (typeof v !== 'number' || !Number.isFinite(v)) throw new MeshError(`option ${name} must be a finite number (got ${String(v)})`);
+  if (minExclusive ? v <= min : v < min) throw new MeshError(`option ${name} must be ${minExclusive ? '>' : '≥'} ${min} (got ${v})`);
+  if (v > max) throw new MeshError(`option ${name} must be ≤ ${max} (got ${v})`);
+  return v;
+}
+
+export function buildLayerMesh(mask: AlphaMask, options: LayerMeshOptions): LayerMesh {
+  validateMask(mask);
+  if (!options || typeof options !== 'object') throw new MeshError('options {originX, originY, ...} are required');
+  const originX = checkNumber('originX', options.originX, -Infinity);
+  const originY = checkNumber('originY', options.originY, -Infinity);
+  const spacing = checkNumber('spacing', options.spacing ?? DEFAULTS.spacing, 0.5, Infinity);
+  const dilate = checkNumber('dilate', options.dilate ?? DEFAULTS.dilate, 0, 1000);
+  const threshold = checkNumber('alphaThreshold', options.alphaThreshold ?? DEFAULTS.alphaThreshold, 0, 255);
+  const maxVertices = Math.floor(checkNumber('maxVertices', options.maxVertices ?? DEFAULTS.maxVertices, 4));
+  const pts: [number, number][] = [];
+  const rawPts = options.points ?? [];
+  for (let i = 0; i < rawPts.length; i++) {
+    const p = rawPts[i];
+    if (!p || typeof p[0] !== 'number' || typeof p[1] !== 'number' || !Number.isFinite(p[0]) || !Number.isFinite(p[1]))
+      throw new MeshError(`option points[${i}] must be a pair of finite numbers`);
+    pts.push([p[0], p[1]]);
+  }
+  const T = Math.max(1, Math.ceil(threshold));
+
+  const notes: string[] = [];
+  const bridgeMax = Math.max(dilate, spacing / 4, 2);
+  const grid = buildWorkGrid(mask, T, Math.ceil(bridgeMax) + 3, 4, MAX_TRACE_CELLS);
+  if (!grid) throw new MeshError(`layer image has no pixels with alpha ≥ ${T}`);
+  if (grid.f > 1) notes.push(`huge image: traced on a ${grid.w}×${grid.h} grid downsampled ${grid.f}× (OR-pooled)`);
+
+  let s = spacing;
+  for (let attempt = 0; attempt < 6; attempt++) {
+    const result = buildOnGrid(mask, grid, { originX, originY, spacing: s, dilate, points: pts, notes: [...notes] });
+    if (result.stats.vertices <= maxVertices) return result;
+    const factor = Math.max(1.15, Math.sqrt(result.stats.vertices / (0.9 * maxVertices)));
+    s *= factor;
+    notes.push(`spacing increased to ${s.toFixed(2)} px to stay within maxVertices=${maxVertices}`);
+  }
+  throw new MeshError(`layer outline is too complex for maxVertices=${maxVertices} even at spacing ${s.toFixed(1)} px`);
+}
+
+interface GridOptions {
+  originX: number;
+  originY: number;
+  spacing: number;
+  dilate: number;
+  points: [number, number][];
+  notes: string[];
+}
+
+function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
+  const { w, h, f } = g;
+  const notes = o.notes;
+  const sG = o.spacing / f;
+  // points in grid units
+  const gp = o.points.map(([x, y]) => [(x - o.originX - g.x0) / f, (y - o.originY - g.y0) / f] as [number, number]);
+
+  const [bx0, by0, bx1, by1] = g.bbox;
+  if (bx1 - bx0 <= 2 && by1 - by0 <= 2) {
+    notes.push(`tiny layer (${bx1 - bx0}×${by1 - by0} px opaque): quad fallback`);
+    return quadFallback(mask, g, o, gp);
+  }
+
+  let rG = Math.max(o.dilate / f, f > 1 ? 1.5 : 0);
+  const d2 = squaredDistanceTransform(w, h, (i) => g.bin[i] === 1);
+  const insideAt = (t: number): Uint8Array => {
+    const t2 = t * t;
+    const m = new Uint8Array(w * h);
+    for (let i = 0; i < m.length; i++) m[i] = d2[i] <= t2 ? 1 : 0;
+    return m;
+  };
+  let comps = labelComponents(w, h, insideAt(rG + 0.5));
+  const islands = comps.count;
+  if (comps.count > 1) {
+    const feature = new Int32Array(w * h);
+    squaredDistanceTransform(w, h, (i) => g.bin[i] === 1, feature);
+    const tree = islandSpanningTree(w, h, comps, feature);
+    const need = Math.max(...tree.map((e) => e.length / 2 + 0.5));
+    const mergeMax = Math.max(rG, sG / 4);
+    let bridged = false;
+    if (need <= mergeMax) {
+      rG = need;
+      comps = labelComponents(w, h, insideAt(rG + 0.5));
+      notes.push(`${islands} islands merged by dilating to ${(rG * f).toFixed(2)} px`);
+    }
+    if (comps.count > 1) {
+      const t = rG + 0.5;
+      const radius = Math.max(t, 1.5, sG / 6);
+      for (const e of tree) drawBridge(w, h, d2, e.a, e.b, radius, t);
+      bridged = true;
+      notes.push(`${islands} islands joined by ${tree.length} bridges of width ${(2 * radius * f).toFixed(1)} px`);
+    }
+    if (bridged) comps = labelComponents(w, h, insideAt(rG + 0.5));
+  }
+  const iso = rG + 0.5;
+  const inside = insideAt(iso);
+  let rings = traceContours(w, h, d2, iso, g.clampW, g.clampH);
+  if (rings.length === 0) {
+    notes.push('no outline traced: quad fallback');
+    return quadFallback(mask, g, o, gp);
+  }
+  let big = rings[0];
+  for (const r of rings) if (Math.abs(r.area) > Math.abs(big.area)) big = r;
+  if (big.area < 0) rings = rings.map((r) => ({ points: reverseRing(r.points), area: -r.area }));
+  const minHole = Math.max(4, (0.5 * sG) ** 2);
+  const outers = rings.filter((r) => r.area > 0);
+  const allHoles = rings.filter((r) => r.area < 0);
+  const holes = allHoles.filter((r) => -r.area >= minHole);
+  if (allHoles.length > holes.length) notes.push(`${allHoles.length - holes.length} small holes filled`);
+  if (outers.length > 1) notes.push(`warning: ${outers.length} separate outlines after merging`);
+  const totalArea = outers.reduce((a, r) => a + r.area, 0);
+  if (totalArea < 1 / (f * f)) {
+    notes.push('outline under 1 px²: quad fallback');
+    return quadFallback(mask, g, o, gp);
+  }
+
+  // simplification + resampling, with a coverage guarantee
+  const kept: Ring[] = [...outers, ...holes];
+  const din2 = squaredDistanceTransform(w, h, (i) => inside[i] === 0);
+  const traced = SegmentGrid.forRings(kept.map((r) => r.points), Math.max(2, sG / 2));
+  const maxLens = kept.map((r) => localMaxLength(r.points, din2, w, h, sG, Math.min(sG, 2)));
+  const offsets = f > 1 ? [0.5 / f, 0.5, 1 - 0.5 / f] : [0.5];
+  let epsIn = Math.min(2, Math.max(0.15, 0.5 * rG));
+  let epsOut = Math.max(epsIn, 0.125 * sG);
+  let simple: Float64Array[] = [];
+  for (let attempt = 0; ; attempt++) {
+    simple = kept.map((r, i) =>
+      attempt >= 2 ? r.points : simplifyRing(r.points, { epsIn, epsOut, maxLen: maxLens[i], grid: traced, ringId: i }));
+    const bad = attempt < 2 ? selfIntersecting(simple) : false;
+    const miss = bad ? 1 : uncoveredCells(simple, g.bin, w, h, offsets);
+    if (!bad && miss === 0) break;
+    if (attempt >= 2) { notes.push(`warning: ${miss} opaque pixel samples outside the outline`); break; }
+    notes.push(bad ? 'simplified outline self-intersected: retrying tighter' : `simplified outline missed ${miss} opaque pixels: retrying tighter`);
+    epsIn = Math.min(epsIn, 0.1);
+    epsOut = epsIn;
+  }
+
+  // handle points
+  const all = SegmentGrid.forRings(simple, Math.max(1, sG / 2));
+  const clearance = Math.max(1 / f, sG / 4);
+  const exact: number[] = []; // indices of points that become exact vertices
+  const insertions: { ring: number; index: number; t: number; x: number; y: number }[] = [];
+  for (let i = 0; i < gp.length; i++) {
+    const [x, y] = gp[i];
+    const inPoly = all.contains(x, y);
+    const near = all.nearest(x, y, Math.max(clearance, sG));
+    if (inPoly && (!near || near.dist >= clearance)) { exact.push(i); continue; }
+    if (!near) continue;
+    const sid = near.seg;
+    const ax = all.ax[sid], ay = all.ay[sid], bx = all.bx[sid], by = all.by[sid];
+    const minGap = Math.max(0.3 * sG, 0.5);
+    if (Math.hypot(near.x - ax, near.y - ay) < minGap || Math.hypot(near.x - bx, near.y - by) < minGap) continue;
+    if (insertions.some((q) => Math.hypot(q.x - near.x, q.y - near.y) < minGap)) continue;
+    const len = Math.hypot(bx - ax, by - ay);
+    insertions.push({ ring: all.ring[sid], index: all.index[sid], t: Math.hypot(near.x - ax, near.y - ay) / len, x: near.x, y: near.y });
+  }
+  const ringsWithHandles = simple.map((r, ri) => {
+    const ins = insertions.filter((q) => q.ring === ri).sort((a, b) => a.index - b.index || a.t - b.t);
+    if (!ins.length) return r;
+    const out: number[] = [];
+    const n = r.length >> 1;
+    let k = 0;
+    for (let i = 0; i < n; i++) {
+      out.push(r[2 * i], r[2 * i + 1]);
+      while (k < ins.length && ins[k].index === i) { out.push(ins[k].x, ins[k].y); k++; }
+    }
+    return Float64Array.from(out);
+  });
+  const outerFinal = ringsWithHandles.slice(0, outers.length);
+  const holeFinal = ringsWithHandles.slice(outers.length).filter((r) => r.length >= 6);
+
+  // Steiner points: exact handles first, then the hexagonal lattice
+  const steiner: number[] = [];
+  const seen = new Set<string>();
+  for (const i of exact) {
+    const key = `${gp[i][0]},${gp[i][1]}`;
+    if (seen.has(key)) continue;
+    seen.add(key);
+    steiner.push(gp[i][0], gp[i][1]);
+  }
+  const handleCount = steiner.length >> 1;
+  const latticeClear = 0.6 * sG;
+  const rowH = (sG * Math.sqrt(3)) / 2;
+  let minX = Infinity, minY = Infinity, maxX = -Infinity, maxY = -Infinity;
+  for (const r of outerFinal) for (let i = 0; i < r.length; i += 2) {
+    minX = Math.min(minX, r[i]); maxX = Math.max(maxX, r[i]); minY = Math.min(minY, r[i + 1]); maxY = Math.max(maxY, r[i + 1]);
+  }
+  const finalGrid = SegmentGrid.forRings(ringsWithHandles, Math.max(1, sG / 2));
+  for (let row = 0; minY + (row + 0.5) * rowH < maxY; row++) {
+    const y = minY + (row + 0.5) * rowH;
+    for (let col = 0; ; col++) {
+      const x = minX + (col + (row % 2 ? 1 : 0.5)) * sG;
+      if (x >= maxX) break;
+      if (!finalGrid.contains(x, y)) continue;
+      if (finalGrid.nearest(x, y, latticeClear)) continue;
+      let close = false;
+      for (let k = 0; k < handleCount; k++) {
+        if (Math.hypot(steiner[2 * k] - x, steiner[2 * k + 1] - y) < latticeClear) { close = true; break; }
+      }
+      if (close) continue;
+      // tiny deterministic jitter: earcut mis-handles exactly collinear Steiner points (T-junctions)
+      const hsh = Math.sin((row * 7919 + col) * 12.9898) * 43758.5453;
+      const fr = hsh - Math.floor(hsh);
+      steiner.push(x + (fr - 0.5) * 2e-3 * sG, y + (((fr * 97) % 1) - 0.5) * 2e-3 * sG);
+    }
+  }
+
+  // triangulate each outline with its holes and Steiner points
+  const polys: { poly: Polygon; steiner: number[] }[] = outerFinal.map((outer) => ({ poly: { outer, holes: [] }, steiner: [] }));
+  const ringContains = (ring: Float64Array, x: number, y: number): boolean => {
+    let c = false;
+    const n = ring.length >> 1;
+    for (let i = 0, j = n - 1; i < n; j = i++) {
+      const yi = ring[2 * i + 1], yj = ring[2 * j + 1];
+      if ((yi > y) !== (yj > y) && x < ring[2 * j] + ((y - yj) / (yi - yj)) * (ring[2 * i] - ring[2 * j])) c = !c;
+    }
+    return c;
+  };
+  const owner = (x: number, y: number): number => {
+    if (polys.length === 1) return 0;
+    for (let k = 0; k < polys.length; k++) if (ringContains(polys[k].poly.outer, x, y)) return k;
+    return -1;
+  };
+  for (const hr of holeFinal) {
+    const k = owner(hr[0], hr[1]);
+    if (k >= 0) polys[k].poly.holes.push(hr);
+  }
+  for (let i = 0; i < steiner.length; i += 2) {
+    const k = owner(steiner[i], steiner[i + 1]);
+    if (k >= 0) polys[k].steiner.push(steiner[i], steiner[i + 1]);
+  }
+  const V: number[] = [];
+  const Tr: number[] = [];
+  let reinserted = 0;
+  for (const { poly, steiner: st } of polys) {
+    const tri = triangulatePolygon(poly, st);
+    const off = V.length >> 1;
+    for (const x of tri.vertices) V.push(x);
+    for (const t of tri.triangles) Tr.push(t + off);
+    reinserted += tri.reinserted;
+    if (tri.triangles.length / 3 !== tri.expectedTriangles)
+      notes.push(`warning: triangulation has ${tri.triangles.length / 3} triangles, expected ${tri.expectedTriangles}`);
+  }
+  if (reinserted) notes.push(`${reinserted} vertices re-inserted after earcut`);
+  if (Tr.length === 0) {
+    notes.push('triangulation failed: quad fallback');
+    return quadFallback(mask, g, o, gp);
+  }
+  return finish(mask, g, o, gp, V, Tr, exact, islands - 1, holeFinal.length, notes);
+}
+
+function reverseRing(p: Float64Array): Float64Array {
+  const n = p.length >> 1;
+  const out = new Float64Array(p.length);
+  for (let i = 0; i < n; i++) { out[2 * i] = p[2 * (n - 1 - i)]; out[2 * i + 1] = p[2 * (n - 1 - i) + 1]; }
+  return out;
+}
+
+/** True if any two non-adjacent segments of the rings intersect. */
+function selfIntersecting(rings: Float64Array[]): boolean {
+  const grid = SegmentGrid.forRings(rings, 4);
+  for (let id = 0; id < grid.size; id++) {
+    const ri = grid.ring[id], ii = grid.index[id];
+    const n = rings[ri].length >> 1;
+    const hit = grid.crosses(grid.ax[id], grid.ay[id], grid.bx[id], grid.by[id], (o) => {
+      if (o === id) return true;
+      if (grid.ring[o] !== ri) return false;
+      const d = (grid.index[o] - ii + n) % n;
+      return d === 1 || d === n - 1;
+    });
+    if (hit) return true;
+  }
+  return false;
+}
+
+/** Quad around the opaque pixels grown by the dilation radius, clamped to the image. */
+function quadFallback(mask: AlphaMask, g: WorkGrid, o: GridOptions, gp: [number, number][]): LayerMesh {
+  const f = g.f;
+  const [bx0, by0, bx1, by1] = g.bbox;
+  const r = Math.max(o.dilate, 0.5);
+  const x0 = (Math.max(0, bx0 - r) - g.x0) / f, y0 = (Math.max(0, by0 - r) - g.y0) / f;
+  const x1 = (Math.min(mask.width, bx1 + r) - g.x0) / f, y1 = (Math.min(mask.height, by1 + r) - g.y0) / f;
+  const outer = Float64Array.from([x0, y0, x0, y1, x1, y1, x1, y0]);
+  const exact: number[] = [];
+  const steiner: number[] = [];
+  const seen = new Set<string>();
+  gp.forEach(([x, y], i) => {
+    if (x > x0 && x < x1 && y > y0 && y < y1) {
+      exact.push(i);
+      const key = `${x},${y}`;
+      if (!seen.has(key)) { seen.add(key); steiner.push(x, y); }
+    }
+  });
+  const tri = triangulatePolygon({ outer, holes: [] }, steiner);
+  return finish(mask, g, o, gp, tri.vertices, tri.triangles, exact, 0, 0, o.notes);
+}
+
+function finish(
+  mask: AlphaMask, g: WorkGrid, o: GridOptions, gp: [number, number][],
+  V: number[], Tr: number[], exact: number[], islandsMerged: number, holes: number, notes: string[],
+): LayerMesh {
+  const nv = V.length >> 1;
+  const verts = Float64Array.from(V);
+  const tris = Uint32Array.from(Tr);
+  // exact handle vertices are fixed
+  const fixed = boundaryVertices(tris, nv);
+  const isBoundary = fixed.slice();
+  const exactVertex = new Map<number, number>();
+  for (const i of exact) {
+    const v = nearestVertex(verts, gp[i][0], gp[i][1]);
+    exactVertex.set(i, v);
+    fixed[v] = 1;
+  }
+  delaunayFlips(verts, tris);
+  smoothInterior(verts, tris, fixed, 3);
+  delaunayFlips(verts, tris, buildOpposites(tris, nv));
+
+  // to character space
+  const f = g.f;
+  const out = new Float64Array(verts.length);
+  const uv = new Float32Array(verts.length);
+  for (let i = 0; i < nv; i++) {
+    const ix = g.x0 + verts[2 * i] * f, iy = g.y0 + verts[2 * i + 1] * f;
+    out[2 * i] = o.originX + ix;
+    out[2 * i + 1] = o.originY + iy;
+    uv[2 * i] = ix / mask.width;
+    uv[2 * i + 1] = iy / mask.height;
+  }
+  const pointVertex = new Int32Array(gp.length);
+  for (let i = 0; i < gp.length; i++) {
+    const ev = exactVertex.get(i);
+    if (ev !== undefined) {
+      pointVertex[i] = ev;
+      out[2 * ev] = o.points[i][0];
+      out[2 * ev + 1] = o.points[i][1];
+    } else {
+      pointVertex[i] = nearestVertex(out, o.points[i][0], o.points[i][1]);
+    }
+  }
+  const byVertex = new Map<number, number>();
+  for (let i = 0; i < gp.length; i++) {
+    const prev = byVertex.get(pointVertex[i]);
+    if (prev === undefined) { byVertex.set(pointVertex[i], i); continue; }
+    const a = o.points[prev], b = o.points[i];
+    if (a[0] !== b[0] || a[1] !== b[1])
+      throw new MeshError(`points[${prev}] (${a[0]}, ${a[1]}) and points[${i}] (${b[0]}, ${b[1]}) map to the same mesh vertex ${pointVertex[i]}; move them apart or use a smaller spacing`);
+  }
+  const st = angleStats(out, tris, isBoundary);
+  let nb = 0;
+  for (let i = 0; i < nv; i++) nb += isBoundary[i];
+  if (st.minArea <= 0) notes.push(`warning: degenerate triangle (area ${st.minArea})`);
+  return {
+    mesh: { vertices: out, triangles: tris },
+    pointVertex,
+    uv,
+    stats: {
+      vertices: nv,
+      triangles: tris.length / 3,
+      minAngleDeg: st.minAngleDeg,
+      meanMinAngleDeg: st.meanMinAngleDeg,
+      boundaryVertices: nb,
+      islandsMerged,
+      holes,
+      notes,
+      interiorMinAngleDeg: st.interiorMinAngleDeg,
+      spacingUsed: o.spacing,
+      dilateUsed: o.dilate,
+      downsample: f,
+    },
+  };
+}
+
+function nearestVertex(v: ArrayLike<number>, x: number, y: number): number {
+  let best = 0, bd = Infinity;
+  for (let i = 0; i < v.length >> 1; i++) {
+    const d = (v[2 * i] - x) ** 2 + (v[2 * i + 1] - y) ** 2;
+    if (d < bd) { bd = d; best = i; }
+  }
+  return best;
+}
+
+/** Exported for tests and tools: area of a ring (positive for the outer boundary). */
+export { ringArea };
