@@ -31,6 +31,7 @@ export interface StageLayer {
 export class Stage {
   readonly app: Application;
   readonly world = new Container();
+  private readonly backdrop = new Graphics();
   private readonly layerRoot = new Container();
   private readonly overlay = new Graphics();
   private layers: StageLayer[] = [];
@@ -41,7 +42,7 @@ export class Stage {
 
   private constructor(app: Application) {
     this.app = app;
-    this.world.addChild(this.layerRoot, this.overlay);
+    this.world.addChild(this.backdrop, this.layerRoot, this.overlay);
     app.stage.addChild(this.world);
   }
 
@@ -74,6 +75,8 @@ export class Stage {
     this.sim = sim;
     const doc = sim.character.doc;
     this.size = [doc.size[0], doc.size[1]];
+    this.backdrop.clear();
+    if (doc.background) this.backdrop.rect(0, 0, doc.size[0], doc.size[1]).fill({ color: doc.background });
     const ordered = [...sim.character.layers].sort((a, b) => a.def.order - b.def.order || doc.layers.indexOf(a.def) - doc.layers.indexOf(b.def));
     for (const l of ordered) {
       const g = l.geometry;

@@ -15,11 +15,11 @@ describe('linear blend skinning', () => {
   const mesh = gridMesh(0, 0, 100, 50, 10, 2);
   const handles: [number, number][] = [[0, 25], [100, 25]];
   const w = inverseDistanceWeights(mesh, handles);
-  const sk = new Skinner(2);
+  const sk = new Skinner(w);
   const out = new Float64Array(mesh.vertices.length);
 
   it('leaves the mesh at rest when handles are at rest', () => {
-    sk.skin(mesh.vertices, w, handles.flat(), [0, 25, 0, 100, 25, 0], out);
+    sk.skin(mesh.vertices, handles.flat(), [0, 25, 0, 100, 25, 0], out);
     expect(maxDiff(out, mesh.vertices)).toBeLessThan(1e-9);
   });
 
@@ -28,7 +28,7 @@ describe('linear blend skinning', () => {
     // Rotate by a about (50, 25) and translate by (10, -5): handle j goes to R(c_j - p) + p + t.
     const move = ([x, y]: [number, number]): [number, number] => [c * (x - 50) - s * (y - 25) + 60, s * (x - 50) + c * (y - 25) + 20];
     const [p0, p1] = handles.map(move);
-    sk.skin(mesh.vertices, w, handles.flat(), [p0[0], p0[1], a, p1[0], p1[1], a], out);
+    sk.skin(mesh.vertices, handles.flat(), [p0[0], p0[1], a, p1[0], p1[1], a], out);
     const expected = new Float64Array(mesh.vertices.length);
     for (let v = 0; v < expected.length / 2; v++) {
       const [x, y] = move([mesh.vertices[2 * v], mesh.vertices[2 * v + 1]]);
@@ -39,7 +39,7 @@ describe('linear blend skinning', () => {
   });
 
   it('puts each handle vertex exactly where its handle is', () => {
-    sk.skin(mesh.vertices, w, handles.flat(), [5, 30, 0.3, 140, 10, -0.2], out);
+    sk.skin(mesh.vertices, handles.flat(), [5, 30, 0.3, 140, 10, -0.2], out);
     const v0 = 11; // vertex at (0, 25)
     const v1 = 21; // vertex at (100, 25)
     expect(out[2 * v0]).toBeCloseTo(5, 9);

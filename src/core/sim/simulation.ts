@@ -99,8 +99,8 @@ export class Simulation {
       const D = prep.deformerHandles.length;
       return {
         prep,
-        primarySkinner: g.primary ? new Skinner(g.primary.handleCount) : null,
-        fullSkinner: g.full ? new Skinner(g.full.handleCount) : null,
+        primarySkinner: g.primary ? new Skinner(g.primary) : null,
+        fullSkinner: g.full ? (g.full === g.primary ? null : new Skinner(g.full)) : null,
         primaryPoses: new Float64Array(3 * Math.max(P, 1)),
         fullPoses: new Float64Array(3 * Math.max(D, 1)),
         primaryVerts: new Float64Array(2 * n),
@@ -221,7 +221,7 @@ export class Simulation {
         L.primaryPoses[3 * k + 1] = isAttach ? L.carrier.toY : this.primary[3 * hi + 1];
         L.primaryPoses[3 * k + 2] = L.angle;
       }
-      if (g.primary && L.primarySkinner) L.primarySkinner.skin(g.mesh.vertices, g.primary, g.deformerRest, L.primaryPoses, L.primaryVerts);
+      if (L.primarySkinner) L.primarySkinner.skin(g.mesh.vertices, g.deformerRest, L.primaryPoses, L.primaryVerts);
       else L.primaryVerts.set(g.mesh.vertices);
       // Every handle on the layer: its primary pose, read off the primary deformation.
       for (let k = 0; k < prep.handleIndices.length; k++) {
@@ -241,7 +241,7 @@ export class Simulation {
         const v = prep.handleVertices[k];
         const restV = g.mesh.vertices;
         const offX = h.x - restV[2 * v], offY = h.y - restV[2 * v + 1];
-        const angle = g.primary && L.primarySkinner && g.primary.handleCount > 1 ? L.primarySkinner.angleAt(g.primary, v) : L.angle;
+        const angle = L.primarySkinner && L.primarySkinner.handleCount > 1 ? L.primarySkinner.angleAt(v) : L.angle;
         const c = Math.cos(angle), s = Math.sin(angle);
         this.primary[3 * hi] = L.primaryVerts[2 * v] + c * offX - s * offY;
         this.primary[3 * hi + 1] = L.primaryVerts[2 * v + 1] + s * offX + c * offY;
@@ -318,7 +318,8 @@ export class Simulation {
         L.fullPoses[3 * k + 1] = this.tmp[1];
         L.fullPoses[3 * k + 2] = a + L.delta.angle;
       }
-      if (g.full && L.fullSkinner) L.fullSkinner.skin(g.mesh.vertices, g.full, g.deformerRest, L.fullPoses, L.finalVerts);
+      const full = L.fullSkinner ?? L.primarySkinner;
+      if (full) full.skin(g.mesh.vertices, g.deformerRest, L.fullPoses, L.finalVerts);
       else L.finalVerts.set(g.mesh.vertices);
       for (let k = 0; k < prep.handleIndices.length; k++) {
         const hi = prep.handleIndices[k];

@@ -1,0 +1,28 @@
+/**
+ * npm run bench: every benchmark, printed as tables of medians (and 95th percentiles / ratios).
+ * `npm run bench -- deform bbw` runs only the named ones.
+ */
+const all: Record<string, () => Promise<{ run: () => Promise<void> }>> = {
+  deform: () => import('./deform'),
+  mesh: () => import('./mesh'),
+  bbw: () => import('./bbw'),
+  physics: () => import('./physics'),
+  scenes: () => import('./scenes'),
+};
+
+const wanted = process.argv.slice(2).filter((a) => !a.startsWith('-'));
+for (const name of wanted.length ? wanted : Object.keys(all)) {
+  const load = all[name];
+  if (!load) {
+    console.error(`bench: no benchmark "${name}" (have: ${Object.keys(all).join(', ')})`);
+    process.exit(2);
+  }
+  let mod;
+  try {
+    mod = await load();
+  } catch (e) {
+    console.log(`\n## ${name}: not available (${(e as Error).message.split('\n')[0]})`);
+    continue;
+  }
+  await mod.run();
+}
