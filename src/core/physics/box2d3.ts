@@ -1,0 +1,479 @@
+/**
+ * Box2D v3 backend via box2d3-wasm (float32, soft-step solver with native substepping).
+ * Zero-length and angular springs are b2MotorJoint springs, rest-length springs are
+ * b2DistanceJoint springs, pivots b2RevoluteJoint, prismatic springs b2PrismaticJoint with
+ * enableSpring; kinematic bodies use b2Body_SetTargetTransform. step(dt, n) is one
+ * b2World_Step(dt, n). Every getter of the binding allocates an object that must be deleted, so
+ * reads go through scratch objects and `delete()` at once; batch them with readPositions.
+ *
+ * Loading: the module is created once per page/worker/process (cached). In Node the package
+ * finds its .wasm next to its .mjs; in a Vite build `new URL('Box2D.deluxe.wasm',
+ * import.meta.url)` in the package is rewritten to the emitted asset. Pass
+ * WorldOptions.box2d3.locateFile / wasmBinary when the file lives elsewhere. The default build
+ * ("deluxe") needs SharedArrayBuffer, i.e. cross-origin isolation in browsers (the app's Vite
+ * config sends COOP/COEP); elsewhere pass box2d3.factory (e.g. the compat build).
+ */
+import Box2DFactory from 'box2d3-wasm';
+import {
+  DEFAULT_POINT_RADIUS_PX,
+  WorldBase,
+  wrapAngle,
+  type BodyRecBase,
+  type JointRecBase,
+  type NormalizedBody,
+  type NormalizedFilter,
+  type NormalizedSpring,
+} from './common';
+import type { Box2D3LoadOptions, BodyId, JointId, PivotDef, PrismaticDef, Vec2, WorldOptions } from './types';
+
+export type Box2DModule = Awaited<ReturnType<typeof Box2DFactory>>;
+type B2BodyId = ReturnType<Box2DModule['b2CreateBody']>;
+type B2JointId = ReturnType<Box2DModule['b2CreateMotorJoint']>;
+type B2ShapeId = ReturnType<Box2DModule['b2CreateCircleShape']>;
+type B2WorldId = ReturnType<Box2DModule['b2CreateWorld']>;
+type B2Vec2 = InstanceType<Box2DModule['b2Vec2']>;
+type B2Rot = ReturnType<Box2DModule['b2MakeRot']>;
+type B2Transform = InstanceType<Box2DModule['b2Transform']>;
+type B2JointDefBase = InstanceType<Box2DModule['b2JointDef']>;
+
+/** A force/torque limit that never binds. */
+const HUGE = 1e30;
+/**
+ * Stand-in for "spring off". Box2D warm-starts a spring's stored impulse even when its hertz is
+ * 0 (then never solves it again), so a spring switched off in place would keep pushing. A tiny
+ * hertz instead cancels the stored impulse on the next solve and then exerts ~1e-17 of the force.
+ */
+const OFF_HZ = 1e-9;
+const hzOf = (hz: number): number => (hz > 0 ? hz : OFF_HZ);
+
+let cached: Promise<Box2DModule> | null = null;
+
+/** Load (once) the Box2D v3 WASM module. Later calls return the first module whatever the options. */
+export function loadBox2D3(options: Box2D3LoadOptions = {}): Promise<Box2DModule> {
+  if (!cached) {
+    const moduleOptions: Record<string, unknown> = { pthreadCount: 0 };
+    if (options.locateFile) moduleOptions.locateFile = options.locateFile;
+    if (options.wasmBinary) moduleOptions.wasmBinary = options.wasmBinary;
+    const factory = options.factory ?? (Box2DFactory as unknown as (o: Record<string, unknown>) => Promise<unknown>);
+    cached = (factory(moduleOptions) as Promise<Box2DModule>).catch((err: unknown) => {
+      cached = null; // allow a retry with other options
+      throw err instanceof Error ? err : new Error(`physics: box2d3-wasm failed to load: ${String(err)}`);
+    });
+  }
+  return cached;
+}
+
+interface B2Body extends BodyRecBase {
+  bid: B2BodyId;
+  shapes: B2ShapeId[];
+  /** Last known angle of a kinematic body (only we move it), radians. */
+  angle: number;
+}
+
+interface B2Joint extends JointRecBase {
+  jid: B2JointId;
+}
+
+export class Box2D3World extends WorldBase<B2Body, B2Joint> {
+  readonly backend = 'box2d3' as const;
+  private readonly B: Box2DModule;
+  private readonly wid: B2WorldId;
+  private readonly s: number;
+  private readonly tv: B2Vec2;
+  private readonly tv2: B2Vec2;
+  private readonly tr: B2Rot;
+  private readonly txf: B2Transform;
+
+  constructor(B: Box2DModule, options: WorldOptions = {}) {
+    super(options.gravity, options.pixelsPerMeter);
+    this.B = B;
+    this.s = this.pixelsPerMeter;
+    this.tv = new B.b2Vec2(0, 0);
+    this.tv2 = new B.b2Vec2(0, 0);
+    this.tr = B.b2MakeRot(0);
+    this.txf = new B.b2Transform();
+    const wd = B.b2DefaultWorldDef();
+    wd.gravity = this.vec(this.gravity[0], this.gravity[1]);
+    wd.enableSleep = false;
+    wd.enableContinuous = true;
+    this.wid = B.b2CreateWorld(wd);
+    wd.delete();
+  }
+
+  /** Scratch vector in metres from pixels (valid until the next vec() call). */
+  private vec(x: number, y: number, v: B2Vec2 = this.tv): B2Vec2 {
+    v.x = x / this.s;
+    v.y = y / this.s;
+    return v;
+  }
+  private rot(a: number): B2Rot {
+    this.tr.c = Math.cos(a);
+    this.tr.s = Math.sin(a);
+    return this.tr;
+  }
+  private xf(x: number, y: number, a: number): B2Transform {
+    this.txf.p = this.vec(x, y);
+    this.txf.q = this.rot(a);
+    return this.txf;
+  }
+
+  protected makeBody(id: BodyId, d: NormalizedBody): B2Body {
+    const B = this.B;
+    const s = this.s;
+    const bd = B.b2DefaultBodyDef();
+    bd.type = d.kind === 'dynamic' ? B.b2BodyType.b2_dynamicBody : d.kind === 'kinematic' ? B.b2BodyType.b2_kinematicBody : B.b2BodyType.b2_staticBody;
+    bd.position = this.vec(d.x, d.y);
+    bd.rotation = this.rot(d.angle);
+    if (d.kind !== 'static') {
+      bd.linearVelocity = this.vec(d.vx, d.vy);
+      bd.angularVelocity = d.w;
+    }
+    bd.linearDamping = d.linearDamping;
+    bd.angularDamping = d.angularDamping;
+    bd.gravityScale = d.gravityScale;
+    bd.isBullet = d.bullet;
+    bd.enableSleep = false;
+    if (d.fixedRotation) {
+      const locks = bd.motionLocks;
+      locks.angularZ = true;
+      bd.motionLocks = locks;
+    }
+    const bid = B.b2CreateBody(this.wid, bd);
+    bd.delete();
+
+    const shapes: B2ShapeId[] = [];
+    let dense = false;
+    for (const sh of d.shapes) {
+      const sd = B.b2DefaultShapeDef();
+      sd.density = sh.density * s * s;
+      const mat = sd.material;
+      mat.friction = sh.friction;
+      mat.restitution = sh.restitution;
+      sd.material = mat;
+      const f = sd.filter;
+      f.categoryBits = sh.filter.category;
+      f.maskBits = sh.filter.mask;
+      f.groupIndex = sh.filter.group;
+      sd.filter = f;
+      if (sh.type === 'box') {
+        const poly = B.b2MakeOffsetBox(sh.hx / s, sh.hy / s, this.vec(sh.ox, sh.oy), this.rot(sh.angle));
+        shapes.push(B.b2CreatePolygonShape(bid, sd, poly));
+        poly.delete();
+      } else {
+        const c = new B.b2Circle();
+        c.center = this.vec(sh.ox, sh.oy);
+        c.radius = sh.hx / s;
+        shapes.push(B.b2CreateCircleShape(bid, sd, c));
+        c.delete();
+      }
+      sd.delete();
+      if (sh.density > 0) dense = true;
+    }
+
+    let mass = 0;
+    let inertia = 0;
+    if (d.kind === 'dynamic') {
+      const md = B.b2Body_GetMassData(bid);
+      if (dense) {
+        const shapeMass = md.mass;
+        mass = d.mass ?? shapeMass;
+        inertia = md.rotationalInertia * (mass / shapeMass) * s * s;
+      } else {
+        mass = d.mass ?? 1;
+        inertia = d.inertia ?? 0.5 * mass * DEFAULT_POINT_RADIUS_PX * DEFAULT_POINT_RADIUS_PX;
+        md.center = this.vec(0, 0);
+      }
+      md.mass = mass;
+      md.rotationalInertia = inertia / (s * s);
+      B.b2Body_SetMassData(bid, md);
+      md.delete();
+      if (d.fixedRotation) inertia = 0;
+    }
+    return { id, kind: d.kind, mass, inertia, joints: new Set(), target: null, moving: false, bid, shapes, angle: d.angle };
+  }
+
+  protected freeBody(rec: B2Body): void {
+    this.B.b2DestroyBody(rec.bid);
+  }
+
+  /** Fill a joint def's base (bodies, local frames in px/rad, collideConnected). */
+  private base(base: B2JointDefBase, a: B2Body, b: B2Body, fa: [number, number, number], fb: [number, number, number], collide: boolean): B2JointDefBase {
+    base.bodyIdA = a.bid;
+    base.bodyIdB = b.bid;
+    base.localFrameA = this.xf(fa[0], fa[1], fa[2]);
+    base.localFrameB = this.xf(fb[0], fb[1], fb[2]);
+    base.collideConnected = collide;
+    return base;
+  }
+
+  private rec(id: JointId, kind: B2Joint['kind'], a: B2Body, b: B2Body, jid: B2JointId, hz: number, zeta: number, rest: number, ref: number): B2Joint {
+    return { id, kind, bodyA: a.id, bodyB: b.id, jid, hz, zeta, restLength: rest, referenceAngle: ref };
+  }
+
+  /** Pose of a body in px/rad (reads). */
+  private pose(rec: B2Body): [number, number, number] {
+    const [x, y] = this.position(rec);
+    return [x, y, this.angle(rec)];
+  }
+
+  private toLocal(rec: B2Body, p: Vec2): [number, number] {
+    const [x, y, a] = this.pose(rec);
+    const c = Math.cos(a);
+    const sn = Math.sin(a);
+    const dx = p[0] - x;
+    const dy = p[1] - y;
+    return [c * dx + sn * dy, -sn * dx + c * dy];
+  }
+
+  protected makeSpring(id: JointId, d: NormalizedSpring): B2Joint {
+    const B = this.B;
+    const a = this.bodies.get(d.bodyA)!;
+    const b = this.bodies.get(d.bodyB)!;
+    if (d.restLength === 0) {
+      const jd = B.b2DefaultMotorJointDef();
+      jd.base = this.base(jd.base, a, b, [d.ax, d.ay, 0], [d.bx, d.by, 0], true);
+      jd.linearHertz = hzOf(d.hz);
+      jd.linearDampingRatio = d.zeta;
+      jd.maxSpringForce = HUGE;
+      jd.angularHertz = 0;
+      jd.maxSpringTorque = 0;
+      jd.maxVelocityForce = 0;
+      jd.maxVelocityTorque = 0;
+      const jid = B.b2CreateMotorJoint(this.wid, jd);
+      jd.delete();
+      return this.rec(id, 'pointSpring', a, b, jid, d.hz, d.zeta, 0, 0);
+    }
+    const jd = B.b2DefaultDistanceJointDef();
+    jd.base = this.base(jd.base, a, b, [d.ax, d.ay, 0], [d.bx, d.by, 0], true);
+    jd.length = d.restLength / this.s;
+    jd.enableSpring = true;
+    jd.hertz = hzOf(d.hz);
+    jd.dampingRatio = d.zeta;
+    jd.enableLimit = false;
+    jd.enableMotor = false;
+    jd.minLength = 0;
+    jd.maxLength = HUGE;
+    const jid = B.b2CreateDistanceJoint(this.wid, jd);
+    jd.delete();
+    return this.rec(id, 'spring', a, b, jid, d.hz, d.zeta, d.restLength, 0);
+  }
+
+  protected makeAngularSpring(id: JointId, A: B2Body, Bd: B2Body, hz: number, zeta: number, reference: number | undefined): B2Joint {
+    const B = this.B;
+    const ref = reference ?? wrapAngle(this.angle(Bd) - this.angle(A));
+    const jd = B.b2DefaultMotorJointDef();
+    // The motor spring drives angle(qA·frameA⁻¹·qB·frameB) to 0, i.e. angle(B) - angle(A) to ref.
+    jd.base = this.base(jd.base, A, Bd, [0, 0, ref], [0, 0, 0], true);
+    jd.angularHertz = hzOf(hz);
+    jd.angularDampingRatio = zeta;
+    jd.maxSpringTorque = HUGE;
+    jd.linearHertz = 0;
+    jd.maxSpringForce = 0;
+    jd.maxVelocityForce = 0;
+    jd.maxVelocityTorque = 0;
+    const jid = B.b2CreateMotorJoint(this.wid, jd);
+    jd.delete();
+    return this.rec(id, 'angularSpring', A, Bd, jid, hz, zeta, 0, ref);
+  }
+
+  protected makePivot(id: JointId, A: B2Body, Bd: B2Body, def: PivotDef, anchor: Vec2): B2Joint {
+    const B = this.B;
+    const la = this.toLocal(A, anchor);
+    const lb = this.toLocal(Bd, anchor);
+    const rel = this.angle(Bd) - this.angle(A);
+    const jd = B.b2DefaultRevoluteJointDef();
+    // Frame B is rotated so the joint angle is 0 in the creation pose.
+    jd.base = this.base(jd.base, A, Bd, [la[0], la[1], 0], [lb[0], lb[1], -rel], !!def.collideConnected);
+    const limit = def.lowerAngle !== undefined || def.upperAngle !== undefined;
+    jd.enableLimit = limit;
+    if (limit) {
+      jd.lowerAngle = def.lowerAngle ?? -Math.PI;
+      jd.upperAngle = def.upperAngle ?? Math.PI;
+    }
+    jd.enableSpring = false;
+    jd.enableMotor = false;
+    const jid = B.b2CreateRevoluteJoint(this.wid, jd);
+    jd.delete();
+    return this.rec(id, 'pivot', A, Bd, jid, 0, 0, 0, 0);
+  }
+
+  protected makePrismatic(id: JointId, A: B2Body, Bd: B2Body, def: PrismaticDef, anchor: Vec2, axis: Vec2, hz: number, zeta: number): B2Joint {
+    const B = this.B;
+    const la = this.toLocal(A, anchor);
+    const lb = this.toLocal(Bd, anchor);
+    const axisAngle = Math.atan2(axis[1], axis[0]);
+    const jd = B.b2DefaultPrismaticJointDef();
+    // Both frames' x axes lie along the world axis at creation; the joint keeps them aligned.
+    jd.base = this.base(jd.base, A, Bd, [la[0], la[1], axisAngle - this.angle(A)], [lb[0], lb[1], axisAngle - this.angle(Bd)], !!def.collideConnected);
+    jd.enableSpring = true;
+    jd.hertz = hzOf(hz);
+    jd.dampingRatio = zeta;
+    jd.targetTranslation = (def.restTranslation ?? 0) / this.s;
+    const limit = def.lowerTranslation !== undefined || def.upperTranslation !== undefined;
+    jd.enableLimit = limit;
+    if (limit) {
+      jd.lowerTranslation = (def.lowerTranslation ?? -1e9) / this.s;
+      jd.upperTranslation = (def.upperTranslation ?? 1e9) / this.s;
+    }
+    jd.enableMotor = false;
+    const jid = B.b2CreatePrismaticJoint(this.wid, jd);
+    jd.delete();
+    return this.rec(id, 'prismatic', A, Bd, jid, hz, zeta, def.restTranslation ?? 0, 0);
+  }
+
+  protected updateSpring(rec: B2Joint): void {
+    const B = this.B;
+    switch (rec.kind) {
+      case 'pointSpring':
+        B.b2MotorJoint_SetLinearHertz(rec.jid, hzOf(rec.hz));
+        B.b2MotorJoint_SetLinearDampingRatio(rec.jid, rec.zeta);
+        break;
+      case 'spring':
+        B.b2DistanceJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
+        B.b2DistanceJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
+        B.b2DistanceJoint_SetLength(rec.jid, rec.restLength / this.s);
+        break;
+      case 'angularSpring':
+        B.b2MotorJoint_SetAngularHertz(rec.jid, hzOf(rec.hz));
+        B.b2MotorJoint_SetAngularDampingRatio(rec.jid, rec.zeta);
+        B.b2Joint_SetLocalFrameA(rec.jid, this.xf(0, 0, rec.referenceAngle));
+        break;
+      case 'prismatic':
+        B.b2PrismaticJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
+        B.b2PrismaticJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
+        break;
+      default:
+        break;
+    }
+    B.b2Joint_WakeBodies(rec.jid);
+  }
+
+  protected freeJoint(rec: B2Joint): void {
+    this.B.b2DestroyJoint(rec.jid, true);
+  }
+
+  protected applyFilter(rec: B2Body, f: NormalizedFilter): void {
+    for (const sid of rec.shapes) {
+      const filter = this.B.b2Shape_GetFilter(sid);
+      filter.categoryBits = f.category;
+      filter.maskBits = f.mask;
+      filter.groupIndex = f.group;
+      this.B.b2Shape_SetFilter(sid, filter);
+      filter.delete();
+    }
+  }
+
+  protected position(rec: B2Body): [number, number] {
+    const p = this.B.b2Body_GetPosition(rec.bid);
+    const out: [number, number] = [p.x * this.s, p.y * this.s];
+    p.delete();
+    return out;
+  }
+  protected angle(rec: B2Body): number {
+    const q = this.B.b2Body_GetRotation(rec.bid);
+    const a = Math.atan2(q.s, q.c);
+    q.delete();
+    return a;
+  }
+  protected velocity(rec: B2Body): [number, number] {
+    const v = this.B.b2Body_GetLinearVelocity(rec.bid);
+    const out: [number, number] = [v.x * this.s, v.y * this.s];
+    v.delete();
+    return out;
+  }
+  protected angularVelocity(rec: B2Body): number {
+    return this.B.b2Body_GetAngularVelocity(rec.bid);
+  }
+  protected teleport(rec: B2Body, x: number, y: number, angle: number): void {
+    rec.angle = angle;
+    this.B.b2Body_SetTransform(rec.bid, this.vec(x, y), this.rot(angle));
+  }
+  protected writeVelocity(rec: B2Body, vx: number, vy: number): void {
+    this.B.b2Body_SetLinearVelocity(rec.bid, this.vec(vx, vy));
+  }
+  protected writeAngularVelocity(rec: B2Body, w: number): void {
+    this.B.b2Body_SetAngularVelocity(rec.bid, w);
+  }
+  protected writeLinearDamping(rec: B2Body, d: number): void {
+    this.B.b2Body_SetLinearDamping(rec.bid, d);
+  }
+  protected writeGravityScale(rec: B2Body, s: number): void {
+    this.B.b2Body_SetGravityScale(rec.bid, s);
+  }
+  protected addForce(rec: B2Body, fx: number, fy: number, point: Vec2 | undefined): void {
+    // Box2D v3 keeps forces for the whole b2World_Step (all substeps), then clears them.
+    if (point) this.B.b2Body_ApplyForce(rec.bid, this.vec(fx, fy), this.vec(point[0], point[1], this.tv2), true);
+    else this.B.b2Body_ApplyForceToCenter(rec.bid, this.vec(fx, fy), true);
+  }
+  protected addTorque(rec: B2Body, t: number): void {
+    this.B.b2Body_ApplyTorque(rec.bid, t / (this.s * this.s), true);
+  }
+
+  protected driveKinematic(rec: B2Body, target: [number, number, number] | null, dt: number, substeps: number): void {
+    if (!target) {
+      this.B.b2Body_SetLinearVelocity(rec.bid, this.vec(0, 0));
+      this.B.b2Body_SetAngularVelocity(rec.bid, 0);
+      return;
+    }
+    this.B.b2Body_SetTargetTransform(rec.bid, this.xf(target[0], target[1], target[2]), dt);
+    // Box2D integrates rotation as normalize(q + h·ω·q⊥), i.e. atan(h·ω) per substep; pick ω so
+    // the n substeps add up to the exact angle change (SetTargetTransform assumes h·ω).
+    const delta = wrapAngle(target[2] - rec.angle);
+    if (delta !== 0) {
+      const h = dt / substeps;
+      if (Math.abs(delta / substeps) < 1.5) this.B.b2Body_SetAngularVelocity(rec.bid, Math.tan(delta / substeps) / h);
+    }
+    rec.angle = target[2];
+  }
+
+  protected advance(dt: number, substeps: number): void {
+    this.B.b2World_Step(this.wid, dt, substeps);
+  }
+
+  protected finishStep(): void {
+    // Kinematic bodies arrive on target up to float32 rounding; forces are cleared by Box2D.
+  }
+
+  protected writeGravity(): void {
+    this.B.b2World_SetGravity(this.wid, this.vec(this.gravity[0], this.gravity[1]));
+  }
+
+  protected readMany(ids: ArrayLike<BodyId>, out: Float64Array, what: 'pos' | 'xf' | 'vel'): void {
+    const B = this.B;
+    const s = this.s;
+    const stride = what === 'xf' ? 3 : 2;
+    for (let i = 0; i < ids.length; i++) {
+      const bid = this.bodies.get(ids[i])!.bid;
+      const v = what === 'vel' ? B.b2Body_GetLinearVelocity(bid) : B.b2Body_GetPosition(bid);
+      out[i * stride] = v.x * s;
+      out[i * stride + 1] = v.y * s;
+      v.delete();
+      if (stride === 3) {
+        const q = B.b2Body_GetRotation(bid);
+        out[i * stride + 2] = Math.atan2(q.s, q.c);
+        q.delete();
+      }
+    }
+  }
+
+  protected kineticEnergyImpl(): number {
+    let e = 0;
+    const s = this.s;
+    for (const rec of this.bodies.values()) {
+      if (rec.kind !== 'dynamic') continue;
+      const v = this.B.b2Body_GetLinearVelocity(rec.bid);
+      const w = this.B.b2Body_GetAngularVelocity(rec.bid);
+      e += 0.5 * rec.mass * (v.x * v.x + v.y * v.y) * s * s + 0.5 * rec.inertia * w * w;
+      v.delete();
+    }
+    return e;
+  }
+
+  protected freeWorld(): void {
+    this.B.b2DestroyWorld(this.wid);
+    this.tv.delete();
+    this.tv2.delete();
+    this.tr.delete();
+    this.txf.delete();
+  }
+}

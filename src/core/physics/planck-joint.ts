@@ -1,0 +1,279 @@
+/**
+ * A soft spring joint for planck.js, which lacks zero-length, angular and prismatic-axis springs.
+ * It plugs into planck's island solver (init/solve velocity constraints with warm starting) and
+ * uses Box2D v3's soft-constraint coefficients (common.ts makeSoft), so its maths matches the
+ * box2d3 backend's motor/distance/prismatic springs. Modes:
+ *   point    – zero-length 2D spring between two anchors (direction defined at any distance);
+ *   distance – 1D spring along the anchor-to-anchor line with a rest length;
+ *   axis     – 1D spring along an axis fixed in body A (prismatic joint's spring);
+ *   angle    – angular spring on angle(B) - angle(A) - reference (wrapped to [-π, π]).
+ * Lengths are in metres here; planck.ts converts.
+ */
+import { Joint, Vec2 as PVec2, type Body, type TimeStep } from 'planck';
+import { makeSoft, wrapAngle } from './common';
+
+export type SoftMode = 'point' | 'distance' | 'axis' | 'angle';
+
+/** The planck body internals the solver exposes to joints (stripped from planck's typings). */
+interface BodyInternals {
+  m_invMass: number;
+  m_invI: number;
+  m_sweep: { localCenter: { x: number; y: number } };
+  c_position: { c: { x: number; y: number }; a: number };
+  c_velocity: { v: { x: number; y: number }; w: number };
+}
+
+export interface SoftJointOptions {
+  mode: SoftMode;
+  hz: number;
+  zeta: number;
+  /** Rest length (distance), rest translation (axis), reference angle (angle); metres/radians. */
+  rest: number;
+  localAnchorA?: { x: number; y: number };
+  localAnchorB?: { x: number; y: number };
+  /** Unit axis in A's local frame (axis mode). */
+  localAxisA?: { x: number; y: number };
+}
+
+const internals = (b: Body): BodyInternals => b as unknown as BodyInternals;
+
+export class SoftSpringJoint extends Joint {
+  readonly mode: SoftMode;
+  hz: number;
+  zeta: number;
+  rest: number;
+  private readonly lax: number;
+  private readonly lay: number;
+  private readonly lbx: number;
+  private readonly lby: number;
+  private readonly axx: number;
+  private readonly axy: number;
+
+  // Per-step solver state.
+  private active = false;
+  private mA = 0;
+  private mB = 0;
+  private iA = 0;
+  private iB = 0;
+  private rAx = 0;
+  private rAy = 0;
+  private rBx = 0;
+  private rBy = 0;
+  /** Direction (distance/axis) and its angular lever arms. */
+  private ux = 0;
+  private uy = 0;
+  private a1 = 0;
+  private a2 = 0;
+  /** Scalar effective mass or the 2x2 inverse (point mode: k11, k12, k22). */
+  private mass = 0;
+  private k11 = 0;
+  private k12 = 0;
+  private k22 = 0;
+  private biasX = 0;
+  private biasY = 0;
+  private massScale = 0;
+  private impulseScale = 0;
+  /** Accumulated impulses (x, y for point; x only for the scalar modes). */
+  private ix = 0;
+  private iy = 0;
+
+  constructor(bodyA: Body, bodyB: Body, o: SoftJointOptions) {
+    super({ collideConnected: true }, bodyA, bodyB);
+    this.m_type = 'sm-soft-spring';
+    this.mode = o.mode;
+    this.hz = o.hz;
+    this.zeta = o.zeta;
+    this.rest = o.rest;
+    this.lax = o.localAnchorA?.x ?? 0;
+    this.lay = o.localAnchorA?.y ?? 0;
+    this.lbx = o.localAnchorB?.x ?? 0;
+    this.lby = o.localAnchorB?.y ?? 0;
+    this.axx = o.localAxisA?.x ?? 1;
+    this.axy = o.localAxisA?.y ?? 0;
+  }
+
+  /** planck's Joint declares m_type internal; keep it writable here. */
+  private declare m_type: string;
+
+  getAnchorA(): PVec2 {
+    return this.getBodyA().getWorldPoint(PVec2(this.lax, this.lay));
+  }
+  getAnchorB(): PVec2 {
+    return this.getBodyB().getWorldPoint(PVec2(this.lbx, this.lby));
+  }
+  getReactionForce(inv_dt: number): PVec2 {
+    if (this.mode === 'angle') return PVec2(0, 0);
+    if (this.mode === 'point') return PVec2(this.ix * inv_dt, this.iy * inv_dt);
+    return PVec2(this.ix * this.ux * inv_dt, this.ix * this.uy * inv_dt);
+  }
+  getReactionTorque(inv_dt: number): number {
+    return this.mode === 'angle' ? this.ix * inv_dt : 0;
+  }
+  _reset(): void {}
+
+  /** Body internals are typed loosely by planck; these accessors keep the casts in one place. */
+  private get bA(): BodyInternals {
+    return internals(this.getBodyA());
+  }
+  private get bB(): BodyInternals {
+    return internals(this.getBodyB());
+  }
+
+  initVelocityConstraints(step: TimeStep): void {
+    const A = this.bA;
+    const B = this.bB;
+    this.mA = A.m_invMass;
+    this.mB = B.m_invMass;
+    this.iA = A.m_invI;
+    this.iB = B.m_invI;
+    const h = step.dt;
+    const soft = makeSoft(this.hz, this.zeta, h);
+    this.massScale = soft.massScale;
+    this.impulseScale = soft.impulseScale;
+    this.active = this.hz > 0 && this.mA + this.mB > 0;
+    if (!this.active) {
+      this.ix = 0;
+      this.iy = 0;
+      return;
+    }
+    const aA = A.c_position.a;
+    const aB = B.c_position.a;
+    const cA = A.c_position.c;
+    const cB = B.c_position.c;
+
+    if (this.mode === 'angle') {
+      const k = this.iA + this.iB;
+      this.mass = k > 0 ? 1 / k : 0;
+      this.active = k > 0;
+      this.biasX = soft.biasRate * wrapAngle(aB - aA - this.rest);
+    } else {
+      const ca = Math.cos(aA);
+      const sa = Math.sin(aA);
+      const cb = Math.cos(aB);
+      const sb = Math.sin(aB);
+      const lcA = A.m_sweep.localCenter;
+      const lcB = B.m_sweep.localCenter;
+      const pax = this.lax - lcA.x;
+      const pay = this.lay - lcA.y;
+      const pbx = this.lbx - lcB.x;
+      const pby = this.lby - lcB.y;
+      this.rAx = ca * pax - sa * pay;
+      this.rAy = sa * pax + ca * pay;
+      this.rBx = cb * pbx - sb * pby;
+      this.rBy = sb * pbx + cb * pby;
+      const dx = cB.x + this.rBx - cA.x - this.rAx;
+      const dy = cB.y + this.rBy - cA.y - this.rAy;
+      const { mA, mB, iA, iB, rAx, rAy, rBx, rBy } = this;
+
+      if (this.mode === 'point') {
+        const a11 = mA + mB + rAy * rAy * iA + rBy * rBy * iB;
+        const a12 = -rAy * rAx * iA - rBy * rBx * iB;
+        const a22 = mA + mB + rAx * rAx * iA + rBx * rBx * iB;
+        let det = a11 * a22 - a12 * a12;
+        det = det !== 0 ? 1 / det : 0;
+        this.k11 = det * a22;
+        this.k12 = -det * a12;
+        this.k22 = det * a11;
+        this.biasX = soft.biasRate * dx;
+        this.biasY = soft.biasRate * dy;
+      } else {
+        let C: number;
+        if (this.mode === 'distance') {
+          const len = Math.hypot(dx, dy);
+          if (len < 1e-9) {
+            this.active = false;
+            this.ix = 0;
+            return;
+          }
+          this.ux = dx / len;
+          this.uy = dy / len;
+          this.a1 = rAx * this.uy - rAy * this.ux;
+          this.a2 = rBx * this.uy - rBy * this.ux;
+          C = len - this.rest;
+        } else {
+          this.ux = ca * this.axx - sa * this.axy;
+          this.uy = sa * this.axx + ca * this.axy;
+          // Lever arm of A includes the separation d (the axis is attached to A).
+          this.a1 = (dx + rAx) * this.uy - (dy + rAy) * this.ux;
+          this.a2 = rBx * this.uy - rBy * this.ux;
+          C = dx * this.ux + dy * this.uy - this.rest;
+        }
+        const k = mA + mB + iA * this.a1 * this.a1 + iB * this.a2 * this.a2;
+        this.mass = k > 0 ? 1 / k : 0;
+        this.biasX = soft.biasRate * C;
+      }
+    }
+
+    if (step.warmStarting) {
+      this.ix *= step.dtRatio;
+      this.iy *= step.dtRatio;
+      this.apply(this.ix, this.iy);
+    } else {
+      this.ix = 0;
+      this.iy = 0;
+    }
+  }
+
+  /** Apply an impulse (scalar modes use only x) to both bodies' solver velocities. */
+  private apply(px: number, py: number): void {
+    const vA = this.bA.c_velocity;
+    const vB = this.bB.c_velocity;
+    if (this.mode === 'angle') {
+      vA.w -= this.iA * px;
+      vB.w += this.iB * px;
+      return;
+    }
+    let Px = px;
+    let Py = py;
+    let LA: number;
+    let LB: number;
+    if (this.mode === 'point') {
+      LA = this.rAx * Py - this.rAy * Px;
+      LB = this.rBx * Py - this.rBy * Px;
+    } else {
+      Px = px * this.ux;
+      Py = px * this.uy;
+      LA = px * this.a1;
+      LB = px * this.a2;
+    }
+    vA.v.x -= this.mA * Px;
+    vA.v.y -= this.mA * Py;
+    vA.w -= this.iA * LA;
+    vB.v.x += this.mB * Px;
+    vB.v.y += this.mB * Py;
+    vB.w += this.iB * LB;
+  }
+
+  solveVelocityConstraints(): void {
+    if (!this.active) return;
+    const vA = this.bA.c_velocity;
+    const vB = this.bB.c_velocity;
+    if (this.mode === 'angle') {
+      const cdot = vB.w - vA.w;
+      const imp = -this.massScale * this.mass * (cdot + this.biasX) - this.impulseScale * this.ix;
+      this.ix += imp;
+      this.apply(imp, 0);
+      return;
+    }
+    if (this.mode === 'point') {
+      const cx = vB.v.x - vB.w * this.rBy - vA.v.x + vA.w * this.rAy + this.biasX;
+      const cy = vB.v.y + vB.w * this.rBx - vA.v.y - vA.w * this.rAx + this.biasY;
+      const bx = this.k11 * cx + this.k12 * cy;
+      const by = this.k12 * cx + this.k22 * cy;
+      const impX = -this.massScale * bx - this.impulseScale * this.ix;
+      const impY = -this.massScale * by - this.impulseScale * this.iy;
+      this.ix += impX;
+      this.iy += impY;
+      this.apply(impX, impY);
+      return;
+    }
+    const cdot = this.ux * (vB.v.x - vA.v.x) + this.uy * (vB.v.y - vA.v.y) + this.a2 * vB.w - this.a1 * vA.w;
+    const imp = -this.massScale * this.mass * (cdot + this.biasX) - this.impulseScale * this.ix;
+    this.ix += imp;
+    this.apply(imp, 0);
+  }
+
+  solvePositionConstraints(): boolean {
+    return true; // springs are soft: no position projection
+  }
+}
