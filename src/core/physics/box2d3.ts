@@ -426,6 +426,10 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     rec.angle = target[2];
   }
 
+  protected override kinematicAngle(rec: B2Body): number {
+    return rec.angle;
+  }
+
   protected advance(dt: number, substeps: number): void {
     this.B.b2World_Step(this.wid, dt, substeps);
   }

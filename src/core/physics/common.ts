@@ -300,6 +300,11 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
   protected abstract kineticEnergyImpl(): number;
   protected abstract freeWorld(): void;
 
+  /** Current angle of a kinematic body when a target omits it (box2d3 tracks it without a read). */
+  protected kinematicAngle(rec: B): number {
+    return this.angle(rec);
+  }
+
   // ---- helpers ----
   protected live(): void {
     if (this.destroyed) throw new Error('physics: world has been destroyed');
@@ -414,7 +419,7 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
     const rec = this.body(id);
     if (rec.kind !== 'kinematic') throw new Error(`physics: setKinematicTarget needs a kinematic body, body ${id} is ${rec.kind}`);
     const [x, y] = checkVec('target position', position);
-    const a = angle === undefined ? (rec.target ? rec.target[2] : this.angle(rec)) : checkFinite('target angle', angle);
+    const a = angle === undefined ? (rec.target ? rec.target[2] : this.kinematicAngle(rec)) : checkFinite('target angle', angle);
     if (teleport) {
       this.teleport(rec, x, y, a);
       this.writeVelocity(rec, 0, 0);
