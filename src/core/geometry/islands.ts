@@ -19,7 +19,8 @@ export interface Components {
   sizes: number[];
 }
 
-export function labelComponents(w: number, h: number, inside: Uint8Array): Components {
+/** Labels 4-connected components (8-connected with `eight`). */
+export function labelComponents(w: number, h: number, inside: Uint8Array, eight = false): Components {
   const labels = new Int32Array(w * h).fill(-1);
   const stack = new Int32Array(w * h);
   const sizes: number[] = [];
@@ -38,6 +39,11 @@ export function labelComponents(w: number, h: number, inside: Uint8Array): Compo
       if (x < w - 1 && inside[p + 1] && labels[p + 1] < 0) { labels[p + 1] = count; stack[top++] = p + 1; }
       if (y > 0 && inside[p - w] && labels[p - w] < 0) { labels[p - w] = count; stack[top++] = p - w; }
       if (y < h - 1 && inside[p + w] && labels[p + w] < 0) { labels[p + w] = count; stack[top++] = p + w; }
+      if (eight) {
+        for (const q of [y > 0 && x > 0 ? p - w - 1 : -1, y > 0 && x < w - 1 ? p - w + 1 : -1, y < h - 1 && x > 0 ? p + w - 1 : -1, y < h - 1 && x < w - 1 ? p + w + 1 : -1]) {
+          if (q >= 0 && inside[q] && labels[q] < 0) { labels[q] = count; stack[top++] = q; }
+        }
+      }
     }
     sizes.push(size);
     count++;

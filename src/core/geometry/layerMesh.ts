@@ -168,6 +168,7 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
   };
   let comps = labelComponents(w, h, insideAt(rG + 0.5));
   const islands = comps.count;
+  const opaqueIslands = labelComponents(w, h, g.bin, true).count;
   if (comps.count > 1) {
     const feature = new Int32Array(w * h);
     squaredDistanceTransform(w, h, (i) => g.bin[i] === 1, feature);
@@ -189,48 +190,23 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
     }
     if (bridged) comps = labelComponents(w, h, insideAt(rG + 0.5));
   }
-  const iso = rG + 0.5;
-  const inside = insideAt(iso);
-  let rings = traceContours(w, h, d2, iso, g.clampW, g.clampH);
-  if (rings.length === 0) {
-    notes.push('no outline traced: quad fallback');
-    return quadFallback(mask, g, o, gp);
+  // outline at radius rG; an over-complex outline (many more vertices than the
+  // spacing calls for) is retried with a larger dilation, as in the paper
+  const rComplexMax = Math.max(rG, sG / 3);
+  let outline = traceOutline(g, d2, rG, sG, notes);
+  for (let k = 0; k < 3 && outline && outline.complexity > 1.6 && rG < rComplexMax; k++) {
+    const r2 = Math.min(rComplexMax, Math.max(rG * 2, rG + 1));
+    const next = traceOutline(g, d2, r2, sG, []);
+    if (!next) break;
+    notes.push(`over-complex outline (${outline.complexity.toFixed(2)}× the expected vertices): dilating to ${(r2 * f).toFixed(2)} px`);
+    rG = r2;
+    outline = next;
   }
-  let big = rings[0];
-  for (const r of rings) if (Math.abs(r.area) > Math.abs(big.area)) big = r;
-  if (big.area < 0) rings = rings.map((r) => ({ points: reverseRing(r.points), area: -r.area }));
-  const minHole = Math.max(4, (0.5 * sG) ** 2);
-  const outers = rings.filter((r) => r.area > 0);
-  const allHoles = rings.filter((r) => r.area < 0);
-  const holes = allHoles.filter((r) => -r.area >= minHole);
-  if (allHoles.length > holes.length) notes.push(`${allHoles.length - holes.length} small holes filled`);
-  if (outers.length > 1) notes.push(`warning: ${outers.length} separate outlines after merging`);
-  const totalArea = outers.reduce((a, r) => a + r.area, 0);
-  if (totalArea < 1 / (f * f)) {
+  if (!outline) {
     notes.push('outline under 1 px²: quad fallback');
     return quadFallback(mask, g, o, gp);
   }
-
-  // simplification + resampling, with a coverage guarantee
-  const kept: Ring[] = [...outers, ...holes];
-  const din2 = squaredDistanceTransform(w, h, (i) => inside[i] === 0);
-  const traced = SegmentGrid.forRings(kept.map((r) => r.points), Math.max(2, sG / 2));
-  const maxLens = kept.map((r) => localMaxLength(r.points, din2, w, h, sG, Math.min(sG, 2)));
-  const offsets = f > 1 ? [0.5 / f, 0.5, 1 - 0.5 / f] : [0.5];
-  let epsIn = Math.min(2, Math.max(0.15, 0.5 * rG));
-  let epsOut = Math.max(epsIn, 0.125 * sG);
-  let simple: Float64Array[] = [];
-  for (let attempt = 0; ; attempt++) {
-    simple = kept.map((r, i) =>
-      attempt >= 2 ? r.points : simplifyRing(r.points, { epsIn, epsOut, maxLen: maxLens[i], grid: traced, ringId: i }));
-    const bad = attempt < 2 ? selfIntersecting(simple) : false;
-    const miss = bad ? 1 : uncoveredCells(simple, g.bin, w, h, offsets);
-    if (!bad && miss === 0) break;
-    if (attempt >= 2) { notes.push(`warning: ${miss} opaque pixel samples outside the outline`); break; }
-    notes.push(bad ? 'simplified outline self-intersected: retrying tighter' : `simplified outline missed ${miss} opaque pixels: retrying tighter`);
-    epsIn = Math.min(epsIn, 0.1);
-    epsOut = epsIn;
-  }
+  const { simple, outerCount } = outline;
 
   // handle points
   const all = SegmentGrid.forRings(simple, Math.max(1, sG / 2));
@@ -263,8 +239,8 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
     }
     return Float64Array.from(out);
   });
-  const outerFinal = ringsWithHandles.slice(0, outers.length);
-  const holeFinal = ringsWithHandles.slice(outers.length).filter((r) => r.length >= 6);
+  const outerFinal = ringsWithHandles.slice(0, outerCount);
+  const holeFinal = ringsWithHandles.slice(outerCount).filter((r) => r.length >= 6);
 
   // Steiner points: exact handles first, then the hexagonal lattice
   const steiner: number[] = [];
@@ -343,7 +319,65 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
     notes.push('triangulation failed: quad fallback');
     return quadFallback(mask, g, o, gp);
   }
-  return finish(mask, g, o, gp, V, Tr, exact, islands - 1, holeFinal.length, notes);
+  return finish(mask, g, o, gp, V, Tr, exact, Math.max(0, opaqueIslands - outerCount), holeFinal.length, rG * f, notes);
+}
+
+interface Outline {
+  simple: Float64Array[];
+  outerCount: number;
+  /** Simplified vertex count / the count the local edge lengths call for. */
+  complexity: number;
+}
+
+/** Trace at radius rG, drop tiny holes, simplify with a coverage guarantee. */
+function traceOutline(g: WorkGrid, d2: Float32Array, rG: number, sG: number, notes: string[]): Outline | null {
+  const { w, h, f } = g;
+  const iso = rG + 0.5;
+  const iso2 = iso * iso;
+  let rings = traceContours(w, h, d2, iso, g.clampW, g.clampH);
+  if (rings.length === 0) return null;
+  let big = rings[0];
+  for (const r of rings) if (Math.abs(r.area) > Math.abs(big.area)) big = r;
+  if (big.area < 0) rings = rings.map((r) => ({ points: reverseRing(r.points), area: -r.area }));
+  const minHole = Math.max(4, (0.5 * sG) ** 2);
+  const outers = rings.filter((r) => r.area > 0);
+  const allHoles = rings.filter((r) => r.area < 0);
+  const holes = allHoles.filter((r) => -r.area >= minHole);
+  if (allHoles.length > holes.length) notes.push(`${allHoles.length - holes.length} small holes filled`);
+  if (outers.length > 1) notes.push(`warning: ${outers.length} separate outlines after merging`);
+  const totalArea = outers.reduce((a, r) => a + r.area, 0);
+  if (totalArea < 1 / (f * f)) return null;
+
+  const kept: Ring[] = [...outers, ...holes];
+  const din2 = squaredDistanceTransform(w, h, (i) => d2[i] > iso2);
+  const traced = SegmentGrid.forRings(kept.map((r) => r.points), Math.max(2, sG / 2));
+  const maxLens = kept.map((r) => localMaxLength(r.points, din2, w, h, sG, Math.min(sG, 2)));
+  const offsets = f > 1 ? [0.5 / f, 0.5, 1 - 0.5 / f] : [0.5];
+  let epsIn = Math.min(3, Math.max(0.15, 0.75 * rG));
+  let epsOut = Math.max(epsIn, 0.125 * sG);
+  let simple: Float64Array[] = [];
+  for (let attempt = 0; ; attempt++) {
+    simple = kept.map((r, i) =>
+      attempt >= 2 ? r.points : simplifyRing(r.points, { epsIn, epsOut, maxLen: maxLens[i], grid: traced, ringId: i }));
+    const bad = attempt < 2 ? selfIntersecting(simple) : false;
+    const miss = bad ? 1 : uncoveredCells(simple, g.bin, w, h, offsets);
+    if (!bad && miss === 0) break;
+    if (attempt >= 2) { notes.push(`warning: ${miss} opaque pixel samples outside the outline`); break; }
+    notes.push(bad ? 'simplified outline self-intersected: retrying tighter' : `simplified outline missed ${miss} opaque pixels: retrying tighter`);
+    epsIn = Math.min(epsIn, attempt === 0 ? 0.5 * epsIn : 0.1);
+    epsOut = attempt === 0 ? epsOut : epsIn;
+  }
+  // expected edge count: contour length measured in local maximum edge lengths
+  let expected = 0, actual = 0;
+  kept.forEach((r, i) => {
+    const p = r.points, n = p.length >> 1;
+    for (let k = 0; k < n; k++) {
+      const j = (k + 1) % n;
+      expected += Math.hypot(p[2 * j] - p[2 * k], p[2 * j + 1] - p[2 * k + 1]) / maxLens[i][k];
+    }
+    actual += simple[i].length >> 1;
+  });
+  return { simple, outerCount: outers.length, complexity: actual / (expected + 3 * kept.length) };
 }
 
 function reverseRing(p: Float64Array): Float64Array {
@@ -389,12 +423,12 @@ function quadFallback(mask: AlphaMask, g: WorkGrid, o: GridOptions, gp: [number,
     }
   });
   const tri = triangulatePolygon({ outer, holes: [] }, steiner);
-  return finish(mask, g, o, gp, tri.vertices, tri.triangles, exact, 0, 0, o.notes);
+  return finish(mask, g, o, gp, tri.vertices, tri.triangles, exact, 0, 0, o.dilate, o.notes);
 }
 
 function finish(
   mask: AlphaMask, g: WorkGrid, o: GridOptions, gp: [number, number][],
-  V: number[], Tr: number[], exact: number[], islandsMerged: number, holes: number, notes: string[],
+  V: number[], Tr: number[], exact: number[], islandsMerged: number, holes: number, dilateUsed: number, notes: string[],
 ): LayerMesh {
   const nv = V.length >> 1;
   const verts = Float64Array.from(V);
@@ -461,7 +495,7 @@ function finish(
       notes,
       interiorMinAngleDeg: st.interiorMinAngleDeg,
       spacingUsed: o.spacing,
-      dilateUsed: o.dilate,
+      dilateUsed,
       downsample: f,
     },
   };
