@@ -9,15 +9,18 @@
 const FAR = 1e20;
 
 /**
- * Squared distance from every cell to the nearest cell where `isSource(i)` holds.
- * Cells with no source anywhere get ~1e20. If `feature` is given it receives the
- * index of the nearest source cell (−1 when there is none).
+ * Squared distance from every cell to the nearest source cell. Sources are the
+ * cells where `isSource(i)` holds, or — when a byte mask is given — where
+ * mask[i] !== 0 (mask[i] === 0 with `invert`). Cells with no source anywhere
+ * get ~1e20. If `feature` is given it receives the index of the nearest source
+ * cell (−1 when there is none).
  */
 export function squaredDistanceTransform(
   width: number,
   height: number,
-  isSource: (index: number) => boolean,
+  isSource: ((index: number) => boolean) | Uint8Array,
   feature?: Int32Array,
+  invert = false,
 ): Float32Array {
   const n = width * height;
   const out = new Float32Array(n);
@@ -31,7 +34,8 @@ export function squaredDistanceTransform(
   const tmp = new Float64Array(n);
   const rowOf = feature ? new Int32Array(n) : null;
   for (let x = 0; x < width; x++) {
-    for (let y = 0; y < height; y++) f[y] = isSource(y * width + x) ? 0 : FAR;
+    if (typeof isSource === 'function') for (let y = 0; y < height; y++) f[y] = isSource(y * width + x) ? 0 : FAR;
+    else for (let y = 0; y < height; y++) f[y] = (isSource[y * width + x] !== 0) !== invert ? 0 : FAR;
     envelope(f, height, d, arg, v, z);
     for (let y = 0; y < height; y++) {
       tmp[y * width + x] = d[y];

@@ -40,9 +40,14 @@ export function labelComponents(w: number, h: number, inside: Uint8Array, eight 
       if (y > 0 && inside[p - w] && labels[p - w] < 0) { labels[p - w] = count; stack[top++] = p - w; }
       if (y < h - 1 && inside[p + w] && labels[p + w] < 0) { labels[p + w] = count; stack[top++] = p + w; }
       if (eight) {
-        for (const q of [y > 0 && x > 0 ? p - w - 1 : -1, y > 0 && x < w - 1 ? p - w + 1 : -1, y < h - 1 && x > 0 ? p + w - 1 : -1, y < h - 1 && x < w - 1 ? p + w + 1 : -1]) {
-          if (q >= 0 && inside[q] && labels[q] < 0) { labels[q] = count; stack[top++] = q; }
-        }
+        let q = p - w - 1;
+        if (y > 0 && x > 0 && inside[q] && labels[q] < 0) { labels[q] = count; stack[top++] = q; }
+        q = p - w + 1;
+        if (y > 0 && x < w - 1 && inside[q] && labels[q] < 0) { labels[q] = count; stack[top++] = q; }
+        q = p + w - 1;
+        if (y < h - 1 && x > 0 && inside[q] && labels[q] < 0) { labels[q] = count; stack[top++] = q; }
+        q = p + w + 1;
+        if (y < h - 1 && x < w - 1 && inside[q] && labels[q] < 0) { labels[q] = count; stack[top++] = q; }
       }
     }
     sizes.push(size);

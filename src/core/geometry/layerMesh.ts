@@ -159,7 +159,7 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
   }
 
   let rG = Math.max(o.dilate / f, f > 1 ? 1.5 : 0);
-  const d2 = squaredDistanceTransform(w, h, (i) => g.bin[i] === 1);
+  const d2 = squaredDistanceTransform(w, h, g.bin);
   const insideAt = (t: number): Uint8Array => {
     const t2 = t * t;
     const m = new Uint8Array(w * h);
@@ -171,11 +171,10 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
   const opaqueIslands = labelComponents(w, h, g.bin, true).count;
   if (comps.count > 1) {
     const feature = new Int32Array(w * h);
-    squaredDistanceTransform(w, h, (i) => g.bin[i] === 1, feature);
+    squaredDistanceTransform(w, h, g.bin, feature);
     const tree = islandSpanningTree(w, h, comps, feature);
-    const need = Math.max(...tree.map((e) => e.length / 2 + 0.5));
+    const need = tree.reduce((m, e) => Math.max(m, e.length / 2 + 0.5), 0);
     const mergeMax = Math.max(rG, sG / 4);
-    let bridged = false;
     if (need <= mergeMax) {
       rG = need;
       comps = labelComponents(w, h, insideAt(rG + 0.5));
@@ -185,10 +184,8 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
       const t = rG + 0.5;
       const radius = Math.max(t, 1.5, sG / 6);
       for (const e of tree) drawBridge(w, h, d2, e.a, e.b, radius, t);
-      bridged = true;
       notes.push(`${islands} islands joined by ${tree.length} bridges of width ${(2 * radius * f).toFixed(1)} px`);
     }
-    if (bridged) comps = labelComponents(w, h, insideAt(rG + 0.5));
   }
   // outline at radius rG; an over-complex outline (many more vertices than the
   // spacing calls for) is retried with a larger dilation, as in the paper
@@ -259,8 +256,10 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
     minX = Math.min(minX, r[i]); maxX = Math.max(maxX, r[i]); minY = Math.min(minY, r[i + 1]); maxY = Math.max(maxY, r[i + 1]);
   }
   const finalGrid = SegmentGrid.forRings(ringsWithHandles, Math.max(1, sG / 2));
+  // serpentine row order keeps the incremental insertion walks short
   for (let row = 0; minY + (row + 0.5) * rowH < maxY; row++) {
     const y = minY + (row + 0.5) * rowH;
+    const rowPts: number[] = [];
     for (let col = 0; ; col++) {
       const x = minX + (col + (row % 2 ? 1 : 0.5)) * sG;
       if (x >= maxX) break;
@@ -271,11 +270,13 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
         if (Math.hypot(steiner[2 * k] - x, steiner[2 * k + 1] - y) < latticeClear) { close = true; break; }
       }
       if (close) continue;
-      // tiny deterministic jitter: earcut mis-handles exactly collinear Steiner points (T-junctions)
+      // tiny deterministic jitter so no lattice point lies exactly on an edge
       const hsh = Math.sin((row * 7919 + col) * 12.9898) * 43758.5453;
       const fr = hsh - Math.floor(hsh);
-      steiner.push(x + (fr - 0.5) * 2e-3 * sG, y + (((fr * 97) % 1) - 0.5) * 2e-3 * sG);
+      rowPts.push(x + (fr - 0.5) * 2e-3 * sG, y + (((fr * 97) % 1) - 0.5) * 2e-3 * sG);
     }
+    if (row % 2) for (let i = rowPts.length - 2; i >= 0; i -= 2) steiner.push(rowPts[i], rowPts[i + 1]);
+    else for (const c of rowPts) steiner.push(c);
   }
 
   // triangulate each outline with its holes and Steiner points
@@ -349,7 +350,9 @@ function traceOutline(g: WorkGrid, d2: Float32Array, rG: number, sG: number, not
   if (totalArea < 1 / (f * f)) return null;
 
   const kept: Ring[] = [...outers, ...holes];
-  const din2 = squaredDistanceTransform(w, h, (i) => d2[i] > iso2);
+  const inside = new Uint8Array(w * h);
+  for (let i = 0; i < inside.length; i++) inside[i] = d2[i] <= iso2 ? 1 : 0;
+  const din2 = squaredDistanceTransform(w, h, inside, undefined, true);
   const traced = SegmentGrid.forRings(kept.map((r) => r.points), Math.max(2, sG / 2));
   const maxLens = kept.map((r) => localMaxLength(r.points, din2, w, h, sG, Math.min(sG, 2)));
   const offsets = f > 1 ? [0.5 / f, 0.5, 1 - 0.5 / f] : [0.5];

@@ -47,13 +47,23 @@ function cornerAngle(v: ArrayLike<number>, p: number, q: number, r: number): num
   return Math.abs(Math.atan2(ux * wy - uy * wx, ux * wx + uy * wy));
 }
 
-/** In-place Lawson flips; returns the number of flips. */
+/** In-place Lawson flips over all edges; returns the number of flips. */
 export function delaunayFlips(v: ArrayLike<number>, tris: Uint32Array | number[], opp?: Int32Array): number {
   const nv = v.length >> 1;
   const o = opp ?? buildOpposites(tris, nv);
-  const m = tris.length;
   const stack: number[] = [];
-  for (let e = m - 1; e >= 0; e--) if (o[e] > e) stack.push(e);
+  for (let e = tris.length - 1; e >= 0; e--) if (o[e] > e) stack.push(e);
+  return legalizeEdges(v, tris, o, stack);
+}
+
+/**
+ * Lawson flips starting from the half-edges on `stack` (consumed). An edge is
+ * flipped when the two angles opposite it sum to more than 180° and the flip
+ * keeps both triangles positive; boundary edges (opp −1) are never flipped.
+ * `opp` is kept up to date.
+ */
+export function legalizeEdges(v: ArrayLike<number>, tris: Uint32Array | number[], o: Int32Array, stack: number[]): number {
+  const m = tris.length;
   let flips = 0;
   const limit = 50 * m + 1000;
   while (stack.length > 0 && flips < limit) {
