@@ -208,7 +208,7 @@ describe('bad input', () => {
     const t0 = performance.now();
     const m = buildLayerMesh({ width: W, height: H, data }, { originX: 0, originY: 0, spacing: 48 });
     const ms = performance.now() - t0;
-    expect(ms).toBeLessThan(15000);
+    expect(ms).toBeLessThan(8000);
     expect(m.stats.downsample).toBeGreaterThan(1);
     expectValidMesh(m.mesh);
     expect(m.stats.vertices).toBeLessThanOrEqual(20000);

@@ -126,6 +126,12 @@ export function buildLayerMesh(mask: AlphaMask, options: LayerMeshOptions): Laye
   if (grid.f > 1) notes.push(`huge image: traced on a ${grid.w}×${grid.h} grid downsampled ${grid.f}× (OR-pooled)`);
 
   let s = spacing;
+  // a-priori estimate (hexagonal lattice over the opaque area) to avoid rebuilds
+  const estimate = grid.opaquePixels / ((Math.sqrt(3) / 2) * s * s);
+  if (estimate > 0.85 * maxVertices) {
+    s = Math.sqrt(grid.opaquePixels / ((Math.sqrt(3) / 2) * 0.8 * maxVertices));
+    notes.push(`spacing increased to ${s.toFixed(2)} px to stay within maxVertices=${maxVertices}`);
+  }
   for (let attempt = 0; attempt < 6; attempt++) {
     const result = buildOnGrid(mask, grid, { originX, originY, spacing: s, dilate, points: pts, notes: [...notes] });
     if (result.stats.vertices <= maxVertices) return result;
