@@ -5,9 +5,9 @@
 const all: Record<string, () => Promise<{ run: () => Promise<void> }>> = {
   deform: () => import('./deform'),
   mesh: () => import('./mesh'),
-  bbw: () => import('./bbw'),
+  bbw: () => import('./bbw' as string),
   physics: () => import('./physics'),
-  scenes: () => import('./scenes'),
+  scenes: () => import('./scenes' as string),
 };
 
 const wanted = process.argv.slice(2).filter((a) => !a.startsWith('-'));
@@ -26,3 +26,5 @@ for (const name of wanted.length ? wanted : Object.keys(all)) {
   }
   await mod.run();
 }
+
+export {};

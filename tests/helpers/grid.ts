@@ -62,7 +62,7 @@ export function handGeometry(layerId: string, mesh: TriMesh, handlePoints: [numb
     primaryCount,
     full,
     primary,
-    stats: { vertices: n, triangles: mesh.triangles.length / 3, minAngleDeg: 45, meanMinAngleDeg: 45, boundaryVertices: 0, islandsMerged: 0, holes: 0, notes: [] },
+    stats: { vertices: n, triangles: mesh.triangles.length / 3, minAngleDeg: 45, meanMinAngleDeg: 45, boundaryVertices: 0, islandsMerged: 0, holes: 0, notes: [], interiorMinAngleDeg: 45, spacingUsed: 0, dilateUsed: 0, downsample: 1 },
     seconds: 0,
   };
 }

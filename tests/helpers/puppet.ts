@@ -38,7 +38,7 @@ export function preparePuppet(doc = puppetDoc()): PreparedCharacter {
   for (const layer of doc.layers) {
     const job = layerJob(doc, layer);
     const mesh = meshes[layer.id as keyof typeof meshes];
-    const deformers = [...job.primary, ...job.responses].map((i) => job.points[i]);
+    const deformers = [...job.primary, ...job.secondary].map((i) => job.points[i]);
     geometries.set(layer.id, handGeometry(layer.id, mesh, job.points, deformers, job.primary.length));
   }
   return assembleCharacter(doc, geometries);

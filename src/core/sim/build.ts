@@ -65,7 +65,7 @@ export function runLayerJob(mask: AlphaMask, job: LayerJob, onProgress?: (fracti
     deformerRest.push(mesh.vertices[2 * v], mesh.vertices[2 * v + 1]);
     labels.push('the implicit weld at the layer centre');
   }
-  for (const i of [...job.primary, ...job.responses]) {
+  for (const i of [...job.primary, ...job.secondary]) {
     const v = pointVertex[i];
     const clash = deformerVertex.indexOf(v);
     if (clash >= 0) {
@@ -76,10 +76,10 @@ export function runLayerJob(mask: AlphaMask, job: LayerJob, onProgress?: (fracti
     labels.push(`handle "${job.handleIds[i]}"`);
   }
   const primaryCount = job.primary.length + (job.implicitWeld ? 1 : 0);
-  const hasResponses = job.responses.length > 0;
-  const split = hasResponses && primaryCount >= 2;
+  const hasSecondary = job.secondary.length > 0;
+  const split = hasSecondary && primaryCount >= 2;
   const full = weightsFor(mesh, deformerVertex, onProgress ? (f) => onProgress(split ? f / 2 : f) : undefined);
-  const primary = !hasResponses ? full : weightsFor(mesh, deformerVertex.slice(0, primaryCount), onProgress ? (f) => onProgress(0.5 + f / 2) : undefined);
+  const primary = !hasSecondary ? full : weightsFor(mesh, deformerVertex.slice(0, primaryCount), onProgress ? (f) => onProgress(0.5 + f / 2) : undefined);
   onProgress?.(1);
   const t1 = typeof performance !== 'undefined' ? performance.now() : Date.now();
   return {

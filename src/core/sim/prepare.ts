@@ -5,13 +5,14 @@
  * A layer's deforming handles ("deformers") are, in this order:
  *   primary:   its attachment (or an implicit weld when a child layer has none), then its control
  *              handles, in document order;
- *   secondary: its response handles, in document order.
- * Origin handles do not deform: they are points carried by the primary deformation.
+ *   secondary: its origin and response handles, in document order.
  *
  * Two weight sets per layer: `full` over all deformers (the deformation that is drawn) and
  * `primary` over the primary deformers alone (the deformation the primary motion alone would
  * give, which places rest-pose references and origins: the paper's "where the response handles
- * would be given the overall deformation induced by the set of control handles").
+ * would be given the overall deformation induced by the set of control handles"). Origins take
+ * their pose from the primary deformation and then pin their region of the drawn deformation to
+ * it ("origin handles specify regions that should move only based on the primary motion").
  *
  * `layerJob` (cheap, deterministic) describes the work; `runLayerJob` (build.ts) does it (in a Web
  * Worker in the browser, inline in Node); `assembleCharacter` puts the results together.
@@ -39,8 +40,8 @@ export interface LayerJob {
   points: [number, number][];
   /** Indices into `points`: the primary deformers (attachment first, then controls). */
   primary: number[];
-  /** Indices into `points`: the response handles. */
-  responses: number[];
+  /** Indices into `points`: the origin and response handles (document order). */
+  secondary: number[];
   /** A child layer without an attachment handle gets a weld at the vertex nearest its centroid. */
   implicitWeld: boolean;
 }
@@ -51,13 +52,13 @@ export interface LayerGeometry {
   uv: Float32Array;
   /** Mesh vertex of each handle of the job, same order as `job.handleIds`. */
   pointVertex: Int32Array;
-  /** Rest positions of the deformers (primary then responses), x,y interleaved. */
+  /** Rest positions of the deformers (primary then secondary), x,y interleaved. */
   deformerRest: Float64Array;
   /** Number of primary deformers, the implicit weld included. */
   primaryCount: number;
   /** Weights over all deformers; null when the layer has none (it stays at rest). */
   full: WeightMatrix | null;
-  /** Weights over primary deformers; null when there are none. Same object as `full` without responses. */
+  /** Weights over primary deformers; null when there are none. Same object as `full` when there are no secondary deformers. */
   primary: WeightMatrix | null;
   stats: LayerMeshStats;
   seconds: number;
@@ -73,8 +74,8 @@ export function layerJob(doc: CharacterDocument, layer: LayerDef): LayerJob {
   const attachment = hs.findIndex((h) => h.kind === 'attachment');
   if (attachment >= 0) primary.push(attachment);
   hs.forEach((h, i) => h.kind === 'control' && primary.push(i));
-  const responses: number[] = [];
-  hs.forEach((h, i) => h.kind === 'response' && responses.push(i));
+  const secondary: number[] = [];
+  hs.forEach((h, i) => (h.kind === 'response' || h.kind === 'origin') && secondary.push(i));
   return {
     layerId: layer.id,
     originX: layer.x,
@@ -85,7 +86,7 @@ export function layerJob(doc: CharacterDocument, layer: LayerDef): LayerJob {
     handleIds: hs.map((h) => h.id),
     points: hs.map((h) => [h.x, h.y]),
     primary,
-    responses,
+    secondary,
     implicitWeld: layer.parent !== null && attachment < 0,
   };
 }
@@ -168,7 +169,7 @@ export function assembleCharacter(doc: CharacterDocument, geometries: Map<string
     });
     const deformerHandles = Int32Array.from([
       ...(job.implicitWeld ? [-1] : []),
-      ...[...job.primary, ...job.responses].map((k) => handleIndices[k]),
+      ...[...job.primary, ...job.secondary].map((k) => handleIndices[k]),
     ]);
     let attachRest: [number, number] | null = null;
     let attachType: 'hinge' | 'weld' | null = null;

@@ -286,7 +286,8 @@ export class Simulation {
 
   private computeFinal(advanceSecondary: boolean): void {
     const hs = this.character.doc.handles;
-    // Responses default to their primary pose; the rigs overwrite the ones they drive.
+    // Origins keep their primary pose; responses default to theirs and the rigs overwrite the
+    // ones they drive.
     this.response.set(this.primary);
     // At reset the responses start at their primary pose, which is the rest pose.
     if (this.secondary && advanceSecondary) {

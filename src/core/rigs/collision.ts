@@ -1,0 +1,142 @@
+/**
+ * Collision rig (paper, METHOD, "Collision Rig"; Figure 6d). An ordered chain of handles, open or
+ * closed, forming a boundary that collides with other rigs' boundaries and with particles.
+ *
+ * Between each adjacent pair of handles: two thin rectangles as long as the pair's rest distance,
+ * one pivoted to each handle's mass, joined to each other by a sprung slider (prismatic joint)
+ * that lets them pull apart while keeping their relative orientation (Stretchiness). So the
+ * masses can rotate and stretch without opening gaps (until a pair is stretched past twice its
+ * rest length, as the paper notes).
+ *
+ * Every collision rig is also a rest pose rig on the same handles ("all collision rigs are
+ * combined with rest pose rigs"): zero-length springs to the primary-motion references, with
+ * Rest strength setting how rigid the boundary stays after contact.
+ */
+import type { CollisionRigDef } from '../format/types';
+import type { BodyId, JointId } from '../physics/types';
+import type { PrimaryFrame } from '../sim/simulation';
+import { CATEGORY_COLLISION, CATEGORY_PARTICLE, type RigContext, type RigRuntime } from './context';
+import { COLLISION_DENSITY, COLLISION_THICKNESS, restSpring, stretchSpring } from './params';
+
+interface Segment {
+  a: number;
+  b: number;
+  rectA: BodyId;
+  rectB: BodyId;
+  slider: JointId;
+  length: number;
+  dir: number;
+}
+
+export class CollisionRig implements RigRuntime {
+  readonly responses: number[];
+  private readonly refBodies: BodyId[] = [];
+  private readonly refSprings: JointId[] = [];
+  private readonly segments: Segment[] = [];
+  private readonly refPos: Float64Array;
+
+  constructor(
+    public def: CollisionRigDef,
+    private readonly ctx: RigContext,
+    frame: PrimaryFrame,
+    /** Distinct per rig: a rig's own rectangles never collide with each other. */
+    group: number,
+  ) {
+    this.responses = def.handles.map((id) => ctx.index(id));
+    this.refPos = new Float64Array(2 * this.responses.length);
+    const w = ctx.world;
+    for (const r of this.responses) {
+      const body = ctx.response(r, frame);
+      const [x, y, a] = ctx.pose(frame, r);
+      const ref = ctx.reference(x, y, a);
+      this.refBodies.push(ref);
+      this.refSprings.push(w.createSpring({ bodyA: ref, bodyB: body, restLength: 0, ...restSpring(30) }));
+      ctx.restHeld.add(r);
+    }
+    const n = this.responses.length;
+    const pairs = def.closed ? n : n - 1;
+    const filter = { category: CATEGORY_COLLISION, mask: CATEGORY_COLLISION | CATEGORY_PARTICLE, group };
+    for (let i = 0; i < pairs; i++) {
+      const a = this.responses[i], b = this.responses[(i + 1) % n];
+      const [ax, ay] = ctx.rest(a);
+      const [bx, by] = ctx.rest(b);
+      const length = Math.hypot(bx - ax, by - ay);
+      if (length < 1e-3) continue;
+      const dir = Math.atan2(by - ay, bx - ax);
+      const mid: [number, number] = [(ax + bx) / 2, (ay + by) / 2];
+      const shape = { type: 'box' as const, halfWidth: length / 2, halfHeight: COLLISION_THICKNESS / 2, density: COLLISION_DENSITY, friction: 0.4, restitution: 0.1, filter };
+      const rect = () => w.createBody({ kind: 'dynamic', position: mid, angle: dir, gravityScale: 0, angularDamping: 0.5, bullet: true, shapes: [shape] });
+      const rectA = rect(), rectB = rect();
+      w.createPivot({ bodyA: ctx.response(a, frame), bodyB: rectA, anchor: [ax, ay] });
+      w.createPivot({ bodyA: ctx.response(b, frame), bodyB: rectB, anchor: [bx, by] });
+      const slider = w.createPrismatic({ bodyA: rectA, bodyB: rectB, anchor: mid, axis: [bx - ax, by - ay], ...stretchSpring(50) });
+      this.segments.push({ a, b, rectA, rectB, slider, length, dir });
+      ctx.link(a, b);
+    }
+    this.updateParams(def);
+    this.reset(frame);
+  }
+
+  updateParams(def: CollisionRigDef): void {
+    this.def = def;
+    this.responses.forEach((r, i) => this.ctx.world.setSpringParams(this.refSprings[i], restSpring(this.ctx.params(def, [r]).restStrength)));
+    for (const s of this.segments) this.ctx.world.setSpringParams(s.slider, stretchSpring(this.ctx.params(def, [s.a, s.b]).stretchiness));
+  }
+
+  private place(frame: PrimaryFrame, teleport: boolean): void {
+    this.responses.forEach((r, i) => {
+      const [x, y, a] = this.ctx.pose(frame, r);
+      this.refPos[2 * i] = x;
+      this.refPos[2 * i + 1] = y;
+      this.ctx.world.setKinematicTarget(this.refBodies[i], [x, y], a, teleport);
+    });
+  }
+
+  reset(frame: PrimaryFrame): void {
+    this.place(frame, true);
+    // Rectangles onto their segments of the reference boundary, both overlapping fully.
+    for (const s of this.segments) {
+      const pa = this.ctx.pose(frame, s.a), pb = this.ctx.pose(frame, s.b);
+      const turn = Math.atan2(pb[1] - pa[1], pb[0] - pa[0]) - s.dir;
+      // Each rectangle keeps its pivot at its own handle: A's rest centre is length/2 ahead of a.
+      const ux = Math.cos(s.dir + turn), uy = Math.sin(s.dir + turn);
+      const half = s.length / 2;
+      this.ctx.world.setTransform(s.rectA, [pa[0] + ux * half, pa[1] + uy * half], s.dir + turn);
+      this.ctx.world.setTransform(s.rectB, [pb[0] - ux * half, pb[1] - uy * half], s.dir + turn);
+      for (const b of [s.rectA, s.rectB]) {
+        this.ctx.world.setVelocity(b, [0, 0]);
+        this.ctx.world.setAngularVelocity(b, 0);
+      }
+    }
+  }
+
+  beforeStep(frame: PrimaryFrame): void {
+    this.place(frame, false);
+  }
+
+  references(out: Record<string, [number, number]>): void {
+    this.responses.forEach((r, i) => {
+      out[this.ctx.doc.handles[r].id] ??= [this.refPos[2 * i], this.refPos[2 * i + 1]];
+    });
+  }
+
+  /** The collision geometry now: each rectangle as four corners (x, y interleaved), for overlays and tests. */
+  rectangles(): Float64Array[] {
+    const out: Float64Array[] = [];
+    const T = new Float64Array(3);
+    for (const s of this.segments) {
+      for (const b of [s.rectA, s.rectB]) {
+        this.ctx.world.readTransforms([b], T);
+        const c = Math.cos(T[2]), sn = Math.sin(T[2]);
+        const hw = s.length / 2, hh = COLLISION_THICKNESS / 2;
+        const q = new Float64Array(8);
+        [[-hw, -hh], [hw, -hh], [hw, hh], [-hw, hh]].forEach(([x, y], k) => {
+          q[2 * k] = T[0] + c * x - sn * y;
+          q[2 * k + 1] = T[1] + sn * x + c * y;
+        });
+        out.push(q);
+      }
+    }
+    return out;
+  }
+}

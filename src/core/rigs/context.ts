@@ -1,0 +1,115 @@
+/**
+ * What the rigs share: one physics world, one point mass per response handle (so rigs that
+ * share handles compose: each adds its own springs to the same mass), one kinematic body per
+ * origin handle following the primary motion, and the neighbour graph used to give each
+ * response handle an orientation.
+ */
+import type { CharacterDocument, RigDef } from '../format/types';
+import type { BodyId, PhysicsWorld } from '../physics/types';
+import type { PreparedCharacter } from '../sim/prepare';
+import type { PrimaryFrame } from '../sim/simulation';
+import { HANDLE_DAMPING, HANDLE_MASS, ParamResolver, type ResolvedParams } from './params';
+
+/** Collision categories (Box2D filter bits). */
+export const CATEGORY_COLLISION = 0x0002;
+export const CATEGORY_PARTICLE = 0x0004;
+
+export class RigContext {
+  readonly doc: CharacterDocument;
+  readonly resolver: ParamResolver;
+  /** Dynamic point mass of each response handle (by document handle index). */
+  readonly responseBodies = new Map<number, BodyId>();
+  /** Kinematic body of each origin (origin, control or attachment handle) in use. */
+  readonly originBodies = new Map<number, BodyId>();
+  /** Handles each response handle is joined to by some rig (for its orientation). */
+  readonly neighbours = new Map<number, Set<number>>();
+  /** Response handles in rest-like rigs: their rest springs hold the drawn pose against gravity. */
+  readonly restHeld = new Set<number>();
+
+  constructor(
+    readonly world: PhysicsWorld,
+    readonly character: PreparedCharacter,
+  ) {
+    this.doc = character.doc;
+    this.resolver = new ParamResolver(character.doc);
+  }
+
+  index(id: string): number {
+    const i = this.character.handleIndex.get(id);
+    if (i === undefined) throw new Error(`rig: no handle "${id}"`);
+    return i;
+  }
+
+  rest(hi: number): [number, number] {
+    const h = this.doc.handles[hi];
+    return [h.x, h.y];
+  }
+
+  /** The primary pose of a handle this frame. */
+  pose(frame: PrimaryFrame, hi: number): [number, number, number] {
+    const p = frame.primary;
+    return [p[3 * hi], p[3 * hi + 1], p[3 * hi + 2]];
+  }
+
+  response(hi: number, frame: PrimaryFrame): BodyId {
+    let b = this.responseBodies.get(hi);
+    if (b === undefined) {
+      const [x, y] = this.pose(frame, hi);
+      b = this.world.createBody({ kind: 'dynamic', position: [x, y], mass: HANDLE_MASS, inertia: 40, linearDamping: HANDLE_DAMPING, angularDamping: 1 });
+      this.responseBodies.set(hi, b);
+    }
+    return b;
+  }
+
+  origin(hi: number, frame: PrimaryFrame): BodyId {
+    let b = this.originBodies.get(hi);
+    if (b === undefined) {
+      const [x, y, a] = this.pose(frame, hi);
+      b = this.world.createBody({ kind: 'kinematic', position: [x, y], angle: a });
+      this.originBodies.set(hi, b);
+    }
+    return b;
+  }
+
+  /** A kinematic reference point (moved by its rig every frame). */
+  reference(x: number, y: number, angle = 0): BodyId {
+    return this.world.createBody({ kind: 'kinematic', position: [x, y], angle });
+  }
+
+  link(a: number, b: number): void {
+    if (a === b) return;
+    if (this.doc.handles[a].kind === 'response') this.addNeighbour(a, b);
+    if (this.doc.handles[b].kind === 'response') this.addNeighbour(b, a);
+  }
+
+  private addNeighbour(a: number, b: number): void {
+    let s = this.neighbours.get(a);
+    if (!s) this.neighbours.set(a, (s = new Set()));
+    s.add(b);
+  }
+
+  params(rig: RigDef, handles: readonly number[]): ResolvedParams {
+    return this.resolver.forHandles(rig, handles.map((h) => this.doc.handles[h].id));
+  }
+}
+
+/** One rig's running state (its definition stays in the document). */
+export interface RigRuntime {
+  readonly def: RigDef;
+  /** Response handles this rig moves. */
+  readonly responses: readonly number[];
+  /** Set kinematic targets, spring parameters and forces for the coming step. */
+  beforeStep(frame: PrimaryFrame): void;
+  /** Rest state at this primary frame (bodies already teleported by the system). */
+  reset(frame: PrimaryFrame): void;
+  /** Reference point of each response, for traces and overlays. */
+  references(out: Record<string, [number, number]>): void;
+  /** Re-read parameters from the (edited) definition; takes effect on the next step. */
+  updateParams(def: RigDef): void;
+}
+
+/** What a rig needs that it may lack; the editor shows these. */
+export interface RigWarning {
+  rig: string;
+  message: string;
+}

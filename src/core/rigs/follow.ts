@@ -1,0 +1,170 @@
+/**
+ * Follow rig (paper, METHOD, "Follow Rig"; Figure 6a). Trailing motion: an origin and an ordered
+ * chain of response handles (tagged trailing) down the midline of an appendage.
+ *
+ * - Reference points lie on the origin's trajectory. Their arc lengths come from a 1D spring
+ *   chain (ArcChain) that keeps the rest spacing between handles; Stretchiness sets its springs.
+ * - Each response is pulled to its reference by a zero-length spring: Follow strength.
+ * - Adjacent handles (origin to first response, and so on) are joined by springs at their rest
+ *   spacing for stability; Stretchiness sets them too.
+ * - Follow return duration: once the origin stops, the reference springs decay to zero over that
+ *   many frames (at the paper's 24 FPS, so D frames = D/24 s at any frame rate), letting other
+ *   rigs and forces take over; when it moves again they return.
+ *
+ * At rest the trajectory is the appendage itself (tail to origin), so references start exactly
+ * at the handles.
+ */
+import type { FollowRigDef } from '../format/types';
+import type { BodyId, JointId } from '../physics/types';
+import type { PrimaryFrame } from '../sim/simulation';
+import { ArcChain } from './arcChain';
+import type { RigContext, RigRuntime } from './context';
+import { followSpring, stretchSpring } from './params';
+import { Trajectory } from './trajectory';
+
+/** Origin speed (px/s) below which the primary motion counts as stopped. */
+const STILL_SPEED = 12;
+/** Frames over which reference springs come back when the origin moves again. */
+const RETURN_RAMP_FRAMES_24 = 3;
+
+export class FollowRig implements RigRuntime {
+  readonly responses: number[];
+  private readonly origin: number;
+  private readonly nodes: number[];
+  private readonly spacing: number[];
+  private readonly trajectory = new Trajectory();
+  private readonly chain: ArcChain;
+  private readonly refBodies: BodyId[] = [];
+  private readonly refSprings: JointId[] = [];
+  private readonly neighbourSprings: JointId[] = [];
+  private readonly refPos: Float64Array;
+  private lastOrigin: [number, number] = [0, 0];
+  /** 1 = reference springs at full strength, 0 = decayed. */
+  private strength = 1;
+  private stillSeconds = 0;
+
+  constructor(
+    public def: FollowRigDef,
+    private readonly ctx: RigContext,
+    frame: PrimaryFrame,
+  ) {
+    if (!def.origin) throw new Error(`follow rig "${def.id}" has no origin`);
+    this.origin = ctx.index(def.origin);
+    this.responses = def.handles.map((id) => ctx.index(id));
+    this.nodes = [this.origin, ...this.responses];
+    this.spacing = this.responses.map((r, i) => {
+      const [ax, ay] = ctx.rest(this.nodes[i]);
+      const [bx, by] = ctx.rest(r);
+      return Math.max(1e-3, Math.hypot(bx - ax, by - ay));
+    });
+    this.chain = new ArcChain(this.spacing);
+    this.refPos = new Float64Array(2 * this.responses.length);
+    const originBody = ctx.origin(this.origin, frame);
+    this.responses.forEach((r, i) => {
+      const body = ctx.response(r, frame);
+      const [x, y] = ctx.pose(frame, r);
+      const ref = ctx.reference(x, y);
+      this.refBodies.push(ref);
+      this.refSprings.push(ctx.world.createSpring({ bodyA: ref, bodyB: body, restLength: 0, ...followSpring(50) }));
+      const prev = i === 0 ? originBody : ctx.response(this.responses[i - 1], frame);
+      this.neighbourSprings.push(ctx.world.createSpring({ bodyA: prev, bodyB: body, restLength: this.spacing[i], ...stretchSpring(50) }));
+      ctx.link(this.nodes[i], r);
+    });
+    this.updateParams(def);
+    this.reset(frame);
+  }
+
+  updateParams(def: FollowRigDef): void {
+    this.def = def;
+    const chainSprings = this.responses.map((r, i) => stretchSpring(this.ctx.params(def, [this.nodes[i], r]).stretchiness));
+    this.chain.setSprings(chainSprings);
+    this.responses.forEach((r, i) => {
+      this.ctx.world.setSpringParams(this.neighbourSprings[i], chainSprings[i]);
+    });
+    this.applyStrength();
+  }
+
+  private applyStrength(): void {
+    this.responses.forEach((r, i) => {
+      const p = this.ctx.params(this.def, [r]);
+      const sp = followSpring(p.followStrength);
+      // Stiffness scales with strength, so frequency with its square root.
+      this.ctx.world.setSpringParams(this.refSprings[i], { frequencyHz: this.strength > 0 ? sp.frequencyHz * Math.sqrt(this.strength) : 0, dampingRatio: sp.dampingRatio });
+    });
+  }
+
+  /** The appendage as it is now becomes the path behind the origin. */
+  private restartPath(frame: PrimaryFrame, fromBodies: boolean): void {
+    const pts: number[] = [];
+    for (let i = this.responses.length - 1; i >= 0; i--) {
+      const r = this.responses[i];
+      const [x, y] = fromBodies ? this.ctx.world.getPosition(this.ctx.responseBodies.get(r)!) : this.ctx.pose(frame, r);
+      pts.push(x, y);
+    }
+    const [ox, oy] = this.ctx.pose(frame, this.origin);
+    pts.push(ox, oy);
+    this.trajectory.resetFromPolyline(pts);
+    // Arc length of each node along that polyline, head first.
+    const L = this.trajectory.length;
+    const along: number[] = [];
+    let s = L;
+    for (let i = 0; i < this.responses.length; i++) {
+      const [ax, ay] = i === 0 ? [ox, oy] : fromBodies ? this.ctx.world.getPosition(this.ctx.responseBodies.get(this.responses[i - 1])!) : this.ctx.pose(frame, this.responses[i - 1]);
+      const [bx, by] = fromBodies ? this.ctx.world.getPosition(this.ctx.responseBodies.get(this.responses[i])!) : this.ctx.pose(frame, this.responses[i]);
+      s -= Math.hypot(bx - ax, by - ay);
+      along.push(s);
+    }
+    this.chain.reset(L, along);
+    this.lastOrigin = [ox, oy];
+  }
+
+  reset(frame: PrimaryFrame): void {
+    this.strength = 1;
+    this.stillSeconds = 0;
+    this.restartPath(frame, false);
+    this.placeReferences(true);
+    this.applyStrength();
+  }
+
+  private placeReferences(teleport: boolean): void {
+    const p: [number, number] = [0, 0];
+    for (let i = 0; i < this.responses.length; i++) {
+      this.trajectory.at(this.chain.s[i + 1], p);
+      this.refPos[2 * i] = p[0];
+      this.refPos[2 * i + 1] = p[1];
+      this.ctx.world.setKinematicTarget(this.refBodies[i], p, 0, teleport);
+    }
+  }
+
+  beforeStep(frame: PrimaryFrame): void {
+    const [ox, oy] = this.ctx.pose(frame, this.origin);
+    const speed = Math.hypot(ox - this.lastOrigin[0], oy - this.lastOrigin[1]) / frame.dt;
+    this.lastOrigin = [ox, oy];
+    const duration = this.def.params.followReturnDuration === undefined ? null : this.def.params.followReturnDuration;
+    const before = this.strength;
+    if (speed < STILL_SPEED) {
+      this.stillSeconds += frame.dt;
+      if (duration !== null) this.strength = duration <= 0 ? 0 : Math.max(0, 1 - this.stillSeconds / (duration / 24));
+    } else {
+      if (this.stillSeconds > 0 && this.strength < 1e-3) this.restartPath(frame, true);
+      this.stillSeconds = 0;
+      this.strength = Math.min(1, this.strength + frame.dt * (24 / RETURN_RAMP_FRAMES_24));
+    }
+    if (this.strength !== before) this.applyStrength();
+    this.trajectory.push(ox, oy);
+    this.chain.step(this.trajectory.length, frame.dt, Math.max(1, frame.character.doc.simulation.substeps));
+    this.trajectory.trimBefore(this.chain.s[this.responses.length] - 2 * this.spacing[this.spacing.length - 1]);
+    this.placeReferences(false);
+  }
+
+  references(out: Record<string, [number, number]>): void {
+    this.responses.forEach((r, i) => {
+      out[this.ctx.doc.handles[r].id] = [this.refPos[2 * i], this.refPos[2 * i + 1]];
+    });
+  }
+
+  /** The current reference-spring strength factor (1 full, 0 decayed), for tests and the HUD. */
+  get followFactor(): number {
+    return this.strength;
+  }
+}

@@ -1,0 +1,112 @@
+/**
+ * From the paper's parameters (names and ranges of Figure 6) to simulator constants.
+ *
+ * Every spring is given as a natural frequency (Hz) and a damping ratio, which the physics
+ * backends turn into soft constraints (docs/physics-backends.md). Frequency and damping ratio
+ * describe motion in seconds, not in steps, so the same parameters give the same motion at 24,
+ * 30 or 60 FPS and at any substep count. The 1–100 and 0–100 ranges map exponentially, because
+ * what a performer perceives as "twice as tight" is a ratio of frequencies, not a difference.
+ * docs/rigs.md explains each choice.
+ */
+import type { CharacterDocument, RigDef, RigParams } from '../format/types';
+
+export interface Spring {
+  frequencyHz: number;
+  dampingRatio: number;
+}
+
+/** x in [0, 1] -> lo..hi exponentially. */
+function expMap(x: number, lo: number, hi: number): number {
+  const t = Math.min(1, Math.max(0, x));
+  return lo * Math.pow(hi / lo, t);
+}
+
+export const DEFAULTS = {
+  stretchiness: 50,
+  followStrength: 50,
+  followReturnDuration: null as number | null,
+  restStrength: 30,
+};
+
+/** Follow strength 1 (loose) – 100 (tight): springs from responses to follow-path references. */
+export function followSpring(followStrength: number): Spring {
+  return { frequencyHz: expMap((followStrength - 1) / 99, 0.35, 7), dampingRatio: 0.55 };
+}
+
+/**
+ * Rest strength 1 (loose) – 100 (tight): springs from responses to rest-pose references (and the
+ * angular springs of a rope). Lightly damped, so loose parts sway and tight parts jiggle.
+ */
+export function restSpring(restStrength: number): Spring {
+  return { frequencyHz: expMap((restStrength - 1) / 99, 0.4, 9), dampingRatio: 0.14 };
+}
+
+/**
+ * Stretchiness 0 (tight) – 100 (loose): springs between neighbouring handles, the follow rig's
+ * 1D arc-length springs, the collision rig's prismatic springs. At 0 they are stiff enough to
+ * hold spacing within a couple of percent; at 100 they let the part squash and stretch.
+ */
+export function stretchSpring(stretchiness: number): Spring {
+  return { frequencyHz: expMap(stretchiness / 100, 14, 0.6), dampingRatio: 0.7 };
+}
+
+/** Point mass of every origin and response handle (mass units; frequencies make it cancel out). */
+export const HANDLE_MASS = 1;
+/** Air drag of response masses and particles towards the wind velocity, 1/s. */
+export const WIND_DRAG = 1.6;
+/** Light damping of every response mass, 1/s, so motion settles even with springs undamped. */
+export const HANDLE_DAMPING = 0.25;
+/** The collision rig's rectangles: thickness (px) and density (mass per px²). */
+export const COLLISION_THICKNESS = 4;
+export const COLLISION_DENSITY = 0.002;
+
+/** Parameters of a rig with defaults filled in. */
+export function rigParams(rig: RigDef): Required<Omit<RigParams, 'followReturnDuration'>> & { followReturnDuration: number | null } {
+  const p = rig.params;
+  return {
+    stretchiness: p.stretchiness ?? DEFAULTS.stretchiness,
+    followStrength: p.followStrength ?? DEFAULTS.followStrength,
+    restStrength: p.restStrength ?? DEFAULTS.restStrength,
+    followReturnDuration: p.followReturnDuration === undefined ? DEFAULTS.followReturnDuration : p.followReturnDuration,
+  };
+}
+
+export type ResolvedParams = ReturnType<typeof rigParams>;
+
+/**
+ * Per-group overrides (the study's most requested feature): a spring touching handles of a group
+ * takes that group's values for this rig (or "*"). A spring between two handles with different
+ * values takes their mean, so the boundary between groups is a gradual change.
+ */
+export class ParamResolver {
+  private readonly byHandle = new Map<string, RigParams[]>();
+
+  constructor(private readonly doc: CharacterDocument) {
+    for (const g of doc.groups) {
+      for (const h of g.handles) {
+        const list = this.byHandle.get(h) ?? [];
+        list.push(...Object.entries(g.overrides).map(([rig, params]) => ({ ...params, __rig: rig } as RigParams & { __rig: string })));
+        this.byHandle.set(h, list);
+      }
+    }
+  }
+
+  /** The parameters a spring touching these handles uses in this rig. */
+  forHandles(rig: RigDef, handleIds: readonly string[]): ResolvedParams {
+    const base = rigParams(rig);
+    if (handleIds.length === 0 || this.byHandle.size === 0) return base;
+    const each = handleIds.map((id) => {
+      const out = { ...base };
+      for (const o of (this.byHandle.get(id) ?? []) as (RigParams & { __rig: string })[]) {
+        if (o.__rig !== '*' && o.__rig !== rig.id) continue;
+        if (o.stretchiness !== undefined) out.stretchiness = o.stretchiness;
+        if (o.followStrength !== undefined) out.followStrength = o.followStrength;
+        if (o.restStrength !== undefined) out.restStrength = o.restStrength;
+        if (o.followReturnDuration !== undefined) out.followReturnDuration = o.followReturnDuration;
+      }
+      return out;
+    });
+    const mean = (k: 'stretchiness' | 'followStrength' | 'restStrength') => each.reduce((s, e) => s + e[k], 0) / each.length;
+    return { stretchiness: mean('stretchiness'), followStrength: mean('followStrength'), restStrength: mean('restStrength'), followReturnDuration: each[0].followReturnDuration };
+  }
+}

@@ -1,0 +1,213 @@
+/**
+ * Rest pose rig (paper, METHOD, "Rest Pose Rig"; Figures 6b and 6c). Swaying and jiggling: parts
+ * show inertia from the primary motion and return to their rest pose.
+ *
+ * The reference of each response handle is where it would be under the primary deformation
+ * alone, this frame (the Simulation's primary pose). Two structures:
+ *
+ * - Lattice (6b): each response is pulled to its reference by a zero-length linear spring
+ *   (Rest strength), and joined to its five nearest neighbours among the rig's origins and
+ *   responses by springs at their reference spacing (Stretchiness).
+ * - Rope (6c): origin, then responses in sequence. Each segment is a light link pivoted at its
+ *   front node, holding the next node on a sprung slider along the segment (Stretchiness: the
+ *   rope's stretch). Angular springs between consecutive links (and between the origin and the
+ *   first link) keep the relative angles of the reference pose (Rest strength), so a curled rest
+ *   shape curls back like a pendulum.
+ */
+import type { RestRigDef } from '../format/types';
+import type { BodyId, JointId } from '../physics/types';
+import type { PrimaryFrame } from '../sim/simulation';
+import type { RigContext, RigRuntime } from './context';
+import { restSpring, stretchSpring } from './params';
+
+const LATTICE_NEIGHBOURS = 5;
+
+interface Edge {
+  a: number;
+  b: number;
+  spring: JointId;
+}
+
+export class LatticeRestRig implements RigRuntime {
+  readonly responses: number[];
+  private readonly origins: number[];
+  private readonly refBodies: BodyId[] = [];
+  private readonly refSprings: JointId[] = [];
+  private readonly edges: Edge[] = [];
+  private readonly refPos: Float64Array;
+
+  constructor(
+    public def: RestRigDef,
+    private readonly ctx: RigContext,
+    frame: PrimaryFrame,
+  ) {
+    this.responses = def.handles.map((id) => ctx.index(id));
+    this.origins = def.origins.map((id) => ctx.index(id));
+    this.refPos = new Float64Array(2 * this.responses.length);
+    for (const r of this.responses) {
+      const body = ctx.response(r, frame);
+      const [x, y, a] = ctx.pose(frame, r);
+      const ref = ctx.reference(x, y, a);
+      this.refBodies.push(ref);
+      this.refSprings.push(ctx.world.createSpring({ bodyA: ref, bodyB: body, restLength: 0, ...restSpring(30) }));
+      ctx.restHeld.add(r);
+    }
+    // Each response to its five nearest neighbours among origins and responses (rest positions).
+    const nodes = [...this.origins, ...this.responses];
+    const seen = new Set<string>();
+    for (const r of this.responses) {
+      const [rx, ry] = ctx.rest(r);
+      const near = nodes
+        .filter((n) => n !== r)
+        .map((n) => {
+          const [x, y] = ctx.rest(n);
+          return { n, d: Math.hypot(x - rx, y - ry) };
+        })
+        .sort((p, q) => p.d - q.d || p.n - q.n)
+        .slice(0, LATTICE_NEIGHBOURS);
+      for (const { n, d } of near) {
+        const key = r < n ? `${r}:${n}` : `${n}:${r}`;
+        if (seen.has(key)) continue;
+        seen.add(key);
+        const bodyN = this.origins.includes(n) ? ctx.origin(n, frame) : ctx.response(n, frame);
+        this.edges.push({ a: r, b: n, spring: ctx.world.createSpring({ bodyA: ctx.response(r, frame), bodyB: bodyN, restLength: Math.max(1e-3, d), ...stretchSpring(50) }) });
+        ctx.link(r, n);
+      }
+    }
+    this.updateParams(def);
+    this.reset(frame);
+  }
+
+  updateParams(def: RestRigDef): void {
+    this.def = def;
+    this.responses.forEach((r, i) => this.ctx.world.setSpringParams(this.refSprings[i], restSpring(this.ctx.params(def, [r]).restStrength)));
+    for (const e of this.edges) this.ctx.world.setSpringParams(e.spring, stretchSpring(this.ctx.params(def, [e.a, e.b]).stretchiness));
+  }
+
+  private place(frame: PrimaryFrame, teleport: boolean): void {
+    this.responses.forEach((r, i) => {
+      const [x, y, a] = this.ctx.pose(frame, r);
+      this.refPos[2 * i] = x;
+      this.refPos[2 * i + 1] = y;
+      this.ctx.world.setKinematicTarget(this.refBodies[i], [x, y], a, teleport);
+    });
+    // Neighbour springs keep the spacing of the references, so a primary stretch or squash of
+    // the layer is the new rest shape rather than a strain.
+    for (const e of this.edges) {
+      const pa = this.ctx.pose(frame, e.a), pb = this.ctx.pose(frame, e.b);
+      this.ctx.world.setSpringParams(e.spring, { restLength: Math.max(1e-3, Math.hypot(pa[0] - pb[0], pa[1] - pb[1])) });
+    }
+  }
+
+  reset(frame: PrimaryFrame): void {
+    this.place(frame, true);
+  }
+
+  beforeStep(frame: PrimaryFrame): void {
+    this.place(frame, false);
+  }
+
+  references(out: Record<string, [number, number]>): void {
+    this.responses.forEach((r, i) => {
+      out[this.ctx.doc.handles[r].id] ??= [this.refPos[2 * i], this.refPos[2 * i + 1]];
+    });
+  }
+}
+
+/** Light links of a rope (mass units), so the rope's handles carry its inertia. */
+const LINK_MASS = 0.05;
+
+export class RopeRestRig implements RigRuntime {
+  readonly responses: number[];
+  private readonly origin: number;
+  private readonly nodes: number[];
+  private readonly links: BodyId[] = [];
+  private readonly sliders: JointId[] = [];
+  private readonly bends: JointId[] = [];
+  /** Rest direction of each segment (node k -> k+1), radians. */
+  private readonly restDir: number[] = [];
+  private readonly refPos: Float64Array;
+
+  constructor(
+    public def: RestRigDef,
+    private readonly ctx: RigContext,
+    frame: PrimaryFrame,
+  ) {
+    if (def.origins.length === 0) throw new Error(`rope rig "${def.id}" has no origin`);
+    this.origin = ctx.index(def.origins[0]);
+    this.responses = def.handles.map((id) => ctx.index(id));
+    this.nodes = [this.origin, ...this.responses];
+    this.refPos = new Float64Array(2 * this.responses.length);
+    const w = ctx.world;
+    const originBody = ctx.origin(this.origin, frame);
+    let prevLink: BodyId = originBody;
+    for (let k = 0; k + 1 < this.nodes.length; k++) {
+      const [ax, ay] = ctx.rest(this.nodes[k]);
+      const [bx, by] = ctx.rest(this.nodes[k + 1]);
+      const dir = Math.atan2(by - ay, bx - ax);
+      this.restDir.push(dir);
+      // Links are created in the rest pose; at reset the system moves everything to the frame.
+      const link = w.createBody({ kind: 'dynamic', position: [ax, ay], angle: 0, mass: LINK_MASS, inertia: LINK_MASS * 100, gravityScale: 0, angularDamping: 0.5 });
+      this.links.push(link);
+      const front = k === 0 ? originBody : ctx.response(this.nodes[k], frame);
+      w.createPivot({ bodyA: front, bodyB: link, anchor: [ax, ay] });
+      const back = ctx.response(this.nodes[k + 1], frame);
+      this.sliders.push(w.createPrismatic({ bodyA: link, bodyB: back, anchor: [bx, by], axis: [bx - ax, by - ay], ...stretchSpring(50) }));
+      this.bends.push(w.createAngularSpring({ bodyA: prevLink, bodyB: link, referenceAngle: 0, ...restSpring(30) }));
+      prevLink = link;
+      ctx.link(this.nodes[k], this.nodes[k + 1]);
+      ctx.restHeld.add(this.nodes[k + 1]);
+    }
+    this.updateParams(def);
+    this.reset(frame);
+  }
+
+  updateParams(def: RestRigDef): void {
+    this.def = def;
+    for (let k = 0; k < this.links.length; k++) {
+      const seg = [this.nodes[k], this.nodes[k + 1]];
+      const p = this.ctx.params(def, seg);
+      this.ctx.world.setSpringParams(this.sliders[k], stretchSpring(p.stretchiness));
+      this.ctx.world.setSpringParams(this.bends[k], restSpring(p.restStrength));
+    }
+  }
+
+  /** Direction change of each reference segment from rest, and the bend angles between them. */
+  private place(frame: PrimaryFrame): void {
+    let prevTurn = this.ctx.pose(frame, this.origin)[2];
+    for (let k = 0; k < this.links.length; k++) {
+      const a = this.ctx.pose(frame, this.nodes[k]);
+      const b = this.ctx.pose(frame, this.nodes[k + 1]);
+      const turn = Math.atan2(b[1] - a[1], b[0] - a[0]) - this.restDir[k];
+      let rel = turn - prevTurn;
+      rel = Math.atan2(Math.sin(rel), Math.cos(rel));
+      this.ctx.world.setSpringParams(this.bends[k], { referenceAngle: rel });
+      prevTurn = turn;
+      this.refPos[2 * k] = b[0];
+      this.refPos[2 * k + 1] = b[1];
+    }
+  }
+
+  reset(frame: PrimaryFrame): void {
+    // Links to their reference segments.
+    for (let k = 0; k < this.links.length; k++) {
+      const a = this.ctx.pose(frame, this.nodes[k]);
+      const b = this.ctx.pose(frame, this.nodes[k + 1]);
+      const turn = Math.atan2(b[1] - a[1], b[0] - a[0]) - this.restDir[k];
+      this.ctx.world.setTransform(this.links[k], [a[0], a[1]], turn);
+      this.ctx.world.setVelocity(this.links[k], [0, 0]);
+      this.ctx.world.setAngularVelocity(this.links[k], 0);
+    }
+    this.place(frame);
+  }
+
+  beforeStep(frame: PrimaryFrame): void {
+    this.place(frame);
+  }
+
+  references(out: Record<string, [number, number]>): void {
+    this.responses.forEach((r, i) => {
+      out[this.ctx.doc.handles[r].id] ??= [this.refPos[2 * i], this.refPos[2 * i + 1]];
+    });
+  }
+}

@@ -1,0 +1,263 @@
+/**
+ * The rig system: the document's rigs, forces and emitters running in one physics world, as the
+ * Simulation's SecondaryMotion. Per frame:
+ *   origins follow the primary pose -> each rig places its references and sets its springs ->
+ *   wind and gravity forces -> physics step (fixed dt = 1/fps, substeps) -> response positions,
+ *   orientations from their rig neighbours (best-fit rotation) -> guard.
+ *
+ * Guard: no NaN or Infinity leaves here. If a response mass is not finite, runs away far beyond
+ * the stage or moves absurdly fast, the whole system is put back at rest at the current primary
+ * pose, and `recoveries` counts it.
+ */
+import type { RigDef } from '../format/types';
+import { createPhysicsWorld } from '../physics/index';
+import type { BackendName, BodyId, PhysicsWorld, WorldOptions } from '../physics/types';
+import { recommendedSubsteps } from '../physics/common';
+import type { PreparedCharacter } from '../sim/prepare';
+import type { PrimaryFrame, SecondaryMotion } from '../sim/simulation';
+import { CollisionRig } from './collision';
+import { RigContext, type RigRuntime, type RigWarning } from './context';
+import { FollowRig } from './follow';
+import { gravityVector, Wind } from './forces';
+import { followSpring, HANDLE_MASS, restSpring, stretchSpring, WIND_DRAG } from './params';
+import { Particles } from './particles';
+import { LatticeRestRig, RopeRestRig } from './rest';
+
+export interface RigSystemOptions {
+  backend?: BackendName;
+  world?: WorldOptions;
+}
+
+/** Warnings for rigs that cannot do anything yet (every study participant forgot an origin). */
+export function rigWarnings(character: PreparedCharacter): RigWarning[] {
+  const out: RigWarning[] = [];
+  for (const r of character.doc.rigs) {
+    if (r.enabled === false) continue;
+    if (r.handles.length === 0) out.push({ rig: r.id, message: 'has no response handles: click on the artwork to add some' });
+    if (r.type === 'follow' && !r.origin) out.push({ rig: r.id, message: 'has no origin handle, so nothing drives it: shift-click where the part is held to add one' });
+    if (r.type === 'rest' && r.origins.length === 0) out.push({ rig: r.id, message: 'has no origin handle: shift-click where the part is held to add one' });
+  }
+  return out;
+}
+
+function maxSpringHz(rigs: RigDef[]): number {
+  let hz = 1;
+  for (const r of rigs) {
+    const p = r.params;
+    hz = Math.max(hz, stretchSpring(p.stretchiness ?? 50).frequencyHz * 0.5, followSpring(p.followStrength ?? 50).frequencyHz, restSpring(p.restStrength ?? 30).frequencyHz);
+  }
+  return hz;
+}
+
+export class RigSystem implements SecondaryMotion {
+  readonly ctx: RigContext;
+  readonly rigs: RigRuntime[] = [];
+  readonly warnings: RigWarning[];
+  recoveries = 0;
+  private readonly emitted: Particles;
+  private readonly wind: Wind | null;
+  private readonly gravity: [number, number];
+  private readonly responseList: number[];
+  private readonly responseIds: BodyId[];
+  private readonly positions: Float64Array;
+  private readonly velocities: Float64Array;
+  private readonly limit: number;
+  private time = 0;
+  private lastParticles: [number, number][] = [];
+  private substeps: number;
+
+  private constructor(
+    readonly world: PhysicsWorld,
+    readonly character: PreparedCharacter,
+    frame: PrimaryFrame,
+  ) {
+    const doc = character.doc;
+    this.ctx = new RigContext(world, character);
+    this.warnings = rigWarnings(character);
+    const blocked = new Set(this.warnings.filter((w) => /origin|no response/.test(w.message)).map((w) => w.rig));
+    let group = -1;
+    for (const def of doc.rigs) {
+      if (def.enabled === false || blocked.has(def.id)) continue;
+      if (def.type === 'follow') this.rigs.push(new FollowRig(def, this.ctx, frame));
+      else if (def.type === 'rest') this.rigs.push(def.structure === 'rope' ? new RopeRestRig(def, this.ctx, frame) : new LatticeRestRig(def, this.ctx, frame));
+      else this.rigs.push(new CollisionRig(def, this.ctx, frame, group--));
+    }
+    this.gravity = gravityVector(doc.forces);
+    world.setGravity(this.gravity);
+    this.wind = doc.forces.wind && doc.forces.wind.speed > 0 ? new Wind(doc.forces.wind, doc.simulation.seed) : null;
+    this.emitted = new Particles(world, doc.emitters, doc.simulation.seed, doc.size);
+    this.responseList = [...this.ctx.responseBodies.keys()].sort((a, b) => a - b);
+    this.responseIds = this.responseList.map((h) => this.ctx.responseBodies.get(h)!);
+    this.positions = new Float64Array(2 * this.responseList.length);
+    this.velocities = new Float64Array(2 * this.responseList.length);
+    this.limit = 3 * Math.hypot(doc.size[0], doc.size[1]);
+    this.substeps = this.substepsFor(frame.dt);
+  }
+
+  static async create(character: PreparedCharacter, frame: PrimaryFrame, options: RigSystemOptions = {}): Promise<RigSystem> {
+    const world = await createPhysicsWorld(options.backend ?? character.doc.simulation.backend, options.world ?? {});
+    return new RigSystem(world, character, frame);
+  }
+
+  /**
+   * Substeps per animation frame: the document's count is per 24-FPS frame, so the substep
+   * length (and so the integrator's behaviour) is about the same at 24, 30 and 60 FPS; never
+   * fewer than the stiffest spring needs.
+   */
+  private substepsFor(dt: number): number {
+    const wanted = Math.max(1, Math.round((this.character.doc.simulation.substeps * dt) / (1 / 24)));
+    return Math.min(64, Math.max(wanted, recommendedSubsteps(dt, maxSpringHz(this.character.doc.rigs))));
+  }
+
+  step(frame: PrimaryFrame, out: Float64Array): void {
+    const w = this.world;
+    for (const [hi, body] of this.ctx.originBodies) {
+      const p = frame.primary;
+      w.setKinematicTarget(body, [p[3 * hi], p[3 * hi + 1]], p[3 * hi + 2]);
+    }
+    for (const r of this.rigs) r.beforeStep(frame);
+    this.emitted.beforeStep(frame.dt);
+    this.applyForces(frame);
+    w.step(frame.dt, this.substeps);
+    this.time += frame.dt;
+    if (!this.readResponses(frame)) {
+      this.recoveries++;
+      this.reset(frame);
+      this.readResponses(frame);
+    }
+    this.writeOut(frame, out);
+    this.lastParticles = this.emitted.read().filter(([x, y]) => Number.isFinite(x) && Number.isFinite(y));
+  }
+
+  private applyForces(frame: PrimaryFrame): void {
+    const w = this.world;
+    const [gx, gy] = this.gravity;
+    const hasGravity = gx !== 0 || gy !== 0;
+    if (this.wind) w.readVelocities(this.responseIds, this.velocities);
+    const v: [number, number] = [0, 0];
+    for (let i = 0; i < this.responseList.length; i++) {
+      const hi = this.responseList[i];
+      const body = this.responseIds[i];
+      let fx = 0, fy = 0;
+      if (hasGravity && this.ctx.restHeld.has(hi)) {
+        // The artwork is drawn as it hangs: in the layer's rest orientation the rest springs are
+        // pre-tensioned against gravity, so the drawn pose is the equilibrium; as the layer turns
+        // the compensation turns with it and the part sags towards the real down.
+        const a = frame.primary[3 * hi + 2];
+        const c = Math.cos(a), s = Math.sin(a);
+        fx -= HANDLE_MASS * (c * gx - s * gy);
+        fy -= HANDLE_MASS * (s * gx + c * gy);
+      }
+      if (this.wind) {
+        const p = frame.primary;
+        this.wind.velocity(this.time, p[3 * hi], p[3 * hi + 1], v);
+        fx += WIND_DRAG * HANDLE_MASS * (v[0] - this.velocities[2 * i]);
+        fy += WIND_DRAG * HANDLE_MASS * (v[1] - this.velocities[2 * i + 1]);
+      }
+      if (fx !== 0 || fy !== 0) w.applyForce(body, [fx, fy]);
+    }
+    if (this.wind && this.emitted.alive.length > 0) {
+      const ids = this.emitted.bodies();
+      const pos = new Float64Array(2 * ids.length), vel = new Float64Array(2 * ids.length);
+      w.readPositions(ids, pos);
+      w.readVelocities(ids, vel);
+      ids.forEach((id, i) => {
+        this.wind!.velocity(this.time, pos[2 * i], pos[2 * i + 1], v);
+        const m = w.getMass(id);
+        w.applyForce(id, [WIND_DRAG * m * (v[0] - vel[2 * i]), WIND_DRAG * m * (v[1] - vel[2 * i + 1])]);
+      });
+    }
+  }
+
+  /** Reads response positions; false when the guard trips. */
+  private readResponses(frame: PrimaryFrame): boolean {
+    try {
+      this.world.readPositions(this.responseIds, this.positions);
+      this.world.readVelocities(this.responseIds, this.velocities);
+    } catch {
+      return false;
+    }
+    const maxSpeed = this.limit * 20;
+    for (let i = 0; i < this.responseList.length; i++) {
+      const hi = this.responseList[i];
+      const x = this.positions[2 * i], y = this.positions[2 * i + 1];
+      const vx = this.velocities[2 * i], vy = this.velocities[2 * i + 1];
+      if (!Number.isFinite(x + y + vx + vy)) return false;
+      const dx = x - frame.primary[3 * hi], dy = y - frame.primary[3 * hi + 1];
+      if (dx * dx + dy * dy > this.limit * this.limit) return false;
+      if (vx * vx + vy * vy > maxSpeed * maxSpeed) return false;
+    }
+    return true;
+  }
+
+  /** Positions from the masses, orientations by best-fit rotation of each handle's rig neighbours. */
+  private writeOut(frame: PrimaryFrame, out: Float64Array): void {
+    const index = new Map<number, number>();
+    this.responseList.forEach((hi, i) => index.set(hi, i));
+    const at = (hi: number): [number, number] => {
+      const i = index.get(hi);
+      return i === undefined ? [frame.primary[3 * hi], frame.primary[3 * hi + 1]] : [this.positions[2 * i], this.positions[2 * i + 1]];
+    };
+    const hs = this.character.doc.handles;
+    for (let i = 0; i < this.responseList.length; i++) {
+      const hi = this.responseList[i];
+      const x = this.positions[2 * i], y = this.positions[2 * i + 1];
+      out[3 * hi] = x;
+      out[3 * hi + 1] = y;
+      let dot = 0, cross = 0;
+      for (const n of this.ctx.neighbours.get(hi) ?? []) {
+        const ax = hs[n].x - hs[hi].x, ay = hs[n].y - hs[hi].y;
+        const [nx, ny] = at(n);
+        const bx = nx - x, by = ny - y;
+        dot += ax * bx + ay * by;
+        cross += ax * by - ay * bx;
+      }
+      out[3 * hi + 2] = Math.abs(dot) + Math.abs(cross) > 1e-9 ? Math.atan2(cross, dot) : frame.primary[3 * hi + 2];
+    }
+  }
+
+  reset(frame: PrimaryFrame): void {
+    const w = this.world;
+    this.time = 0;
+    for (const [hi, body] of this.ctx.originBodies) {
+      const p = frame.primary;
+      w.setKinematicTarget(body, [p[3 * hi], p[3 * hi + 1]], p[3 * hi + 2], true);
+    }
+    for (const [hi, body] of this.ctx.responseBodies) {
+      const p = frame.primary;
+      w.setTransform(body, [p[3 * hi], p[3 * hi + 1]], p[3 * hi + 2]);
+      w.setVelocity(body, [0, 0]);
+      w.setAngularVelocity(body, 0);
+    }
+    for (const r of this.rigs) r.reset(frame);
+    this.emitted.reset();
+    this.lastParticles = [];
+  }
+
+  references(): Record<string, [number, number]> {
+    const out: Record<string, [number, number]> = {};
+    for (const r of this.rigs) r.references(out);
+    return out;
+  }
+
+  particles(): [number, number][] {
+    return this.lastParticles;
+  }
+
+  /** Live parameter change: the edited rig definitions take effect on the next frame. */
+  updateRigs(defs: RigDef[]): void {
+    for (const r of this.rigs) {
+      const d = defs.find((x) => x.id === r.def.id);
+      if (d && d.type === r.def.type) r.updateParams(d as never);
+    }
+    this.substeps = this.substepsFor(1 / this.character.doc.simulation.fps);
+  }
+
+  collisionGeometry(): Float64Array[] {
+    return this.rigs.flatMap((r) => (r instanceof CollisionRig ? r.rectangles() : []));
+  }
+
+  destroy(): void {
+    this.world.destroy();
+  }
+}
