@@ -67,7 +67,7 @@ export function App() {
       stage.overlays = { ...useUi.getState().overlays };
       const player = new Player(sim, stage);
       player.onFrame = (p) => {
-        if (p.sim.frame % 6 === 0) setHud(`frame ${p.sim.frame} · sim ${p.timing.simulationMs.toFixed(2)} ms · render ${p.timing.renderMs.toFixed(2)} ms`);
+        if (p.sim.frame % 6 === 0) setHud(`frame ${p.sim.frame} · simulation ${p.timing.simulationMs.toFixed(2)} ms · deformation ${p.timing.deformationMs.toFixed(2)} ms · render ${p.timing.renderMs.toFixed(2)} ms`);
       };
       playerRef.current = player;
       loadedRef.current = result;

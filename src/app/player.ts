@@ -74,9 +74,9 @@ export class Player {
 
   /** One animation frame of simulation. */
   stepOnce(): void {
-    const t0 = performance.now();
     this.sim.step();
-    this.timing.simulationMs = performance.now() - t0;
+    this.timing.simulationMs = this.sim.timing.simulationMs;
+    this.timing.deformationMs = this.sim.timing.deformationMs;
   }
 
   /** Advance exactly one frame while paused (the step button). */

@@ -151,6 +151,7 @@ export class Stage {
     if (!sim) return;
     const s = 1 / this.world.scale.x;
     if (this.overlays.mesh) {
+      g.beginPath();
       for (const l of sim.character.layers) {
         const v = sim.layerVertices(l.def.id);
         const T = l.geometry.mesh.triangles;
@@ -161,15 +162,24 @@ export class Stage {
       g.stroke({ width: 0.75 * s, color: 0x000000, alpha: 0.25 });
     }
     if (this.overlays.references) {
-      for (const [, [x, y]] of Object.entries(sim.references())) g.circle(x, y, 3 * s);
-      g.fill({ color: 0x888888, alpha: 0.8 });
+      const refs = Object.values(sim.references());
+      if (refs.length > 0) {
+        g.beginPath();
+        for (const [x, y] of refs) g.circle(x, y, 3 * s);
+        g.fill({ color: 0x888888, alpha: 0.8 });
+      }
     }
     if (this.overlays.particles) {
-      for (const [x, y] of sim.particles()) g.circle(x, y, 2 * s);
-      g.fill({ color: 0x2266cc, alpha: 0.6 });
+      const ps = sim.particles();
+      if (ps.length > 0) {
+        g.beginPath();
+        for (const [x, y] of ps) g.circle(x, y, 2 * s);
+        g.fill({ color: 0x2266cc, alpha: 0.6 });
+      }
     }
     if (this.overlays.handles) {
       const hs = sim.character.doc.handles;
+      g.beginPath();
       for (let i = 0; i < hs.length; i++) {
         const r = (hs[i].kind === 'control' ? 9 : 6) * s;
         g.circle(sim.final[3 * i], sim.final[3 * i + 1], r).fill({ color: HANDLE_COLOURS[hs[i].kind], alpha: 0.85 }).stroke({ width: 1.5 * s, color: 0xffffff });

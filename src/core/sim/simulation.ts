@@ -18,6 +18,8 @@ import { Skinner } from '../deform/lbs';
 import { boundAngle, boundPosition } from '../deform/binding';
 import { applyRigid, invertRigidApply, type Rigid } from '../math/pose';
 
+const now = (): number => (typeof performance !== 'undefined' ? performance.now() : Date.now());
+
 /** What the secondary-motion rigs see of a frame. */
 export interface PrimaryFrame {
   character: PreparedCharacter;
@@ -76,6 +78,8 @@ export class Simulation {
   private readonly controlLocal: Float64Array;
   private secondary: SecondaryMotion | null;
   private readonly tmp: [number, number] = [0, 0];
+  /** Wall time of the last step, ms: secondary motion (rigs and physics) and deformation (the rest). */
+  readonly timing = { simulationMs: 0, deformationMs: 0 };
 
   constructor(character: PreparedCharacter, options: SimulationOptions = {}) {
     this.character = character;
@@ -175,9 +179,11 @@ export class Simulation {
 
   /** Advances one animation frame. */
   step(): void {
+    const t0 = now();
     this.frame++;
     this.computePrimary();
     this.computeFinal(true);
+    this.timing.deformationMs = now() - t0 - this.timing.simulationMs;
   }
 
   private primaryFrame(): PrimaryFrame {
@@ -290,9 +296,12 @@ export class Simulation {
     // ones they drive.
     this.response.set(this.primary);
     // At reset the responses start at their primary pose, which is the rest pose.
+    this.timing.simulationMs = 0;
     if (this.secondary && advanceSecondary) {
+      const t0 = now();
       this.secondary.step(this.primaryFrame(), this.response);
       this.guardResponses();
+      this.timing.simulationMs = now() - t0;
     }
     for (const L of this.layers) {
       const prep = L.prep;
