@@ -138,3 +138,8 @@ export class Checker {
     }
   }
 }
+
+/** "a control handle", "an origin handle", "an attachment handle". */
+export function aKind(kind: string): string {
+  return `${/^[aeiou]/.test(kind) ? 'an' : 'a'} ${kind}`;
+}

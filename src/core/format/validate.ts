@@ -3,7 +3,7 @@
  * whole document, reports every problem with its JSON path, and returns a normalised copy with
  * defaults filled in. A document with any problem is refused whole: nothing half-loads.
  */
-import { Checker, ValidationError, describe } from './check';
+import { Checker, ValidationError, aKind, describe } from './check';
 import {
   FORMAT_ID,
   FORMAT_VERSION,
@@ -194,10 +194,10 @@ function checkHandles(value: unknown, c: Checker, layers: LayerDef[], layerIds: 
         attachmentOf.set(layer, i);
       }
     } else if (raw.attach !== undefined) {
-      c.fail(`${p}.attach`, `only attachment handles have "attach" (this is a ${kind ?? 'handle'})`);
+      c.fail(`${p}.attach`, `only attachment handles have "attach" (this is ${aKind(kind ?? 'other')} handle)`);
     }
     if (raw.tags !== undefined) {
-      if (kind !== 'response') c.fail(`${p}.tags`, `only response handles have tags (this is a ${kind ?? 'handle'})`);
+      if (kind !== 'response') c.fail(`${p}.tags`, `only response handles have tags (this is ${aKind(kind ?? 'other')} handle)`);
       else if (c.isArray(raw.tags, `${p}.tags`)) {
         const tags: HandleDef['tags'] = [];
         raw.tags.forEach((t, j) => {
@@ -249,9 +249,9 @@ function checkRigs(value: unknown, c: Checker, handles: Map<string, HandleDef>):
   if (!c.isArray(value, 'rigs')) return [];
   const out: RigDef[] = [];
   const seen = new Set<string>();
-  const originProblem = (h: HandleDef) => (ORIGIN_KINDS.has(h.kind) ? null : `handle "${h.id}" is a ${h.kind} handle; an origin must be an origin, control or attachment handle`);
+  const originProblem = (h: HandleDef) => (ORIGIN_KINDS.has(h.kind) ? null : `handle "${h.id}" is ${aKind(h.kind)} handle; an origin must be an origin, control or attachment handle`);
   const responseProblem = (tag: 'trailing' | 'rest' | 'collision') => (h: HandleDef) =>
-    h.kind !== 'response' ? `handle "${h.id}" is a ${h.kind} handle; expected a response handle tagged ${tag}` : h.tags?.includes(tag) ? null : `response handle "${h.id}" is not tagged "${tag}"`;
+    h.kind !== 'response' ? `handle "${h.id}" is ${aKind(h.kind)} handle; expected a response handle tagged ${tag}` : h.tags?.includes(tag) ? null : `response handle "${h.id}" is not tagged "${tag}"`;
   value.forEach((raw, i) => {
     const p = `rigs[${i}]`;
     if (!c.isObject(raw, p)) return;

@@ -3,7 +3,7 @@
  *   {"fps": 24, "tracks": [{"handle": "<control id>", "keys": [[t_seconds, x, y], ...]}]}
  * Positions are linear between keys and held after the last key (and before the first).
  */
-import { Checker, ValidationError } from '../format/check';
+import { Checker, ValidationError, aKind } from '../format/check';
 import type { CharacterDocument } from '../format/types';
 
 export interface PerformanceTrack {
@@ -31,7 +31,7 @@ export function parsePerformance(input: unknown, doc?: CharacterDocument): Perfo
         if (handle !== undefined && doc) {
           const h = doc.handles.find((x) => x.id === handle);
           if (!h) c.fail(`${p}.handle`, `no handle "${handle}" in character "${doc.name}"`);
-          else if (h.kind !== 'control') c.fail(`${p}.handle`, `handle "${handle}" is a ${h.kind} handle; a track drives a control handle`);
+          else if (h.kind !== 'control') c.fail(`${p}.handle`, `handle "${handle}" is ${aKind(h.kind)} handle; a track drives a control handle`);
         }
         const keys: [number, number, number][] = [];
         if (c.isArray(t.keys, `${p}.keys`)) {

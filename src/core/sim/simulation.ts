@@ -14,6 +14,7 @@
  * parent's final and primary deformations put its attachment, so children stay attached.
  */
 import type { PreparedCharacter, PreparedLayer } from './prepare';
+import { aKind } from '../format/check';
 import { Skinner } from '../deform/lbs';
 import { boundAngle, boundPosition } from '../deform/binding';
 import { applyRigid, invertRigidApply, type Rigid } from '../math/pose';
@@ -154,7 +155,7 @@ export class Simulation {
   private controlIndex(id: string): number {
     const i = this.character.handleIndex.get(id);
     if (i === undefined) throw new Error(`no handle "${id}"`);
-    if (this.character.doc.handles[i].kind !== 'control') throw new Error(`handle "${id}" is a ${this.character.doc.handles[i].kind} handle, not a control handle`);
+    if (this.character.doc.handles[i].kind !== 'control') throw new Error(`handle "${id}" is ${aKind(this.character.doc.handles[i].kind)} handle, not a control handle`);
     return i;
   }
 
