@@ -26,6 +26,8 @@ export class Player {
   private grabs = new Map<number, string>();
   readonly timing: FrameTiming = { simulationMs: 0, deformationMs: 0, renderMs: 0 };
   onFrame: ((p: Player) => void) | null = null;
+  /** Called after every simulation frame (recorders, HUDs); add and remove freely. */
+  readonly stepListeners = new Set<(p: Player) => void>();
 
   constructor(readonly sim: Simulation, readonly stage: Stage) {
     const c = stage.app.canvas;
@@ -75,6 +77,7 @@ export class Player {
   /** One animation frame of simulation. */
   stepOnce(): void {
     this.sim.step();
+    for (const l of this.stepListeners) l(this);
     this.timing.simulationMs = this.sim.timing.simulationMs;
     this.timing.deformationMs = this.sim.timing.deformationMs;
   }

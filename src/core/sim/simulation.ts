@@ -148,6 +148,22 @@ export class Simulation {
     this.controlLocal[2 * i + 1] = this.tmp[1];
   }
 
+  /**
+   * What the performer's hands do right now: each held control handle and where it is held
+   * (character space), in document order. A take records this once per frame.
+   */
+  heldControls(): { id: string; x: number; y: number }[] {
+    const out: { id: string; x: number; y: number }[] = [];
+    const hs = this.character.doc.handles;
+    for (let i = 0; i < hs.length; i++) if (this.driven[i]) out.push({ id: hs[i].id, x: this.drivenPos[2 * i], y: this.drivenPos[2 * i + 1] });
+    return out;
+  }
+
+  /** The secondary motion in use (the rig system), if any. */
+  get secondaryMotion(): SecondaryMotion | null {
+    return this.secondary;
+  }
+
   isDriven(id: string): boolean {
     return this.driven[this.controlIndex(id)] === 1;
   }
