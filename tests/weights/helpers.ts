@@ -1,6 +1,7 @@
 /** Shared loaders for the BBW tests: libigl reference fixtures (scripts/bbw-crosscheck.py). */
 import { readFileSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import type { TriMesh } from '../../src/core/geometry/types';
 
 export interface BBWFixture {
@@ -11,7 +12,7 @@ export interface BBWFixture {
   reference: Float64Array;
 }
 
-const DIR = join(__dirname, '..', 'fixtures', 'bbw');
+const DIR = fileURLToPath(new URL('../fixtures/bbw/', import.meta.url));
 
 export function loadFixtures(): BBWFixture[] {
   return readdirSync(DIR)
