@@ -8,7 +8,8 @@ import { describe, expect, it } from 'vitest';
 
 const CORE = join(__dirname, '..', '..', 'src', 'core');
 const FORBIDDEN_IMPORTS = [/^pixi\.js/, /^react/, /^react-dom/, /^zustand/, /^comlink/, /^node:/, /^fs$/, /^path$/];
-const FORBIDDEN_GLOBALS = /\b(window|document|navigator|localStorage|HTMLElement|HTMLCanvasElement|requestAnimationFrame)\b/;
+// A DOM global used as a global (not a property named like one: `take.document` is fine).
+const FORBIDDEN_GLOBALS = /(?<![.\w$])(window|document|navigator|localStorage|requestAnimationFrame)\s*[.[(]|\b(HTMLElement|HTMLCanvasElement|OffscreenCanvas)\b/;
 
 function files(dir: string): string[] {
   return readdirSync(dir).flatMap((f) => {

@@ -24,9 +24,14 @@ import type { LayerMeshStats } from '../geometry/layerMesh';
 import { bindPoint, type PointBinding } from '../deform/binding';
 import { hashStrings, hashBytes } from '../util/hash';
 
-export const DEFAULT_MESH_SPACING = 24;
+/**
+ * Default target edge length (px) of a layer's mesh: fine where handles bend the layer, coarse
+ * where it only moves rigidly (one deformer or none), since there density buys nothing.
+ */
+export const DEFAULT_MESH_SPACING = 12;
+export const RIGID_MESH_SPACING = 40;
 /** Bump when the mesher or the weights change, so cached geometry is not reused. */
-export const GEOMETRY_VERSION = 1;
+export const GEOMETRY_VERSION = 2;
 
 export interface LayerJob {
   layerId: string;
@@ -76,18 +81,20 @@ export function layerJob(doc: CharacterDocument, layer: LayerDef): LayerJob {
   hs.forEach((h, i) => h.kind === 'control' && primary.push(i));
   const secondary: number[] = [];
   hs.forEach((h, i) => (h.kind === 'response' || h.kind === 'origin') && secondary.push(i));
+  const implicitWeld = layer.parent !== null && attachment < 0;
+  const deformers = primary.length + secondary.length + (implicitWeld ? 1 : 0);
   return {
     layerId: layer.id,
     originX: layer.x,
     originY: layer.y,
-    spacing: layer.mesh?.spacing ?? DEFAULT_MESH_SPACING,
+    spacing: layer.mesh?.spacing ?? (deformers >= 2 ? DEFAULT_MESH_SPACING : RIGID_MESH_SPACING),
     ...(layer.mesh?.dilate !== undefined ? { dilate: layer.mesh.dilate } : {}),
     ...(layer.mesh?.alphaThreshold !== undefined ? { alphaThreshold: layer.mesh.alphaThreshold } : {}),
     handleIds: hs.map((h) => h.id),
     points: hs.map((h) => [h.x, h.y]),
     primary,
     secondary,
-    implicitWeld: layer.parent !== null && attachment < 0,
+    implicitWeld,
   };
 }
 
