@@ -35,7 +35,7 @@ import { symmetricTripleProduct } from './sparse';
 
 export interface BBWOptions {
   onProgress?: (done: number, total: number) => void;
-  /** Active-set iterations allowed per handle (default 200). */
+  /** Active-set iterations allowed per handle (default 500); exceeding it throws. */
   maxIterations?: number;
   /** Bound/multiplier tolerance of the active-set method, in weight units (default 1e-9). */
   tolerance?: number;
@@ -55,7 +55,7 @@ export function computeBBW(mesh: TriMesh, handleVertices: ArrayLike<number>, opt
   const n = validateMesh(mesh);
   const handles = validateHandles(handleVertices, n);
   const h = handles.length;
-  const maxIterations = options.maxIterations ?? 200;
+  const maxIterations = options.maxIterations ?? 500;
   const tolerance = options.tolerance ?? 1e-9;
   if (!(maxIterations >= 1)) throw new Error(`computeBBW: maxIterations must be ≥ 1 (got ${maxIterations})`);
   if (!(tolerance > 0 && tolerance < 1e-2)) throw new Error(`computeBBW: tolerance must be in (0, 0.01) (got ${tolerance})`);
