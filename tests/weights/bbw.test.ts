@@ -63,6 +63,10 @@ describe('computeBBW properties', () => {
     expect(seen).toEqual(handles.map((_, j) => [j + 1, handles.length]));
   });
 
+  it('throws instead of returning an unconverged solve', () => {
+    expect(() => computeBBW(mesh, handles, { maxIterations: 1 })).toThrow(/did not converge in 1 iterations/);
+  });
+
   it('one handle: all weights 1 without solving', () => {
     const r = computeBBW(mesh, [7]);
     expect(r.weights.every((x) => x === 1)).toBe(true);
