@@ -1,0 +1,60 @@
+/**
+ * What keeps a rig from doing anything, said in the words of the rigging tools (the study: every
+ * participant forgot an origin at least once). The engine's `rigWarnings` plus what the editor
+ * allows mid-way: a collision rig with too few boundary handles so far. `engineDocument`
+ * switches those rigs off for the simulation, so an unfinished rig never breaks the live stage.
+ */
+import type { CharacterDocument, RigDef } from '../core/format/types';
+import type { PreparedCharacter } from '../core/sim/prepare';
+import { rigWarnings } from '../core/rigs/index';
+
+export interface EditorWarning {
+  rig: string;
+  message: string;
+  /** Where to draw the marker on the canvas (the rig's handles' centre), if it has any. */
+  at: [number, number] | null;
+  /** The rig cannot run at all until this is fixed (true for every warning today). */
+  blocking: boolean;
+}
+
+function rigHandles(r: RigDef): string[] {
+  return [...r.handles, ...(r.type === 'follow' ? (r.origin ? [r.origin] : []) : r.origins)];
+}
+
+function centre(doc: CharacterDocument, ids: string[]): [number, number] | null {
+  const hs = ids.map((id) => doc.handles.find((h) => h.id === id)).filter((h) => !!h);
+  if (hs.length === 0) return null;
+  return [hs.reduce((s, h) => s + h.x, 0) / hs.length, hs.reduce((s, h) => s + h.y, 0) / hs.length];
+}
+
+export function editorWarnings(doc: CharacterDocument): EditorWarning[] {
+  const out: EditorWarning[] = [];
+  // rigWarnings reads only the document of the prepared character.
+  for (const w of rigWarnings({ doc } as PreparedCharacter)) {
+    const rig = doc.rigs.find((r) => r.id === w.rig)!;
+    out.push({ rig: w.rig, message: w.message, at: centre(doc, rigHandles(rig)), blocking: true });
+  }
+  for (const r of doc.rigs) {
+    if (r.enabled === false || r.type !== 'collision') continue;
+    const need = r.closed ? 3 : 2;
+    if (r.handles.length > 0 && r.handles.length < need) {
+      out.push({ rig: r.id, message: `needs at least ${need} boundary handles (has ${r.handles.length}): click along the edge to add more`, at: centre(doc, rigHandles(r)), blocking: true });
+    }
+  }
+  return out;
+}
+
+/** The document the engine runs: rigs that cannot run yet are left out (and their group overrides). */
+export function engineDocument(doc: CharacterDocument): CharacterDocument {
+  const blocked = new Set(editorWarnings(doc).filter((w) => w.blocking).map((w) => w.rig));
+  if (blocked.size === 0) return doc;
+  return {
+    ...doc,
+    rigs: doc.rigs.filter((r) => !blocked.has(r.id)),
+    groups: doc.groups.map((g) => ({ ...g, overrides: Object.fromEntries(Object.entries(g.overrides).filter(([k]) => !blocked.has(k))) })),
+  };
+}
+
+export function rigLabel(r: RigDef): string {
+  return r.name ?? r.id;
+}
