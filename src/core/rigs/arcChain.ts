@@ -15,6 +15,8 @@ export class ArcChain {
   private readonly rest: Float64Array;
   private k = new Float64Array(0);
   private c = new Float64Array(0);
+  /** Drag of every node towards the head's velocity, 1/s (damps the chain's slow modes). */
+  private drag = 0;
   // Scratch for the tridiagonal solve.
   private readonly a: Float64Array;
   private readonly b: Float64Array;
@@ -34,9 +36,16 @@ export class ArcChain {
     this.setSprings(Array.from({ length: this.n }, () => ({ frequencyHz: 4, dampingRatio: 0.7 })));
   }
 
-  setSprings(springs: { frequencyHz: number; dampingRatio: number }[]): void {
+  /**
+   * Segment springs (frequency of a unit mass on that spring alone, damping ratio) and the drag
+   * of every node towards the head's velocity (1/s). The drag does not act at constant speed, so
+   * the chain keeps its rest spacing then; it damps the slow whole-chain modes that segment
+   * damping barely touches.
+   */
+  setSprings(springs: { frequencyHz: number; dampingRatio: number }[], drag = 0): void {
     this.k = Float64Array.from(springs, (sp) => (2 * Math.PI * sp.frequencyHz) ** 2);
     this.c = Float64Array.from(springs, (sp) => 2 * sp.dampingRatio * 2 * Math.PI * sp.frequencyHz);
+    this.drag = drag;
   }
 
   /** Rest: node i at head - (sum of the first i gaps), at rest. */
@@ -55,7 +64,7 @@ export class ArcChain {
     const h = dt / substeps;
     const s0Start = this.s[0];
     const v0 = (head - s0Start) / dt;
-    const { a, b, cc, d, k, c, s, v, rest } = this;
+    const { a, b, cc, d, k, c, s, v, rest, drag } = this;
     for (let step = 1; step <= substeps; step++) {
       // s[0] is the head at the start of this substep; it moves at v0 during it.
       s[0] = s0Start + (head - s0Start) * ((step - 1) / substeps);
@@ -71,10 +80,10 @@ export class ArcChain {
         const front = kf * (s[i - 1] - s[i] - rest[i - 1]);
         const back = i < n ? kb * (s[i] - s[i + 1] - rest[i]) : 0;
         const r = i - 1;
-        b[r] = 1 + h * (cf + cb) + h * h * (kf + kb);
+        b[r] = 1 + h * (cf + cb + drag) + h * h * (kf + kb);
         a[r] = i > 1 ? -(h * cf + h * h * kf) : 0;
         cc[r] = i < n ? -(h * cb + h * h * kb) : 0;
-        d[r] = v[i] + h * (front - back);
+        d[r] = v[i] + h * (front - back) + h * drag * v0;
         if (i === 1) d[r] += (h * cf + h * h * kf) * v[0];
       }
       // Thomas algorithm.

@@ -80,7 +80,10 @@ export class CollisionRig implements RigRuntime {
   updateParams(def: CollisionRigDef): void {
     this.def = def;
     this.responses.forEach((r, i) => this.ctx.world.setSpringParams(this.refSprings[i], restSpring(this.ctx.params(def, [r]).restStrength)));
-    for (const s of this.segments) this.ctx.world.setSpringParams(s.slider, stretchSpring(this.ctx.params(def, [s.a, s.b]).stretchiness));
+    for (const s of this.segments) {
+      const sp = stretchSpring(this.ctx.params(def, [s.a, s.b]).stretchiness);
+      this.ctx.world.setSpringParams(s.slider, { frequencyHz: this.ctx.capHz(sp.frequencyHz), dampingRatio: sp.dampingRatio });
+    }
   }
 
   private place(frame: PrimaryFrame, teleport: boolean): void {

@@ -25,6 +25,12 @@ export class RigContext {
   readonly neighbours = new Map<number, Set<number>>();
   /** Response handles in rest-like rigs: their rest springs hold the drawn pose against gravity. */
   readonly restHeld = new Set<number>();
+  /**
+   * Physics substeps per second (fps x substeps), set by the system. Springs stiffer than half
+   * of it are already rigid to the solver; asking for more only makes Box2D v3's soft step (and
+   * planck's iterations) converge worse, so `capHz` clamps them there.
+   */
+  substepRate = 96;
 
   constructor(
     readonly world: PhysicsWorld,
@@ -86,6 +92,10 @@ export class RigContext {
     let s = this.neighbours.get(a);
     if (!s) this.neighbours.set(a, (s = new Set()));
     s.add(b);
+  }
+
+  capHz(hz: number): number {
+    return Math.min(hz, this.substepRate / 2);
   }
 
   params(rig: RigDef, handles: readonly number[]): ResolvedParams {

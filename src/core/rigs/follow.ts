@@ -19,7 +19,7 @@ import type { BodyId, JointId } from '../physics/types';
 import type { PrimaryFrame } from '../sim/simulation';
 import { ArcChain } from './arcChain';
 import type { RigContext, RigRuntime } from './context';
-import { followSpring, stretchSpring } from './params';
+import { chainDrag, chainSegmentHz, followSpring, handlePairHz, stretchModeHz, stretchSpring, STRETCH_DAMPING } from './params';
 import { Trajectory } from './trajectory';
 
 /** Origin speed (px/s) below which the primary motion counts as stopped. */
@@ -76,10 +76,20 @@ export class FollowRig implements RigRuntime {
 
   updateParams(def: FollowRigDef): void {
     this.def = def;
-    const chainSprings = this.responses.map((r, i) => stretchSpring(this.ctx.params(def, [this.nodes[i], r]).stretchiness));
-    this.chain.setSprings(chainSprings);
+    // Stretchiness sets the chain's slowest stretch mode; each segment gets the stiffness that
+    // gives the whole chain that mode (params.ts). The 1D arc-length chain and the springs
+    // between adjacent handles share those stiffnesses (Figure 6a: "the spring constants match").
+    const n = this.responses.length;
+    const mean = this.spacing.reduce((a, b) => a + b, 0) / n;
+    let modeSum = 0;
+    const unit = this.responses.map((r, i) => {
+      const mode = stretchModeHz(this.ctx.params(def, [this.nodes[i], r]).stretchiness);
+      modeSum += mode;
+      return chainSegmentHz(mode, n, this.spacing[i], mean);
+    });
+    this.chain.setSprings(unit.map((hz) => ({ frequencyHz: hz, dampingRatio: STRETCH_DAMPING })), chainDrag(modeSum / n));
     this.responses.forEach((r, i) => {
-      this.ctx.world.setSpringParams(this.neighbourSprings[i], chainSprings[i]);
+      this.ctx.world.setSpringParams(this.neighbourSprings[i], { frequencyHz: this.ctx.capHz(handlePairHz(unit[i], i > 0)), dampingRatio: STRETCH_DAMPING });
     });
     this.applyStrength();
   }

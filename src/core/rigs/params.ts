@@ -38,16 +38,53 @@ export function followSpring(followStrength: number): Spring {
  * angular springs of a rope). Lightly damped, so loose parts sway and tight parts jiggle.
  */
 export function restSpring(restStrength: number): Spring {
-  return { frequencyHz: expMap((restStrength - 1) / 99, 0.4, 9), dampingRatio: 0.14 };
+  return { frequencyHz: expMap((restStrength - 1) / 99, 0.4, 9), dampingRatio: 0.2 };
 }
 
 /**
- * Stretchiness 0 (tight) – 100 (loose): springs between neighbouring handles, the follow rig's
- * 1D arc-length springs, the collision rig's prismatic springs. At 0 they are stiff enough to
- * hold spacing within a couple of percent; at 100 they let the part squash and stretch.
+ * Stretchiness 0 (tight) – 100 (loose) sets how fast the part itself squashes and stretches: the
+ * frequency of its slowest stretch mode, from 25 Hz (effectively rigid: spacing holds within a
+ * couple of percent however hard the origin is thrown) down to 0.5 Hz (a slow, rubbery stretch).
+ * For lattices, sliders and collision rigs this is the frequency of each neighbour spring;
+ * chains (follow, rope) convert it per segment with `chainSegmentHz`, so that the whole chain,
+ * not each link, has it, whatever the number of handles.
  */
+export function stretchModeHz(stretchiness: number): number {
+  return expMap(stretchiness / 100, 25, 0.5);
+}
+
+/** Damping ratio of every stretch spring: high, so squash and stretch never rings on its own. */
+export const STRETCH_DAMPING = 0.7;
+/** Damping ratio of a chain's slowest stretch mode (set by a drag towards the head's velocity). */
+export const CHAIN_MODE_DAMPING = 0.6;
+
 export function stretchSpring(stretchiness: number): Spring {
-  return { frequencyHz: expMap(stretchiness / 100, 14, 0.6), dampingRatio: 0.7 };
+  return { frequencyHz: stretchModeHz(stretchiness), dampingRatio: STRETCH_DAMPING };
+}
+
+/**
+ * Per-segment spring frequency (for unit masses) of a chain of n equal masses driven at its head
+ * and free at its tail whose slowest mode is `modeHz`: omega_1 = 2 omega_s sin(pi / (4n + 2)).
+ * A segment shorter than the mean is stiffer (a uniform rod cut at the handles), by
+ * sqrt(mean / spacing).
+ */
+export function chainSegmentHz(modeHz: number, n: number, spacing: number, meanSpacing: number): number {
+  const uniform = modeHz / (2 * Math.sin(Math.PI / (4 * n + 2)));
+  return uniform * Math.sqrt(meanSpacing / Math.max(1e-3, spacing));
+}
+
+/** Drag (1/s) giving a chain's slowest mode its damping ratio. */
+export function chainDrag(modeHz: number): number {
+  return 2 * CHAIN_MODE_DAMPING * 2 * Math.PI * modeHz;
+}
+
+/**
+ * The physics backends give spring frequencies for the two bodies on the spring alone (relative
+ * to their reduced mass). A chain's stiffness is per unit handle mass; between two handle masses
+ * the reduced mass is half, so the same stiffness is a frequency sqrt(2) higher.
+ */
+export function handlePairHz(unitHz: number, bothDynamic: boolean): number {
+  return bothDynamic ? unitHz * Math.SQRT2 : unitHz;
 }
 
 /** Point mass of every origin and response handle (mass units; frequencies make it cancel out). */

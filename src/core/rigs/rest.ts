@@ -18,7 +18,7 @@ import type { RestRigDef } from '../format/types';
 import type { BodyId, JointId } from '../physics/types';
 import type { PrimaryFrame } from '../sim/simulation';
 import type { RigContext, RigRuntime } from './context';
-import { restSpring, stretchSpring } from './params';
+import { HANDLE_MASS, chainSegmentHz, handlePairHz, restSpring, stretchModeHz, stretchSpring, STRETCH_DAMPING } from './params';
 
 const LATTICE_NEIGHBOURS = 5;
 
@@ -81,7 +81,11 @@ export class LatticeRestRig implements RigRuntime {
   updateParams(def: RestRigDef): void {
     this.def = def;
     this.responses.forEach((r, i) => this.ctx.world.setSpringParams(this.refSprings[i], restSpring(this.ctx.params(def, [r]).restStrength)));
-    for (const e of this.edges) this.ctx.world.setSpringParams(e.spring, stretchSpring(this.ctx.params(def, [e.a, e.b]).stretchiness));
+    for (const e of this.edges) {
+      const sp = stretchSpring(this.ctx.params(def, [e.a, e.b]).stretchiness);
+      const bothDynamic = !this.origins.includes(e.b);
+      this.ctx.world.setSpringParams(e.spring, { frequencyHz: this.ctx.capHz(handlePairHz(sp.frequencyHz, bothDynamic)), dampingRatio: sp.dampingRatio });
+    }
   }
 
   private place(frame: PrimaryFrame, teleport: boolean): void {
@@ -114,8 +118,11 @@ export class LatticeRestRig implements RigRuntime {
   }
 }
 
-/** Light links of a rope (mass units), so the rope's handles carry its inertia. */
-const LINK_MASS = 0.05;
+/**
+ * Mass of a rope link (mass units), centred on its pivot. Not much lighter than the handles:
+ * Box2D's iterative solvers converge badly through light bodies between heavy ones.
+ */
+const LINK_MASS = 0.5;
 
 export class RopeRestRig implements RigRuntime {
   readonly responses: number[];
@@ -126,6 +133,10 @@ export class RopeRestRig implements RigRuntime {
   private readonly bends: JointId[] = [];
   /** Rest direction of each segment (node k -> k+1), radians. */
   private readonly restDir: number[] = [];
+  /** Rest inertia (mass px^2) of the handles beyond each joint about that joint. */
+  private readonly tailInertia: number[] = [];
+  /** Rest length of each segment, px. */
+  private readonly spacing: number[] = [];
   private readonly refPos: Float64Array;
 
   constructor(
@@ -141,13 +152,26 @@ export class RopeRestRig implements RigRuntime {
     const w = ctx.world;
     const originBody = ctx.origin(this.origin, frame);
     let prevLink: BodyId = originBody;
+    // Each link carries, as its own inertia, the rest inertia of the handles beyond its joint
+    // about that joint, so the angular spring's frequency (which the backends take relative to
+    // the links' inertia) is the sway frequency of the rope beyond the joint.
+    for (let k = 0; k + 1 < this.nodes.length; k++) {
+      const [px, py] = ctx.rest(this.nodes[k]);
+      let I = 0;
+      for (let i = k + 1; i < this.nodes.length; i++) {
+        const [x, y] = ctx.rest(this.nodes[i]);
+        I += HANDLE_MASS * ((x - px) ** 2 + (y - py) ** 2);
+      }
+      this.tailInertia.push(Math.max(I, 1));
+    }
     for (let k = 0; k + 1 < this.nodes.length; k++) {
       const [ax, ay] = ctx.rest(this.nodes[k]);
       const [bx, by] = ctx.rest(this.nodes[k + 1]);
       const dir = Math.atan2(by - ay, bx - ax);
       this.restDir.push(dir);
+      this.spacing.push(Math.max(1e-3, Math.hypot(bx - ax, by - ay)));
       // Links are created in the rest pose; at reset the system moves everything to the frame.
-      const link = w.createBody({ kind: 'dynamic', position: [ax, ay], angle: 0, mass: LINK_MASS, inertia: LINK_MASS * 100, gravityScale: 0, angularDamping: 0.5 });
+      const link = w.createBody({ kind: 'dynamic', position: [ax, ay], angle: 0, mass: LINK_MASS, inertia: this.tailInertia[k], gravityScale: 0, angularDamping: 0.5 });
       this.links.push(link);
       const front = k === 0 ? originBody : ctx.response(this.nodes[k], frame);
       w.createPivot({ bodyA: front, bodyB: link, anchor: [ax, ay] });
@@ -164,11 +188,20 @@ export class RopeRestRig implements RigRuntime {
 
   updateParams(def: RestRigDef): void {
     this.def = def;
-    for (let k = 0; k < this.links.length; k++) {
+    // Stretch: like the follow rig, Stretchiness sets the whole rope's slowest stretch mode.
+    const n = this.links.length;
+    const mean = this.spacing.reduce((a, b) => a + b, 0) / n;
+    for (let k = 0; k < n; k++) {
       const seg = [this.nodes[k], this.nodes[k + 1]];
       const p = this.ctx.params(def, seg);
-      this.ctx.world.setSpringParams(this.sliders[k], stretchSpring(p.stretchiness));
-      this.ctx.world.setSpringParams(this.bends[k], restSpring(p.restStrength));
+      const unit = chainSegmentHz(stretchModeHz(p.stretchiness), n, this.spacing[k], mean);
+      this.ctx.world.setSpringParams(this.sliders[k], { frequencyHz: this.ctx.capHz(handlePairHz(unit, k > 0)), dampingRatio: STRETCH_DAMPING });
+      // Rest strength is the sway frequency of the rope beyond joint k swinging about it as a
+      // rigid piece: stiffness = I_k omega^2, with I_k the rest inertia of the handle masses
+      // beyond the joint about it. The backends take frequency and damping ratio relative to the
+      // two light links the spring joins (I_eff), so both are scaled by sqrt(I_k / I_eff).
+      const sp = restSpring(p.restStrength);
+      this.ctx.world.setSpringParams(this.bends[k], sp);
     }
   }
 

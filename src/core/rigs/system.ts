@@ -74,6 +74,8 @@ export class RigSystem implements SecondaryMotion {
     const doc = character.doc;
     this.ctx = new RigContext(world, character);
     this.warnings = rigWarnings(character);
+    this.substeps = this.substepsFor(frame.dt);
+    this.ctx.substepRate = this.substeps / frame.dt;
     const blocked = new Set(this.warnings.filter((w) => /origin|no response/.test(w.message)).map((w) => w.rig));
     let group = -1;
     for (const def of doc.rigs) {
@@ -91,7 +93,6 @@ export class RigSystem implements SecondaryMotion {
     this.positions = new Float64Array(2 * this.responseList.length);
     this.velocities = new Float64Array(2 * this.responseList.length);
     this.limit = 3 * Math.hypot(doc.size[0], doc.size[1]);
-    this.substeps = this.substepsFor(frame.dt);
   }
 
   static async create(character: PreparedCharacter, frame: PrimaryFrame, options: RigSystemOptions = {}): Promise<RigSystem> {
@@ -246,11 +247,12 @@ export class RigSystem implements SecondaryMotion {
 
   /** Live parameter change: the edited rig definitions take effect on the next frame. */
   updateRigs(defs: RigDef[]): void {
+    this.substeps = this.substepsFor(1 / this.character.doc.simulation.fps);
+    this.ctx.substepRate = this.substeps * this.character.doc.simulation.fps;
     for (const r of this.rigs) {
       const d = defs.find((x) => x.id === r.def.id);
       if (d && d.type === r.def.type) r.updateParams(d as never);
     }
-    this.substeps = this.substepsFor(1 / this.character.doc.simulation.fps);
   }
 
   collisionGeometry(): Float64Array[] {
