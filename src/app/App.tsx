@@ -1,179 +1,492 @@
 /**
- * The React shell around the stage: example picker, layer list, overlay toggles, transport.
- * The full editor is its own piece of work; this shell is enough to open an example and perform.
+ * The editor: projects, layers, rigging with clicks, parameters, forces and emitters, and a
+ * perform mode with a large live preview (paper, SYSTEM UI: a rigging interface with mode
+ * buttons per rig type, and an animation interface with the live preview and the parameter panel).
  */
 import { useEffect, useRef, useState } from 'react';
-import { Stage } from '../render/stage';
-import { Simulation } from '../core/sim/simulation';
-import { createSecondaryMotion } from '../core/rigs/index';
-import { fetchDocument, loadCharacter, type LoadedCharacter } from '../io/loadCharacter';
-import { Player } from './player';
-import { useUi, type ExampleEntry } from './store';
+import { Stage, type OverlayFlags } from '../render/stage';
+import { Session } from '../editor/session';
+import { StageTools, isRigTool } from '../editor/tools';
+import { useEditor, type Tool } from '../editor/store';
+import { editorWarnings } from '../editor/warnings';
+import * as C from '../editor/commands';
+import { createProject, exportCharacter, flushSaves, getImage, importCharacter, loadProject, projectFromUrl, saveProject, listProjects } from '../io/projects';
+import { characterFromPngs, ArtworkError } from '../io/images';
+import { characterFromPsd, isPsd } from '../io/psd';
 import { installDebugHook } from './debug';
-import { treeOrder } from '../core/sim/prepare';
+import { runtime, useView, type ExampleEntry } from './runtime';
+import { LayersPanel } from './ui/LayersPanel';
+import { RigPanel } from './ui/RigPanel';
+import { ForcesPanel } from './ui/ForcesPanel';
+import { HelpDialog, ProjectsDialog } from './ui/ProjectsDialog';
+import { TakesPanel } from './takes/TakesPanel';
 
 const EXAMPLES_URL = new URL('examples/', document.baseURI).href;
+const LAST_PROJECT = 'secondary-motion:last-project';
+
+const TOOLS: { tool: Tool; label: string; key: string; title: string }[] = [
+  { tool: 'select', label: 'Select', key: 'V', title: 'Select and drag handles; drag a box to select several' },
+  { tool: 'control', label: 'Control', key: 'C', title: 'Click the artwork to add a control handle (what you drag when performing)' },
+  { tool: 'hinge', label: 'Hinge', key: 'H', title: 'Click where a child layer pivots on its parent' },
+  { tool: 'weld', label: 'Weld', key: 'J', title: 'Click where a child layer is fixed to its parent (keeps its orientation)' },
+  { tool: 'follow', label: 'Follow', key: 'F', title: 'Follow rig: shift-click the origin, then click along the part from the origin outwards' },
+  { tool: 'rest-lattice', label: 'Rest lattice', key: 'L', title: 'Rest pose rig (lattice): shift-click the origin, click handles over the part (or auto-fill)' },
+  { tool: 'rest-rope', label: 'Rest rope', key: 'O', title: 'Rest pose rig (rope): shift-click the origin, click along the part in order' },
+  { tool: 'collision-open', label: 'Collision open', key: 'K', title: 'Collision rig (open): click along the edge in order' },
+  { tool: 'collision-closed', label: 'Collision closed', key: '⇧K', title: 'Collision rig (closed): click around the outline in order' },
+  { tool: 'wind', label: 'Wind', key: 'W', title: 'Drag the direction the wind blows; longer is stronger' },
+  { tool: 'gravity', label: 'Gravity', key: 'G', title: 'Drag the direction of gravity (a click sets normal gravity, down)' },
+  { tool: 'emitter', label: 'Emitter', key: 'E', title: 'Drag the line particles spawn along' },
+];
+
+const OVERLAYS: { key: keyof OverlayFlags; label: string }[] = [
+  { key: 'handles', label: 'handles' },
+  { key: 'springs', label: 'springs' },
+  { key: 'references', label: 'references' },
+  { key: 'collision', label: 'collision' },
+  { key: 'particles', label: 'particles' },
+  { key: 'mesh', label: 'mesh' },
+];
+
+const readImage = (ref: string) => getImage(ref).catch(() => null);
+
+function setUrl(projectId: string) {
+  const preserve = new URLSearchParams(location.search).has('preserve');
+  history.replaceState(null, '', `?project=${encodeURIComponent(projectId)}${preserve ? '&preserve' : ''}`);
+}
+
+async function openProject(id: string): Promise<void> {
+  const rec = await loadProject(id);
+  if (!rec) throw new Error('That project is not in this browser any more');
+  await flushSaves();
+  runtime.session?.reset();
+  useEditor.getState().open(id, rec.doc);
+  localStorage.setItem(LAST_PROJECT, id);
+  setUrl(id);
+}
+
+async function openExample(name: string): Promise<void> {
+  useView.getState().set({ notes: [] });
+  useEditor.getState().say(`Opening the ${name} example as a new project…`);
+  const id = await projectFromUrl(new URL(`${name}/character.json`, EXAMPLES_URL).href, name);
+  await openProject(id);
+}
+
+/** Artwork or character files: PNG layers, a PSD, or an exported character (.json / .zip). Nothing changes if any file is unusable. */
+export async function openFiles(files: File[]): Promise<void> {
+  const s = useEditor.getState();
+  try {
+    const read = await Promise.all(files.map(async (f) => ({ name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) })));
+    const psds = read.filter((f) => /\.psd$/i.test(f.name) || isPsd(f.bytes));
+    const chars = read.filter((f) => /\.(json|zip)$/i.test(f.name));
+    let art;
+    if (psds.length) {
+      if (read.length > 1) throw new ArtworkError('open one PSD at a time (its layers become the character)');
+      art = characterFromPsd(psds[0].bytes, psds[0].name);
+    } else if (chars.length) {
+      if (read.length > 1) throw new ArtworkError('open one character file at a time');
+      const c = importCharacter(chars[0].bytes, chars[0].name);
+      art = { doc: c.doc, images: c.images, notes: [] as string[] };
+    } else art = characterFromPngs(read, read.length === 1 ? read[0].name.replace(/\.png$/i, '') : 'New character');
+    const id = await createProject(art.doc, art.images);
+    await openProject(id);
+    useView.getState().set({ notes: art.notes });
+    s.say(`Opened ${files.length === 1 ? files[0].name : `${files.length} files`} as a new project: ${art.doc.layers.length} layer${art.doc.layers.length > 1 ? 's' : ''}${art.notes.length ? ` (${art.notes.length} notes)` : ''}`);
+  } catch (e) {
+    s.say(`Could not open ${files.map((f) => f.name).join(', ')}: ${(e as Error).message}`, 'error');
+  }
+}
+
+async function exportFile(): Promise<void> {
+  const doc = useEditor.getState().doc;
+  if (!doc) return;
+  try {
+    const text = await exportCharacter(doc);
+    const url = URL.createObjectURL(new Blob([text], { type: 'application/json' }));
+    const a = document.createElement('a');
+    a.href = url;
+    a.download = `${doc.name.replace(/[^\w.-]+/g, '_') || 'character'}.character.json`;
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(url), 10_000);
+  } catch (e) {
+    useEditor.getState().say(`Export failed: ${(e as Error).message}`, 'error');
+  }
+}
+
+function toggleOverlay(k: keyof OverlayFlags) {
+  const v = useView.getState();
+  const overlays = { ...v.overlays, [k]: !v.overlays[k] };
+  v.set({ overlays });
+  if (runtime.stage) runtime.stage.overlays = overlays;
+}
+
+function setMode(mode: 'rig' | 'perform') {
+  useEditor.getState().setMode(mode);
+}
+
+function togglePause() {
+  const p = runtime.session?.player;
+  if (!p) return;
+  p.paused = !p.paused;
+  useView.getState().set({ paused: p.paused });
+}
+
+function resetToRest() {
+  runtime.session?.player?.reset();
+}
+
+function stepFrame() {
+  const p = runtime.session?.player;
+  if (!p) return;
+  if (!p.paused) togglePause();
+  p.stepFrame();
+}
+
+function onKey(e: KeyboardEvent) {
+  const s = useEditor.getState();
+  const t = e.target as HTMLElement | null;
+  const typing = !!t && (t.tagName === 'INPUT' || t.tagName === 'TEXTAREA' || t.tagName === 'SELECT' || t.isContentEditable) && (t as HTMLInputElement).type !== 'range' && (t as HTMLInputElement).type !== 'checkbox';
+  const mod = e.ctrlKey || e.metaKey;
+  const k = e.key.toLowerCase();
+  if (mod && k === 'z' && !typing) {
+    e.preventDefault();
+    if (e.shiftKey) s.redo();
+    else s.undo();
+    return;
+  }
+  if (mod && k === 'y' && !typing) {
+    e.preventDefault();
+    s.redo();
+    return;
+  }
+  if (typing) return;
+  if (mod && k === 'a') {
+    e.preventDefault();
+    s.select({ handles: s.doc?.handles.map((h) => h.id) ?? [] });
+    return;
+  }
+  if (mod && k === 'g') {
+    e.preventDefault();
+    if (s.selection.handles.length) {
+      const id = C.freshId(s.doc!, 'group');
+      s.apply('group handles', (d) => C.addGroup(d, s.selection.handles, `Group ${d.groups.length + 1}`, id).doc, { select: { group: id } });
+    }
+    return;
+  }
+  if (mod || e.altKey) return;
+  if (e.key === '?') return useView.getState().set({ help: !useView.getState().help });
+  if (e.key === 'Escape') {
+    useView.getState().set({ help: false, projects: false });
+    s.select({ handles: [] });
+    s.setTool('select');
+    return;
+  }
+  if (e.key === ' ') {
+    e.preventDefault();
+    return togglePause();
+  }
+  if (e.key === '.') return stepFrame();
+  if (e.key === '0') return resetToRest();
+  if (k === 'm') return setMode(s.mode === 'rig' ? 'perform' : 'rig');
+  if (k === 'u') return useView.getState().set({ hud: !useView.getState().hud });
+  if ((e.key === 'Delete' || e.key === 'Backspace') && s.selection.handles.length) {
+    e.preventDefault();
+    const ids = s.selection.handles;
+    s.apply(ids.length > 1 ? `delete ${ids.length} handles` : 'delete handle', (d) => C.deleteHandles(d, ids), { select: { handles: [] } });
+    return;
+  }
+  const n = Number(e.key);
+  if (n >= 1 && n <= 6) return toggleOverlay(OVERLAYS[n - 1].key);
+  const byKey: Record<string, Tool> = { v: 'select', c: 'control', h: 'hinge', j: 'weld', f: 'follow', l: 'rest-lattice', o: 'rest-rope', k: e.shiftKey ? 'collision-closed' : 'collision-open', w: 'wind', g: 'gravity', e: 'emitter' };
+  if (byKey[k]) {
+    if (s.mode !== 'rig') s.setMode('rig');
+    s.setTool(byKey[k]);
+  }
+}
 
 export function App() {
-  const ui = useUi();
   const host = useRef<HTMLDivElement>(null);
-  const stageRef = useRef<Stage | null>(null);
-  const playerRef = useRef<Player | null>(null);
-  const [loaded, setLoaded] = useState<LoadedCharacter | null>(null);
+  const doc = useEditor((s) => s.doc);
+  const mode = useEditor((s) => s.mode);
+  const tool = useEditor((s) => s.tool);
+  const message = useEditor((s) => s.message);
+  const past = useEditor((s) => s.past);
+  const future = useEditor((s) => s.future);
+  const view = useView();
   const [hud, setHud] = useState('');
+  const [dragOver, setDragOver] = useState(false);
 
-  // Stage and example list, once.
+  // Stage, session, tools, examples and the first project, once.
   useEffect(() => {
     let cancelled = false;
     (async () => {
-      const preserve = new URLSearchParams(location.search).has('preserve');
-      const stage = await Stage.create(host.current!, { preserveDrawingBuffer: preserve });
+      const params = new URLSearchParams(location.search);
+      const stage = await Stage.create(host.current!, { preserveDrawingBuffer: params.has('preserve') });
       if (cancelled) return stage.destroy();
-      stageRef.current = stage;
-      installDebugHook(() => ({ stage: stageRef.current, player: playerRef.current, loaded: loadedRef.current }));
-      const res = await fetch(new URL('index.json', EXAMPLES_URL));
-      const examples = (await res.json()) as ExampleEntry[];
-      const wanted = new URLSearchParams(location.search).get('example');
-      const first = examples.find((e) => e.name === wanted)?.name ?? examples[0]?.name ?? null;
-      useUi.getState().set({ examples, current: first });
-    })().catch((e: Error) => useUi.getState().set({ error: e.message, status: 'Failed to start' }));
-    return () => {
-      cancelled = true;
-      playerRef.current?.destroy();
-      stageRef.current?.destroy();
-    };
-  }, []);
-
-  const loadedRef = useRef<LoadedCharacter | null>(null);
-
-  // Load the current example.
-  useEffect(() => {
-    const name = ui.current;
-    const stage = stageRef.current;
-    if (!name || !stage) return;
-    let cancelled = false;
-    (async () => {
-      useUi.getState().set({ status: `Loading ${name}…`, error: null, progress: 0 });
-      const base = new URL(`${name}/`, EXAMPLES_URL).href;
-      const doc = await fetchDocument(new URL('character.json', base).href);
-      const result = await loadCharacter(doc, base, (p) => {
-        useUi.getState().set({ progress: (p.index + p.fraction) / p.count, status: `Preparing layer ${p.index + 1}/${p.count} (${p.layer})${p.cached ? ' — cached' : ''}` });
-      });
-      if (cancelled) return;
-      const secondary = await createSecondaryMotion(result.prepared);
-      const sim = new Simulation(result.prepared, { secondary });
-      playerRef.current?.destroy();
-      stage.setCharacter(sim, result.textures);
-      stage.overlays = { ...useUi.getState().overlays };
-      const player = new Player(sim, stage);
-      player.onFrame = (p) => {
-        if (p.sim.frame % 6 === 0) setHud(`frame ${p.sim.frame} · simulation ${p.timing.simulationMs.toFixed(2)} ms · deformation ${p.timing.deformationMs.toFixed(2)} ms · render ${p.timing.renderMs.toFixed(2)} ms`);
+      stage.overlays = { ...useView.getState().overlays };
+      const session = new Session(stage);
+      runtime.stage = stage;
+      runtime.session = session;
+      runtime.tools = new StageTools(stage, session, useEditor);
+      session.onStatus = (st) => useView.getState().set({ session: st });
+      session.onRebuilt = (kind) => {
+        if (kind === 'character') syncMode();
       };
-      playerRef.current = player;
-      loadedRef.current = result;
-      setLoaded(result);
-      player.start();
-      useUi.getState().set({ status: `${doc.name}: drag the red handles`, progress: null, hiddenLayers: doc.layers.filter((l) => l.visible === false).map((l) => l.id), paused: false });
-      history.replaceState(null, '', `?example=${encodeURIComponent(name)}${location.search.includes('preserve') ? '&preserve' : ''}`);
-    })().catch((e: Error) => {
-      if (!cancelled) useUi.getState().set({ error: e.message, status: 'Could not load the example', progress: null });
-    });
+      installDebugHook();
+      const examples = (await (await fetch(new URL('index.json', EXAMPLES_URL))).json()) as ExampleEntry[];
+      useView.getState().set({ examples });
+      const project = params.get('project');
+      const example = params.get('example');
+      if (project && (await loadProject(project))) await openProject(project);
+      else if (example && examples.some((e) => e.name === example)) await openExample(example);
+      else {
+        const last = localStorage.getItem(LAST_PROJECT);
+        const list = await listProjects();
+        const pick = list.find((p) => p.id === last) ?? list[0];
+        if (pick) await openProject(pick.id);
+        else await openExample(examples[0].name);
+      }
+    })().catch((e: Error) => useEditor.getState().say(`Could not start: ${e.message}`, 'error'));
+    const onResize = () => {
+      runtime.stage?.app.resize();
+      runtime.stage?.fit();
+    };
+    // The stage's box changes with the mode and panels, not only with the window.
+    const observer = new ResizeObserver(onResize);
+    observer.observe(host.current!);
+    window.addEventListener('resize', onResize);
+    window.addEventListener('keydown', onKey);
     return () => {
       cancelled = true;
+      observer.disconnect();
+      window.removeEventListener('resize', onResize);
+      window.removeEventListener('keydown', onKey);
+      runtime.tools?.destroy();
+      runtime.session?.destroy();
+      runtime.stage?.destroy();
     };
-  }, [ui.current]);
-
-  useEffect(() => {
-    const onResize = () => stageRef.current?.fit();
-    window.addEventListener('resize', onResize);
-    return () => window.removeEventListener('resize', onResize);
   }, []);
 
-  const toggleOverlay = (k: keyof typeof ui.overlays) => {
-    const overlays = { ...ui.overlays, [k]: !ui.overlays[k] };
-    ui.set({ overlays });
-    if (stageRef.current) stageRef.current.overlays = overlays;
-  };
+  // The document drives the running character and is saved on every change.
+  useEffect(
+    () =>
+      useEditor.subscribe((s, prev) => {
+        if (s.doc && s.doc !== prev.doc) {
+          void runtime.session?.update(s.doc);
+          if (s.projectId && s.projectId === prev.projectId) {
+            useView.getState().set({ saved: 'saving' });
+            saveProject(s.projectId, s.doc).then(
+              () => useView.getState().set({ saved: 'saved', saveError: null }),
+              (e: Error) => useView.getState().set({ saved: 'error', saveError: e.message }),
+            );
+          }
+        }
+        if (s.mode !== prev.mode) syncMode();
+        syncOverlay();
+      }),
+    [],
+  );
 
-  const toggleLayer = (id: string) => {
-    const hidden = ui.hiddenLayers.includes(id) ? ui.hiddenLayers.filter((x) => x !== id) : [...ui.hiddenLayers, id];
-    ui.set({ hiddenLayers: hidden });
-    stageRef.current?.setLayerVisible(id, !hidden.includes(id));
-  };
+  // HUD: frame time split into simulation, deformation and render.
+  useEffect(() => {
+    if (!view.hud) return;
+    const id = setInterval(() => {
+      const p = runtime.session?.player;
+      if (!p) return;
+      const t = p.timing;
+      setHud(`frame ${p.sim.frame} · simulation ${t.simulationMs.toFixed(2)} ms · deformation ${t.deformationMs.toFixed(2)} ms · render ${t.renderMs.toFixed(2)} ms · total ${(t.simulationMs + t.deformationMs + t.renderMs).toFixed(2)} ms`);
+    }, 250);
+    return () => clearInterval(id);
+  }, [view.hud]);
 
-  const togglePause = () => {
-    const p = playerRef.current;
-    if (!p) return;
-    p.paused = !p.paused;
-    ui.set({ paused: p.paused });
-  };
+  const warnings = doc ? editorWarnings(doc) : [];
+  const projectId = useEditor((s) => s.projectId);
 
   return (
-    <div className="app">
+    <div
+      className={`app mode-${mode} ${view.panels ? '' : 'no-panels'}`}
+      onDragOver={(e) => {
+        if (e.dataTransfer.types.includes('Files')) {
+          e.preventDefault();
+          setDragOver(true);
+        }
+      }}
+      onDragLeave={(e) => e.currentTarget === e.target && setDragOver(false)}
+      onDrop={(e) => {
+        e.preventDefault();
+        setDragOver(false);
+        const files = [...e.dataTransfer.files];
+        if (files.length) void openFiles(files);
+      }}
+    >
       <header className="bar">
         <h1>Secondary Motion</h1>
-        <label>
-          Example{' '}
-          <select aria-label="Example" value={ui.current ?? ''} onChange={(e) => ui.set({ current: e.target.value })}>
-            {ui.examples.map((e) => (
-              <option key={e.name} value={e.name}>
-                {e.title}
-                {e.figure ? ` (Fig. ${e.figure})` : ''}
-              </option>
-            ))}
-          </select>
-        </label>
-        <div className="transport">
-          <button type="button" onClick={togglePause} aria-label={ui.paused ? 'Play' : 'Pause'} title="Pause or play (Space)">
-            {ui.paused ? 'Play' : 'Pause'}
+        <button type="button" onClick={() => view.set({ projects: true })} aria-label="Projects" title="Open, duplicate, rename, delete projects; new from an example or artwork">
+          Projects
+        </button>
+        {doc && (
+          <input className="doc-name" aria-label="Character name" value={doc.name} onChange={(e) => useEditor.getState().apply('rename', (d) => C.setName(d, e.target.value), { coalesce: 'name' })} onBlur={() => useEditor.getState().endGesture()} />
+        )}
+        <span className={`saved ${view.saved}`} role="status" aria-label="Save status" title={view.saveError ?? 'Every edit is saved in this browser'}>
+          {view.saved === 'saved' ? 'Saved' : view.saved === 'saving' ? 'Saving…' : 'Not saved!'}
+        </span>
+        <div className="group">
+          <button type="button" onClick={() => useEditor.getState().undo()} disabled={past.length === 0} aria-label="Undo" title={past.length ? `Undo ${past[past.length - 1].label} (Ctrl/⌘ Z)` : 'Nothing to undo'}>
+            ↶ Undo
           </button>
-          <button type="button" onClick={() => playerRef.current?.stepFrame()} disabled={!ui.paused} aria-label="Step one frame" title="Step one frame while paused">
+          <button type="button" onClick={() => useEditor.getState().redo()} disabled={future.length === 0} aria-label="Redo" title={future.length ? `Redo ${future[0].label} (Shift Ctrl/⌘ Z)` : 'Nothing to redo'}>
+            ↷ Redo
+          </button>
+        </div>
+        <div className="group modes" role="radiogroup" aria-label="Mode">
+          <button type="button" role="radio" aria-checked={mode === 'rig'} onClick={() => setMode('rig')} title="Rig: add handles and rigs at the rest pose (M)">
+            Rig
+          </button>
+          <button type="button" role="radio" aria-checked={mode === 'perform'} onClick={() => setMode('perform')} title="Perform: drag the control handles, live (M)">
+            Perform
+          </button>
+        </div>
+        <div className="group transport">
+          <button type="button" onClick={togglePause} aria-label={view.paused ? 'Play' : 'Pause'} title="Pause or play (Space)" disabled={mode === 'rig'}>
+            {view.paused ? '▶ Play' : '❚❚ Pause'}
+          </button>
+          <button type="button" onClick={stepFrame} aria-label="Step one frame" title="Step one frame (.)" disabled={mode === 'rig'}>
             Step
           </button>
-          <button type="button" onClick={() => playerRef.current?.reset()} aria-label="Reset to rest" title="Reset every handle to its rest pose">
+          <button type="button" onClick={resetToRest} aria-label="Reset to rest" title="Every handle back to its rest pose (0)">
             Reset
           </button>
         </div>
-        <span className="status" role="status">
-          {ui.status}
-          {ui.progress !== null && <progress max={1} value={ui.progress} aria-label="Preparing meshes and weights" />}
+        <div className="group">
+          <button type="button" onClick={() => void exportFile()} aria-label="Export character file" title="Download the character as one .json file with its images embedded">
+            Export
+          </button>
+          <button type="button" onClick={() => view.set({ panels: !view.panels })} aria-pressed={!view.panels} aria-label="Large preview" title="Hide the side panels for a large preview">
+            ⤢
+          </button>
+          <button type="button" onClick={() => view.set({ help: true })} aria-label="Keyboard shortcuts" title="Keyboard shortcuts (?)">
+            ?
+          </button>
+        </div>
+        <span className="status" role="status" aria-label="Preparation status">
+          {view.session.busy && view.session.progress !== null && <progress max={1} value={view.session.progress} aria-label="Preparing meshes and weights" />}
+          {view.session.text}
         </span>
       </header>
-      <main className="main">
-        <aside className="panel" aria-label="Layers and overlays">
-          <h2>Layers</h2>
-          <ul className="layers">
-            {loaded &&
-              treeOrder(loaded.doc).map(({ layer, depth }) => (
-                <li key={layer.id} style={{ paddingLeft: depth * 14 }}>
-                  <label>
-                    <input type="checkbox" checked={!ui.hiddenLayers.includes(layer.id)} onChange={() => toggleLayer(layer.id)} aria-label={`Show layer ${layer.name ?? layer.id}`} />
-                    {layer.name ?? layer.id}
-                  </label>
-                  <span className="meta">{loaded.timings[layer.id]?.vertices} v</span>
-                </li>
-              ))}
-          </ul>
-          <h2>Overlays</h2>
-          {(['handles', 'references', 'particles', 'mesh'] as const).map((k) => (
-            <label key={k} className="toggle">
-              <input type="checkbox" checked={ui.overlays[k]} onChange={() => toggleOverlay(k)} aria-label={`Show ${k}`} /> {k}
-            </label>
+      {mode === 'rig' && (
+        <div className="toolbar" role="toolbar" aria-label="Rigging tools">
+          {TOOLS.map((t) => (
+            <button key={t.tool} type="button" className={`tool tool-${t.tool}`} aria-pressed={tool === t.tool} onClick={() => useEditor.getState().setTool(t.tool)} title={`${t.title} (${t.key})`} aria-label={`${t.label} tool`}>
+              {t.label}
+              <kbd>{t.key}</kbd>
+            </button>
           ))}
-          <p className="legend">
-            <span className="dot control" /> control <span className="dot attachment" /> attachment <span className="dot origin" /> origin <span className="dot response" /> response
-          </p>
-          <p className="hud" aria-label="Frame timing">
-            {hud}
-          </p>
-        </aside>
-        <div className="stage" ref={host} data-testid="stage" />
-      </main>
-      {ui.error && (
-        <div className="error" role="alert">
-          {ui.error}
         </div>
       )}
+      <main className="main">
+        {mode === 'rig' && view.panels && (
+          <aside className="panel left" aria-label="Layers">
+            <LayersPanel />
+          </aside>
+        )}
+        <div className="stage-wrap">
+          <div className="stage" ref={host} data-testid="stage" />
+          <div className="overlay-bar" role="group" aria-label="Overlays">
+            {OVERLAYS.map((o, i) => (
+              <label key={o.key} className="toggle" title={`Toggle (${i + 1})`}>
+                <input type="checkbox" checked={!!view.overlays[o.key]} onChange={() => toggleOverlay(o.key)} aria-label={`Show ${o.label}`} /> {o.label}
+              </label>
+            ))}
+            <label className="toggle" title="Frame timing (U)">
+              <input type="checkbox" checked={view.hud} onChange={() => view.set({ hud: !view.hud })} aria-label="Show timing HUD" /> HUD
+            </label>
+          </div>
+          {view.hud && (
+            <div className="hud" aria-label="Frame timing" role="status">
+              {hud}
+            </div>
+          )}
+          {mode === 'rig' && isRigTool(tool) && <div className="tool-hint">Shift-click: origin · Click: next response handle{tool === 'follow' || tool === 'rest-rope' ? ' (from the origin outwards)' : ''}</div>}
+          {mode === 'perform' && <div className="tool-hint">Drag the red control handles (several fingers at once on touch)</div>}
+          {warnings.length > 0 && (
+            <div className="stage-warnings" role="alert" aria-label="Rig warnings">
+              {warnings.map((w, i) => (
+                <div key={i}>
+                  ⚠ <b>{doc!.rigs.find((r) => r.id === w.rig)?.name ?? w.rig}</b> {w.message}
+                </div>
+              ))}
+            </div>
+          )}
+        </div>
+        {view.panels && (
+          <aside className="panel right" aria-label="Rig parameters">
+            <RigPanel />
+            <ForcesPanel />
+            <TakesPanel
+              player={runtime.session?.player ?? null}
+              prepared={runtime.session?.prepared ?? null}
+              textures={runtime.session?.textures ?? null}
+              project={projectId}
+              baseUrl={document.baseURI}
+              readImage={readImage}
+              onOpenCharacter={(d) => void createProject({ ...d, name: d.name }, new Map()).then(openProject, (e: Error) => useEditor.getState().say(e.message, 'error'))}
+            />
+          </aside>
+        )}
+      </main>
+      {message && (
+        <div className={`message ${message.kind}`} role={message.kind === 'error' ? 'alert' : 'status'} aria-label={message.kind === 'error' ? 'Error' : 'Message'}>
+          {message.text}
+          <button type="button" onClick={() => useEditor.setState({ message: null })} aria-label="Dismiss message">
+            ✕
+          </button>
+        </div>
+      )}
+      {view.session.error && (
+        <div className="message error" role="alert" aria-label="Preparation error">
+          {view.session.error}
+        </div>
+      )}
+      {view.notes.length > 0 && (
+        <div className="message info notes" role="status" aria-label="Import notes">
+          {view.notes.join('; ')}
+          <button type="button" onClick={() => view.set({ notes: [] })} aria-label="Dismiss notes">
+            ✕
+          </button>
+        </div>
+      )}
+      {dragOver && <div className="drop-zone">Drop PNG layers, a layered PSD, or a character file</div>}
+      <ProjectsDialog onOpen={(id) => void openProject(id).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onExample={(n) => void openExample(n).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onFiles={(f) => void openFiles(f)} />
+      <HelpDialog />
     </div>
   );
+}
+
+/** Rig mode shows the rest pose, still, for clicking; perform mode runs live and takes the pointer. */
+function syncMode() {
+  const p = runtime.session?.player;
+  const mode = useEditor.getState().mode;
+  if (runtime.tools) runtime.tools.enabled = mode === 'rig';
+  if (!p) return;
+  p.inputEnabled = mode === 'perform';
+  if (mode === 'rig') {
+    p.reset();
+    p.paused = true;
+  } else p.paused = useView.getState().paused;
+  syncOverlay();
+}
+
+function syncOverlay() {
+  const stage = runtime.stage;
+  if (!stage) return;
+  const s = useEditor.getState();
+  stage.editor = {
+    ...stage.editor,
+    doc: s.doc,
+    atRest: s.mode === 'rig',
+    selected: new Set(s.selection.handles),
+    currentRig: s.selection.rig,
+    warnings: s.doc ? editorWarnings(s.doc) : [],
+    showEmitters: s.mode === 'rig',
+  };
 }

@@ -20,6 +20,8 @@ export interface FrameTiming {
 
 export class Player {
   paused = false;
+  /** When false (rigging), pointers do not grab control handles; the editor's tools get them. */
+  inputEnabled = true;
   private raf = 0;
   private last = -1;
   private acc = 0;
@@ -29,7 +31,7 @@ export class Player {
   /** Called after every simulation frame (recorders, HUDs); add and remove freely. */
   readonly stepListeners = new Set<(p: Player) => void>();
 
-  constructor(readonly sim: Simulation, readonly stage: Stage) {
+  constructor(public sim: Simulation, readonly stage: Stage) {
     const c = stage.app.canvas;
     c.addEventListener('pointerdown', this.down);
     c.addEventListener('pointermove', this.move);
@@ -72,6 +74,19 @@ export class Player {
     this.stage.render();
     this.timing.renderMs = performance.now() - t0;
     this.onFrame?.(this);
+  }
+
+  /**
+   * Swaps in a rebuilt simulation (after an edit) without a gap in the live loop; the old one is
+   * destroyed. Held pointers are let go (their handles may no longer exist).
+   */
+  setSimulation(sim: Simulation): void {
+    if (sim === this.sim) return;
+    const old = this.sim;
+    this.grabs.clear();
+    this.sim = sim;
+    this.acc = 0;
+    old.destroy();
   }
 
   /** One animation frame of simulation. */
@@ -122,6 +137,7 @@ export class Player {
   }
 
   private down = (e: PointerEvent) => {
+    if (!this.inputEnabled) return;
     const [cx, cy] = this.local(e);
     const id = this.pick(cx, cy);
     if (!id) return;

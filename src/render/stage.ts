@@ -1,12 +1,15 @@
 /**
  * The PixiJS v8 WebGL stage: every layer as a textured triangle mesh, drawn in draw order with
- * transparency, plus overlays (handles colour-coded by kind, reference points, particles).
- * A thin layer: it reads a Simulation's vertices and poses and draws them; it owns no state
- * of the character.
+ * transparency, plus overlays, each toggled on its own: handles (colour-coded by kind), springs
+ * (the rigs' connections), reference points, collision geometry, particles (drawn with their
+ * emitter's image where it has one) and the mesh. In the editor it also draws the selection,
+ * rigs that cannot run yet (a marker with what to do), and tool previews.
+ * A thin layer: it reads a Simulation's vertices and poses and the editor's document and draws
+ * them; it owns no state of the character.
  */
-import { Application, Container, Graphics, MeshSimple, Texture, type Renderer } from 'pixi.js';
+import { Application, Container, Graphics, MeshSimple, Sprite, Text, Texture, type Renderer } from 'pixi.js';
 import type { Simulation } from '../core/sim/simulation';
-import type { HandleKind } from '../core/format/types';
+import type { CharacterDocument, HandleKind } from '../core/format/types';
 
 export const HANDLE_COLOURS: Record<HandleKind, number> = {
   control: 0xe8403a,
@@ -15,11 +18,35 @@ export const HANDLE_COLOURS: Record<HandleKind, number> = {
   response: 0x3a8fe8,
 };
 
+export const RIG_COLOURS = { follow: 0x2e9e5b, rest: 0x3a8fe8, collision: 0xd9622b } as const;
+
 export interface OverlayFlags {
   handles: boolean;
+  /** Rig connections (optional so older callers that list four flags keep working; off when absent). */
+  springs?: boolean;
   references: boolean;
+  collision?: boolean;
   particles: boolean;
   mesh: boolean;
+}
+
+export const DEFAULT_OVERLAYS: OverlayFlags = { handles: true, springs: true, references: false, collision: true, particles: true, mesh: false };
+
+/** What the editor wants drawn on top of the character. */
+export interface EditorOverlay {
+  doc: CharacterDocument | null;
+  /** Draw handles at their rest positions from `doc` (rigging at rest) rather than the simulated pose. */
+  atRest: boolean;
+  selected: ReadonlySet<string>;
+  currentRig: string | null;
+  warnings: { rig: string; message: string; at: [number, number] | null }[];
+  /** A handle being dragged: its id and where it is now. */
+  dragging: { id: string; x: number; y: number } | null;
+  marquee: [number, number, number, number] | null;
+  /** A tool's drag preview (wind or gravity direction, an emitter's segment), character space. */
+  arrow: { from: [number, number]; to: [number, number]; kind: 'wind' | 'gravity' | 'emitter' } | null;
+  /** Emitter segments to show while rigging. */
+  showEmitters: boolean;
 }
 
 export interface StageLayer {
@@ -33,16 +60,23 @@ export class Stage {
   readonly world = new Container();
   private readonly backdrop = new Graphics();
   private readonly layerRoot = new Container();
+  private readonly particleRoot = new Container();
   private readonly overlay = new Graphics();
+  private readonly labels = new Container();
   private layers: StageLayer[] = [];
   private sim: Simulation | null = null;
-  overlays: OverlayFlags = { handles: true, references: false, particles: true, mesh: false };
+  overlays: OverlayFlags = { ...DEFAULT_OVERLAYS };
+  editor: EditorOverlay = { doc: null, atRest: false, selected: new Set(), currentRig: null, warnings: [], dragging: null, marquee: null, arrow: null, showEmitters: false };
+  /** Particle image per emitter index (document order); emitters without one draw dots. */
+  emitterTextures: (Texture | null)[] = [];
+  private sprites: Sprite[] = [];
+  private labelPool: Text[] = [];
   /** Character-space size being shown. */
   private size: [number, number] = [960, 640];
 
   private constructor(app: Application) {
     this.app = app;
-    this.world.addChild(this.backdrop, this.layerRoot, this.overlay);
+    this.world.addChild(this.backdrop, this.layerRoot, this.particleRoot, this.overlay, this.labels);
     app.stage.addChild(this.world);
   }
 
@@ -61,11 +95,16 @@ export class Stage {
     canvasParent.appendChild(app.canvas);
     app.canvas.style.touchAction = 'none';
     app.canvas.setAttribute('aria-label', 'Stage: drag the red control handles to perform');
+    app.canvas.setAttribute('role', 'application');
     return new Stage(app);
   }
 
   get renderer(): Renderer {
     return this.app.renderer;
+  }
+
+  get simulation(): Simulation | null {
+    return this.sim;
   }
 
   /** Builds the meshes for a prepared character; textures are given per layer id. */
@@ -74,11 +113,9 @@ export class Stage {
     this.layers = [];
     this.sim = sim;
     const doc = sim.character.doc;
+    const resized = this.size[0] !== doc.size[0] || this.size[1] !== doc.size[1];
     this.size = [doc.size[0], doc.size[1]];
-    this.backdrop.clear();
-    if (doc.background) this.backdrop.rect(0, 0, doc.size[0], doc.size[1]).fill({ color: doc.background });
-    const ordered = [...sim.character.layers].sort((a, b) => a.def.order - b.def.order || doc.layers.indexOf(a.def) - doc.layers.indexOf(b.def));
-    for (const l of ordered) {
+    for (const l of sim.character.layers) {
       const g = l.geometry;
       const positions = new Float32Array(g.mesh.vertices.length);
       positions.set(sim.layerVertices(l.def.id));
@@ -89,14 +126,33 @@ export class Stage {
         indices: new Uint32Array(g.mesh.triangles),
       });
       mesh.autoUpdate = true;
-      mesh.visible = l.def.visible !== false;
-      mesh.alpha = l.def.opacity ?? 1;
-      if (l.def.blend && l.def.blend !== 'normal') mesh.blendMode = l.def.blend;
       mesh.label = l.def.id;
       this.layerRoot.addChild(mesh);
       this.layers.push({ id: l.def.id, mesh, positions: mesh.vertices as Float32Array });
     }
-    this.fit();
+    this.applyDisplay(doc);
+    if (resized || !this.fitted) this.fit();
+  }
+
+  private fitted = false;
+
+  /** Visibility, opacity, blend, draw order and background from a document, without rebuilding meshes. */
+  applyDisplay(doc: CharacterDocument): void {
+    this.backdrop.clear();
+    if (doc.background) this.backdrop.rect(0, 0, doc.size[0], doc.size[1]).fill({ color: doc.background });
+    const byId = new Map(doc.layers.map((l, i) => [l.id, { l, i }]));
+    for (const s of this.layers) {
+      const d = byId.get(s.id);
+      if (!d) continue;
+      s.mesh.visible = d.l.visible !== false;
+      s.mesh.alpha = d.l.opacity ?? 1;
+      s.mesh.blendMode = d.l.blend && d.l.blend !== 'normal' ? d.l.blend : 'normal';
+    }
+    const rank = (id: string) => {
+      const d = byId.get(id);
+      return d ? d.l.order * 1e6 + d.i : 0;
+    };
+    this.layerRoot.children.sort((a, b) => rank(a.label) - rank(b.label));
   }
 
   setLayerVisible(id: string, visible: boolean): void {
@@ -108,6 +164,8 @@ export class Stage {
   fit(): void {
     const w = this.app.renderer.width / this.app.renderer.resolution;
     const h = this.app.renderer.height / this.app.renderer.resolution;
+    if (w < 2 || h < 2) return;
+    this.fitted = true;
     const s = Math.min(w / this.size[0], h / this.size[1]);
     this.world.scale.set(s);
     this.world.position.set((w - this.size[0] * s) / 2, (h - this.size[1] * s) / 2);
@@ -127,15 +185,35 @@ export class Stage {
     return this.world.scale.x;
   }
 
+  /** Where a handle is drawn now (character space): the dragged position, the rest pose while rigging, or the simulated pose. */
+  handlePosition(id: string): [number, number] | null {
+    const e = this.editor;
+    if (e.dragging?.id === id) return [e.dragging.x, e.dragging.y];
+    const h = e.doc?.handles.find((x) => x.id === id);
+    const sim = this.sim;
+    if (!e.atRest && sim) {
+      const i = sim.character.handleIndex.get(id);
+      if (i !== undefined && (!h || (sim.character.doc.handles[i].x === h.x && sim.character.doc.handles[i].y === h.y))) return [sim.final[3 * i], sim.final[3 * i + 1]];
+    }
+    if (h) return [h.x, h.y];
+    if (sim) {
+      const i = sim.character.handleIndex.get(id);
+      if (i !== undefined) return [sim.final[3 * i], sim.final[3 * i + 1]];
+    }
+    return null;
+  }
+
   /** Copies the simulation's current vertices into the meshes and redraws overlays. */
   sync(): void {
     const sim = this.sim;
-    if (!sim) return;
-    for (const l of this.layers) {
-      const v = sim.layerVertices(l.id);
-      const p = l.positions;
-      for (let i = 0; i < p.length; i++) p[i] = v[i];
+    if (sim) {
+      for (const l of this.layers) {
+        const v = sim.layerVertices(l.id);
+        const p = l.positions;
+        for (let i = 0; i < p.length; i++) p[i] = v[i];
+      }
     }
+    this.drawParticles();
     this.drawOverlay();
   }
 
@@ -144,13 +222,69 @@ export class Stage {
     this.app.render();
   }
 
+  private drawParticles(): void {
+    const sim = this.sim;
+    const ps = this.overlays.particles && sim ? sim.particles() : [];
+    // The rig system knows which emitter each particle came from (same order as particles()).
+    const alive = (sim?.secondaryMotion as unknown as { emitted?: { alive?: { emitter: number }[] } } | null)?.emitted?.alive;
+    const aligned = alive && alive.length === ps.length;
+    let n = 0;
+    const dots = this.overlay;
+    const s = 1 / this.world.scale.x;
+    const emitters = this.editor.doc?.emitters ?? sim?.character.doc.emitters ?? [];
+    for (let i = 0; i < ps.length; i++) {
+      const e = aligned ? alive[i].emitter : -1;
+      const tex = e >= 0 ? this.emitterTextures[e] : null;
+      if (!tex) continue;
+      let sp = this.sprites[n];
+      if (!sp) {
+        sp = new Sprite();
+        sp.anchor.set(0.5);
+        this.particleRoot.addChild(sp);
+        this.sprites.push(sp);
+      }
+      sp.texture = tex;
+      sp.visible = true;
+      sp.position.set(ps[i][0], ps[i][1]);
+      const r = emitters[e]?.radius ?? 4;
+      sp.width = sp.height = 2 * r;
+      n++;
+    }
+    for (let k = n; k < this.sprites.length; k++) this.sprites[k].visible = false;
+    this.pendingDots = ps.filter((_, i) => {
+      const e = aligned ? alive[i].emitter : -1;
+      return !(e >= 0 && this.emitterTextures[e]);
+    });
+    void dots;
+    void s;
+  }
+
+  private pendingDots: [number, number][] = [];
+
+  private label(i: number, text: string, x: number, y: number, colour: number): void {
+    let t = this.labelPool[i];
+    if (!t) {
+      t = new Text({ text: '', style: { fontFamily: 'system-ui, sans-serif', fontSize: 13, fill: 0xffffff, fontWeight: '600' } });
+      this.labels.addChild(t);
+      this.labelPool.push(t);
+    }
+    const s = 1 / this.world.scale.x;
+    t.text = text;
+    t.visible = true;
+    t.scale.set(s);
+    t.position.set(x, y);
+    t.style.fill = colour;
+  }
+
   private drawOverlay(): void {
     const g = this.overlay;
     g.clear();
     const sim = this.sim;
-    if (!sim) return;
+    const e = this.editor;
+    const doc = e.doc ?? sim?.character.doc ?? null;
     const s = 1 / this.world.scale.x;
-    if (this.overlays.mesh) {
+    let labels = 0;
+    if (sim && this.overlays.mesh) {
       g.beginPath();
       for (const l of sim.character.layers) {
         const v = sim.layerVertices(l.def.id);
@@ -161,30 +295,112 @@ export class Stage {
       }
       g.stroke({ width: 0.75 * s, color: 0x000000, alpha: 0.25 });
     }
-    if (this.overlays.references) {
+    if (sim && this.overlays.collision) {
+      const sys = sim.secondaryMotion as unknown as { collisionGeometry?: () => Float64Array[] } | null;
+      const quads = sys?.collisionGeometry?.() ?? [];
+      if (quads.length) {
+        g.beginPath();
+        for (const q of quads) g.poly(Array.from(q), true);
+        g.fill({ color: RIG_COLOURS.collision, alpha: 0.35 }).stroke({ width: 1 * s, color: RIG_COLOURS.collision, alpha: 0.9 });
+      }
+    }
+    if (sim && this.overlays.references) {
       const refs = Object.values(sim.references());
       if (refs.length > 0) {
         g.beginPath();
-        for (const [x, y] of refs) g.circle(x, y, 3 * s);
-        g.fill({ color: 0x888888, alpha: 0.8 });
+        for (const [x, y] of refs) g.circle(x, y, 3.5 * s);
+        g.fill({ color: 0x888888, alpha: 0.8 }).stroke({ width: 1 * s, color: 0xffffff, alpha: 0.8 });
       }
     }
-    if (this.overlays.particles) {
-      const ps = sim.particles();
-      if (ps.length > 0) {
-        g.beginPath();
-        for (const [x, y] of ps) g.circle(x, y, 2 * s);
-        g.fill({ color: 0x2266cc, alpha: 0.6 });
-      }
-    }
-    if (this.overlays.handles) {
-      const hs = sim.character.doc.handles;
+    if (this.pendingDots.length > 0) {
       g.beginPath();
-      for (let i = 0; i < hs.length; i++) {
-        const r = (hs[i].kind === 'control' ? 9 : 6) * s;
-        g.circle(sim.final[3 * i], sim.final[3 * i + 1], r).fill({ color: HANDLE_COLOURS[hs[i].kind], alpha: 0.85 }).stroke({ width: 1.5 * s, color: 0xffffff });
+      for (const [x, y] of this.pendingDots) g.circle(x, y, 2.5 * s);
+      g.fill({ color: 0x2266cc, alpha: 0.65 });
+    }
+    if (doc && (e.showEmitters || e.atRest)) {
+      for (const em of doc.emitters) {
+        g.moveTo(em.a[0], em.a[1]).lineTo(em.b[0], em.b[1]).stroke({ width: 3 * s, color: 0x1f6fb2, alpha: em.enabled === false ? 0.3 : 0.9 });
+        const mx = (em.a[0] + em.b[0]) / 2, my = (em.a[1] + em.b[1]) / 2;
+        this.arrowTo(g, mx, my, mx + Math.cos(em.direction) * 30 * s, my + Math.sin(em.direction) * 30 * s, 0x1f6fb2, s);
       }
     }
+    if (doc && this.overlays.springs) {
+      for (const r of doc.rigs) {
+        const colour = RIG_COLOURS[r.type];
+        const alpha = r.enabled === false ? 0.3 : r.id === e.currentRig ? 1 : 0.6;
+        const width = (r.id === e.currentRig ? 2.5 : 1.5) * s;
+        const pts = r.handles.map((id) => this.handlePosition(id)).filter((p) => !!p);
+        const origins = (r.type === 'follow' ? (r.origin ? [r.origin] : []) : r.origins).map((id) => this.handlePosition(id)).filter((p) => !!p);
+        if (r.type === 'rest' && r.structure === 'lattice') {
+          // Lattice: each response to its nearest neighbours (as the rig connects them) and to the origins.
+          g.beginPath();
+          for (let i = 0; i < pts.length; i++) {
+            const near = pts.map((p, j) => ({ j, d: (p[0] - pts[i][0]) ** 2 + (p[1] - pts[i][1]) ** 2 })).filter((x) => x.j !== i).sort((a, b) => a.d - b.d).slice(0, 3);
+            for (const { j } of near) g.moveTo(pts[i][0], pts[i][1]).lineTo(pts[j][0], pts[j][1]);
+          }
+          for (const o of origins) {
+            const nearest = pts.slice().sort((a, b) => (a[0] - o[0]) ** 2 + (a[1] - o[1]) ** 2 - ((b[0] - o[0]) ** 2 + (b[1] - o[1]) ** 2))[0];
+            if (nearest) g.moveTo(o[0], o[1]).lineTo(nearest[0], nearest[1]);
+          }
+          g.stroke({ width, color: colour, alpha });
+        } else {
+          const chain = r.type === 'collision' ? pts : [...origins.slice(0, 1), ...pts];
+          if (chain.length > 1) {
+            g.moveTo(chain[0][0], chain[0][1]);
+            for (let i = 1; i < chain.length; i++) g.lineTo(chain[i][0], chain[i][1]);
+            if (r.type === 'collision' && r.closed && chain.length > 2) g.closePath();
+            g.stroke({ width, color: colour, alpha });
+          }
+        }
+      }
+    }
+    if (doc && this.overlays.handles) {
+      const current = doc.rigs.find((r) => r.id === e.currentRig);
+      const inRig = new Set(current ? [...current.handles, ...(current.type === 'follow' ? (current.origin ? [current.origin] : []) : current.origins)] : []);
+      for (const h of doc.handles) {
+        const p = this.handlePosition(h.id);
+        if (!p) continue;
+        const r = (h.kind === 'control' ? 9 : 6) * s;
+        const sel = e.selected.has(h.id);
+        if (h.kind === 'attachment' && h.attach === 'weld') g.rect(p[0] - r, p[1] - r, 2 * r, 2 * r);
+        else if (h.kind === 'origin') g.poly([p[0], p[1] - r * 1.25, p[0] + r * 1.25, p[1], p[0], p[1] + r * 1.25, p[0] - r * 1.25, p[1]]);
+        else g.circle(p[0], p[1], r);
+        g.fill({ color: HANDLE_COLOURS[h.kind], alpha: 0.9 }).stroke({ width: (inRig.has(h.id) ? 2.5 : 1.5) * s, color: inRig.has(h.id) ? 0x111111 : 0xffffff });
+        if (sel) g.circle(p[0], p[1], r + 4 * s).stroke({ width: 2 * s, color: 0x00d0ff });
+      }
+      // Chain order of the current rig: small numbers next to its responses.
+      if (current && e.atRest && (current.type !== 'rest' || current.structure === 'rope')) {
+        current.handles.forEach((id, k) => {
+          const p = this.handlePosition(id);
+          if (p) this.label(labels++, String(k + 1), p[0] + 6 * s, p[1] - 18 * s, 0x111111);
+        });
+      }
+    }
+    // Rigs that cannot run: a marker where they are, and what to do.
+    for (const w of e.warnings) {
+      const at = w.at ?? [this.size[0] / 2, 24 * s];
+      g.circle(at[0], at[1], 16 * s).stroke({ width: 3 * s, color: 0xd92b2b });
+      g.moveTo(at[0], at[1] - 8 * s).lineTo(at[0], at[1] + 2 * s).stroke({ width: 3 * s, color: 0xd92b2b });
+      g.circle(at[0], at[1] + 7 * s, 1.8 * s).fill({ color: 0xd92b2b });
+      this.label(labels++, `${w.rig}: ${w.message.split(':')[0]}`, at[0] + 20 * s, at[1] - 9 * s, 0xb01010);
+    }
+    if (e.marquee) {
+      const [x0, y0, x1, y1] = e.marquee;
+      g.rect(Math.min(x0, x1), Math.min(y0, y1), Math.abs(x1 - x0), Math.abs(y1 - y0)).fill({ color: 0x00d0ff, alpha: 0.1 }).stroke({ width: 1 * s, color: 0x00a0d0 });
+    }
+    if (e.arrow) {
+      const colour = e.arrow.kind === 'wind' ? 0x2e9e5b : e.arrow.kind === 'gravity' ? 0x6b3fa0 : 0x1f6fb2;
+      if (e.arrow.kind === 'emitter') g.moveTo(...e.arrow.from).lineTo(...e.arrow.to).stroke({ width: 3 * s, color: colour });
+      else this.arrowTo(g, ...e.arrow.from, ...e.arrow.to, colour, s);
+    }
+    for (let k = labels; k < this.labelPool.length; k++) this.labelPool[k].visible = false;
+  }
+
+  private arrowTo(g: Graphics, x0: number, y0: number, x1: number, y1: number, colour: number, s: number): void {
+    const a = Math.atan2(y1 - y0, x1 - x0);
+    const head = 10 * s;
+    g.moveTo(x0, y0).lineTo(x1, y1).stroke({ width: 2.5 * s, color: colour });
+    g.poly([x1, y1, x1 - head * Math.cos(a - 0.4), y1 - head * Math.sin(a - 0.4), x1 - head * Math.cos(a + 0.4), y1 - head * Math.sin(a + 0.4)]).fill({ color: colour });
   }
 
   destroy(): void {

@@ -1,0 +1,233 @@
+/**
+ * The running character behind the editor: it follows the document in the store and keeps the
+ * stage live while it catches up. Per edit it does the least work the edit needs (changes.ts):
+ * parameters go to the running rig system on the next frame (`RigSystem.updateRigs`); rig,
+ * group, force and emitter edits rebuild the rig system only; handle and layer edits recompute
+ * only the affected layers' meshes and weights, in the prepare worker, with progress, while the
+ * previous geometry stays on stage. Only one rebuild runs at a time; a newer document replaces a
+ * waiting one, and finished layer geometry is kept by content so undo is instant.
+ */
+import * as Comlink from 'comlink';
+import type { Texture } from 'pixi.js';
+import type { CharacterDocument } from '../core/format/types';
+import { assembleCharacter, layerJob, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
+import { Simulation } from '../core/sim/simulation';
+import { createSecondaryMotion, RigSystem } from '../core/rigs/index';
+import type { PrepareWorkerApi } from '../worker/prepare.worker';
+import { textureFromBytes } from '../io/loadCharacter';
+import { getImage } from '../io/projects';
+import type { Stage } from '../render/stage';
+import { Player } from '../app/player';
+import { changes, layerKey } from './changes';
+import { engineDocument } from './warnings';
+
+export interface SessionStatus {
+  busy: boolean;
+  /** 0..1 while layers are being prepared. */
+  progress: number | null;
+  text: string;
+  error: string | null;
+  /** Bumped whenever the running character was replaced or updated. */
+  version: number;
+}
+
+let worker: Comlink.Remote<PrepareWorkerApi> | null = null;
+
+function prepareWorker(): Comlink.Remote<PrepareWorkerApi> {
+  if (!worker) worker = Comlink.wrap<PrepareWorkerApi>(new Worker(new URL('../worker/prepare.worker.ts', import.meta.url), { type: 'module', name: 'editor-prepare' }));
+  return worker;
+}
+
+const GEOMETRY_CACHE = 96;
+
+export class Session {
+  player: Player | null = null;
+  prepared: PreparedCharacter | null = null;
+  /** Layer textures by layer id, for the current character. */
+  textures = new Map<string, Texture>();
+  status: SessionStatus = { busy: false, progress: null, text: '', error: null, version: 0 };
+  onStatus: ((s: SessionStatus) => void) | null = null;
+  onRebuilt: ((kind: 'params' | 'display' | 'rigs' | 'character') => void) | null = null;
+  /** Per layer: seconds spent preparing it (0 when cached) and vertex count, for the layer panel. */
+  readonly timings: Record<string, { seconds: number; cached: boolean; vertices: number; minAngleDeg: number }> = {};
+
+  private applied: CharacterDocument | null = null;
+  private wanted: CharacterDocument | null = null;
+  private attempted: CharacterDocument | null = null;
+  private running: Promise<void> | null = null;
+  private readonly geometry = new Map<string, LayerGeometry>();
+  private readonly texturesByImage = new Map<string, Texture>();
+  private emitterTex = new Map<string, Texture | null>();
+  private destroyed = false;
+
+  constructor(readonly stage: Stage) {}
+
+  /** The document the running character reflects (after engineDocument). */
+  get current(): CharacterDocument | null {
+    return this.applied;
+  }
+
+  get idle(): boolean {
+    return !this.running && (this.wanted === null || this.wanted === this.attempted);
+  }
+
+  private setStatus(patch: Partial<SessionStatus>): void {
+    this.status = { ...this.status, ...patch };
+    this.onStatus?.(this.status);
+  }
+
+  /** Follow a new document (call on every store change). */
+  update(doc: CharacterDocument): Promise<void> {
+    this.wanted = doc;
+    if (!this.running) {
+      this.running = this.loop().finally(() => {
+        this.running = null;
+        if (!this.destroyed && this.wanted !== this.attempted) void this.update(this.wanted!);
+      });
+    }
+    return this.running;
+  }
+
+  /** Forget the running character (another project is opening). */
+  reset(): void {
+    this.applied = null;
+    this.attempted = null;
+    this.wanted = null;
+  }
+
+  /** Resolves when the running character reflects the newest document. */
+  async settle(): Promise<void> {
+    while (this.running) await this.running;
+  }
+
+  private async loop(): Promise<void> {
+    while (!this.destroyed && this.wanted && this.wanted !== this.attempted) {
+      const doc = this.wanted;
+      this.attempted = doc;
+      try {
+        await this.apply(doc);
+        if (this.status.error) this.setStatus({ error: null });
+      } catch (e) {
+        this.setStatus({ busy: false, progress: null, error: (e as Error).message, text: 'The stage still shows the last working version' });
+      }
+    }
+  }
+
+  private async apply(raw: CharacterDocument): Promise<void> {
+    const doc = engineDocument(raw);
+    const ch = changes(this.applied, doc);
+    const sim = this.player?.sim ?? null;
+    if (sim && !ch.structure && !ch.rigs) {
+      if (ch.params) {
+        const sys = sim.secondaryMotion;
+        if (sys instanceof RigSystem) sys.updateRigs(doc.rigs);
+      }
+      if (ch.display) this.stage.applyDisplay(doc);
+      this.applied = doc;
+      this.bump(ch.params ? 'params' : 'display');
+      return;
+    }
+    if (sim && this.prepared && !ch.structure) {
+      // Rig structure, groups, forces or emitters: a new rig system on the same geometry.
+      const prepared = assembleCharacter(doc, this.geometryFor(doc));
+      const secondary = await createSecondaryMotion(prepared);
+      await this.loadEmitterImages(doc);
+      if (this.destroyed) return secondary?.destroy();
+      sim.setSecondary(secondary);
+      this.prepared = prepared;
+      this.stage.applyDisplay(doc);
+      this.applied = doc;
+      this.bump('rigs');
+      return;
+    }
+    // Geometry: prepare the layers that changed, in the worker; the stage stays live meanwhile.
+    const todo = doc.layers.filter((l) => !this.geometry.has(layerKey(doc, l)));
+    let done = 0;
+    if (todo.length) this.setStatus({ busy: true, progress: 0, text: `Preparing ${todo.map((l) => l.name ?? l.id).join(', ')}…` });
+    for (const layer of doc.layers) {
+      const bytes = await getImage(layer.image).catch((e: Error) => {
+        throw new Error(`layer "${layer.id}": ${e.message}`);
+      });
+      if (!this.texturesByImage.has(layer.image)) this.texturesByImage.set(layer.image, await textureFromBytes(bytes, `layer "${layer.id}"`));
+      const key = layerKey(doc, layer);
+      if (this.geometry.has(key)) continue;
+      const i = done++;
+      const t0 = performance.now();
+      const onProgress = Comlink.proxy((f: number) => this.status.busy && this.setStatus({ progress: (i + f) / todo.length, text: `Preparing ${layer.name ?? layer.id} (${i + 1}/${todo.length}): mesh and weights` }));
+      const result = await prepareWorker()
+        .prepareLayer(layerJob(doc, layer), bytes, onProgress)
+        .catch((e: Error) => {
+          throw new Error(e.message.startsWith('layer "') ? e.message : `layer "${layer.id}": ${e.message}`);
+        });
+      this.remember(key, result.geometry);
+      this.timings[layer.id] = { seconds: result.cached ? 0 : (performance.now() - t0) / 1000, cached: result.cached, vertices: result.geometry.mesh.vertices.length / 2, minAngleDeg: result.geometry.stats.minAngleDeg };
+      // A newer edit arrived: stop here, the loop starts over with it (finished layers are kept).
+      if (this.wanted !== raw) return;
+    }
+    await this.loadEmitterImages(doc);
+    const prepared = assembleCharacter(doc, this.geometryFor(doc));
+    const secondary = await createSecondaryMotion(prepared);
+    if (this.destroyed) return secondary?.destroy();
+    const next = new Simulation(prepared, { secondary });
+    this.textures = new Map(doc.layers.map((l) => [l.id, this.texturesByImage.get(l.image)!]));
+    this.stage.setCharacter(next, this.textures);
+    if (!this.player) {
+      this.player = new Player(next, this.stage);
+      this.player.start();
+    } else this.player.setSimulation(next);
+    this.prepared = prepared;
+    this.applied = doc;
+    for (const l of doc.layers) this.timings[l.id] ??= { seconds: 0, cached: true, vertices: this.geometry.get(layerKey(doc, l))!.mesh.vertices.length / 2, minAngleDeg: 0 };
+    this.setStatus({ busy: false, progress: null, text: todo.length ? `Prepared ${todo.length} layer${todo.length > 1 ? 's' : ''}` : '' });
+    this.bump('character');
+  }
+
+  private bump(kind: 'params' | 'display' | 'rigs' | 'character'): void {
+    this.setStatus({ version: this.status.version + 1 });
+    this.onRebuilt?.(kind);
+  }
+
+  private geometryFor(doc: CharacterDocument): Map<string, LayerGeometry> {
+    return new Map(doc.layers.map((l) => [l.id, this.geometry.get(layerKey(doc, l))!]));
+  }
+
+  private remember(key: string, g: LayerGeometry): void {
+    this.geometry.set(key, g);
+    if (this.geometry.size > GEOMETRY_CACHE) {
+      const live = new Set(this.applied ? this.applied.layers.map((l) => layerKey(this.applied!, l)) : []);
+      for (const k of this.geometry.keys()) {
+        if (this.geometry.size <= GEOMETRY_CACHE) break;
+        if (!live.has(k) && k !== key) this.geometry.delete(k);
+      }
+    }
+  }
+
+  private async loadEmitterImages(doc: CharacterDocument): Promise<void> {
+    const out: (Texture | null)[] = [];
+    for (const e of doc.emitters) {
+      if (!e.image) {
+        out.push(null);
+        continue;
+      }
+      if (!this.emitterTex.has(e.image)) {
+        const tex = await getImage(e.image)
+          .then((b) => textureFromBytes(b, `emitter "${e.id}"`))
+          .catch(() => null);
+        this.emitterTex.set(e.image, tex);
+      }
+      out.push(this.emitterTex.get(e.image) ?? null);
+    }
+    this.stage.emitterTextures = out;
+  }
+
+  /** The texture of a stored image (for thumbnails of emitter images). */
+  async textureFor(ref: string): Promise<Texture> {
+    return this.texturesByImage.get(ref) ?? textureFromBytes(await getImage(ref), ref);
+  }
+
+  destroy(): void {
+    this.destroyed = true;
+    this.player?.destroy();
+    this.player = null;
+  }
+}
