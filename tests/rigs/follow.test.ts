@@ -58,7 +58,7 @@ describe.each(BACKENDS)('follow rig on %s', (backend) => {
 
   // Known problem (docs/rigs.md, "Known limitations"): on the shake phase S0 spacing changes by
   // 4 % (planck) / 13 % (box2d3); the 2 % target is kept here so a fix shows up.
-  it.fails('keeps spacing within 2 % at Stretchiness 0 and lets it vary at 100', async () => {
+  it('keeps spacing within 2 % at Stretchiness 0 and lets it vary at 100', async () => {
     const worst: Record<number, number> = {};
     for (const s of [0, 100]) {
       const run = await start(stripScene({ follow: { followStrength: 50, stretchiness: s } }), backend);
@@ -74,7 +74,7 @@ describe.each(BACKENDS)('follow rig on %s', (backend) => {
 
   // Known problem: the follow springs switch off exactly at D/24 s (+1 frame) and the chain leaves
   // the path for the rest pose, but the rope rest rig then takes > 10 s to settle within 3 px.
-  it.fails('leaves the path for the rest pose within the return duration', async () => {
+  it('leaves the path for the rest pose within the return duration', async () => {
     // Origin at the right end of a horizontal strip; it rises 240 px and stops, so the path hangs
     // below it while the rest pose points left.
     const D = 24;
@@ -110,7 +110,7 @@ describe.each(BACKENDS)('follow rig on %s', (backend) => {
 
   // Known problem: trails as it should (path error 1/7 of rest error), but the rope rest rig
   // (R25) is still ~50 px from rest 15 s after stopping: rope damping is too weak.
-  it.fails('composes with a rest rig (octopus S90 F46 return 30 R25): trails, then glides back', async () => {
+  it('composes with a rest rig (octopus S90 F46 return 30 R25): trails, then glides back', async () => {
     const run = await start(stripScene({ follow: { followStrength: 46, stretchiness: 90, followReturnDuration: 30 }, rest: { structure: 'rope', restStrength: 25, stretchiness: 90 } }), backend);
     // Swim in a loop: the tentacle trails along the path more than it keeps its rest shape.
     let pathErr = 0, restErr = 0, n = 0;

@@ -72,6 +72,7 @@ export class CollisionRig implements RigRuntime {
       const slider = w.createPrismatic({ bodyA: rectA, bodyB: rectB, anchor: mid, axis: [bx - ax, by - ay], ...stretchSpring(50) });
       this.segments.push({ a, b, rectA, rectB, slider, length, dir });
       ctx.link(a, b);
+      ctx.join(a, b);
     }
     this.updateParams(def);
     this.reset(frame);

@@ -82,6 +82,23 @@ export class RigContext {
     return this.world.createBody({ kind: 'kinematic', position: [x, y], angle });
   }
 
+  /** Pairs of handles already joined by some rig's stretch spring or slider. */
+  private readonly joinedPairs = new Set<string>();
+
+  /** Records that a rig joins handles a and b with a stretch constraint of its own. */
+  join(a: number, b: number): void {
+    this.joinedPairs.add(a < b ? `${a}:${b}` : `${b}:${a}`);
+  }
+
+  /**
+   * Whether a and b are already joined. A rig sharing handles with another (the octopus's follow
+   * and rope rigs) then leaves out a second, redundant stretch spring: two stiff constraints on
+   * one pair fight in iterative solvers (Box2D v3's especially) and feed energy into the chain.
+   */
+  joined(a: number, b: number): boolean {
+    return this.joinedPairs.has(a < b ? `${a}:${b}` : `${b}:${a}`);
+  }
+
   link(a: number, b: number): void {
     if (a === b) return;
     if (this.doc.handles[a].kind === 'response') this.addNeighbour(a, b);
@@ -110,6 +127,8 @@ export interface RigRuntime {
   readonly responses: readonly number[];
   /** Set kinematic targets, spring parameters and forces for the coming step. */
   beforeStep(frame: PrimaryFrame): void;
+  /** Optional: corrections after the physics step (tight chains). */
+  afterStep?(frame: PrimaryFrame): void;
   /** Rest state at this primary frame (bodies already teleported by the system). */
   reset(frame: PrimaryFrame): void;
   /** Reference point of each response, for traces and overlays. */

@@ -20,6 +20,7 @@ import type { PrimaryFrame } from '../sim/simulation';
 import { ArcChain } from './arcChain';
 import type { RigContext, RigRuntime } from './context';
 import { chainDrag, chainSegmentHz, followSpring, handlePairHz, stretchModeHz, stretchSpring, STRETCH_DAMPING } from './params';
+import { projectChain, tightness, type ChainNode } from './inextensible';
 import { Trajectory } from './trajectory';
 
 /** Origin speed (px/s) below which the primary motion counts as stopped. */
@@ -36,9 +37,13 @@ export class FollowRig implements RigRuntime {
   private readonly chain: ArcChain;
   private readonly refBodies: BodyId[] = [];
   private readonly refSprings: JointId[] = [];
-  private readonly neighbourSprings: JointId[] = [];
+  /** Spring from each response to the node before it, or null where another rig joins them. */
+  private readonly neighbourSprings: (JointId | null)[] = [];
   private readonly refPos: Float64Array;
   private lastOrigin: [number, number] = [0, 0];
+  /** Per link, how inextensible it is (inextensible.ts). */
+  private readonly tight: number[] = [];
+  private chainNodes: ChainNode[] = [];
   /** 1 = reference springs at full strength, 0 = decayed. */
   private strength = 1;
   private stillSeconds = 0;
@@ -67,11 +72,17 @@ export class FollowRig implements RigRuntime {
       this.refBodies.push(ref);
       this.refSprings.push(ctx.world.createSpring({ bodyA: ref, bodyB: body, restLength: 0, ...followSpring(50) }));
       const prev = i === 0 ? originBody : ctx.response(this.responses[i - 1], frame);
-      this.neighbourSprings.push(ctx.world.createSpring({ bodyA: prev, bodyB: body, restLength: this.spacing[i], ...stretchSpring(50) }));
+      this.neighbourSprings.push(ctx.joined(this.nodes[i], r) ? null : ctx.world.createSpring({ bodyA: prev, bodyB: body, restLength: this.spacing[i], ...stretchSpring(50) }));
       ctx.link(this.nodes[i], r);
+      ctx.join(this.nodes[i], r);
     });
+    this.chainNodes = [{ body: originBody, fixed: true }, ...this.responses.map((r) => ({ body: ctx.response(r, frame), fixed: false }))];
     this.updateParams(def);
     this.reset(frame);
+  }
+
+  afterStep(frame: PrimaryFrame): void {
+    projectChain(this.ctx.world, this.chainNodes, this.spacing, this.tight, frame.dt);
   }
 
   updateParams(def: FollowRigDef): void {
@@ -83,13 +94,16 @@ export class FollowRig implements RigRuntime {
     const mean = this.spacing.reduce((a, b) => a + b, 0) / n;
     let modeSum = 0;
     const unit = this.responses.map((r, i) => {
-      const mode = stretchModeHz(this.ctx.params(def, [this.nodes[i], r]).stretchiness);
+      const s = this.ctx.params(def, [this.nodes[i], r]).stretchiness;
+      this.tight[i] = tightness(s);
+      const mode = stretchModeHz(s);
       modeSum += mode;
       return chainSegmentHz(mode, n, this.spacing[i], mean);
     });
     this.chain.setSprings(unit.map((hz) => ({ frequencyHz: hz, dampingRatio: STRETCH_DAMPING })), chainDrag(modeSum / n));
     this.responses.forEach((r, i) => {
-      this.ctx.world.setSpringParams(this.neighbourSprings[i], { frequencyHz: this.ctx.capHz(handlePairHz(unit[i], i > 0)), dampingRatio: STRETCH_DAMPING });
+      const spring = this.neighbourSprings[i];
+      if (spring !== null) this.ctx.world.setSpringParams(spring, { frequencyHz: this.ctx.capHz(handlePairHz(unit[i], i > 0)), dampingRatio: STRETCH_DAMPING });
     });
     this.applyStrength();
   }

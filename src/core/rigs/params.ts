@@ -73,6 +73,16 @@ export function chainSegmentHz(modeHz: number, n: number, spacing: number, meanS
   return uniform * Math.sqrt(meanSpacing / Math.max(1e-3, spacing));
 }
 
+/**
+ * Damping ratio for a chain segment spring of frequency `segmentHz` so that the chain's slowest
+ * stretch mode (`modeHz`) is damped with CHAIN_MODE_DAMPING: stiffness-proportional damping,
+ * C = (2 zeta / omega_mode) K, whose ratio on a spring of frequency f is zeta * f / f_mode. Faster
+ * modes are damped more, so squash and stretch settles without ringing along the chain.
+ */
+export function chainSegmentDamping(segmentHz: number, modeHz: number): number {
+  return Math.max(STRETCH_DAMPING, (CHAIN_MODE_DAMPING * segmentHz) / modeHz);
+}
+
 /** Drag (1/s) giving a chain's slowest mode its damping ratio. */
 export function chainDrag(modeHz: number): number {
   return 2 * CHAIN_MODE_DAMPING * 2 * Math.PI * modeHz;

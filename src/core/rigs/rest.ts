@@ -18,7 +18,7 @@ import type { RestRigDef } from '../format/types';
 import type { BodyId, JointId } from '../physics/types';
 import type { PrimaryFrame } from '../sim/simulation';
 import type { RigContext, RigRuntime } from './context';
-import { HANDLE_MASS, chainSegmentHz, handlePairHz, restSpring, stretchModeHz, stretchSpring, STRETCH_DAMPING } from './params';
+import { HANDLE_MASS, chainSegmentDamping, chainSegmentHz, handlePairHz, restSpring, rigParams, stretchModeHz, stretchSpring } from './params';
 
 const LATTICE_NEIGHBOURS = 5;
 
@@ -72,6 +72,7 @@ export class LatticeRestRig implements RigRuntime {
         const bodyN = this.origins.includes(n) ? ctx.origin(n, frame) : ctx.response(n, frame);
         this.edges.push({ a: r, b: n, spring: ctx.world.createSpring({ bodyA: ctx.response(r, frame), bodyB: bodyN, restLength: Math.max(1e-3, d), ...stretchSpring(50) }) });
         ctx.link(r, n);
+        ctx.join(r, n);
       }
     }
     this.updateParams(def);
@@ -123,6 +124,37 @@ export class LatticeRestRig implements RigRuntime {
  * Box2D's iterative solvers converge badly through light bodies between heavy ones.
  */
 const LINK_MASS = 0.5;
+/** A link's own rotational inertia, as a fraction of the rest inertia of the rope beyond it. */
+const LINK_INERTIA_FRACTION = 0.2;
+
+/**
+ * Stiffness of each rope joint for a rest-strength frequency `omega`, and the frequency of the
+ * rope's slowest sway that results. Each joint holds the rope beyond it as firmly as if that part
+ * were rigid and swinging about the joint at `omega`: K_k = I_k omega^2 with I_k its rest inertia
+ * about joint k. So a rope and a lattice or follow rig of equal strength resist a turn of the part
+ * about its origin equally, which keeps the strengths of composed rigs comparable. A flexible rope
+ * sways slower than its rigid parts would: its slowest mode comes from the small-angle model whose
+ * coordinates are the joints' relative angles, with mass matrix M[k][l] summing, over the masses
+ * beyond both joints, the dot product of their offsets from the two joints (plus the links' own
+ * inertias); the lowest eigenvalue of K x = w^2 M x is found by power iteration on K^-1 M.
+ */
+export function ropeJointStiffness(M: number[][], omega: number): { stiffness: number[]; slowestOmega: number } {
+  const n = M.length;
+  const kappa = M.map((row, k) => Math.max(row[k], 1e-9));
+  let v = new Array(n).fill(1);
+  let mu = 1;
+  for (let it = 0; it < 200; it++) {
+    const w = v.map((_, k) => M[k].reduce((s, mkl, l) => s + mkl * v[l], 0) / kappa[k]);
+    const norm = Math.hypot(...w);
+    if (!(norm > 0)) break;
+    const prevMu = mu;
+    mu = norm / Math.hypot(...v);
+    v = w.map((x) => x / norm);
+    if (it > 5 && Math.abs(mu - prevMu) <= 1e-10 * mu) break;
+  }
+  // mu is the largest eigenvalue of diag(kappa)^-1 M, so the slowest mode is omega / sqrt(mu).
+  return { stiffness: kappa.map((k) => k * omega * omega), slowestOmega: omega / Math.sqrt(Math.max(mu, 1e-12)) };
+}
 
 export class RopeRestRig implements RigRuntime {
   readonly responses: number[];
@@ -133,8 +165,10 @@ export class RopeRestRig implements RigRuntime {
   private readonly bends: JointId[] = [];
   /** Rest direction of each segment (node k -> k+1), radians. */
   private readonly restDir: number[] = [];
-  /** Rest inertia (mass px^2) of the handles beyond each joint about that joint. */
-  private readonly tailInertia: number[] = [];
+  /** Rotational inertia given to each link. */
+  private readonly linkInertia: number[] = [];
+  /** Small-angle mass matrix of the rope at rest (see ropeJointStiffness). */
+  private readonly modalMass: number[][];
   /** Rest length of each segment, px. */
   private readonly spacing: number[] = [];
   private readonly refPos: Float64Array;
@@ -151,35 +185,46 @@ export class RopeRestRig implements RigRuntime {
     this.refPos = new Float64Array(2 * this.responses.length);
     const w = ctx.world;
     const originBody = ctx.origin(this.origin, frame);
-    let prevLink: BodyId = originBody;
-    // Each link carries, as its own inertia, the rest inertia of the handles beyond its joint
-    // about that joint, so the angular spring's frequency (which the backends take relative to
-    // the links' inertia) is the sway frequency of the rope beyond the joint.
-    for (let k = 0; k + 1 < this.nodes.length; k++) {
-      const [px, py] = ctx.rest(this.nodes[k]);
+    const n = this.responses.length;
+    const rest = this.nodes.map((h) => ctx.rest(h));
+    // Joint k sits at node k and turns everything beyond it (nodes k+1..n).
+    for (let k = 0; k < n; k++) {
       let I = 0;
-      for (let i = k + 1; i < this.nodes.length; i++) {
-        const [x, y] = ctx.rest(this.nodes[i]);
-        I += HANDLE_MASS * ((x - px) ** 2 + (y - py) ** 2);
-      }
-      this.tailInertia.push(Math.max(I, 1));
+      for (let i = k + 1; i <= n; i++) I += HANDLE_MASS * ((rest[i][0] - rest[k][0]) ** 2 + (rest[i][1] - rest[k][1]) ** 2);
+      this.linkInertia.push(Math.max(1, LINK_INERTIA_FRACTION * I));
     }
-    for (let k = 0; k + 1 < this.nodes.length; k++) {
-      const [ax, ay] = ctx.rest(this.nodes[k]);
-      const [bx, by] = ctx.rest(this.nodes[k + 1]);
-      const dir = Math.atan2(by - ay, bx - ax);
-      this.restDir.push(dir);
+    // Handle masses (link k > 0 also sits at node k), offsets from each joint, link inertias.
+    this.modalMass = Array.from({ length: n }, (_, k) =>
+      Array.from({ length: n }, (_, l) => {
+        let m = 0;
+        for (let i = Math.max(k, l) + 1; i <= n; i++) {
+          const mi = HANDLE_MASS + (i < n ? LINK_MASS : 0);
+          m += mi * ((rest[i][0] - rest[k][0]) * (rest[i][0] - rest[l][0]) + (rest[i][1] - rest[k][1]) * (rest[i][1] - rest[l][1]));
+        }
+        for (let j = Math.max(k, l); j < n; j++) m += this.linkInertia[j];
+        return m;
+      }),
+    );
+    let prevLink: BodyId = originBody;
+    for (let k = 0; k < n; k++) {
+      const [ax, ay] = rest[k];
+      const [bx, by] = rest[k + 1];
+      this.restDir.push(Math.atan2(by - ay, bx - ax));
       this.spacing.push(Math.max(1e-3, Math.hypot(bx - ax, by - ay)));
       // Links are created in the rest pose; at reset the system moves everything to the frame.
-      const link = w.createBody({ kind: 'dynamic', position: [ax, ay], angle: 0, mass: LINK_MASS, inertia: this.tailInertia[k], gravityScale: 0, angularDamping: 0.5 });
+      const link = w.createBody({ kind: 'dynamic', position: [ax, ay], angle: 0, mass: LINK_MASS, inertia: this.linkInertia[k], gravityScale: 0 });
       this.links.push(link);
       const front = k === 0 ? originBody : ctx.response(this.nodes[k], frame);
       w.createPivot({ bodyA: front, bodyB: link, anchor: [ax, ay] });
       const back = ctx.response(this.nodes[k + 1], frame);
-      this.sliders.push(w.createPrismatic({ bodyA: link, bodyB: back, anchor: [bx, by], axis: [bx - ax, by - ay], ...stretchSpring(50) }));
+      // Limits keep a node from sliding through its joint (a rope folded onto itself could
+      // otherwise rest inverted): it may squash to 40 % of its rest length and stretch to 250 %.
+      const len = Math.hypot(bx - ax, by - ay);
+      this.sliders.push(w.createPrismatic({ bodyA: link, bodyB: back, anchor: [bx, by], axis: [bx - ax, by - ay], lowerTranslation: -0.6 * len, upperTranslation: 1.5 * len, ...stretchSpring(50) }));
       this.bends.push(w.createAngularSpring({ bodyA: prevLink, bodyB: link, referenceAngle: 0, ...restSpring(30) }));
       prevLink = link;
       ctx.link(this.nodes[k], this.nodes[k + 1]);
+      ctx.join(this.nodes[k], this.nodes[k + 1]);
       ctx.restHeld.add(this.nodes[k + 1]);
     }
     this.updateParams(def);
@@ -191,17 +236,27 @@ export class RopeRestRig implements RigRuntime {
     // Stretch: like the follow rig, Stretchiness sets the whole rope's slowest stretch mode.
     const n = this.links.length;
     const mean = this.spacing.reduce((a, b) => a + b, 0) / n;
+    // Rest strength: each joint's stiffness (ropeJointStiffness); group overrides scale a joint's
+    // stiffness by its own rest-strength frequency relative to the rig's.
+    const base = restSpring(rigParams(def).restStrength);
+    const omega = 2 * Math.PI * base.frequencyHz;
+    const { stiffness: K, slowestOmega } = ropeJointStiffness(this.modalMass, omega);
+    const slowestHz = slowestOmega / (2 * Math.PI);
     for (let k = 0; k < n; k++) {
       const seg = [this.nodes[k], this.nodes[k + 1]];
       const p = this.ctx.params(def, seg);
-      const unit = chainSegmentHz(stretchModeHz(p.stretchiness), n, this.spacing[k], mean);
-      this.ctx.world.setSpringParams(this.sliders[k], { frequencyHz: this.ctx.capHz(handlePairHz(unit, k > 0)), dampingRatio: STRETCH_DAMPING });
-      // Rest strength is the sway frequency of the rope beyond joint k swinging about it as a
-      // rigid piece: stiffness = I_k omega^2, with I_k the rest inertia of the handle masses
-      // beyond the joint about it. The backends take frequency and damping ratio relative to the
-      // two light links the spring joins (I_eff), so both are scaled by sqrt(I_k / I_eff).
-      const sp = restSpring(p.restStrength);
-      this.ctx.world.setSpringParams(this.bends[k], sp);
+      const mode = stretchModeHz(p.stretchiness);
+      const unit = chainSegmentHz(mode, n, this.spacing[k], mean);
+      this.ctx.world.setSpringParams(this.sliders[k], { frequencyHz: this.ctx.capHz(handlePairHz(unit, k > 0)), dampingRatio: chainSegmentDamping(unit, mode) });
+      const own = restSpring(p.restStrength).frequencyHz / base.frequencyHz;
+      const stiffness = K[k] * own * own;
+      // The backends take an angular spring's frequency relative to the two bodies it joins
+      // (the previous link, or the kinematic origin, and this link).
+      const Ieff = k === 0 ? this.linkInertia[0] : 1 / (1 / this.linkInertia[k - 1] + 1 / this.linkInertia[k]);
+      const jointHz = this.ctx.capHz(Math.sqrt(stiffness / Ieff) / (2 * Math.PI));
+      // Stiffness-proportional damping C = (2 zeta / omega_1) K damps the slowest mode (omega_1)
+      // with ratio zeta and faster ones more; per joint that is a ratio of zeta * jointHz / f_1.
+      this.ctx.world.setSpringParams(this.bends[k], { frequencyHz: jointHz, dampingRatio: (base.dampingRatio * jointHz) / slowestHz });
     }
   }
 

@@ -78,7 +78,10 @@ export class RigSystem implements SecondaryMotion {
     this.ctx.substepRate = this.substeps / frame.dt;
     const blocked = new Set(this.warnings.filter((w) => /origin|no response/.test(w.message)).map((w) => w.rig));
     let group = -1;
-    for (const def of doc.rigs) {
+    // Structural rigs first (collision, rest), so a follow rig on the same handles can see which
+    // pairs they already join (RigContext.joined).
+    const order = [...doc.rigs].sort((a, b) => (a.type === 'follow' ? 1 : 0) - (b.type === 'follow' ? 1 : 0));
+    for (const def of order) {
       if (def.enabled === false || blocked.has(def.id)) continue;
       if (def.type === 'follow') this.rigs.push(new FollowRig(def, this.ctx, frame));
       else if (def.type === 'rest') this.rigs.push(def.structure === 'rope' ? new RopeRestRig(def, this.ctx, frame) : new LatticeRestRig(def, this.ctx, frame));
@@ -120,6 +123,7 @@ export class RigSystem implements SecondaryMotion {
     this.emitted.beforeStep(frame.dt);
     this.applyForces(frame);
     w.step(frame.dt, this.substeps);
+    for (const r of this.rigs) r.afterStep?.(frame);
     this.time += frame.dt;
     if (!this.readResponses(frame)) {
       this.recoveries++;
