@@ -13,5 +13,10 @@ export default defineConfig({
   server: { headers: isolation },
   preview: { headers: isolation },
   worker: { format: 'es' },
-  build: { target: 'es2022', chunkSizeWarningLimit: 4000 },
+  build: {
+    target: 'es2022',
+    chunkSizeWarningLimit: 4000,
+    // render.html: a fixed-size stage with the takes panel, for automated performances and export.
+    rollupOptions: { input: { main: 'index.html', render: 'render.html' } },
+  },
 });

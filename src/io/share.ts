@@ -179,13 +179,20 @@ function bytesToBase64(bytes: Uint8Array): string {
   return base64urlEncode(bytes).replace(/-/g, '+').replace(/_/g, '/') + '='.repeat((3 - (bytes.length % 3)) % 3);
 }
 
-/** A copy of a document with every image fetched and inlined as a data URL (browser). */
-export async function embedImages(doc: CharacterDocument, baseUrl: string): Promise<CharacterDocument> {
+/**
+ * A copy of a document with every image inlined as a data URL. Images are fetched relative to
+ * `baseUrl` unless `read` supplies their bytes (e.g. project assets).
+ */
+export async function embedImages(doc: CharacterDocument, baseUrl: string, read?: (ref: string) => Promise<Uint8Array | null>): Promise<CharacterDocument> {
   const inline = async (ref: string): Promise<string> => {
     if (ref.startsWith('data:')) return ref;
-    const res = await fetch(new URL(ref, baseUrl).href);
-    if (!res.ok) throw new Error(`${ref}: HTTP ${res.status}`);
-    return `data:image/png;base64,${bytesToBase64(new Uint8Array(await res.arrayBuffer()))}`;
+    let bytes = read ? await read(ref) : null;
+    if (!bytes) {
+      const res = await fetch(new URL(ref, baseUrl).href);
+      if (!res.ok) throw new Error(`${ref}: HTTP ${res.status}`);
+      bytes = new Uint8Array(await res.arrayBuffer());
+    }
+    return `data:image/png;base64,${bytesToBase64(bytes)}`;
   };
   const copy = JSON.parse(JSON.stringify(doc)) as CharacterDocument;
   for (const l of copy.layers) l.image = await inline(l.image);

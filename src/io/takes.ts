@@ -88,12 +88,15 @@ export function renameTake(id: string, name: string): Promise<StoredTake> {
   return updateTake(id, (t) => ({ ...t, name: clean }));
 }
 
-/** Trims the frames shown and exported to [start, end) (clamped; the simulation still runs from 0). */
-export function trimTake(id: string, start: number, end: number): Promise<StoredTake> {
+/**
+ * Trims the frames shown and exported to [start, end) (clamped; the simulation still runs from
+ * frame 0). A side left out keeps its stored value.
+ */
+export function trimTake(id: string, trim: { start?: number; end?: number }): Promise<StoredTake> {
   return updateTake(id, (t) => {
     const n = t.frames.length;
-    const s = Math.max(0, Math.min(n - 1, Math.round(start)));
-    const e = Math.max(s + 1, Math.min(n, Math.round(end)));
+    const s = Math.max(0, Math.min(n - 1, Math.round(trim.start ?? t.trim[0])));
+    const e = Math.max(s + 1, Math.min(n, Math.round(trim.end ?? t.trim[1])));
     return { ...t, trim: [s, e] };
   });
 }

@@ -1,0 +1,168 @@
+/**
+ * render.html: a stage of a fixed size, the live player and the takes panel, for automated
+ * performances (npm run perform), the takes tests and the export benchmark. Query:
+ *   ?example=<name> | ?character=<url of character.json>   &stage=<w>x<h> (default 960x640)
+ * A #take=… fragment opens a shared take. `window.__sm` (src/app/debug.ts) tells where handles
+ * are on screen; `window.__takes` (TakesAutomation below) records, replays, exports and probes.
+ */
+import { createRoot } from 'react-dom/client';
+import { useEffect, useState } from 'react';
+import { Input, ALL_FORMATS, BufferSource } from 'mediabunny';
+import { Stage } from '../render/stage';
+import { Simulation } from '../core/sim/simulation';
+import { createSecondaryMotion } from '../core/rigs/index';
+import { parsePerformance } from '../core/sim/performance';
+import { fetchDocument, loadCharacter, type LoadedCharacter } from '../io/loadCharacter';
+import { Player } from '../app/player';
+import { installDebugHook } from '../app/debug';
+import { TakesPanel } from '../app/takes/TakesPanel';
+import type { TakesController } from '../app/takes/controller';
+import { takeFromScript, resimulate, type Resimulation } from '../core/take/record';
+import { replayHashes } from '../core/take/replay';
+import { parseTake } from '../core/take/validate';
+import type { Take } from '../core/take/types';
+import type { ExportOptions, ExportResult } from '../export/export';
+import { decodeShare, embedImages, encodeShare, shareUrl } from '../io/share';
+import type { CharacterDocument } from '../core/format/types';
+import './render-page.css';
+
+/** An export handed to Playwright: the file as base64 and what the exporter says of it. */
+export type ExportedFile = Omit<ExportResult, 'blob'> & { base64: string; bytes: number };
+
+export interface TakesAutomation {
+  ready(): boolean;
+  error(): string | null;
+  doc(): CharacterDocument | null;
+  controller(): TakesController | null;
+  /** The controls the live simulation holds now (where the pointers put them). */
+  held(): { id: string; x: number; y: number }[];
+  record(): void;
+  /** Stops recording; the stored take. */
+  stop(): Promise<Take | null>;
+  takeFromScript(script: unknown, frames: number): Take;
+  replayHashes(take: Take): Promise<{ frames: string[]; primary: string[] }>;
+  resimulate(take: Take, changes: Resimulation): Take;
+  export(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<ExportedFile>;
+  /** Demuxes a file with mediabunny: codec, size and packet (frame) count of its video track. */
+  probe(base64: string): Promise<{ codec: string | null; width: number; height: number; frames: number; duration: number }>;
+  shareLink(take: Take, embed: boolean): Promise<string>;
+  decodeLink(url: string): Take;
+}
+
+declare global {
+  interface Window {
+    __takes?: TakesAutomation;
+  }
+}
+
+function toBase64(bytes: Uint8Array): string {
+  let s = '';
+  for (let i = 0; i < bytes.length; i += 0x8000) s += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  return btoa(s);
+}
+
+function fromBase64(b64: string): Uint8Array {
+  const s = atob(b64);
+  const out = new Uint8Array(s.length);
+  for (let i = 0; i < s.length; i++) out[i] = s.charCodeAt(i);
+  return out;
+}
+
+const params = new URLSearchParams(location.search);
+const [stageW, stageH] = (params.get('stage') ?? '960x640').split('x').map(Number);
+
+function RenderPage() {
+  const [host, setHost] = useState<HTMLDivElement | null>(null);
+  const [state, setState] = useState<{ player: Player; loaded: LoadedCharacter; project: string; baseUrl: string } | null>(null);
+  const [error, setError] = useState<string | null>(null);
+  const [ctl, setCtl] = useState<TakesController | null>(null);
+  const [override, setOverride] = useState<{ doc: CharacterDocument; take: Take } | null>(null);
+
+  useEffect(() => {
+    if (!host) return;
+    let stage: Stage | null = null;
+    let player: Player | null = null;
+    let cancelled = false;
+    (async () => {
+      const example = params.get('example');
+      const characterUrl = params.get('character') ?? (example ? `examples/${example}/character.json` : 'examples/airplane/character.json');
+      const docUrl = new URL(characterUrl, document.baseURI).href;
+      const doc = override?.doc ?? (await fetchDocument(docUrl));
+      const baseUrl = new URL('.', docUrl).href;
+      const loaded = await loadCharacter(doc, baseUrl);
+      if (cancelled) return;
+      stage = await Stage.create(host, { preserveDrawingBuffer: true });
+      const sim = new Simulation(loaded.prepared, { secondary: await createSecondaryMotion(loaded.prepared) });
+      stage.setCharacter(sim, loaded.textures);
+      player = new Player(sim, stage);
+      installDebugHook(() => ({ stage, player, loaded }));
+      player.start();
+      const project = override ? `shared:${override.take.character.shape}` : example ?? `doc:${loaded.prepared.doc.name}`;
+      setState({ player, loaded, project, baseUrl });
+    })().catch((e: Error) => !cancelled && setError(e.message));
+    return () => {
+      cancelled = true;
+      player?.destroy();
+      stage?.destroy();
+    };
+  }, [host, override]);
+
+  useEffect(() => {
+    const api: TakesAutomation = {
+      ready: () => !!state && !!ctl,
+      error: () => error,
+      doc: () => state?.loaded.prepared.doc ?? null,
+      controller: () => ctl,
+      held: () => state?.player.sim.heldControls() ?? [],
+      record: () => ctl?.startRecording({ name: 'Performed take' }),
+      stop: async () => (await ctl?.stopRecording())?.take ?? null,
+      takeFromScript: (script, frames) => takeFromScript(state!.loaded.prepared.doc, parsePerformance(script, state!.loaded.prepared.doc), frames),
+      replayHashes: (take) => replayHashes(state!.loaded.prepared, parseTake(take)),
+      resimulate: (take, changes) => resimulate(take, changes),
+      export: async (take, options) => {
+        const r = await ctl!.export(parseTake(take), options);
+        if (!r) throw new Error(ctl!.state.message?.text ?? 'export failed');
+        const bytes = new Uint8Array(await r.blob.arrayBuffer());
+        const { blob: _blob, ...meta } = r;
+        return { ...meta, base64: toBase64(bytes), bytes: bytes.length };
+      },
+      probe: async (b64) => {
+        const input = new Input({ source: new BufferSource(fromBase64(b64)), formats: ALL_FORMATS });
+        const track = await input.getPrimaryVideoTrack();
+        if (!track) throw new Error('no video track');
+        const stats = await track.computePacketStats();
+        return { codec: track.codec, width: track.displayWidth, height: track.displayHeight, frames: stats.packetCount, duration: await input.computeDuration() };
+      },
+      shareLink: async (take, embed) => {
+        const s = encodeShare(take, embed ? await embedImages(state!.loaded.prepared.doc, state!.baseUrl) : undefined);
+        return shareUrl(location.href, s.fragment);
+      },
+      decodeLink: (url) => decodeShare(url),
+    };
+    window.__takes = api;
+  }, [state, ctl, error]);
+
+  return (
+    <div className="render-page">
+      <div className="render-stage" ref={setHost} style={{ width: stageW, height: stageH }} data-testid="stage" />
+      <aside className="render-side">
+        <TakesPanel
+          player={state?.player ?? null}
+          prepared={state?.loaded.prepared ?? null}
+          textures={state?.loaded.textures ?? null}
+          project={state?.project ?? null}
+          baseUrl={state?.baseUrl}
+          onController={setCtl}
+          onOpenCharacter={(doc, take) => setOverride({ doc, take })}
+        />
+      </aside>
+      {error && (
+        <div className="render-error" role="alert">
+          {error}
+        </div>
+      )}
+    </div>
+  );
+}
+
+createRoot(document.getElementById('root')!).render(<RenderPage />);
