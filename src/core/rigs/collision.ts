@@ -118,6 +118,17 @@ export class CollisionRig implements RigRuntime {
     this.place(frame, false);
   }
 
+  /** A segment pulled apart past its rectangles' overlap (a gap) or its pivots torn? */
+  intact(): boolean {
+    const w = this.ctx.world;
+    for (const s of this.segments) {
+      const a = w.getPosition(this.ctx.responseBodies.get(s.a)!), b = w.getPosition(this.ctx.responseBodies.get(s.b)!);
+      const d = Math.hypot(b[0] - a[0], b[1] - a[1]);
+      if (d > 2.5 * s.length || d < 0.2 * s.length) return false;
+    }
+    return true;
+  }
+
   references(out: Record<string, [number, number]>): void {
     this.responses.forEach((r, i) => {
       out[this.ctx.doc.handles[r].id] ??= [this.refPos[2 * i], this.refPos[2 * i + 1]];

@@ -129,6 +129,13 @@ export interface RigRuntime {
   beforeStep(frame: PrimaryFrame): void;
   /** Optional: corrections after the physics step (tight chains). */
   afterStep?(frame: PrimaryFrame): void;
+  /**
+   * Optional: whether the rig's structure is intact after the step. Violent input (a control
+   * thrown across the stage, shaken thousands of px/s) can tear joints apart or fold a lattice
+   * inside out, states a soft-constrained rig may never leave by itself; the system's guard
+   * resets the rigs when this stays false.
+   */
+  intact?(): boolean;
   /** Rest state at this primary frame (bodies already teleported by the system). */
   reset(frame: PrimaryFrame): void;
   /** Reference point of each response, for traces and overlays. */

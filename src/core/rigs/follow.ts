@@ -19,12 +19,14 @@ import type { BodyId, JointId } from '../physics/types';
 import type { PrimaryFrame } from '../sim/simulation';
 import { ArcChain } from './arcChain';
 import type { RigContext, RigRuntime } from './context';
-import { chainDrag, chainSegmentHz, followSpring, handlePairHz, stretchModeHz, stretchSpring, STRETCH_DAMPING } from './params';
+import { chainDrag, chainSegmentHz, followSpring, HANDLE_DAMPING, handlePairHz, stretchModeHz, stretchSpring, STRETCH_DAMPING } from './params';
 import { projectChain, tightness, type ChainNode } from './inextensible';
 import { Trajectory } from './trajectory';
 
 /** Origin speed (px/s) below which the primary motion counts as stopped. */
 const STILL_SPEED = 12;
+/** Air damping (1/s) of a chain whose reference springs have fully decayed (see beforeStep). */
+const FREE_DAMPING = 2;
 /** Frames over which reference springs come back when the origin moves again. */
 const RETURN_RAMP_FRAMES_24 = 3;
 
@@ -143,6 +145,7 @@ export class FollowRig implements RigRuntime {
   }
 
   reset(frame: PrimaryFrame): void {
+    if (this.strength === 0) for (const r of this.responses) if (!this.ctx.restHeld.has(r)) this.ctx.world.setLinearDamping(this.ctx.responseBodies.get(r)!, HANDLE_DAMPING);
     this.strength = 1;
     this.stillSeconds = 0;
     this.restartPath(frame, false);
@@ -174,7 +177,16 @@ export class FollowRig implements RigRuntime {
       this.stillSeconds = 0;
       this.strength = Math.min(1, this.strength + frame.dt * (24 / RETURN_RAMP_FRAMES_24));
     }
-    if (this.strength !== before) this.applyStrength();
+    if (this.strength !== before) {
+      this.applyStrength();
+      // Let go entirely and held by no other rig, the chain would drift on for ever in still
+      // air; it gets more air damping then, and the light damping back when it follows again.
+      if ((before === 0) !== (this.strength === 0)) {
+        for (const r of this.responses) {
+          if (!this.ctx.restHeld.has(r)) this.ctx.world.setLinearDamping(this.ctx.responseBodies.get(r)!, this.strength === 0 ? FREE_DAMPING : HANDLE_DAMPING);
+        }
+      }
+    }
     this.trajectory.push(ox, oy);
     this.chain.step(this.trajectory.length, frame.dt, Math.max(1, frame.character.doc.simulation.substeps));
     this.trajectory.trimBefore(this.chain.s[this.responses.length] - 2 * this.spacing[this.spacing.length - 1]);

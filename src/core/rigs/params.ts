@@ -101,7 +101,11 @@ export function handlePairHz(unitHz: number, bothDynamic: boolean): number {
 export const HANDLE_MASS = 1;
 /** Air drag of response masses and particles towards the wind velocity, 1/s. */
 export const WIND_DRAG = 1.6;
-/** Light damping of every response mass, 1/s, so motion settles even with springs undamped. */
+/**
+ * Light air damping of every response mass, 1/s, so motion settles even where springs let go (a
+ * follow chain whose springs have decayed). Kept light: it is a drag against the world, so more
+ * would make trailing parts lag behind the path.
+ */
 export const HANDLE_DAMPING = 0.25;
 /** The collision rig's rectangles: thickness (px) and density (mass per px²). */
 export const COLLISION_THICKNESS = 4;

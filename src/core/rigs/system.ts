@@ -6,8 +6,9 @@
  *   orientations from their rig neighbours (best-fit rotation) -> guard.
  *
  * Guard: no NaN or Infinity leaves here. If a response mass is not finite, runs away far beyond
- * the stage or moves absurdly fast, the whole system is put back at rest at the current primary
- * pose, and `recoveries` counts it.
+ * the stage or moves absurdly fast, or a rig's structure stays torn or folded inside out for a
+ * quarter of a second (RigRuntime.intact), the whole system is put back at rest at the current
+ * primary pose, and `recoveries` counts it.
  */
 import type { RigDef } from '../format/types';
 import { createPhysicsWorld } from '../physics/index';
@@ -22,6 +23,12 @@ import { gravityVector, Wind } from './forces';
 import { followSpring, HANDLE_MASS, restSpring, stretchSpring, WIND_DRAG } from './params';
 import { Particles } from './particles';
 import { LatticeRestRig, RopeRestRig } from './rest';
+
+/** A rig torn or folded for this long (in 24-FPS frames) is put back at rest. */
+const BROKEN_FRAMES_24 = 6;
+/** Jam detection: primary still this long (s), rest-held handles slower than this (px/s). */
+const JAM_STILL_SECONDS = 1.5;
+const JAM_SPEED = 3;
 
 export interface RigSystemOptions {
   backend?: BackendName;
@@ -65,6 +72,14 @@ export class RigSystem implements SecondaryMotion {
   private time = 0;
   private lastParticles: [number, number][] = [];
   private substeps: number;
+  /** Consecutive frames some rig has reported its structure torn or folded (RigRuntime.intact). */
+  private brokenFrames = 0;
+  /** Seconds the primary motion has been still, and the last primary pose (jam detection). */
+  private stillSeconds = 0;
+  private readonly lastPrimary: Float64Array;
+  /** Rest-held handles stopped farther than this from their references are jammed (px). */
+  private readonly jamDistance: number;
+  private readonly followRigs: FollowRig[];
 
   private constructor(
     readonly world: PhysicsWorld,
@@ -96,6 +111,14 @@ export class RigSystem implements SecondaryMotion {
     this.positions = new Float64Array(2 * this.responseList.length);
     this.velocities = new Float64Array(2 * this.responseList.length);
     this.limit = 3 * Math.hypot(doc.size[0], doc.size[1]);
+    this.lastPrimary = Float64Array.from(frame.primary);
+    this.followRigs = this.rigs.filter((r): r is FollowRig => r instanceof FollowRig);
+    // The farthest gravity (at most 2g, when turned over) and wind could hold a rest-held handle
+    // from its reference on the loosest rest spring, with a wide margin.
+    const loosest = Math.min(...doc.rigs.filter((r) => r.type !== 'follow').map((r) => restSpring(r.params.restStrength ?? 30).frequencyHz), 9);
+    const wind = doc.forces.wind ? WIND_DRAG * doc.forces.wind.speed * (1 + doc.forces.wind.randomness) : 0;
+    const g = doc.forces.gravity ? 2 * doc.forces.gravity.magnitude : 0;
+    this.jamDistance = Math.max(8, (3 * (g + wind)) / (2 * Math.PI * loosest) ** 2);
   }
 
   static async create(character: PreparedCharacter, frame: PrimaryFrame, options: RigSystemOptions = {}): Promise<RigSystem> {
@@ -110,7 +133,10 @@ export class RigSystem implements SecondaryMotion {
    */
   private substepsFor(dt: number): number {
     const wanted = Math.max(1, Math.round((this.character.doc.simulation.substeps * dt) / (1 / 24)));
-    return Math.min(64, Math.max(wanted, recommendedSubsteps(dt, maxSpringHz(this.character.doc.rigs))));
+    // Box2D v3's joints are soft springs (about 60 Hz) and drift under load at few substeps; its
+    // steps are cheap, so it gets twice as many.
+    const backendFactor = this.world.backend === 'box2d3' ? 2 : 1;
+    return Math.min(64, Math.max(wanted * backendFactor, recommendedSubsteps(dt, maxSpringHz(this.character.doc.rigs))));
   }
 
   step(frame: PrimaryFrame, out: Float64Array): void {
@@ -125,7 +151,9 @@ export class RigSystem implements SecondaryMotion {
     w.step(frame.dt, this.substeps);
     for (const r of this.rigs) r.afterStep?.(frame);
     this.time += frame.dt;
-    if (!this.readResponses(frame)) {
+    const broken = this.rigs.some((r) => r.intact && !r.intact());
+    this.brokenFrames = broken ? this.brokenFrames + 1 : 0;
+    if (!this.readResponses(frame) || this.brokenFrames > BROKEN_FRAMES_24 * (1 / 24 / frame.dt) || this.jammed(frame)) {
       this.recoveries++;
       this.reset(frame);
       this.readResponses(frame);
@@ -172,6 +200,31 @@ export class RigSystem implements SecondaryMotion {
         w.applyForce(id, [WIND_DRAG * m * (v[0] - vel[2 * i]), WIND_DRAG * m * (v[1] - vel[2 * i + 1])]);
       });
     }
+  }
+
+  /**
+   * Jammed: the primary motion has been still for a while and the rest-held handles have stopped
+   * moving, yet some are far from their rest references, farther than gravity and wind could hold
+   * them. A mass-spring rig can get stuck like that after violent input (a lattice folded across
+   * its origins); at rest it has only one equilibrium short of that, so it is put back there.
+   */
+  private jammed(frame: PrimaryFrame): boolean {
+    const p = frame.primary;
+    let moved = 0;
+    for (let i = 0; i < p.length; i += 3) moved = Math.max(moved, Math.abs(p[i] - this.lastPrimary[i]), Math.abs(p[i + 1] - this.lastPrimary[i + 1]));
+    this.lastPrimary.set(p);
+    this.stillSeconds = moved < 0.05 ? this.stillSeconds + frame.dt : 0;
+    if (this.stillSeconds < JAM_STILL_SECONDS || this.ctx.restHeld.size === 0) return false;
+    let speed = 0, dev = 0;
+    for (let i = 0; i < this.responseList.length; i++) {
+      const hi = this.responseList[i];
+      if (!this.ctx.restHeld.has(hi)) continue;
+      // A follow rig still pulling this handle along the path holds it away from rest on purpose.
+      if (this.followRigs.some((f) => f.followFactor > 0 && f.responses.includes(hi))) continue;
+      speed = Math.max(speed, Math.hypot(this.velocities[2 * i], this.velocities[2 * i + 1]));
+      dev = Math.max(dev, Math.hypot(this.positions[2 * i] - p[3 * hi], this.positions[2 * i + 1] - p[3 * hi + 1]));
+    }
+    return speed < JAM_SPEED && dev > this.jamDistance;
   }
 
   /** Reads response positions; false when the guard trips. */
@@ -235,6 +288,9 @@ export class RigSystem implements SecondaryMotion {
       w.setAngularVelocity(body, 0);
     }
     for (const r of this.rigs) r.reset(frame);
+    this.brokenFrames = 0;
+    this.stillSeconds = 0;
+    this.lastPrimary.set(frame.primary);
     this.emitted.reset();
     this.lastParticles = [];
   }
