@@ -45,6 +45,10 @@ export interface DebugHook {
   settled(): Promise<void>;
   /** Rebuilds of the running character so far (params, rigs, character). */
   version(): number;
+  /** Control handles the performer holds now and where (character space). */
+  held(): { id: string; x: number; y: number }[];
+  /** A response handle's reference point (where its rigs pull it), character space. */
+  reference(id: string): [number, number] | null;
   /** Follow/rest parameters the running rig system uses for a rig (to check live updates). */
   runningRigParams(id: string): Record<string, unknown> | null;
 }
@@ -141,6 +145,8 @@ export function installDebugHook(get?: () => DebugRefs): void {
       await runtime.session?.settle();
     },
     version: () => runtime.session?.status.version ?? 0,
+    held: () => sim()?.heldControls() ?? [],
+    reference: (id) => sim()?.references()[id] ?? null,
     runningRigParams: (id) => {
       const sys = sim()?.secondaryMotion as unknown as { rigs?: { def: { id: string; params: Record<string, unknown> } }[] } | null;
       return sys?.rigs?.find((r) => r.def.id === id)?.def.params ?? null;

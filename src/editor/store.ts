@@ -96,7 +96,9 @@ export const createEditorStore = () =>
     revision: 0,
 
     open(projectId, doc) {
-      set((s) => ({ projectId, doc, past: [], future: [], coalesceKey: null, selection: { ...EMPTY_SELECTION, layer: doc.layers[0]?.id ?? null }, message: null, revision: s.revision + 1 }));
+      // A character that can already be performed opens live; fresh artwork opens for rigging.
+      const mode: Mode = doc.handles.some((h) => h.kind === 'control') ? 'perform' : 'rig';
+      set((s) => ({ projectId, doc, past: [], future: [], coalesceKey: null, selection: { ...EMPTY_SELECTION, layer: doc.layers[0]?.id ?? null }, mode, tool: 'select', message: null, revision: s.revision + 1 }));
     },
 
     close() {

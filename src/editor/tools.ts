@@ -234,7 +234,7 @@ export class StageTools {
     const len = Math.hypot(dx, dy);
     const dir = Math.round(Math.atan2(dy, dx) * 1000) / 1000;
     if (tool === 'wind') {
-      const wind = dragged ? { speed: Math.round(len * 2), direction: dir, randomness: s.doc!.forces.wind?.randomness ?? 0.3 } : (s.doc!.forces.wind ?? { speed: 120, direction: 0, randomness: 0.3 });
+      const wind = dragged ? { speed: Math.round(len * 2), direction: dir, randomness: this.s.doc!.forces.wind?.randomness ?? 0.3 } : (this.s.doc!.forces.wind ?? { speed: 120, direction: 0, randomness: 0.3 });
       s.apply('set wind', (d) => C.setWind(d, wind));
       s.say(`Wind ${wind.speed} px/s towards ${Math.round((wind.direction * 180) / Math.PI)}°; fine-tune it under Forces`);
     } else if (tool === 'gravity') {
@@ -245,7 +245,7 @@ export class StageTools {
       const a: [number, number] = [Math.round(from[0]), Math.round(from[1])];
       const b: [number, number] = dragged ? [Math.round(to[0]), Math.round(to[1])] : [a[0] + 80, a[1]];
       const direction = Math.round((Math.atan2(b[1] - a[1], b[0] - a[0]) + Math.PI / 2) * 1000) / 1000;
-      const id = C.freshId(s.doc!, 'emitter');
+      const id = C.freshId(this.s.doc!, 'emitter');
       s.apply('add emitter', (d) => C.addEmitter(d, { id, a, b, direction, speed: 60, rate: 12, lifetime: 4, radius: 4, bounce: 0.3, friction: 0.2 }).doc, { select: { emitter: id } });
       s.say('Emitter added: particles spawn along the segment; set rate, speed, bounce and friction under Emitters');
     }
@@ -263,7 +263,7 @@ export class StageTools {
 
   private clickTool(tool: Tool, at: [number, number], shift: boolean, client: [number, number]): void {
     const s = this.s;
-    const doc = s.doc!;
+    const doc = this.s.doc!;
     const [x, y] = [Math.round(at[0] * 10) / 10, Math.round(at[1] * 10) / 10];
     if (isRigTool(tool)) {
       if (shift) {
@@ -274,7 +274,7 @@ export class StageTools {
         const rigId = this.rigFor(tool);
         if (existing) s.apply('set origin', (d) => C.addToRig(d, rigId, existing, true), { select: { handles: [existing] } });
         else {
-          const id = C.freshId(s.doc!, `${rigId}-origin`);
+          const id = C.freshId(this.s.doc!, `${rigId}-origin`);
           s.apply('add origin', (d) => C.addRigHandle(d, rigId, layer!.id, x, y, true, id).doc, { select: { handles: [id], layer: layer!.id } });
         }
         return;
@@ -282,8 +282,8 @@ export class StageTools {
       const layer = this.layerFor(x, y);
       if (!layer) return s.say('Click on the artwork to add a response handle', 'error');
       const rigId = this.rigFor(tool);
-      const rig = s.doc!.rigs.find((r) => r.id === rigId)!;
-      const id = C.freshId(s.doc!, `${rigId}-${C.RIG_TAG[rig.type]}`);
+      const rig = this.s.doc!.rigs.find((r) => r.id === rigId)!;
+      const id = C.freshId(this.s.doc!, `${rigId}-${C.RIG_TAG[rig.type]}`);
       s.apply('add response handle', (d) => C.addRigHandle(d, rigId, layer.id, x, y, false, id).doc, { select: { handles: [id], layer: layer.id } });
       return;
     }
@@ -299,7 +299,7 @@ export class StageTools {
       const layer = selected ?? this.layerFor(x, y, (l) => l.parent !== null);
       if (!layer) return s.say(`Select a child layer (one with a parent) in the layer panel, then click where it ${tool === 'hinge' ? 'pivots on' : 'is fixed to'} its parent`, 'error');
       s.apply(`set ${tool}`, (d) => C.setAttachment(d, layer.id, x, y, tool));
-      const att = s.doc!.handles.find((h) => h.layer === layer.id && h.kind === 'attachment');
+      const att = this.s.doc!.handles.find((h) => h.layer === layer.id && h.kind === 'attachment');
       if (att) s.select({ handles: [att.id], layer: layer.id });
       return;
     }
