@@ -41,6 +41,8 @@ export interface ExportResult {
   /** Whether the file keeps transparency. */
   transparent: boolean;
   seconds: number;
+  /** Where the time went, ms: replaying the simulation, drawing frames, encoding and muxing (the rest). */
+  timing: { setupMs: number; simulateMs: number; drawMs: number; yieldMs: number };
 }
 
 export const MAX_EXPORT_SIZE = 3840;
@@ -59,7 +61,12 @@ export function exportSchedule(take: Take, fps: number): number[] {
   return Array.from({ length: n }, (_, k) => Math.min(end - 1, start + Math.floor((k * take.fps) / fps + 1e-9)));
 }
 
-const yieldToPage = () => new Promise<void>((r) => setTimeout(r, 0));
+let yieldTiming: { yieldMs: number } | null = null;
+const yieldToPage = async () => {
+  const t = performance.now();
+  await new Promise<void>((r) => setTimeout(r, 0));
+  if (yieldTiming) yieldTiming.yieldMs += performance.now() - t;
+};
 
 interface CodecChoice {
   config: VideoEncoderConfig;
@@ -114,17 +121,23 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
   try {
     out = await OffscreenStage.create(replay.sim, textures, width, height, background);
     const stage = out;
+    const timing = { setupMs: performance.now() - t0, simulateMs: 0, drawMs: 0, yieldMs: 0 };
+    yieldTiming = timing;
     const frameAt = async (k: number) => {
       if (signal?.aborted) throw new ExportCancelled();
+      const a = performance.now();
       replay.seek(schedule[k]);
+      const b = performance.now();
       const canvas = stage.draw();
+      timing.simulateMs += b - a;
+      timing.drawMs += performance.now() - b;
       options.onProgress?.(k + 1, schedule.length);
       return canvas;
     };
-    let result: Omit<ExportResult, 'seconds'>;
+    let result: Omit<ExportResult, 'seconds' | 'timing'>;
     if (format === 'gif') result = await encodeGif(stage, schedule.length, fps, background.kind === 'transparent', frameAt);
     else result = await encodeVideo(format, width, height, fps, schedule.length, options.bitrate ?? Math.max(1_000_000, Math.round(0.1 * width * height * fps)), background.kind === 'transparent', frameAt, signal);
-    return { ...result, seconds: (performance.now() - t0) / 1000 };
+    return { ...result, seconds: (performance.now() - t0) / 1000, timing };
   } finally {
     out?.destroy();
     replay.destroy();
@@ -141,7 +154,7 @@ async function encodeVideo(
   wantAlpha: boolean,
   frameAt: (k: number) => Promise<HTMLCanvasElement>,
   signal?: AbortSignal,
-): Promise<Omit<ExportResult, 'seconds'>> {
+): Promise<Omit<ExportResult, 'seconds' | 'timing'>> {
   const choice = await chooseCodec(format, width, height, fps, bitrate, wantAlpha);
   const output = new Output({ format: format === 'webm' ? new WebMOutputFormat() : new Mp4OutputFormat({ fastStart: 'in-memory' }), target: new BufferTarget() });
   const source = new EncodedVideoPacketSource(choice.muxCodec);
@@ -193,7 +206,7 @@ async function encodeVideo(
   return { blob: new Blob([buffer], { type: mime }), mime, codec: choice.config.codec, frames: count, fps, width, height, transparent: choice.alpha };
 }
 
-async function encodeGif(stage: OffscreenStage, count: number, fps: number, transparent: boolean, frameAt: (k: number) => Promise<HTMLCanvasElement>): Promise<Omit<ExportResult, 'seconds'>> {
+async function encodeGif(stage: OffscreenStage, count: number, fps: number, transparent: boolean, frameAt: (k: number) => Promise<HTMLCanvasElement>): Promise<Omit<ExportResult, 'seconds' | 'timing'>> {
   const gif = GIFEncoder();
   const { width, height } = stage;
   // GIF delays are whole centiseconds: spread the rounding so frame k starts at round(k/fps) cs.

@@ -1,32 +1,34 @@
 /**
  * A Stage of its own for offline rendering: a hidden host of exactly the export size, resolution
- * 1, no overlays, never resized by the window; each frame is composited onto a 2D canvas over
- * the chosen background (or left transparent).
+ * 1, no editing overlays, never resized by the window. A chosen background colour is drawn by
+ * the same WebGL renderer (a rectangle under the character), so a video frame is taken straight
+ * from the WebGL canvas; only GIF export reads pixels back (through a 2D canvas).
  */
-import type { Texture } from 'pixi.js';
+import { Graphics, type Texture } from 'pixi.js';
 import { Stage } from '../render/stage';
 import type { Simulation } from '../core/sim/simulation';
 
 export type Background = { kind: 'document' } | { kind: 'colour'; colour: string } | { kind: 'transparent' };
 
 export class OffscreenStage {
-  readonly canvas: HTMLCanvasElement;
-  readonly ctx: CanvasRenderingContext2D;
+  private ctx: CanvasRenderingContext2D | null = null;
 
   private constructor(
     readonly stage: Stage,
     private readonly host: HTMLDivElement,
     readonly width: number,
     readonly height: number,
-    private readonly fill: string | null,
-  ) {
-    this.canvas = document.createElement('canvas');
-    this.canvas.width = width;
-    this.canvas.height = height;
-    this.ctx = this.canvas.getContext('2d', { willReadFrequently: true, alpha: true })!;
+  ) {}
+
+  /** The WebGL canvas frames are taken from. */
+  get canvas(): HTMLCanvasElement {
+    return this.stage.app.canvas;
   }
 
-  /** `sim` must already carry the background it should draw (none unless `document`). */
+  /**
+   * `sim` must already carry the background it should draw: its document's own for
+   * `document`, none otherwise (TakeReplay's `transparent` option).
+   */
   static async create(sim: Simulation, textures: Map<string, Texture>, width: number, height: number, background: Background): Promise<OffscreenStage> {
     const host = document.createElement('div');
     host.setAttribute('aria-hidden', 'true');
@@ -41,24 +43,26 @@ export class OffscreenStage {
     stage.overlays = Object.fromEntries(Object.keys(stage.overlays).map((k) => [k, k === 'particles'])) as unknown as Stage['overlays'];
     stage.setCharacter(sim, textures);
     stage.fit();
-    const fill = background.kind === 'colour' ? background.colour : null;
-    return new OffscreenStage(stage, host, width, height, fill);
+    if (background.kind === 'colour') stage.app.stage.addChildAt(new Graphics().rect(0, 0, width, height).fill({ color: background.colour }), 0);
+    return new OffscreenStage(stage, host, width, height);
   }
 
-  /** Renders the simulation's current frame; the result is on `canvas`. */
+  /** Renders the simulation's current frame onto `canvas`. */
   draw(): HTMLCanvasElement {
     this.stage.render();
-    const ctx = this.ctx;
-    ctx.clearRect(0, 0, this.width, this.height);
-    if (this.fill) {
-      ctx.fillStyle = this.fill;
-      ctx.fillRect(0, 0, this.width, this.height);
-    }
-    ctx.drawImage(this.stage.app.canvas, 0, 0, this.width, this.height);
     return this.canvas;
   }
 
+  /** The drawn frame's RGBA pixels (not premultiplied), top row first. */
   pixels(): Uint8ClampedArray {
+    if (!this.ctx) {
+      const c = document.createElement('canvas');
+      c.width = this.width;
+      c.height = this.height;
+      this.ctx = c.getContext('2d', { willReadFrequently: true })!;
+    }
+    this.ctx.clearRect(0, 0, this.width, this.height);
+    this.ctx.drawImage(this.canvas, 0, 0);
     return this.ctx.getImageData(0, 0, this.width, this.height).data;
   }
 

@@ -18,7 +18,8 @@ import { installDebugHook } from '../app/debug';
 import { TakesPanel } from '../app/takes/TakesPanel';
 import type { TakesController } from '../app/takes/controller';
 import { takeFromScript, resimulate, type Resimulation } from '../core/take/record';
-import { replayHashes } from '../core/take/replay';
+import { TakeReplay, replayHashes } from '../core/take/replay';
+import { captureFrame, type Trace } from '../core/sim/trace';
 import { parseTake } from '../core/take/validate';
 import type { Take } from '../core/take/types';
 import type { ExportOptions, ExportResult } from '../export/export';
@@ -41,6 +42,8 @@ export interface TakesAutomation {
   stop(): Promise<Take | null>;
   takeFromScript(script: unknown, frames: number): Take;
   replayHashes(take: Take): Promise<{ frames: string[]; primary: string[] }>;
+  /** The take's replay as a trace (src/core/sim/trace.ts), every frame from 0. */
+  trace(take: Take): Promise<Trace>;
   resimulate(take: Take, changes: Resimulation): Take;
   export(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<ExportedFile>;
   /** Demuxes a file with mediabunny: codec, size and packet (frame) count of its video track. */
@@ -118,6 +121,13 @@ function RenderPage() {
       stop: async () => (await ctl?.stopRecording())?.take ?? null,
       takeFromScript: (script, frames) => takeFromScript(state!.loaded.prepared.doc, parsePerformance(script, state!.loaded.prepared.doc), frames),
       replayHashes: (take) => replayHashes(state!.loaded.prepared, parseTake(take)),
+      trace: async (take) => {
+        const r = await TakeReplay.create(state!.loaded.prepared, parseTake(take));
+        const frames = [];
+        while (r.next()) frames.push(captureFrame(r.sim));
+        r.destroy();
+        return { fps: take.fps, frames };
+      },
       resimulate: (take, changes) => resimulate(take, changes),
       export: async (take, options) => {
         const r = await ctl!.export(parseTake(take), options);

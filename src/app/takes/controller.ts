@@ -237,6 +237,10 @@ export class TakesController {
     const abort = new AbortController();
     this.exportAbort = abort;
     this.set({ exporting: { done: 0, total: 1 }, message: null });
+    // The live stage stops drawing meanwhile: software WebGL shares the CPU with the export.
+    const { player } = this.host();
+    const live = player && !this.playback ? player : null;
+    live?.stop();
     try {
       const r = await exportTake(prepared, textures, take, {
         ...options,
@@ -253,6 +257,7 @@ export class TakesController {
       return null;
     } finally {
       if (this.exportAbort === abort) this.exportAbort = null;
+      live?.start();
       this.set({ exporting: null });
     }
   }
