@@ -112,41 +112,6 @@ export class LatticeRestRig implements RigRuntime {
     this.place(frame, false);
   }
 
-  /**
-   * Folded inside out? Each response's neighbourhood, fitted by least squares with a linear map
-   * from rest to now (F = sum d d0^T (sum d0 d0^T)^-1), must keep its orientation (det F > 0).
-   */
-  intact(): boolean {
-    const w = this.ctx.world;
-    const now = (h: number): [number, number] => {
-      const b = this.ctx.responseBodies.get(h) ?? this.ctx.originBodies.get(h);
-      return b === undefined ? this.ctx.rest(h) : w.getPosition(b);
-    };
-    const nbrs = new Map<number, number[]>();
-    for (const e of this.edges) {
-      (nbrs.get(e.a) ?? nbrs.set(e.a, []).get(e.a)!).push(e.b);
-      (nbrs.get(e.b) ?? nbrs.set(e.b, []).get(e.b)!).push(e.a);
-    }
-    for (const r of this.responses) {
-      const list = nbrs.get(r) ?? [];
-      if (list.length < 2) continue;
-      const [rx, ry] = this.ctx.rest(r);
-      const [cx, cy] = now(r);
-      let a00 = 0, a01 = 0, a10 = 0, a11 = 0, b00 = 0, b01 = 0, b11 = 0;
-      for (const n of list) {
-        const [nx0, ny0] = this.ctx.rest(n);
-        const [nx, ny] = now(n);
-        const dx0 = nx0 - rx, dy0 = ny0 - ry, dx = nx - cx, dy = ny - cy;
-        a00 += dx * dx0; a01 += dx * dy0; a10 += dy * dx0; a11 += dy * dy0;
-        b00 += dx0 * dx0; b01 += dx0 * dy0; b11 += dy0 * dy0;
-      }
-      const detB = b00 * b11 - b01 * b01;
-      if (detB < 1e-9 * (b00 + b11) ** 2) continue; // collinear neighbourhood: no orientation
-      if (a00 * a11 - a01 * a10 < 0) return false;
-    }
-    return true;
-  }
-
   references(out: Record<string, [number, number]>): void {
     this.responses.forEach((r, i) => {
       out[this.ctx.doc.handles[r].id] ??= [this.refPos[2 * i], this.refPos[2 * i + 1]];

@@ -80,6 +80,7 @@ export class RigSystem implements SecondaryMotion {
   /** Rest-held handles stopped farther than this from their references are jammed (px). */
   private readonly jamDistance: number;
   private readonly followRigs: FollowRig[];
+  private readonly collisionHeld: Set<number>;
 
   private constructor(
     readonly world: PhysicsWorld,
@@ -113,6 +114,7 @@ export class RigSystem implements SecondaryMotion {
     this.limit = 3 * Math.hypot(doc.size[0], doc.size[1]);
     this.lastPrimary = Float64Array.from(frame.primary);
     this.followRigs = this.rigs.filter((r): r is FollowRig => r instanceof FollowRig);
+    this.collisionHeld = new Set(this.rigs.filter((r) => r instanceof CollisionRig).flatMap((r) => r.responses));
     // The farthest gravity (at most 2g, when turned over) and wind could hold a rest-held handle
     // from its reference on the loosest rest spring, with a wide margin.
     const loosest = Math.min(...doc.rigs.filter((r) => r.type !== 'follow').map((r) => restSpring(r.params.restStrength ?? 30).frequencyHz), 9);
@@ -159,6 +161,7 @@ export class RigSystem implements SecondaryMotion {
       this.readResponses(frame);
     }
     this.writeOut(frame, out);
+    this.lastPositions = Float64Array.from(this.positions);
     this.lastParticles = this.emitted.read().filter(([x, y]) => Number.isFinite(x) && Number.isFinite(y));
   }
 
@@ -219,13 +222,20 @@ export class RigSystem implements SecondaryMotion {
     for (let i = 0; i < this.responseList.length; i++) {
       const hi = this.responseList[i];
       if (!this.ctx.restHeld.has(hi)) continue;
-      // A follow rig still pulling this handle along the path holds it away from rest on purpose.
+      // A follow rig still pulling this handle along the path holds it away from rest on purpose,
+      // and so does a collision pressing on a collision rig's boundary.
+      if (this.collisionHeld.has(hi)) continue;
       if (this.followRigs.some((f) => f.followFactor > 0 && f.responses.includes(hi))) continue;
-      speed = Math.max(speed, Math.hypot(this.velocities[2 * i], this.velocities[2 * i + 1]));
+      // Speed from the positions (Box2D v3 reports velocities for the soft constraints' bias even
+      // when nothing moves).
+      speed = Math.max(speed, Math.hypot(this.positions[2 * i] - this.lastPositions[2 * i], this.positions[2 * i + 1] - this.lastPositions[2 * i + 1]) / frame.dt);
       dev = Math.max(dev, Math.hypot(this.positions[2 * i] - p[3 * hi], this.positions[2 * i + 1] - p[3 * hi + 1]));
     }
     return speed < JAM_SPEED && dev > this.jamDistance;
   }
+
+  /** Positions of the response masses at the end of the previous frame (jam detection). */
+  private lastPositions = new Float64Array(0);
 
   /** Reads response positions; false when the guard trips. */
   private readResponses(frame: PrimaryFrame): boolean {
