@@ -121,7 +121,7 @@ export async function ensureBuild(force = false): Promise<string> {
   if (!force && existsSync(stampFile) && readFileSync(stampFile, 'utf8') === stamp && existsSync(join(dist, 'render.html'))) return dist;
   process.stderr.write('perform: building the app…\n');
   const { build } = await import('vite');
-  await build({ root: REPO_ROOT, logLevel: 'warn', build: { outDir: dist, emptyOutDir: true } });
+  await build({ root: REPO_ROOT, logLevel: 'error', build: { outDir: dist, emptyOutDir: true } });
   mkdirSync(CACHE, { recursive: true });
   writeFileSync(stampFile, stamp);
   return dist;
