@@ -42,7 +42,7 @@ export interface ExportResult {
   transparent: boolean;
   seconds: number;
   /** Where the time went, ms: replaying the simulation, drawing frames, encoding and muxing (the rest). */
-  timing: { setupMs: number; simulateMs: number; drawMs: number; yieldMs: number };
+  timing: { setupMs: number; simulateMs: number; drawMs: number; yieldMs: number; captureMs: number; encodeWaitMs: number };
 }
 
 export const MAX_EXPORT_SIZE = 3840;
@@ -61,7 +61,7 @@ export function exportSchedule(take: Take, fps: number): number[] {
   return Array.from({ length: n }, (_, k) => Math.min(end - 1, start + Math.floor((k * take.fps) / fps + 1e-9)));
 }
 
-let yieldTiming: { yieldMs: number } | null = null;
+let yieldTiming: ExportResult['timing'] | null = null;
 const yieldToPage = async () => {
   const t = performance.now();
   await new Promise<void>((r) => setTimeout(r, 0));
@@ -121,7 +121,7 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
   try {
     out = await OffscreenStage.create(replay.sim, textures, width, height, background);
     const stage = out;
-    const timing = { setupMs: performance.now() - t0, simulateMs: 0, drawMs: 0, yieldMs: 0 };
+    const timing = { setupMs: performance.now() - t0, simulateMs: 0, drawMs: 0, yieldMs: 0, captureMs: 0, encodeWaitMs: 0 };
     yieldTiming = timing;
     const frameAt = async (k: number) => {
       if (signal?.aborted) throw new ExportCancelled();
@@ -183,15 +183,23 @@ async function encodeVideo(
     for (let k = 0; k < count; k++) {
       const canvas = await frameAt(k);
       if (failure) throw failure;
+      const c0 = performance.now();
       const frame = new VideoFrame(canvas, { timestamp: Math.round(k * frameUs), duration: Math.round((k + 1) * frameUs) - Math.round(k * frameUs), alpha: choice.alpha ? 'keep' : 'discard' });
+      const c1 = performance.now();
       encoder.encode(frame, { keyFrame: k % keyEvery === 0 });
       frame.close();
       // Backpressure: let the encoder drain, and let the page breathe.
       while (encoder.encodeQueueSize > 4) await new Promise<void>((r) => encoder.addEventListener('dequeue', () => r(), { once: true }));
+      if (yieldTiming) {
+        yieldTiming.captureMs += c1 - c0;
+        yieldTiming.encodeWaitMs += performance.now() - c1;
+      }
       await yieldToPage();
     }
+    const f0 = performance.now();
     await encoder.flush();
     await muxing;
+    if (yieldTiming) yieldTiming.encodeWaitMs += performance.now() - f0;
     if (failure) throw failure;
     if (signal?.aborted) throw new ExportCancelled();
     await output.finalize();

@@ -1,0 +1,51 @@
+/**
+ * Export speed: a take of the airplane's scripted performance (2 s, 48 frames) exported
+ * frame-exactly in headless Chromium (software WebGL and software encoders here), as a multiple
+ * of real time (video seconds per wall-clock second; above 1 is faster than real time), at
+ * 640x480 and 1280x720, WebM (VP9) and MP4 (H.264). Medians of RUNS exports after one warm-up.
+ *   npx tsx bench/export.ts      (or npm run bench -- export, once bench/index.ts lists it)
+ */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { ensureBuild, launchBrowser, serve } from '../src/cli/perform';
+import { REPO_ROOT } from '../src/node/load';
+import { openRenderPage } from '../e2e/helpers/perform';
+import { summarize, table } from './stats';
+
+const RUNS = Number(process.env.BENCH_RUNS ?? 3);
+const FRAMES = 48;
+
+export async function run(): Promise<void> {
+  const dist = await ensureBuild();
+  const { server, url } = await serve(dist, null);
+  const browser = await launchBrowser();
+  try {
+    const page = await browser.newPage({ baseURL: url, viewport: { width: 1400, height: 900 } });
+    await openRenderPage(page, { example: 'airplane' });
+    const script = JSON.parse(readFileSync(join(REPO_ROOT, 'public/examples/airplane/performance.json'), 'utf8'));
+    const take = await page.evaluate(([s, n]) => window.__takes!.takeFromScript(s, n), [script, FRAMES] as const);
+    const rows: (string | number)[][] = [['format', 'size', 'frames', 'median s', 'x real time', 'ms/frame', 'setup ms', 'sim ms/f', 'draw ms/f', 'capture ms/f', 'encode wait ms/f']];
+    for (const [w, h] of [[640, 480], [1280, 720]] as const) {
+      for (const format of ['webm', 'mp4'] as const) {
+        const runs = [];
+        for (let i = 0; i <= RUNS; i++) {
+          const r = await page.evaluate(([t, f, ww, hh]) => window.__takes!.export(t, { format: f, width: ww, height: hh, fps: 24 }).then(({ base64: _b, ...m }) => m), [take, format, w, h] as const);
+          if (r.frames !== FRAMES) throw new Error(`export gave ${r.frames} frames, expected ${FRAMES}`);
+          if (i > 0) runs.push(r);
+        }
+        const s = summarize(runs.map((r) => r.seconds));
+        const med = runs.find((r) => r.seconds === s.median)!;
+        const video = FRAMES / 24;
+        rows.push([format, `${w}x${h}`, FRAMES, s.median, video / s.median, (1000 * s.median) / FRAMES, med.timing.setupMs, med.timing.simulateMs / FRAMES, med.timing.drawMs / FRAMES, med.timing.captureMs / FRAMES, med.timing.encodeWaitMs / FRAMES]);
+      }
+    }
+    console.log(`\n## export (headless Chromium, software WebGL, airplane take of ${FRAMES} frames at 24 FPS; medians of ${RUNS})\n`);
+    console.log(table(rows));
+  } finally {
+    await browser.close();
+    server.close();
+  }
+}
+
+const invoked = typeof process !== 'undefined' && process.argv[1] !== undefined && import.meta.url === new URL(`file://${process.argv[1]}`).href;
+if (invoked) await run();
