@@ -136,6 +136,8 @@ export interface RigRuntime {
    * resets the rigs when this stays false.
    */
   intact?(): boolean;
+  /** Optional: the rig's slowest natural frequency (Hz), for how far steady forces may hold it. */
+  softestHz?(): number;
   /** Rest state at this primary frame (bodies already teleported by the system). */
   reset(frame: PrimaryFrame): void;
   /** Reference point of each response, for traces and overlays. */

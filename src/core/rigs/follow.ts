@@ -194,6 +194,9 @@ export class FollowRig implements RigRuntime {
   }
 
   references(out: Record<string, [number, number]>): void {
+    // Once its springs have let go, the follow reference no longer pulls: a rest rig's (if any)
+    // is the one that counts.
+    if (this.strength === 0) return;
     this.responses.forEach((r, i) => {
       out[this.ctx.doc.handles[r].id] = [this.refPos[2 * i], this.refPos[2 * i + 1]];
     });

@@ -89,6 +89,10 @@ export class LatticeRestRig implements RigRuntime {
     }
   }
 
+  softestHz(): number {
+    return Math.min(...this.responses.map((r) => restSpring(this.ctx.params(this.def, [r]).restStrength).frequencyHz));
+  }
+
   private place(frame: PrimaryFrame, teleport: boolean): void {
     this.responses.forEach((r, i) => {
       const [x, y, a] = this.ctx.pose(frame, r);
@@ -172,6 +176,12 @@ export class RopeRestRig implements RigRuntime {
   /** Rest length of each segment, px. */
   private readonly spacing: number[] = [];
   private readonly refPos: Float64Array;
+  /** Frequency of the rope's slowest sway (ropeJointStiffness), Hz. */
+  private slowestHz = 1;
+
+  softestHz(): number {
+    return this.slowestHz;
+  }
 
   constructor(
     public def: RestRigDef,
@@ -242,6 +252,7 @@ export class RopeRestRig implements RigRuntime {
     const omega = 2 * Math.PI * base.frequencyHz;
     const { stiffness: K, slowestOmega } = ropeJointStiffness(this.modalMass, omega);
     const slowestHz = slowestOmega / (2 * Math.PI);
+    this.slowestHz = slowestHz;
     for (let k = 0; k < n; k++) {
       const seg = [this.nodes[k], this.nodes[k + 1]];
       const p = this.ctx.params(def, seg);

@@ -61,6 +61,8 @@ export class RigSystem implements SecondaryMotion {
   readonly rigs: RigRuntime[] = [];
   readonly warnings: RigWarning[];
   recoveries = 0;
+  /** What the guard last reset the rigs for (for the HUD, tests and bug reports). */
+  lastRecovery: { frame: number; why: 'runaway' | 'torn' | 'jammed'; rigs: string[]; handle: string | null } | null = null;
   private readonly emitted: Particles;
   private readonly wind: Wind | null;
   private readonly gravity: [number, number];
@@ -79,6 +81,8 @@ export class RigSystem implements SecondaryMotion {
   private readonly lastPrimary: Float64Array;
   /** Rest-held handles stopped farther than this from their references are jammed (px). */
   private readonly jamDistance: number;
+  /** Per rest-held handle, how far steady forces may hold it off its reference (px). */
+  private readonly jamAllowance: Map<number, number>;
   private readonly followRigs: FollowRig[];
   private readonly collisionHeld: Set<number>;
 
@@ -115,12 +119,19 @@ export class RigSystem implements SecondaryMotion {
     this.lastPrimary = Float64Array.from(frame.primary);
     this.followRigs = this.rigs.filter((r): r is FollowRig => r instanceof FollowRig);
     this.collisionHeld = new Set(this.rigs.filter((r) => r instanceof CollisionRig).flatMap((r) => r.responses));
-    // The farthest gravity (at most 2g, when turned over) and wind could hold a rest-held handle
-    // from its reference on the loosest rest spring, with a wide margin.
-    const loosest = Math.min(...doc.rigs.filter((r) => r.type !== 'follow').map((r) => restSpring(r.params.restStrength ?? 30).frequencyHz), 9);
+    // How far gravity (at most 2g, when turned over) and wind could hold a rest-held handle from
+    // its reference, with a wide margin: a static deflection a / omega^2 on the softest rig the
+    // handle belongs to (a rope's slowest sway, which makes its tip the most yielding), times 3.
     const wind = doc.forces.wind ? WIND_DRAG * doc.forces.wind.speed * (1 + doc.forces.wind.randomness) : 0;
     const g = doc.forces.gravity ? 2 * doc.forces.gravity.magnitude : 0;
-    this.jamDistance = Math.max(8, (3 * (g + wind)) / (2 * Math.PI * loosest) ** 2);
+    const allowance = (hz: number) => Math.max(8, (3 * (g + wind)) / (2 * Math.PI * Math.max(hz, 0.01)) ** 2);
+    this.jamDistance = allowance(restSpring(1).frequencyHz);
+    this.jamAllowance = new Map();
+    for (const r of this.rigs) {
+      if (!r.softestHz) continue;
+      const a = allowance(r.softestHz());
+      for (const h of r.responses) this.jamAllowance.set(h, Math.max(a, this.jamAllowance.get(h) ?? 0));
+    }
   }
 
   static async create(character: PreparedCharacter, frame: PrimaryFrame, options: RigSystemOptions = {}): Promise<RigSystem> {
@@ -155,8 +166,15 @@ export class RigSystem implements SecondaryMotion {
     this.time += frame.dt;
     const broken = this.rigs.some((r) => r.intact && !r.intact());
     this.brokenFrames = broken ? this.brokenFrames + 1 : 0;
-    if (!this.readResponses(frame) || this.brokenFrames > BROKEN_FRAMES_24 * (1 / 24 / frame.dt) || this.jammed(frame)) {
+    const why = !this.readResponses(frame) ? 'runaway' : this.brokenFrames > BROKEN_FRAMES_24 * (1 / 24 / frame.dt) ? 'torn' : this.jammed(frame) ? 'jammed' : null;
+    if (why) {
       this.recoveries++;
+      this.lastRecovery = {
+        frame: frame.frame,
+        why,
+        rigs: this.rigs.filter((r) => r.intact && !r.intact()).map((r) => r.def.id),
+        handle: why === 'jammed' && this.jamWorst >= 0 ? this.character.doc.handles[this.jamWorst].id : null,
+      };
       this.reset(frame);
       this.readResponses(frame);
     }
@@ -217,8 +235,10 @@ export class RigSystem implements SecondaryMotion {
     for (let i = 0; i < p.length; i += 3) moved = Math.max(moved, Math.abs(p[i] - this.lastPrimary[i]), Math.abs(p[i + 1] - this.lastPrimary[i + 1]));
     this.lastPrimary.set(p);
     this.stillSeconds = moved < 0.05 ? this.stillSeconds + frame.dt : 0;
+    if (this.stillSeconds === 0) this.jamHistory.length = 0;
     if (this.stillSeconds < JAM_STILL_SECONDS || this.ctx.restHeld.size === 0) return false;
     let speed = 0, dev = 0;
+    this.jamWorst = -1;
     for (let i = 0; i < this.responseList.length; i++) {
       const hi = this.responseList[i];
       if (!this.ctx.restHeld.has(hi)) continue;
@@ -229,10 +249,27 @@ export class RigSystem implements SecondaryMotion {
       // Speed from the positions (Box2D v3 reports velocities for the soft constraints' bias even
       // when nothing moves).
       speed = Math.max(speed, Math.hypot(this.positions[2 * i] - this.lastPositions[2 * i], this.positions[2 * i + 1] - this.lastPositions[2 * i + 1]) / frame.dt);
-      dev = Math.max(dev, Math.hypot(this.positions[2 * i] - p[3 * hi], this.positions[2 * i + 1] - p[3 * hi + 1]));
+      // Measured against how far steady forces may hold this handle off (per its softest rig).
+      const d = Math.hypot(this.positions[2 * i] - p[3 * hi], this.positions[2 * i + 1] - p[3 * hi + 1]) / (this.jamAllowance.get(hi) ?? this.jamDistance);
+      if (d > dev) {
+        dev = d;
+        this.jamWorst = hi;
+      }
     }
-    return speed < JAM_SPEED && dev > this.jamDistance;
+    // Stuck, not merely slow: no closer than a moment ago (a creeping, overdamped return is fine).
+    const history = this.jamHistory;
+    history.push(dev);
+    const window = Math.round(JAM_STILL_SECONDS / frame.dt);
+    if (history.length > window) history.shift();
+    const progressing = history.length < window || dev < 0.9 * history[0];
+    return speed < JAM_SPEED && dev > 1 && !progressing;
   }
+
+  /** The rest-held handle farthest (relative to its allowance) from its reference, last check. */
+  private jamWorst = -1;
+
+  /** Recent largest relative deviation of rest-held handles from their references, per frame. */
+  private jamHistory: number[] = [];
 
   /** Positions of the response masses at the end of the previous frame (jam detection). */
   private lastPositions = new Float64Array(0);
@@ -300,6 +337,7 @@ export class RigSystem implements SecondaryMotion {
     for (const r of this.rigs) r.reset(frame);
     this.brokenFrames = 0;
     this.stillSeconds = 0;
+    this.jamHistory.length = 0;
     this.lastPrimary.set(frame.primary);
     this.emitted.reset();
     this.lastParticles = [];

@@ -384,8 +384,20 @@ export class Simulation {
     return [this.final[3 * i], this.final[3 * i + 1], this.final[3 * i + 2]];
   }
 
+  /**
+   * Reference point of each driven response handle, where it is drawn: the rigs work in the frame
+   * of the primary motion, so a reference on a child of a layer with secondary motion is carried
+   * by the same rigid difference as the layer's handles (computeFinal).
+   */
   references(): Record<string, [number, number]> {
-    return this.secondary?.references() ?? {};
+    const refs = this.secondary?.references() ?? {};
+    for (const [id, p] of Object.entries(refs)) {
+      const hi = this.character.handleIndex.get(id);
+      if (hi === undefined) continue;
+      const L = this.layers[this.character.handleLayer[hi]];
+      refs[id] = applyRigid(L.delta, p[0], p[1], [0, 0]);
+    }
+    return refs;
   }
 
   particles(): [number, number][] {
