@@ -89,7 +89,7 @@ describe.each(BACKENDS)('rest pose rig on %s', (backend) => {
         const [px, py] = k === 0 ? a : b;
         return [cx + Math.cos(ang) * (px - cx) - Math.sin(ang) * (py - cy), cy + Math.sin(ang) * (px - cx) + Math.cos(ang) * (py - cy)];
       }, 1.5);
-      hold(run, ['c', 'c2'], 8);
+      hold(run, ['c', 'c2'], 20);
       tip[g] = pos(run, 'r10')[1] - primaryPos(run, 'r10')[1];
     }
     console.log(`[${backend}] rope turned over: tip below its reference by ${tip[0].toFixed(2)} px without gravity, ${tip[980].toFixed(2)} px with`);
