@@ -34,11 +34,13 @@ test('npm run perform writes playable videos with the expected frame counts, and
   writeFileSync(join(dir, 'two.json'), JSON.stringify(two));
 
   const tsx = join(ROOT, 'node_modules/.bin/tsx');
-  const out1 = execFileSync(tsx, [join(ROOT, 'src/cli/perform.ts'), '--character', 'airplane', '--script', join(dir, 'one.json'), '--out', join(dir, 'one.webm'), '--trace', join(dir, 'one.trace.json')], { encoding: 'utf8', cwd: ROOT, timeout: 400_000 });
+  const out1 = execFileSync(tsx, [join(ROOT, 'src/cli/perform.ts'), '--character', 'airplane', '--script', join(dir, 'one.json'), '--out', join(dir, 'one.webm'), '--script', join(dir, 'one.json'), '--out', join(dir, 'one.mp4'), '--trace', join(dir, 'traces')], { encoding: 'utf8', cwd: ROOT, timeout: 400_000 });
+  // Two --script/--out pairs in one run; the format follows each output's extension.
   expect(out1).toContain('one.webm: 36 frames, 640x480 @ 24 FPS');
-  const webm = ffprobe(join(dir, 'one.webm'));
-  expect(webm).toEqual({ codec: 'vp9', width: 640, height: 480, frames: 36 });
-  const trace = JSON.parse(readFileSync(join(dir, 'one.trace.json'), 'utf8'));
+  expect(out1).toContain('one.mp4: 36 frames, 640x480 @ 24 FPS');
+  expect(ffprobe(join(dir, 'one.webm'))).toEqual({ codec: 'vp9', width: 640, height: 480, frames: 36 });
+  expect(ffprobe(join(dir, 'one.mp4'))).toEqual({ codec: 'h264', width: 640, height: 480, frames: 36 });
+  const trace = JSON.parse(readFileSync(join(dir, 'traces', 'one.trace.json'), 'utf8'));
   expect(trace.frames).toHaveLength(36);
   // The control followed the script through real pointer events (within a pixel).
   const end = trace.frames[35].handles['plane-control'];

@@ -30,8 +30,11 @@ test('record a take through the UI, replay it twice: identical frames', async ({
   const last = take.frames[take.frames.length - 1][0];
   const want = sampleTrack(parsePerformance(SHORT).tracks[0], (take.frames.length - 1) / 24);
   expect(Math.hypot(last[1] - want[0], last[2] - want[1])).toBeLessThan(1.5);
-  // The panel lists it.
-  await expect(page.getByRole('listitem', { name: 'Take Performed take' })).toBeVisible();
+  // The panel lists it, with the live MediaRecorder video made at the same time.
+  const row = page.getByRole('listitem', { name: 'Take Performed take' });
+  await expect(row).toBeVisible();
+  const live = await page.evaluate(async () => (await fetch(document.querySelector<HTMLAnchorElement>('a[aria-label="Live recording"]')!.href).then((r) => r.blob())).size);
+  expect(live).toBeGreaterThan(1000);
   const a = await page.evaluate((t) => window.__takes!.replayHashes(t), take);
   const b = await page.evaluate((t) => window.__takes!.replayHashes(t), take);
   expect(a.frames).toHaveLength(take.frames.length);
@@ -129,7 +132,7 @@ test('a share link opens the same take; a damaged or oversized link shows an err
   }
 });
 
-test('a take file opens from the file picker; a malformed one is refused with its paths', async ({ page }) => {
+test('a take file opens from the file picker or a drop; a malformed one is refused with its paths', async ({ page }) => {
   const take = await recordShort(page);
   const dir = mkdtempSync(join(tmpdir(), 'takes-'));
   const good = join(dir, 'good.take.json');
@@ -141,6 +144,13 @@ test('a take file opens from the file picker; a malformed one is refused with it
   await page.getByLabel('Take file', { exact: true }).setInputFiles(bad);
   await expect(page.getByRole('alert')).toContainText('fps');
   await expect(page.getByRole('alert')).toContainText('frames[0][0][0]');
+  // Dropping a take file on the panel opens it too.
+  await page.evaluate((json) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([json], 'dropped.take.json', { type: 'application/json' }));
+    document.querySelector('[data-testid="takes-panel"]')!.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, JSON.stringify({ ...take, name: 'Dropped' }));
+  await expect(page.getByRole('listitem', { name: 'Take Dropped' })).toBeVisible();
 });
 
 test('takes list: rename, trim and delete persist in IndexedDB', async ({ page }) => {

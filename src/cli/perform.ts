@@ -32,13 +32,13 @@ function usage(msg: string): never {
 interface Job {
   script: string;
   out: string;
+  format: ExportFormat;
   trace: string | null;
 }
 
 interface Options {
   character: string;
   jobs: Job[];
-  format: ExportFormat;
   width: number;
   height: number;
   fps: number;
@@ -77,7 +77,8 @@ export function parseArgs(args: string[]): Options {
   const jobs: Job[] = [];
   scripts.forEach((s, k) => {
     const out = outs[k];
-    const fmtOf = (p: string) => (format ?? (extname(p).slice(1) as ExportFormat)) || 'webm';
+    // --format for every output; else each output's extension; else WebM.
+    const fmtOf = (p: string) => format ?? ((['webm', 'mp4', 'gif'].includes(extname(p).slice(1)) ? extname(p).slice(1) : 'webm') as ExportFormat);
     if (existsSync(s) && statSync(s).isDirectory()) {
       const files = readdirSync(s).filter((f) => f.endsWith('.json')).sort();
       if (files.length === 0) usage(`no .json scripts in ${s}`);
@@ -85,17 +86,15 @@ export function parseArgs(args: string[]): Options {
       if (trace) mkdirSync(trace, { recursive: true });
       for (const f of files) {
         const name = basename(f, '.json');
-        jobs.push({ script: join(s, f), out: join(out, `${name}.${format ?? 'webm'}`), trace: trace ? join(trace, `${name}.trace.json`) : null });
+        jobs.push({ script: join(s, f), out: join(out, `${name}.${format ?? 'webm'}`), format: format ?? 'webm', trace: trace ? join(trace, `${name}.trace.json`) : null });
       }
     } else {
       if (!existsSync(s)) usage(`no script at ${s}`);
-      if (!['webm', 'mp4', 'gif'].includes(fmtOf(out))) usage(`cannot tell the format of ${out}; give --format`);
-      jobs.push({ script: s, out, trace: trace ? (scripts.length > 1 ? join(trace, `${basename(s, '.json')}.trace.json`) : trace) : null });
+      jobs.push({ script: s, out, format: fmtOf(out), trace: trace ? (scripts.length > 1 ? join(trace, `${basename(s, '.json')}.trace.json`) : trace) : null });
       if (trace && scripts.length > 1) mkdirSync(trace, { recursive: true });
     }
   });
-  const fmt = format ?? (((extname(jobs[0].out).slice(1) as ExportFormat) || 'webm'));
-  return { character, jobs, format: fmt, width: Number(m[1]), height: Number(m[2]), fps, background, realtime, rebuild };
+  return { character, jobs, width: Number(m[1]), height: Number(m[2]), fps, background, realtime, rebuild };
 }
 
 // ---- build (cached) ------------------------------------------------------------------------
@@ -204,8 +203,7 @@ export async function main(argv: string[]): Promise<void> {
         throw new Error(`${job.script}: ${e.message}`);
       });
       const t1 = Date.now();
-      const format = (o.jobs.length && extname(job.out).slice(1)) || o.format;
-      const file = await exportInPage(page, take, { format: (['webm', 'mp4', 'gif'].includes(format) ? format : o.format) as ExportFormat, width: o.width, height: o.height, fps: o.fps, background: o.background });
+      const file = await exportInPage(page, take, { format: job.format, width: o.width, height: o.height, fps: o.fps, background: o.background });
       mkdirSync(dirname(resolve(job.out)), { recursive: true });
       writeFileSync(job.out, file.data);
       if (job.trace) writeFileSync(job.trace, JSON.stringify(await page.evaluate((t) => window.__takes!.trace(t), take)) + '\n');
