@@ -249,7 +249,8 @@ export class TakesController {
           if (done === total || done % 2 === 0) this.set({ exporting: { done, total } });
         },
       });
-      this.say('info', `Exported ${r.frames} frames (${r.width}×${r.height}, ${r.fps} FPS, ${r.codec}) in ${r.seconds.toFixed(1)} s`);
+      const lostAlpha = options.background?.kind === 'transparent' && !r.transparent;
+      this.say('info', `Exported ${r.frames} frames (${r.width}×${r.height}, ${r.fps} FPS, ${r.codec}) in ${r.seconds.toFixed(1)} s${lostAlpha ? ' — this browser cannot encode transparent video, so the background is black (GIF keeps transparency)' : ''}`);
       return r;
     } catch (e) {
       if ((e as Error).name === 'AbortError') this.say('info', 'Export cancelled');
