@@ -120,7 +120,7 @@ export class Session {
     if (sim && !ch.structure && !ch.rigs) {
       if (ch.params) {
         const sys = sim.secondaryMotion;
-        if (sys instanceof RigSystem) sys.updateRigs(doc.rigs);
+        if (sys instanceof RigSystem) sys.updateRigs(doc.rigs, doc.groups);
       }
       if (ch.display) this.stage.applyDisplay(doc);
       this.applied = doc;

@@ -5,7 +5,6 @@
  * switches those rigs off for the simulation, so an unfinished rig never breaks the live stage.
  */
 import type { CharacterDocument, RigDef } from '../core/format/types';
-import type { PreparedCharacter } from '../core/sim/prepare';
 import { rigWarnings } from '../core/rigs/index';
 
 export interface EditorWarning {
@@ -29,17 +28,9 @@ function centre(doc: CharacterDocument, ids: string[]): [number, number] | null 
 
 export function editorWarnings(doc: CharacterDocument): EditorWarning[] {
   const out: EditorWarning[] = [];
-  // rigWarnings reads only the document of the prepared character.
-  for (const w of rigWarnings({ doc } as PreparedCharacter)) {
+  for (const w of rigWarnings(doc)) {
     const rig = doc.rigs.find((r) => r.id === w.rig)!;
     out.push({ rig: w.rig, message: w.message, at: centre(doc, rigHandles(rig)), blocking: true });
-  }
-  for (const r of doc.rigs) {
-    if (r.enabled === false || r.type !== 'collision') continue;
-    const need = r.closed ? 3 : 2;
-    if (r.handles.length > 0 && r.handles.length < need) {
-      out.push({ rig: r.id, message: `needs at least ${need} boundary handles (has ${r.handles.length}): click along the edge to add more`, at: centre(doc, rigHandles(r)), blocking: true });
-    }
   }
   return out;
 }

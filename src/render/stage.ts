@@ -226,14 +226,15 @@ export class Stage {
     const sim = this.sim;
     const ps = this.overlays.particles && sim ? sim.particles() : [];
     // The rig system knows which emitter each particle came from (same order as particles()).
-    const alive = (sim?.secondaryMotion as unknown as { emitted?: { alive?: { emitter: number }[] } } | null)?.emitted?.alive;
-    const aligned = alive && alive.length === ps.length;
+    const secondary = sim?.secondaryMotion as { particleEmitters?: () => number[] } | null | undefined;
+    const from = secondary?.particleEmitters?.() ?? [];
+    const aligned = from.length === ps.length;
     let n = 0;
     const dots = this.overlay;
     const s = 1 / this.world.scale.x;
     const emitters = this.editor.doc?.emitters ?? sim?.character.doc.emitters ?? [];
     for (let i = 0; i < ps.length; i++) {
-      const e = aligned ? alive[i].emitter : -1;
+      const e = aligned ? from[i] : -1;
       const tex = e >= 0 ? this.emitterTextures[e] : null;
       if (!tex) continue;
       let sp = this.sprites[n];

@@ -283,9 +283,8 @@ function checkRigs(value: unknown, c: Checker, handles: Map<string, HandleDef>):
       const closed = c.boolean(raw, 'closed', p);
       const origins = raw.origins === undefined ? [] : checkHandleList(raw.origins, c, `${p}.origins`, handles, originProblem);
       const list = checkHandleList(raw.handles, c, `${p}.handles`, handles, responseProblem('collision'));
-      if (closed !== undefined && list.length > 0 && list.length < (closed ? 3 : 2)) {
-        c.fail(`${p}.handles`, `a ${closed ? 'closed' : 'open'} collision rig needs at least ${closed ? 3 : 2} handles, got ${list.length}`);
-      }
+      // Too few boundary handles is not an error (a rig is built click by click): rigWarnings
+      // reports it and the rig does nothing until it has enough.
       if (id !== undefined && closed !== undefined) out.push({ ...base, type, closed, origins, handles: list });
     }
   });

@@ -4,7 +4,7 @@
  * origin handle following the primary motion, and the neighbour graph used to give each
  * response handle an orientation.
  */
-import type { CharacterDocument, RigDef } from '../format/types';
+import type { CharacterDocument, HandleGroupDef, RigDef } from '../format/types';
 import type { BodyId, PhysicsWorld } from '../physics/types';
 import type { PreparedCharacter } from '../sim/prepare';
 import type { PrimaryFrame } from '../sim/simulation';
@@ -16,7 +16,7 @@ export const CATEGORY_PARTICLE = 0x0004;
 
 export class RigContext {
   readonly doc: CharacterDocument;
-  readonly resolver: ParamResolver;
+  resolver: ParamResolver;
   /** Dynamic point mass of each response handle (by document handle index). */
   readonly responseBodies = new Map<number, BodyId>();
   /** Kinematic body of each origin (origin, control or attachment handle) in use. */
@@ -113,6 +113,11 @@ export class RigContext {
 
   capHz(hz: number): number {
     return Math.min(hz, this.substepRate / 2);
+  }
+
+  /** New handle groups (per-group overrides), e.g. edited live; rigs re-read on updateParams. */
+  setGroups(groups: HandleGroupDef[]): void {
+    this.resolver = new ParamResolver({ ...this.doc, groups });
   }
 
   params(rig: RigDef, handles: readonly number[]): ResolvedParams {

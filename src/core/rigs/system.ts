@@ -10,7 +10,7 @@
  * quarter of a second (RigRuntime.intact), the whole system is put back at rest at the current
  * primary pose, and `recoveries` counts it.
  */
-import type { RigDef } from '../format/types';
+import type { CharacterDocument, HandleGroupDef, RigDef } from '../format/types';
 import { createPhysicsWorld } from '../physics/index';
 import type { BackendName, BodyId, PhysicsWorld, WorldOptions } from '../physics/types';
 import { recommendedSubsteps } from '../physics/common';
@@ -35,14 +35,22 @@ export interface RigSystemOptions {
   world?: WorldOptions;
 }
 
-/** Warnings for rigs that cannot do anything yet (every study participant forgot an origin). */
-export function rigWarnings(character: PreparedCharacter): RigWarning[] {
+/**
+ * Warnings for rigs that cannot do anything yet (every study participant forgot an origin at
+ * least once). A rig with a warning is left out of the simulation, never silently half-run.
+ */
+export function rigWarnings(source: PreparedCharacter | CharacterDocument): RigWarning[] {
+  const doc = 'doc' in source ? source.doc : source;
   const out: RigWarning[] = [];
-  for (const r of character.doc.rigs) {
+  for (const r of doc.rigs) {
     if (r.enabled === false) continue;
     if (r.handles.length === 0) out.push({ rig: r.id, message: 'has no response handles: click on the artwork to add some' });
     if (r.type === 'follow' && !r.origin) out.push({ rig: r.id, message: 'has no origin handle, so nothing drives it: shift-click where the part is held to add one' });
     if (r.type === 'rest' && r.origins.length === 0) out.push({ rig: r.id, message: 'has no origin handle: shift-click where the part is held to add one' });
+    if (r.type === 'collision') {
+      const need = r.closed ? 3 : 2;
+      if (r.handles.length > 0 && r.handles.length < need) out.push({ rig: r.id, message: `needs at least ${need} boundary handles (has ${r.handles.length}): click along the edge to add more` });
+    }
   }
   return out;
 }
@@ -73,6 +81,7 @@ export class RigSystem implements SecondaryMotion {
   private readonly limit: number;
   private time = 0;
   private lastParticles: [number, number][] = [];
+  private lastEmitters: number[] = [];
   private substeps: number;
   /** Consecutive frames some rig has reported its structure torn or folded (RigRuntime.intact). */
   private brokenFrames = 0;
@@ -96,7 +105,7 @@ export class RigSystem implements SecondaryMotion {
     this.warnings = rigWarnings(character);
     this.substeps = this.substepsFor(frame.dt);
     this.ctx.substepRate = this.substeps / frame.dt;
-    const blocked = new Set(this.warnings.filter((w) => /origin|no response/.test(w.message)).map((w) => w.rig));
+    const blocked = new Set(this.warnings.map((w) => w.rig));
     let group = -1;
     // Structural rigs first (collision, rest), so a follow rig on the same handles can see which
     // pairs they already join (RigContext.joined).
@@ -180,7 +189,14 @@ export class RigSystem implements SecondaryMotion {
     }
     this.writeOut(frame, out);
     this.lastPositions = Float64Array.from(this.positions);
-    this.lastParticles = this.emitted.read().filter(([x, y]) => Number.isFinite(x) && Number.isFinite(y));
+    const read = this.emitted.read();
+    this.lastParticles = [];
+    this.lastEmitters = [];
+    read.forEach(([x, y], i) => {
+      if (!Number.isFinite(x) || !Number.isFinite(y)) return;
+      this.lastParticles.push([x, y]);
+      this.lastEmitters.push(this.emitted.alive[i].emitter);
+    });
   }
 
   private applyForces(frame: PrimaryFrame): void {
@@ -341,6 +357,7 @@ export class RigSystem implements SecondaryMotion {
     this.lastPrimary.set(frame.primary);
     this.emitted.reset();
     this.lastParticles = [];
+    this.lastEmitters = [];
   }
 
   references(): Record<string, [number, number]> {
@@ -353,8 +370,17 @@ export class RigSystem implements SecondaryMotion {
     return this.lastParticles;
   }
 
-  /** Live parameter change: the edited rig definitions take effect on the next frame. */
-  updateRigs(defs: RigDef[]): void {
+  /** The emitter (index into the document's emitters) of each particle, same order as particles(). */
+  particleEmitters(): number[] {
+    return this.lastEmitters;
+  }
+
+  /**
+   * Live parameter change: the edited rig definitions (and, when given, handle groups with their
+   * overrides) take effect on the next frame, without rebuilding anything.
+   */
+  updateRigs(defs: RigDef[], groups?: HandleGroupDef[]): void {
+    if (groups) this.ctx.setGroups(groups);
     this.substeps = this.substepsFor(1 / this.character.doc.simulation.fps);
     this.ctx.substepRate = this.substeps * this.character.doc.simulation.fps;
     for (const r of this.rigs) {

@@ -106,7 +106,7 @@ export function computeBBW(mesh: TriMesh, handleVertices: ArrayLike<number>, opt
       for (let k = 0; k < order.length; k++) pinv[order[k]] = -1;
       choleskySolveInPlace(factor, rhs);
       for (let k = 0; k < order.length; k++) x[order[k]] = rhs[k];
-      const res = solveBoxQp(Q, order, x, pinv, { lower: 0, upper: 1, tolerance, maxIterations });
+      const res = solveBoxQp(Q, order, x, pinv, { lower: 0, upper: 1, tolerance, maxIterations, neighbours: L });
       if (!res.converged) {
         throw new Error(
           `computeBBW: active-set solve for handle ${j} (vertex ${handles[j]}) did not converge in ${maxIterations} iterations`,
