@@ -19,6 +19,7 @@ import { LayersPanel } from './ui/LayersPanel';
 import { RigPanel } from './ui/RigPanel';
 import { ForcesPanel } from './ui/ForcesPanel';
 import { HelpDialog, ProjectsDialog } from './ui/ProjectsDialog';
+import { GalleryDialog } from './ui/GalleryDialog';
 import { TakesPanel } from './takes/TakesPanel';
 
 const EXAMPLES_URL = new URL('examples/', document.baseURI).href;
@@ -324,6 +325,9 @@ export function App() {
         <button type="button" onClick={() => view.set({ projects: true })} aria-label="Projects" title="Open, duplicate, rename, delete projects; new from an example or artwork">
           Projects
         </button>
+        <button type="button" onClick={() => view.set({ gallery: true })} aria-label="Gallery" title="The paper's example scenes, ready to perform">
+          Gallery
+        </button>
         {doc && (
           <input className="doc-name" aria-label="Character name" value={doc.name} onChange={(e) => useEditor.getState().apply('rename', (d) => C.setName(d, e.target.value), { coalesce: 'name' })} onBlur={() => useEditor.getState().endGesture()} />
         )}
@@ -456,6 +460,7 @@ export function App() {
         </div>
       )}
       {dragOver && <div className="drop-zone">Drop PNG layers, a layered PSD, or a character file</div>}
+      <GalleryDialog examplesUrl={EXAMPLES_URL} onExample={(n) => void openExample(n).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} />
       <ProjectsDialog onOpen={(id) => void openProject(id).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onExample={(n) => void openExample(n).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onFiles={(f) => void openFiles(f)} />
       <HelpDialog />
     </div>

@@ -22,6 +22,7 @@ interface ViewState {
   paused: boolean;
   help: boolean;
   projects: boolean;
+  gallery: boolean;
   panels: boolean;
   session: SessionStatus;
   saved: 'saved' | 'saving' | 'error';
@@ -37,6 +38,7 @@ export const useView = create<ViewState>((set) => ({
   paused: false,
   help: false,
   projects: false,
+  gallery: false,
   panels: true,
   session: { busy: false, progress: null, text: '', error: null, version: 0 },
   saved: 'saved',

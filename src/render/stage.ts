@@ -253,7 +253,7 @@ export class Stage {
     }
     for (let k = n; k < this.sprites.length; k++) this.sprites[k].visible = false;
     this.pendingDots = ps.filter((_, i) => {
-      const e = aligned ? alive[i].emitter : -1;
+      const e = aligned ? from[i] : -1;
       return !(e >= 0 && this.emitterTextures[e]);
     });
     void dots;
