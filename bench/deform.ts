@@ -7,7 +7,11 @@ import { Skinner } from '../src/core/deform/lbs';
 import type { WeightMatrix } from '../src/core/weights/types';
 import { summarize, table, timeRuns } from './stats';
 
-function setup(n: number, h: number) {
+/**
+ * @param support how many nearest handles touch each vertex (h = dense, the worst case; bounded
+ * biharmonic weights are exactly zero away from a handle's region, typically 3–6 handles per vertex)
+ */
+function setup(n: number, h: number, support = h) {
   const rest = new Float64Array(2 * n);
   for (let v = 0; v < n; v++) {
     rest[2 * v] = (v % 71) * 7;
@@ -20,11 +24,13 @@ function setup(n: number, h: number) {
   }
   const weights = new Float32Array(n * h);
   for (let v = 0; v < n; v++) {
+    const d = Array.from({ length: h }, (_, j) => Math.hypot(rest[2 * v] - handles[2 * j], rest[2 * v + 1] - handles[2 * j + 1]) + 1);
+    const cut = [...d].sort((a, b) => a - b)[support - 1];
     let s = 0;
     for (let j = 0; j < h; j++) {
-      const d = Math.hypot(rest[2 * v] - handles[2 * j], rest[2 * v + 1] - handles[2 * j + 1]) + 1;
-      weights[v * h + j] = 1 / (d * d);
-      s += 1 / (d * d);
+      const w = d[j] <= cut ? 1 / (d[j] * d[j]) : 0;
+      weights[v * h + j] = w;
+      s += w;
     }
     for (let j = 0; j < h; j++) weights[v * h + j] /= s;
   }
@@ -33,9 +39,9 @@ function setup(n: number, h: number) {
 }
 
 export async function run(): Promise<void> {
-  const rows: (string | number)[][] = [['vertices', 'handles', 'median ms', 'p95 ms']];
-  for (const [n, h] of [[5000, 16], [5000, 4], [10000, 16]] as const) {
-    const { rest, handles, w } = setup(n, h);
+  const rows: (string | number)[][] = [['vertices', 'handles', 'handles per vertex', 'median ms', 'p95 ms']];
+  for (const [n, h, support] of [[5000, 16, 16], [5000, 16, 4], [5000, 4, 4], [10000, 16, 16], [10000, 16, 4]] as const) {
+    const { rest, handles, w } = setup(n, h, support);
     const sk = new Skinner(w);
     const out = new Float64Array(2 * n);
     const poses = new Float64Array(3 * h);
@@ -50,7 +56,7 @@ export async function run(): Promise<void> {
       sk.skin(rest, handles, poses, out);
     }, 400, 50);
     const s = summarize(samples);
-    rows.push([n, h, s.median, s.p95]);
+    rows.push([n, h, support === h ? `${support} (dense)` : support, s.median, s.p95]);
   }
   console.log('\n## Deformation (linear blend skinning), per frame');
   console.log(table(rows));
