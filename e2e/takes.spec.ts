@@ -164,6 +164,8 @@ test('takes list: rename, trim and delete persist in IndexedDB', async ({ page }
   await loop.getByLabel('Trim start').blur();
   await loop.getByLabel('Trim end').fill('30');
   await loop.getByLabel('Trim end').blur();
+  // Stored (the row shows the trimmed length) before the page goes away.
+  await expect(loop).toContainText('1.00 s shown');
   await page.reload();
   await page.waitForFunction(() => window.__takes?.ready() === true, undefined, { timeout: 90_000 });
   await expect(page.getByRole('listitem', { name: 'Take Loop' })).toBeVisible();
