@@ -8,6 +8,7 @@ const all: Record<string, () => Promise<{ run: () => Promise<void> }>> = {
   bbw: () => import('./bbw' as string),
   physics: () => import('./physics'),
   scenes: () => import('./scenes' as string),
+  export: () => import('./export' as string),
 };
 
 const wanted = process.argv.slice(2).filter((a) => !a.startsWith('-'));
