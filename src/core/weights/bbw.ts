@@ -7,11 +7,12 @@
  *   and 0 ≤ w ≤ 1 (eq. 7; no partition-of-unity constraint during the solve),
  * then every row is normalised to sum to 1 (as libigl's bbw + normalize_row_sums).
  *
- * Solver: one Cholesky factorisation of Q over the non-handle vertices gives
- * the unconstrained biharmonic weights for all handles (the equality set is
- * shared); each handle then runs the primal-dual active-set method of
- * boxqp.ts warm-started from that solution, which terminates at the exact
- * QP optimum.
+ * Solver: one Cholesky factorisation of Q over the non-handle vertices (the
+ * equality set is shared) gives the unconstrained biharmonic weights for all
+ * handles; each handle then runs the primal-dual active-set method of
+ * boxqp.ts from that solution, whose rounds reuse the same factorisation
+ * through a small Schur complement, and which terminates at the exact QP
+ * optimum.
  *
  * Edge cases:
  *  - one handle: all weights 1, no solve;
@@ -26,8 +27,7 @@
  */
 import type { TriMesh } from '../geometry/types';
 import type { WeightMatrix } from './types';
-import { solveBoxQp } from './boxqp';
-import { choleskyOfSubmatrix, choleskySolveInPlace } from './cholesky';
+import { prepareSharedFactor, solveBoxQp } from './boxqp';
 import { connectedComponents, nearestKnownVertex, vertexAdjacency } from './components';
 import { cotangentLaplacian, validTriangles, voronoiMass } from './laplacian';
 import { nestedDissectionOrder } from './ordering';
@@ -87,26 +87,14 @@ export function computeBBW(mesh: TriMesh, handleVertices: ArrayLike<number>, opt
   const order = nestedDissectionOrder(Q, mesh.vertices, freeList);
   const pinv = new Int32Array(n).fill(-1);
 
-  // Unconstrained biharmonic weights for all handles from one factorisation.
-  const factor = order.length > 0 ? choleskyOfSubmatrix(Q, order, pinv) : null;
+  // One factorisation of Q over the free set serves every handle and every active-set round.
+  const shared = order.length > 0 ? prepareSharedFactor(Q, order) : null;
   const x = new Float64Array(n);
-  const rhs = new Float64Array(order.length);
   for (let j = 0; j < h; j++) {
     x.fill(0);
     x[handles[j]] = 1;
-    if (factor) {
-      // rhs = −Q_{F, handle j}; Q is symmetric so read row handle j.
-      rhs.fill(0);
-      for (let k = 0; k < order.length; k++) pinv[order[k]] = k;
-      const hv = handles[j];
-      for (let p = Q.rowPtr[hv]; p < Q.rowPtr[hv + 1]; p++) {
-        const k = pinv[Q.colIdx[p]];
-        if (k >= 0) rhs[k] = -Q.values[p];
-      }
-      for (let k = 0; k < order.length; k++) pinv[order[k]] = -1;
-      choleskySolveInPlace(factor, rhs);
-      for (let k = 0; k < order.length; k++) x[order[k]] = rhs[k];
-      const res = solveBoxQp(Q, order, x, pinv, { lower: 0, upper: 1, tolerance, maxIterations, neighbours: L });
+    if (shared) {
+      const res = solveBoxQp(shared, x, pinv, { lower: 0, upper: 1, tolerance, maxIterations, neighbours: L });
       if (!res.converged) {
         throw new Error(
           `computeBBW: active-set solve for handle ${j} (vertex ${handles[j]}) did not converge in ${maxIterations} iterations`,

@@ -19,8 +19,30 @@
  * (maximum) does and is fixed, so no change means no violator and no
  * wrong-sign multiplier, i.e. x is the exact KKT point (up to the tolerance
  * below), the unique optimum.
+ *
+ * Each round's equality-constrained solve reuses ONE sparse factorisation
+ * Q_FF = L Lᵀ of all free variables F (shared by every handle): fixing the
+ * active set A at values c is the Lagrange system
+ *   Q_FF x = b + E_A μ,  E_Aᵀ x = c   ⇒   (YᵀY) μ = c − Yᵀz,  x = L⁻ᵀ(z + Y μ),
+ * with z = L⁻¹ b and Y = L⁻¹ E_A, whose columns are sparse (the elimination
+ * tree path of each active variable) and cached across rounds and handles.
+ * The small dense Schur complement S = YᵀY (|A| × |A|, a few hundred) gets a
+ * row appended per newly fixed variable and is refactored when one is freed.
+ * So a round costs one triangular solve instead of a factorisation. Before
+ * accepting a converged active set, x is polished by iterative refinement
+ * against the exact residual of Q_II x_I = b_I − Q_IA c, so the answer is as
+ * accurate as a fresh factorisation of Q_II. If S is numerically singular the
+ * handle falls back to factorising Q_II every round (the plain method).
  */
-import { type CholeskyFactor, choleskyOfSubmatrix, choleskySolveInPlace } from './cholesky';
+import {
+  backSolveInPlace,
+  type CholeskyFactor,
+  choleskyOfSubmatrix,
+  choleskySolveInPlace,
+  factorTree,
+  forwardSolveInPlace,
+  unitForwardSolve,
+} from './cholesky';
 import type { CsrMatrix } from './sparse';
 
 export interface BoxQpOptions {
@@ -43,68 +65,386 @@ const AT_LOWER = 1;
 const AT_UPPER = 2;
 const NOT_VAR = 3;
 
-/**
- * Solves in place. `x` (length Q.rows) holds the fixed values outside
- * `vars` and, on `vars`, the starting guess (typically the unconstrained
- * optimum); on return it holds the optimum. `vars` must be in a
- * fill-reducing elimination order. `pinv` is scratch (length Q.rows, all -1).
- */
-export function solveBoxQp(Q: CsrMatrix, vars: Int32Array, x: Float64Array, pinv: Int32Array, opt: BoxQpOptions): BoxQpResult {
-  const { lower, upper, tolerance: tol, neighbours } = opt;
-  const m = vars.length;
-  // Per-vertex state; vertices outside `vars` never move and are ignored by the extreme test.
-  const state = new Uint8Array(Q.rows).fill(NOT_VAR);
-  for (let a = 0; a < m; a++) state[vars[a]] = FREE;
-  const diag = new Float64Array(m);
-  for (let a = 0; a < m; a++) {
-    const v = vars[a];
-    for (let p = Q.rowPtr[v]; p < Q.rowPtr[v + 1]; p++) if (Q.colIdx[p] === v) diag[a] = Q.values[p];
-  }
-  const picked = new Int32Array(m);
+/** Relative size below which a new Schur pivot counts as singular. */
+const SCHUR_PIVOT_RTOL = 1e-13;
+/** Refinement stops when the correction is below this (in x units). */
+const REFINE_TOL = 1e-15;
+const MAX_REFINE = 4;
 
-  let iterations = 0;
-  let changed = fixExtremeViolators(vars, state, x, lower, upper, tol, neighbours, picked);
-  let converged = changed === 0;
-  while (!converged && iterations < opt.maxIterations) {
-    iterations++;
-    // Fix the active variables at their bounds; solve for the free ones (in elimination order).
-    let nFree = 0;
-    for (let a = 0; a < m; a++) if (state[vars[a]] === FREE) nFree++;
-    const freeOrder = new Int32Array(nFree);
-    for (let a = 0, q = 0; a < m; a++) {
-      const v = vars[a];
+/**
+ * The factorisation of Q over all free variables (in elimination order), its
+ * elimination tree and a cache of the sparse columns L⁻¹ e_k, shared by the
+ * per-handle solves. Build once with `prepareSharedFactor`.
+ */
+export interface SharedFactor {
+  Q: CsrMatrix;
+  /** order[k] = vertex of unknown k (a fill-reducing elimination order). */
+  order: Int32Array;
+  /** pos[v] = k with order[k] = v, or -1 outside the free set. */
+  pos: Int32Array;
+  factor: CholeskyFactor;
+  parent: Int32Array;
+  depth: Int32Array;
+  /** diag[k] = Q[order[k], order[k]]. */
+  diag: Float64Array;
+  columns: Array<Float64Array | undefined>;
+  work: Float64Array;
+  /** Schur complement storage, reused by each handle's solve. */
+  schur?: SchurSystem;
+}
+
+export function prepareSharedFactor(Q: CsrMatrix, order: Int32Array): SharedFactor {
+  const n = Q.rows;
+  const m = order.length;
+  const pos = new Int32Array(n).fill(-1);
+  const factor = choleskyOfSubmatrix(Q, order, pos);
+  for (let k = 0; k < m; k++) pos[order[k]] = k;
+  const { parent, depth } = factorTree(factor);
+  const diag = new Float64Array(m);
+  for (let k = 0; k < m; k++) {
+    const v = order[k];
+    for (let p = Q.rowPtr[v]; p < Q.rowPtr[v + 1]; p++) if (Q.colIdx[p] === v) diag[k] = Q.values[p];
+  }
+  return { Q, order, pos, factor, parent, depth, diag, columns: new Array(m), work: new Float64Array(m) };
+}
+
+function column(sf: SharedFactor, k: number): Float64Array {
+  let y = sf.columns[k];
+  if (!y) {
+    y = unitForwardSolve(sf.factor, sf.parent, sf.depth, k, sf.work);
+    sf.columns[k] = y;
+  }
+  return y;
+}
+
+/** (L⁻¹e_a)·(L⁻¹e_b): the two tree paths share the part from their lowest common ancestor up. */
+function pathDot(sf: SharedFactor, a: number, ya: Float64Array, b: number, yb: Float64Array): number {
+  const { parent, depth } = sf;
+  let da = depth[a];
+  let db = depth[b];
+  let ta = 0;
+  let tb = 0;
+  while (da > db) {
+    a = parent[a];
+    da--;
+    ta++;
+  }
+  while (db > da) {
+    b = parent[b];
+    db--;
+    tb++;
+  }
+  while (a !== b) {
+    a = parent[a];
+    b = parent[b];
+    ta++;
+    tb++;
+    da--;
+  }
+  let s = 0;
+  for (let t = 0; t <= da; t++) s += ya[ta + t] * yb[tb + t];
+  return s;
+}
+
+/** Σ_t y[t] v[node_t] along the path from k. */
+function pathGather(parent: Int32Array, k: number, y: Float64Array, v: Float64Array): number {
+  let s = 0;
+  for (let j = k, t = 0; j >= 0; j = parent[j], t++) s += y[t] * v[j];
+  return s;
+}
+
+/** v[node_t] += alpha·y[t] along the path from k. */
+function pathScatter(parent: Int32Array, k: number, y: Float64Array, alpha: number, v: Float64Array): void {
+  for (let j = k, t = 0; j >= 0; j = parent[j], t++) v[j] += alpha * y[t];
+}
+
+/**
+ * Dense Cholesky S = R Rᵀ (R lower, row-major, stride `cap`) of the Schur
+ * complement over the active list, grown one row at a time.
+ */
+class SchurSystem {
+  cap = 0;
+  size = 0;
+  S = new Float64Array(0);
+  R = new Float64Array(0);
+  /** Active positions and their fixed values, in the order of S's rows. */
+  act = new Int32Array(0);
+  val = new Float64Array(0);
+
+  constructor(private readonly sf: SharedFactor) {}
+
+  /** Empties the active list (keeps the storage). */
+  clear(): void {
+    this.size = 0;
+  }
+
+  private reserve(k: number): void {
+    if (k <= this.cap) return;
+    const cap = Math.max(16, k, this.cap * 2);
+    const S = new Float64Array(cap * cap);
+    const R = new Float64Array(cap * cap);
+    for (let i = 0; i < this.size; i++) {
+      S.set(this.S.subarray(i * this.cap, i * this.cap + this.size), i * cap);
+      R.set(this.R.subarray(i * this.cap, i * this.cap + i + 1), i * cap);
+    }
+    const act = new Int32Array(cap);
+    act.set(this.act.subarray(0, this.size));
+    const val = new Float64Array(cap);
+    val.set(this.val.subarray(0, this.size));
+    this.cap = cap;
+    this.S = S;
+    this.R = R;
+    this.act = act;
+    this.val = val;
+  }
+
+  /** Appends active position k with value c; false if S would become (numerically) singular. */
+  append(k: number, c: number): boolean {
+    this.reserve(this.size + 1);
+    const { sf, cap, S, R } = this;
+    const i = this.size;
+    const yk = column(sf, k);
+    for (let j = 0; j < i; j++) {
+      const a = this.act[j];
+      const s = pathDot(sf, k, yk, a, column(sf, a));
+      S[i * cap + j] = s;
+      S[j * cap + i] = s;
+    }
+    let d = 0;
+    for (let t = 0; t < yk.length; t++) d += yk[t] * yk[t];
+    S[i * cap + i] = d;
+    this.act[i] = k;
+    this.val[i] = c;
+    this.size = i + 1;
+    return this.factorRow(i);
+  }
+
+  /** Row i of R from row i of S and rows < i of R. */
+  private factorRow(i: number): boolean {
+    const { cap, S, R } = this;
+    const ri = i * cap;
+    let d = S[ri + i];
+    for (let j = 0; j < i; j++) {
+      const rj = j * cap;
+      let s = S[ri + j];
+      for (let q = 0; q < j; q++) s -= R[ri + q] * R[rj + q];
+      const r = s / R[rj + j];
+      R[ri + j] = r;
+      d -= r * r;
+    }
+    if (!(d > SCHUR_PIVOT_RTOL * S[ri + i])) return false;
+    R[ri + i] = Math.sqrt(d);
+    return true;
+  }
+
+  /** Drops the entries whose keep flag is 0 and refactors; false if singular. */
+  compact(keep: Uint8Array): boolean {
+    const { cap, S } = this;
+    let w = 0;
+    for (let i = 0; i < this.size; i++) {
+      if (!keep[i]) continue;
+      let wc = 0;
+      for (let j = 0; j < this.size; j++) if (keep[j]) S[w * cap + wc++] = S[i * cap + j];
+      this.act[w] = this.act[i];
+      this.val[w] = this.val[i];
+      w++;
+    }
+    this.size = w;
+    for (let i = 0; i < w; i++) if (!this.factorRow(i)) return false;
+    return true;
+  }
+
+  /** Solves R Rᵀ μ = r in place. */
+  solve(r: Float64Array): void {
+    const { cap, R, size } = this;
+    for (let i = 0; i < size; i++) {
+      let s = r[i];
+      for (let q = 0; q < i; q++) s -= R[i * cap + q] * r[q];
+      r[i] = s / R[i * cap + i];
+    }
+    for (let i = size - 1; i >= 0; i--) {
+      let s = r[i];
+      for (let q = i + 1; q < size; q++) s -= R[q * cap + i] * r[q];
+      r[i] = s / R[i * cap + i];
+    }
+  }
+
+  /**
+   * Given z = L⁻¹ rhs (overwritten), returns in z the solution x of
+   * Q_FF x = rhs + E_A μ with x_A = vals·(useValues ? 1 : 0).
+   */
+  solveWith(z: Float64Array, useValues: boolean, mu: Float64Array): void {
+    const { sf, size } = this;
+    for (let i = 0; i < size; i++) {
+      const a = this.act[i];
+      mu[i] = (useValues ? this.val[i] : 0) - pathGather(sf.parent, a, column(sf, a), z);
+    }
+    this.solve(mu);
+    for (let i = 0; i < size; i++) {
+      const a = this.act[i];
+      if (mu[i] !== 0) pathScatter(sf.parent, a, column(sf, a), mu[i], z);
+    }
+    backSolveInPlace(sf.factor, z);
+  }
+}
+
+/**
+ * Solves in place. `x` (length Q.rows) holds the fixed values outside the
+ * free set of `sf`; on return it holds the optimum on the free set (the
+ * iteration starts from the unconstrained optimum). `pinv` is scratch
+ * (length Q.rows, all -1) for the fallback path.
+ */
+export function solveBoxQp(sf: SharedFactor, x: Float64Array, pinv: Int32Array, opt: BoxQpOptions): BoxQpResult {
+  const { Q, order, pos, factor, diag } = sf;
+  const { lower, upper, tolerance: tol, neighbours } = opt;
+  const m = order.length;
+
+  // Right-hand side b = −Q_FK x_K and the unconstrained optimum.
+  const b = new Float64Array(m);
+  restrictedRhs(Q, order, x, pos, b);
+  const z = b.slice();
+  forwardSolveInPlace(factor, z);
+  const xf = z.slice();
+  backSolveInPlace(factor, xf);
+  for (let k = 0; k < m; k++) x[order[k]] = xf[k];
+
+  // Per-vertex state; vertices outside the free set never move and are ignored by the extreme test.
+  const state = new Uint8Array(Q.rows).fill(NOT_VAR);
+  for (let k = 0; k < m; k++) state[order[k]] = FREE;
+  const picked = new Int32Array(m);
+  const schur = (sf.schur ??= new SchurSystem(sf));
+  schur.clear();
+  let direct = false;
+  let mu = new Float64Array(0);
+  const work = new Float64Array(m);
+
+  /** x on the free set for the current active set (active entries set exactly). */
+  const solveCurrent = (): void => {
+    if (!direct) {
+      if (mu.length < schur.size) mu = new Float64Array(Math.max(2 * mu.length, schur.size));
+      work.set(z);
+      schur.solveWith(work, true, mu);
+      for (let k = 0; k < m; k++) x[order[k]] = work[k];
+    }
+    for (let k = 0; k < m; k++) {
+      const v = order[k];
       if (state[v] === AT_LOWER) x[v] = lower;
       else if (state[v] === AT_UPPER) x[v] = upper;
-      else freeOrder[q++] = v;
     }
-    if (nFree > 0) solveRestricted(Q, freeOrder, x, pinv);
+    if (direct) {
+      let nFree = 0;
+      for (let k = 0; k < m; k++) if (state[order[k]] === FREE) nFree++;
+      const freeOrder = new Int32Array(nFree);
+      for (let k = 0, q = 0; k < m; k++) if (state[order[k]] === FREE) freeOrder[q++] = order[k];
+      if (nFree > 0) solveRestricted(Q, freeOrder, x, pinv);
+    }
+  };
 
-    // Free the bound variables whose multipliers have the wrong sign...
-    changed = 0;
-    for (let a = 0; a < m; a++) {
-      const v = vars[a];
-      const s = state[v];
-      if (s === FREE) continue;
-      // Gradient g = (Qx)_v; at a lower bound optimality needs g ≥ 0, at an upper bound g ≤ 0.
-      let g = 0;
-      for (let p = Q.rowPtr[v]; p < Q.rowPtr[v + 1]; p++) g += Q.values[p] * x[Q.colIdx[p]];
-      const scaled = g / diag[a];
-      if ((s === AT_LOWER && scaled < -tol) || (s === AT_UPPER && scaled > tol)) {
-        state[v] = FREE;
-        changed++;
+  /** Iterative refinement of x against the exact residual of the restricted system. */
+  const refine = (): void => {
+    if (direct) return;
+    for (let it = 0; it < MAX_REFINE; it++) {
+      for (let k = 0; k < m; k++) {
+        const v = order[k];
+        if (state[v] !== FREE) {
+          work[k] = 0;
+          continue;
+        }
+        let s = 0;
+        for (let p = Q.rowPtr[v]; p < Q.rowPtr[v + 1]; p++) s += Q.values[p] * x[Q.colIdx[p]];
+        work[k] = -s;
       }
+      forwardSolveInPlace(factor, work);
+      schur.solveWith(work, false, mu);
+      let big = 0;
+      for (let k = 0; k < m; k++) {
+        const v = order[k];
+        if (state[v] !== FREE) continue;
+        const d = work[k];
+        x[v] += d;
+        const a = Math.abs(d);
+        if (a > big) big = a;
+      }
+      if (!(big > REFINE_TOL)) break;
     }
-    // ...and fix the free ones that left the box at a local extreme.
-    changed += fixExtremeViolators(vars, state, x, lower, upper, tol, neighbours, picked);
-    converged = changed === 0;
+  };
+
+  /** Brings the Schur system in line with `state`; switches to the direct path when it fails. */
+  const keep = new Uint8Array(m);
+  const syncSchur = (added: number): void => {
+    if (direct) return;
+    let removed = false;
+    for (let i = 0; i < schur.size; i++) {
+      keep[i] = state[order[schur.act[i]]] === FREE ? 0 : 1;
+      if (!keep[i]) removed = true;
+    }
+    let ok = removed ? schur.compact(keep) : true;
+    for (let c = 0; ok && c < added; c++) {
+      const e = picked[c];
+      const v = e >= 0 ? e : ~e;
+      ok = schur.append(pos[v], e >= 0 ? lower : upper);
+    }
+    if (!ok) direct = true;
+  };
+
+  let iterations = 0;
+  const first = fixExtremeViolators(order, state, x, lower, upper, tol, neighbours, picked);
+  syncSchur(first);
+  let converged = first === 0;
+  while (!converged && iterations < opt.maxIterations) {
+    iterations++;
+    solveCurrent();
+    let changed = updateActiveSet(Q, order, diag, state, x, lower, upper, tol, neighbours, picked);
+    if (changed.fixed + changed.freed === 0 && !direct) {
+      // Apparently converged: polish x and test again.
+      refine();
+      changed = updateActiveSet(Q, order, diag, state, x, lower, upper, tol, neighbours, picked);
+    }
+    syncSchur(changed.fixed);
+    converged = changed.fixed + changed.freed === 0;
   }
   // Round-off inside the tolerance band: clamp onto the box.
-  for (let a = 0; a < m; a++) {
-    const v = vars[a];
+  for (let k = 0; k < m; k++) {
+    const v = order[k];
     if (x[v] < lower) x[v] = lower;
     else if (x[v] > upper) x[v] = upper;
   }
   return { iterations, converged };
+}
+
+/**
+ * One PDAS decision: frees the bound variables whose multipliers have the
+ * wrong sign, then fixes the free local-extreme violators (listed in
+ * `picked`, ~v for the upper bound).
+ */
+function updateActiveSet(
+  Q: CsrMatrix,
+  order: Int32Array,
+  diag: Float64Array,
+  state: Uint8Array,
+  x: Float64Array,
+  lower: number,
+  upper: number,
+  tol: number,
+  neighbours: CsrMatrix,
+  picked: Int32Array,
+): { fixed: number; freed: number } {
+  let freed = 0;
+  for (let k = 0; k < order.length; k++) {
+    const v = order[k];
+    const s = state[v];
+    if (s === FREE) continue;
+    // Gradient g = (Qx)_v; at a lower bound optimality needs g ≥ 0, at an upper bound g ≤ 0.
+    let g = 0;
+    for (let p = Q.rowPtr[v]; p < Q.rowPtr[v + 1]; p++) g += Q.values[p] * x[Q.colIdx[p]];
+    const scaled = g / diag[k];
+    if ((s === AT_LOWER && scaled < -tol) || (s === AT_UPPER && scaled > tol)) {
+      state[v] = FREE;
+      freed++;
+    }
+  }
+  const fixed = fixExtremeViolators(order, state, x, lower, upper, tol, neighbours, picked);
+  return { fixed, freed };
 }
 
 /**
@@ -154,23 +494,23 @@ function fixExtremeViolators(
 export function solveRestricted(Q: CsrMatrix, order: Int32Array, x: Float64Array, pinv: Int32Array): CholeskyFactor {
   const f = choleskyOfSubmatrix(Q, order, pinv);
   const b = new Float64Array(order.length);
+  for (let k = 0; k < order.length; k++) pinv[order[k]] = k;
   restrictedRhs(Q, order, x, pinv, b);
+  for (let k = 0; k < order.length; k++) pinv[order[k]] = -1;
   choleskySolveInPlace(f, b);
   for (let k = 0; k < order.length; k++) x[order[k]] = b[k];
   return f;
 }
 
-/** b_k = −Σ_{j ∉ I} Q_{order[k], j} x_j. */
-export function restrictedRhs(Q: CsrMatrix, order: Int32Array, x: Float64Array, pinv: Int32Array, b: Float64Array): void {
-  for (let k = 0; k < order.length; k++) pinv[order[k]] = k;
+/** b_k = −Σ_{j ∉ I} Q_{order[k], j} x_j, where inI[j] ≥ 0 marks I. */
+export function restrictedRhs(Q: CsrMatrix, order: Int32Array, x: Float64Array, inI: Int32Array, b: Float64Array): void {
   for (let k = 0; k < order.length; k++) {
     const v = order[k];
     let s = 0;
     for (let p = Q.rowPtr[v]; p < Q.rowPtr[v + 1]; p++) {
       const j = Q.colIdx[p];
-      if (pinv[j] < 0) s -= Q.values[p] * x[j];
+      if (inI[j] < 0) s -= Q.values[p] * x[j];
     }
     b[k] = s;
   }
-  for (let k = 0; k < order.length; k++) pinv[order[k]] = -1;
 }

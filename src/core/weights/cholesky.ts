@@ -156,17 +156,62 @@ function factorUpper(n: number, cp: Int32Array, ci: Int32Array, cx: Float64Array
 
 /** Solves L Lᵀ y = b in place, with b and y in elimination order. */
 export function choleskySolveInPlace(f: CholeskyFactor, b: Float64Array): void {
+  forwardSolveInPlace(f, b);
+  backSolveInPlace(f, b);
+}
+
+/** Solves L y = b in place (elimination order). */
+export function forwardSolveInPlace(f: CholeskyFactor, b: Float64Array): void {
   const { n, colPtr: lp, rowIdx: li, values: lx } = f;
   for (let j = 0; j < n; j++) {
     const xj = b[j] / lx[lp[j]];
     b[j] = xj;
+    if (xj === 0) continue;
     for (let p = lp[j] + 1; p < lp[j + 1]; p++) b[li[p]] -= lx[p] * xj;
   }
+}
+
+/** Solves Lᵀ x = y in place (elimination order). */
+export function backSolveInPlace(f: CholeskyFactor, y: Float64Array): void {
+  const { n, colPtr: lp, rowIdx: li, values: lx } = f;
   for (let j = n - 1; j >= 0; j--) {
-    let s = b[j];
-    for (let p = lp[j] + 1; p < lp[j + 1]; p++) s -= lx[p] * b[li[p]];
-    b[j] = s / lx[lp[j]];
+    let s = y[j];
+    for (let p = lp[j] + 1; p < lp[j + 1]; p++) s -= lx[p] * y[li[p]];
+    y[j] = s / lx[lp[j]];
   }
+}
+
+/**
+ * Elimination tree of a factor (parent[j] = row of the first off-diagonal
+ * entry of column j, -1 for roots) and each node's depth below its root.
+ * The nonzeros of L⁻¹ e_k are exactly the path from k to its root.
+ */
+export function factorTree(f: CholeskyFactor): { parent: Int32Array; depth: Int32Array } {
+  const { n, colPtr: lp, rowIdx: li } = f;
+  const parent = new Int32Array(n).fill(-1);
+  const depth = new Int32Array(n);
+  for (let j = 0; j < n; j++) if (lp[j + 1] > lp[j] + 1) parent[j] = li[lp[j] + 1];
+  for (let j = n - 1; j >= 0; j--) depth[j] = parent[j] < 0 ? 0 : depth[parent[j]] + 1;
+  return { parent, depth };
+}
+
+/**
+ * y = L⁻¹ e_k restricted to its nonzeros: y[t] is the entry at the t-th node
+ * of the tree path from k (t = 0 is k). `work` is length-n scratch of zeros,
+ * left zero.
+ */
+export function unitForwardSolve(f: CholeskyFactor, parent: Int32Array, depth: Int32Array, k: number, work: Float64Array): Float64Array {
+  const { colPtr: lp, rowIdx: li, values: lx } = f;
+  const y = new Float64Array(depth[k] + 1);
+  work[k] = 1;
+  for (let j = k, t = 0; j >= 0; j = parent[j], t++) {
+    const v = work[j] / lx[lp[j]];
+    work[j] = 0;
+    y[t] = v;
+    if (v === 0) continue;
+    for (let p = lp[j] + 1; p < lp[j + 1]; p++) work[li[p]] -= lx[p] * v;
+  }
+  return y;
 }
 
 /** Number of stored entries of L (a cost measure for solves). */
