@@ -22,7 +22,8 @@ import type { Background } from '../export/offscreen';
 
 const USAGE = `usage: npm run perform -- --character <file|folder|example> --script <performance.json|folder> --out <file|folder>
        [--script S --out O]… [--format webm|mp4|gif] [--size 640x480] [--fps 24]
-       [--background document|transparent|#rrggbb] [--trace trace.json|folder] [--realtime] [--rebuild]`;
+       [--background document|transparent|#rrggbb] [--trace trace.json|folder] [--realtime] [--rebuild]
+   or: npm run perform -- --examples <folder> [options]   (every built-in example, its own performance.json)`;
 
 function usage(msg: string): never {
   process.stderr.write(`perform: ${msg}\n${USAGE}\n`);
@@ -30,6 +31,8 @@ function usage(msg: string): never {
 }
 
 interface Job {
+  /** The character of this job when it is not the run's --character (--examples). */
+  character?: string;
   script: string;
   out: string;
   format: ExportFormat;
@@ -49,7 +52,7 @@ interface Options {
 
 export function parseArgs(args: string[]): Options {
   let character: string | undefined, format: ExportFormat | undefined, size = '640x480', fps = 24, trace: string | undefined, bg = 'document';
-  let realtime = false, rebuild = false;
+  let realtime = false, rebuild = false, examples: string | undefined;
   const scripts: string[] = [], outs: string[] = [];
   for (let i = 0; i < args.length; i++) {
     const a = args[i];
@@ -64,10 +67,15 @@ export function parseArgs(args: string[]): Options {
     else if (a === '--background') bg = val();
     else if (a === '--realtime') realtime = true;
     else if (a === '--rebuild') rebuild = true;
+    else if (a === '--examples') examples = val();
     else usage(`unexpected argument ${a}`);
   }
-  if (!character) usage('no --character given');
-  if (scripts.length === 0) usage('no --script given');
+  if (examples !== undefined) {
+    if (character || scripts.length || outs.length) usage('--examples goes without --character, --script and --out');
+  } else {
+    if (!character) usage('no --character given');
+    if (scripts.length === 0) usage('no --script given');
+  }
   if (outs.length !== scripts.length) usage(`each --script needs its --out (${scripts.length} scripts, ${outs.length} outputs)`);
   if (format && !['webm', 'mp4', 'gif'].includes(format)) usage('--format must be webm, mp4 or gif');
   const m = /^(\d+)x(\d+)$/.exec(size);
@@ -75,6 +83,16 @@ export function parseArgs(args: string[]): Options {
   if (!Number.isFinite(fps) || fps < 1 || fps > 120) usage('--fps must be from 1 to 120');
   const background: Background = bg === 'document' ? { kind: 'document' } : bg === 'transparent' ? { kind: 'transparent' } : /^#[0-9a-f]{6}$/i.test(bg) ? { kind: 'colour', colour: bg } : usage('--background must be document, transparent or #rrggbb');
   const jobs: Job[] = [];
+  if (examples !== undefined) {
+    // Every example in the gallery's order, each with its own performance.
+    const list = JSON.parse(readFileSync(join(EXAMPLES_DIR, 'index.json'), 'utf8')) as { name: string }[];
+    mkdirSync(examples, { recursive: true });
+    if (trace) mkdirSync(trace, { recursive: true });
+    for (const { name } of list) {
+      const fmt = format ?? 'webm';
+      jobs.push({ character: name, script: join(EXAMPLES_DIR, name, 'performance.json'), out: join(examples, `${name}.${fmt}`), format: fmt, trace: trace ? join(trace, `${name}.trace.json`) : null });
+    }
+  }
   scripts.forEach((s, k) => {
     const out = outs[k];
     // --format for every output; else each output's extension; else WebM.
@@ -94,7 +112,7 @@ export function parseArgs(args: string[]): Options {
       if (trace && scripts.length > 1) mkdirSync(trace, { recursive: true });
     }
   });
-  return { character, jobs, width: Number(m[1]), height: Number(m[2]), fps, background, realtime, rebuild };
+  return { character: character ?? jobs[0].character!, jobs, width: Number(m[1]), height: Number(m[2]), fps, background, realtime, rebuild };
 }
 
 // ---- build (cached) ------------------------------------------------------------------------
@@ -186,12 +204,14 @@ export async function main(argv: string[]): Promise<void> {
   const { server, url } = await serve(dist, where.folder);
   const browser = await launchBrowser();
   try {
-    const context = await browser.newContext({ baseURL: url, viewport: { width: 1400, height: 900 }, hasTouch: true });
     for (const job of o.jobs) {
+      // A fresh context per job, so a long run (every example) does not pile up GPU and worker memory.
+      const context = await browser.newContext({ baseURL: url, viewport: { width: 1400, height: 900 }, hasTouch: true });
       const page = await context.newPage();
       const errors: string[] = [];
       page.on('pageerror', (e) => errors.push(e.message));
-      await openRenderPage(page, { example: where.example, character: where.character });
+      const at = job.character ? characterLocation(job.character) : where;
+      await openRenderPage(page, { example: at.example, character: at.character });
       let script: unknown;
       try {
         script = JSON.parse(readFileSync(job.script, 'utf8'));
@@ -213,6 +233,7 @@ export async function main(argv: string[]): Promise<void> {
       );
       if (errors.length) process.stderr.write(`perform: page errors: ${errors.join('; ')}\n`);
       await page.close();
+      await context.close();
     }
   } finally {
     await browser.close();

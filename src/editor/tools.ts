@@ -126,6 +126,9 @@ export class StageTools {
 
   private down = (e: PointerEvent) => {
     if (!this.enabled || this.s.mode !== 'rig' || !this.s.doc) return;
+    // The same pointer pressing again means its release never reached us (the page was busy or
+    // the capture was lost): the old gesture is over, and this press starts a new one.
+    if (this.pointer !== null && this.pointer === e.pointerId) this.cancelGesture();
     if (this.pointer !== null) return;
     if (e.button !== 0 && e.pointerType === 'mouse') return;
     const client = this.local(e);
@@ -174,10 +177,14 @@ export class StageTools {
 
   private cancel = (e: PointerEvent) => {
     if (e.pointerId !== this.pointer) return;
+    this.cancelGesture();
+  };
+
+  private cancelGesture(): void {
     this.pointer = null;
     this.gesture = null;
     this.clearPreview();
-  };
+  }
 
   private clearPreview(): void {
     this.stage.editor.dragging = null;
