@@ -87,7 +87,7 @@ export interface SharedFactor {
   depth: Int32Array;
   /** diag[k] = Q[order[k], order[k]]. */
   diag: Float64Array;
-  columns: Array<Float64Array | undefined>;
+  columns: Array<PathColumn | undefined>;
   work: Float64Array;
   /** Schur complement storage, reused by each handle's solve. */
   schur?: SchurSystem;
@@ -108,54 +108,60 @@ export function prepareSharedFactor(Q: CsrMatrix, order: Int32Array): SharedFact
   return { Q, order, pos, factor, parent, depth, diag, columns: new Array(m), work: new Float64Array(m) };
 }
 
-function column(sf: SharedFactor, k: number): Float64Array {
+/** L⁻¹ e_k on its nonzeros: the tree path from k (nodes[0] = k) and the values there. */
+interface PathColumn {
+  nodes: Int32Array;
+  vals: Float64Array;
+}
+
+function column(sf: SharedFactor, k: number): PathColumn {
   let y = sf.columns[k];
   if (!y) {
-    y = unitForwardSolve(sf.factor, sf.parent, sf.depth, k, sf.work);
+    const vals = unitForwardSolve(sf.factor, sf.parent, sf.depth, k, sf.work);
+    const nodes = new Int32Array(vals.length);
+    for (let j = k, t = 0; j >= 0; j = sf.parent[j], t++) nodes[t] = j;
+    y = { nodes, vals };
     sf.columns[k] = y;
   }
   return y;
 }
 
-/** (L⁻¹e_a)·(L⁻¹e_b): the two tree paths share the part from their lowest common ancestor up. */
-function pathDot(sf: SharedFactor, a: number, ya: Float64Array, b: number, yb: Float64Array): number {
-  const { parent, depth } = sf;
-  let da = depth[a];
-  let db = depth[b];
-  let ta = 0;
-  let tb = 0;
-  while (da > db) {
-    a = parent[a];
-    da--;
-    ta++;
+/**
+ * (L⁻¹e_a)·(L⁻¹e_b). Tree paths that meet stay together up to the root, so
+ * they share a common tail, found by bisection from the root end.
+ */
+function pathDot(ya: PathColumn, yb: PathColumn): number {
+  const na = ya.nodes;
+  const nb = yb.nodes;
+  const la = na.length;
+  const lb = nb.length;
+  // Largest c such that the last c nodes agree.
+  let lo = 0;
+  let hi = Math.min(la, lb);
+  while (lo < hi) {
+    const mid = (lo + hi + 1) >> 1;
+    if (na[la - mid] === nb[lb - mid]) lo = mid;
+    else hi = mid - 1;
   }
-  while (db > da) {
-    b = parent[b];
-    db--;
-    tb++;
-  }
-  while (a !== b) {
-    a = parent[a];
-    b = parent[b];
-    ta++;
-    tb++;
-    da--;
-  }
+  const va = ya.vals;
+  const vb = yb.vals;
+  const oa = la - lo;
+  const ob = lb - lo;
   let s = 0;
-  for (let t = 0; t <= da; t++) s += ya[ta + t] * yb[tb + t];
+  for (let t = 0; t < lo; t++) s += va[oa + t] * vb[ob + t];
   return s;
 }
 
-/** Σ_t y[t] v[node_t] along the path from k. */
-function pathGather(parent: Int32Array, k: number, y: Float64Array, v: Float64Array): number {
+function pathGather(y: PathColumn, v: Float64Array): number {
+  const { nodes, vals } = y;
   let s = 0;
-  for (let j = k, t = 0; j >= 0; j = parent[j], t++) s += y[t] * v[j];
+  for (let t = 0; t < nodes.length; t++) s += vals[t] * v[nodes[t]];
   return s;
 }
 
-/** v[node_t] += alpha·y[t] along the path from k. */
-function pathScatter(parent: Int32Array, k: number, y: Float64Array, alpha: number, v: Float64Array): void {
-  for (let j = k, t = 0; j >= 0; j = parent[j], t++) v[j] += alpha * y[t];
+function pathScatter(y: PathColumn, alpha: number, v: Float64Array): void {
+  const { nodes, vals } = y;
+  for (let t = 0; t < nodes.length; t++) v[nodes[t]] += alpha * vals[t];
 }
 
 /**
@@ -205,13 +211,12 @@ class SchurSystem {
     const i = this.size;
     const yk = column(sf, k);
     for (let j = 0; j < i; j++) {
-      const a = this.act[j];
-      const s = pathDot(sf, k, yk, a, column(sf, a));
+      const s = pathDot(yk, column(sf, this.act[j]));
       S[i * cap + j] = s;
       S[j * cap + i] = s;
     }
     let d = 0;
-    for (let t = 0; t < yk.length; t++) d += yk[t] * yk[t];
+    for (let t = 0; t < yk.vals.length; t++) d += yk.vals[t] * yk.vals[t];
     S[i * cap + i] = d;
     this.act[i] = k;
     this.val[i] = c;
@@ -237,21 +242,55 @@ class SchurSystem {
     return true;
   }
 
-  /** Drops the entries whose keep flag is 0 and refactors; false if singular. */
-  compact(keep: Uint8Array): boolean {
-    const { cap, S } = this;
-    let w = 0;
-    for (let i = 0; i < this.size; i++) {
-      if (!keep[i]) continue;
-      let wc = 0;
-      for (let j = 0; j < this.size; j++) if (keep[j]) S[w * cap + wc++] = S[i * cap + j];
-      this.act[w] = this.act[i];
-      this.val[w] = this.val[i];
-      w++;
+  /**
+   * Drops the entries whose keep flag is 0. Deleting row/column i of S
+   * leaves R's leading rows alone and turns the trailing block into a
+   * rank-1 update by the deleted column: R₃₃' R₃₃'ᵀ = R₃₃ R₃₃ᵀ + r₃₂ r₃₂ᵀ
+   * (plane rotations, stable), O((size − i)²) per deletion.
+   */
+  compact(keep: Uint8Array): void {
+    for (let i = this.size - 1; i >= 0; i--) if (!keep[i]) this.remove(i);
+  }
+
+  private remove(i: number): void {
+    const { cap, S, R } = this;
+    const size = this.size;
+    // Rank-1 update of the trailing block with w = R[i+1.., i] (kept in R's column i).
+    for (let k = i + 1; k < size; k++) {
+      const rk = k * cap;
+      const lkk = R[rk + k];
+      const wk = R[rk + i];
+      if (wk === 0) continue;
+      const r = Math.hypot(lkk, wk);
+      const c = r / lkk;
+      const sn = wk / lkk;
+      R[rk + k] = r;
+      for (let p = k + 1; p < size; p++) {
+        const rp = p * cap;
+        const lpk = (R[rp + k] + sn * R[rp + i]) / c;
+        R[rp + k] = lpk;
+        R[rp + i] = c * R[rp + i] - sn * lpk;
+      }
     }
-    this.size = w;
-    for (let i = 0; i < w; i++) if (!this.factorRow(i)) return false;
-    return true;
+    // Close the gap: shift rows below i up and columns right of i left.
+    for (let p = i; p < size - 1; p++) {
+      const dst = p * cap;
+      const src = (p + 1) * cap;
+      for (let q = 0; q < i; q++) {
+        R[dst + q] = R[src + q];
+      }
+      for (let q = i; q <= p; q++) R[dst + q] = R[src + q + 1];
+    }
+    for (let p = 0; p < size; p++) {
+      if (p === i) continue;
+      const src = p * cap;
+      const dst = (p < i ? p : p - 1) * cap;
+      for (let q = 0; q < i; q++) S[dst + q] = S[src + q];
+      for (let q = i + 1; q < size; q++) S[dst + q - 1] = S[src + q];
+    }
+    this.act.copyWithin(i, i + 1, size);
+    this.val.copyWithin(i, i + 1, size);
+    this.size = size - 1;
   }
 
   /** Solves R Rᵀ μ = r in place. */
@@ -271,19 +310,19 @@ class SchurSystem {
 
   /**
    * Given z = L⁻¹ rhs (overwritten), returns in z the solution x of
-   * Q_FF x = rhs + E_A μ with x_A = vals·(useValues ? 1 : 0).
+   * Q_FF x = rhs + E_A μ with x_A = the active values, or 0 when `homogeneous`.
+   * `free` = L⁻ᵀ z (the solution without constraints) if known; else Yᵀz
+   * is gathered along the paths.
    */
-  solveWith(z: Float64Array, useValues: boolean, mu: Float64Array): void {
+  solveWith(z: Float64Array, homogeneous: boolean, mu: Float64Array, free: Float64Array | null): void {
     const { sf, size } = this;
     for (let i = 0; i < size; i++) {
       const a = this.act[i];
-      mu[i] = (useValues ? this.val[i] : 0) - pathGather(sf.parent, a, column(sf, a), z);
+      const base = free ? free[a] : pathGather(column(sf, a), z);
+      mu[i] = (homogeneous ? 0 : this.val[i]) - base;
     }
     this.solve(mu);
-    for (let i = 0; i < size; i++) {
-      const a = this.act[i];
-      if (mu[i] !== 0) pathScatter(sf.parent, a, column(sf, a), mu[i], z);
-    }
+    for (let i = 0; i < size; i++) if (mu[i] !== 0) pathScatter(column(sf, this.act[i]), mu[i], z);
     backSolveInPlace(sf.factor, z);
   }
 }
@@ -323,7 +362,7 @@ export function solveBoxQp(sf: SharedFactor, x: Float64Array, pinv: Int32Array, 
     if (!direct) {
       if (mu.length < schur.size) mu = new Float64Array(Math.max(2 * mu.length, schur.size));
       work.set(z);
-      schur.solveWith(work, true, mu);
+      schur.solveWith(work, false, mu, xf);
       for (let k = 0; k < m; k++) x[order[k]] = work[k];
     }
     for (let k = 0; k < m; k++) {
@@ -355,7 +394,7 @@ export function solveBoxQp(sf: SharedFactor, x: Float64Array, pinv: Int32Array, 
         work[k] = -s;
       }
       forwardSolveInPlace(factor, work);
-      schur.solveWith(work, false, mu);
+      schur.solveWith(work, true, mu, null);
       let big = 0;
       for (let k = 0; k < m; k++) {
         const v = order[k];
@@ -378,7 +417,8 @@ export function solveBoxQp(sf: SharedFactor, x: Float64Array, pinv: Int32Array, 
       keep[i] = state[order[schur.act[i]]] === FREE ? 0 : 1;
       if (!keep[i]) removed = true;
     }
-    let ok = removed ? schur.compact(keep) : true;
+    if (removed) schur.compact(keep);
+    let ok = true;
     for (let c = 0; ok && c < added; c++) {
       const e = picked[c];
       const v = e >= 0 ? e : ~e;
