@@ -53,6 +53,8 @@ export interface BoxQpOptions {
   maxIterations: number;
   /** Symmetric neighbour pattern (e.g. the Laplacian) for the local-extreme test. */
   neighbours: CsrMatrix;
+  /** false: factorise Q_II afresh every round instead of using the Schur complement (for tests). */
+  schur?: boolean;
 }
 
 export interface BoxQpResult {
@@ -168,7 +170,7 @@ function pathScatter(y: PathColumn, alpha: number, v: Float64Array): void {
  * Dense Cholesky S = R Rᵀ (R lower, row-major, stride `cap`) of the Schur
  * complement over the active list, grown one row at a time.
  */
-class SchurSystem {
+export class SchurSystem {
   cap = 0;
   size = 0;
   S = new Float64Array(0);
@@ -353,7 +355,7 @@ export function solveBoxQp(sf: SharedFactor, x: Float64Array, pinv: Int32Array, 
   const picked = new Int32Array(m);
   const schur = (sf.schur ??= new SchurSystem(sf));
   schur.clear();
-  let direct = false;
+  let direct = opt.schur === false;
   let mu = new Float64Array(0);
   const work = new Float64Array(m);
 
