@@ -43,9 +43,11 @@ export async function run(): Promise<void> {
   }`;
   console.log(header);
   console.log('-'.repeat(header.length));
-  // Warm up the JIT so the first row is not penalised.
-  const warm = latticeMesh(1500, undefined, 2);
-  computeBBW(warm, farthestPointHandles(warm, 6));
+  // Warm up the JIT (a few runs, small and medium) so the first rows are not penalised.
+  for (const [nv, nh] of [[400, 4], [1500, 6], [400, 4], [1500, 6]]) {
+    const warm = latticeMesh(nv, undefined, 2);
+    computeBBW(warm, farthestPointHandles(warm, nh));
+  }
   try {
     for (const n of sizes) {
       const mesh = latticeMesh(n, undefined, 1);
