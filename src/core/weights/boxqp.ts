@@ -26,8 +26,10 @@
  *   Q_FF x = b + E_A μ,  E_Aᵀ x = c   ⇒   (YᵀY) μ = c − Yᵀz,  x = L⁻ᵀ(z + Y μ),
  * with z = L⁻¹ b and Y = L⁻¹ E_A, whose columns are sparse (the elimination
  * tree path of each active variable) and cached across rounds and handles.
- * The small dense Schur complement S = YᵀY (|A| × |A|, a few hundred) gets a
- * row appended per newly fixed variable and is refactored when one is freed.
+ * The small dense Schur complement S = YᵀY (|A| × |A|, a few hundred) keeps
+ * its Cholesky factor up to date: a row appended per newly fixed variable, a
+ * rank-1 update of the trailing block per freed one (Yᵀz is simply the
+ * unconstrained solution on A).
  * So a round costs one triangular solve instead of a factorisation. Before
  * accepting a converged active set, x is polished by iterative refinement
  * against the exact residual of Q_II x_I = b_I − Q_IA c, so the answer is as
