@@ -37,7 +37,7 @@ export async function run(): Promise<void> {
   const maxRepeat = Number(process.env.BBW_BENCH_REPEAT ?? 5);
   const withIgl = libiglAvailable();
   const tmp = mkdtempSync(join(tmpdir(), 'bbw-bench-'));
-  console.log(`BBW benchmark: median seconds over up to ${maxRepeat} runs${withIgl ? ', libigl via python3' : ' (libigl not available)'}`);
+  console.log(`BBW benchmark: median seconds over up to ${maxRepeat} runs (${3 * maxRepeat} for millisecond rows)${withIgl ? ', libigl via python3' : ' (libigl not available)'}`);
   const header = `${'vertices'.padStart(8)} ${'handles'.padStart(7)} ${'ours s'.padStart(9)} ${'iters/h'.padStart(8)}${
     withIgl ? ` ${'libigl s'.padStart(9)} ${'ours/igl'.padStart(8)}` : ''
   }`;
@@ -56,12 +56,14 @@ export async function run(): Promise<void> {
         const handles = farthestPointHandles(mesh, h);
         const times: number[] = [];
         let iters = 0;
-        // Fewer repeats for slow cases, but always a median of what ran.
-        for (let r = 0; r < maxRepeat; r++) {
+        // Fewer repeats for slow cases, more (up to 3x) for ones that take milliseconds,
+        // where scheduler noise on a shared machine dominates; always a median of what ran.
+        for (let r = 0; r < 3 * maxRepeat; r++) {
           const res = computeBBW(mesh, handles);
           times.push(res.seconds);
           iters = res.iterations.reduce((a, b) => a + b, 0) / h;
           if (res.seconds * (r + 1) > 20) break;
+          if (r + 1 >= maxRepeat && times.reduce((a, b) => a + b, 0) > 0.25) break;
         }
         const ours = summarize(times).median;
         let line = `${String(nv).padStart(8)} ${String(h).padStart(7)} ${ours.toFixed(3).padStart(9)} ${iters.toFixed(1).padStart(8)}`;
