@@ -16,7 +16,7 @@ import type { CollisionRigDef } from '../format/types';
 import type { BodyId, JointId } from '../physics/types';
 import type { PrimaryFrame } from '../sim/simulation';
 import { CATEGORY_COLLISION, CATEGORY_PARTICLE, type RigContext, type RigRuntime } from './context';
-import { COLLISION_DENSITY, COLLISION_THICKNESS, HANDLE_MASS, handlePairHz, restSpring, stretchSpring } from './params';
+import { COLLISION_DENSITY, COLLISION_THICKNESS, restSpring, stretchSpring } from './params';
 
 interface Segment {
   a: number;
