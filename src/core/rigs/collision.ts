@@ -16,7 +16,8 @@ import type { CollisionRigDef } from '../format/types';
 import type { BodyId, JointId } from '../physics/types';
 import type { PrimaryFrame } from '../sim/simulation';
 import { CATEGORY_COLLISION, CATEGORY_PARTICLE, type RigContext, type RigRuntime } from './context';
-import { COLLISION_DENSITY, COLLISION_THICKNESS, restSpring, stretchSpring } from './params';
+import { COLLISION_DENSITY, COLLISION_THICKNESS, stretchSpring } from './params';
+import { RestReferences } from './restReferences';
 
 interface Segment {
   a: number;
@@ -30,10 +31,8 @@ interface Segment {
 
 export class CollisionRig implements RigRuntime {
   readonly responses: number[];
-  private readonly refBodies: BodyId[] = [];
-  private readonly refSprings: JointId[] = [];
+  private readonly refs: RestReferences;
   private readonly segments: Segment[] = [];
-  private readonly refPos: Float64Array;
 
   constructor(
     public def: CollisionRigDef,
@@ -43,16 +42,8 @@ export class CollisionRig implements RigRuntime {
     group: number,
   ) {
     this.responses = def.handles.map((id) => ctx.index(id));
-    this.refPos = new Float64Array(2 * this.responses.length);
     const w = ctx.world;
-    for (const r of this.responses) {
-      const body = ctx.response(r, frame);
-      const [x, y, a] = ctx.pose(frame, r);
-      const ref = ctx.reference(x, y, a);
-      this.refBodies.push(ref);
-      this.refSprings.push(w.createSpring({ bodyA: ref, bodyB: body, restLength: 0, ...restSpring(30) }));
-      ctx.restHeld.add(r);
-    }
+    this.refs = new RestReferences(ctx, this.responses, frame);
     const n = this.responses.length;
     const pairs = def.closed ? n : n - 1;
     const filter = { category: CATEGORY_COLLISION, mask: CATEGORY_COLLISION | CATEGORY_PARTICLE, group };
@@ -80,24 +71,15 @@ export class CollisionRig implements RigRuntime {
 
   updateParams(def: CollisionRigDef): void {
     this.def = def;
-    this.responses.forEach((r, i) => this.ctx.world.setSpringParams(this.refSprings[i], restSpring(this.ctx.params(def, [r]).restStrength)));
+    this.refs.setParams(def);
     for (const s of this.segments) {
       const sp = stretchSpring(this.ctx.params(def, [s.a, s.b]).stretchiness);
       this.ctx.world.setSpringParams(s.slider, { frequencyHz: this.ctx.capHz(sp.frequencyHz), dampingRatio: sp.dampingRatio });
     }
   }
 
-  private place(frame: PrimaryFrame, teleport: boolean): void {
-    this.responses.forEach((r, i) => {
-      const [x, y, a] = this.ctx.pose(frame, r);
-      this.refPos[2 * i] = x;
-      this.refPos[2 * i + 1] = y;
-      this.ctx.world.setKinematicTarget(this.refBodies[i], [x, y], a, teleport);
-    });
-  }
-
   reset(frame: PrimaryFrame): void {
-    this.place(frame, true);
+    this.refs.place(frame, true);
     // Rectangles onto their segments of the reference boundary, both overlapping fully.
     for (const s of this.segments) {
       const pa = this.ctx.pose(frame, s.a), pb = this.ctx.pose(frame, s.b);
@@ -115,7 +97,7 @@ export class CollisionRig implements RigRuntime {
   }
 
   beforeStep(frame: PrimaryFrame): void {
-    this.place(frame, false);
+    this.refs.place(frame, false);
   }
 
   /**
@@ -132,9 +114,7 @@ export class CollisionRig implements RigRuntime {
   }
 
   references(out: Record<string, [number, number]>): void {
-    this.responses.forEach((r, i) => {
-      out[this.ctx.doc.handles[r].id] ??= [this.refPos[2 * i], this.refPos[2 * i + 1]];
-    });
+    this.refs.write(out);
   }
 
   /** The collision geometry now: each rectangle as four corners (x, y interleaved), for overlays and tests. */

@@ -17,6 +17,7 @@
 import type { RestRigDef } from '../format/types';
 import type { BodyId, JointId } from '../physics/types';
 import type { PrimaryFrame } from '../sim/simulation';
+import { RestReferences } from './restReferences';
 import type { RigContext, RigRuntime } from './context';
 import { HANDLE_MASS, chainSegmentDamping, chainSegmentHz, handlePairHz, restSpring, rigParams, stretchModeHz, stretchSpring } from './params';
 
@@ -31,10 +32,8 @@ interface Edge {
 export class LatticeRestRig implements RigRuntime {
   readonly responses: number[];
   private readonly origins: number[];
-  private readonly refBodies: BodyId[] = [];
-  private readonly refSprings: JointId[] = [];
+  private readonly refs: RestReferences;
   private readonly edges: Edge[] = [];
-  private readonly refPos: Float64Array;
 
   constructor(
     public def: RestRigDef,
@@ -43,15 +42,7 @@ export class LatticeRestRig implements RigRuntime {
   ) {
     this.responses = def.handles.map((id) => ctx.index(id));
     this.origins = def.origins.map((id) => ctx.index(id));
-    this.refPos = new Float64Array(2 * this.responses.length);
-    for (const r of this.responses) {
-      const body = ctx.response(r, frame);
-      const [x, y, a] = ctx.pose(frame, r);
-      const ref = ctx.reference(x, y, a);
-      this.refBodies.push(ref);
-      this.refSprings.push(ctx.world.createSpring({ bodyA: ref, bodyB: body, restLength: 0, ...restSpring(30) }));
-      ctx.restHeld.add(r);
-    }
+    this.refs = new RestReferences(ctx, this.responses, frame);
     // Each response to its five nearest neighbours among origins and responses (rest positions).
     const nodes = [...this.origins, ...this.responses];
     const seen = new Set<string>();
@@ -81,7 +72,7 @@ export class LatticeRestRig implements RigRuntime {
 
   updateParams(def: RestRigDef): void {
     this.def = def;
-    this.responses.forEach((r, i) => this.ctx.world.setSpringParams(this.refSprings[i], restSpring(this.ctx.params(def, [r]).restStrength)));
+    this.refs.setParams(def);
     for (const e of this.edges) {
       const sp = stretchSpring(this.ctx.params(def, [e.a, e.b]).stretchiness);
       const bothDynamic = !this.origins.includes(e.b);
@@ -94,12 +85,7 @@ export class LatticeRestRig implements RigRuntime {
   }
 
   private place(frame: PrimaryFrame, teleport: boolean): void {
-    this.responses.forEach((r, i) => {
-      const [x, y, a] = this.ctx.pose(frame, r);
-      this.refPos[2 * i] = x;
-      this.refPos[2 * i + 1] = y;
-      this.ctx.world.setKinematicTarget(this.refBodies[i], [x, y], a, teleport);
-    });
+    this.refs.place(frame, teleport);
     // Neighbour springs keep the spacing of the references, so a primary stretch or squash of
     // the layer is the new rest shape rather than a strain.
     for (const e of this.edges) {
@@ -117,9 +103,7 @@ export class LatticeRestRig implements RigRuntime {
   }
 
   references(out: Record<string, [number, number]>): void {
-    this.responses.forEach((r, i) => {
-      out[this.ctx.doc.handles[r].id] ??= [this.refPos[2 * i], this.refPos[2 * i + 1]];
-    });
+    this.refs.write(out);
   }
 }
 

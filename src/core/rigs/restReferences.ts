@@ -1,0 +1,54 @@
+/**
+ * The rest-pose half shared by the lattice rest rig and the collision rig: for each response
+ * handle, a kinematic reference at its primary pose (where the primary motion alone would put
+ * it) and a zero-length spring pulling the handle there, with Rest strength.
+ */
+import type { RigDef } from '../format/types';
+import type { BodyId, JointId } from '../physics/types';
+import type { PrimaryFrame } from '../sim/simulation';
+import type { RigContext } from './context';
+import { restSpring } from './params';
+
+export class RestReferences {
+  private readonly bodies: BodyId[] = [];
+  private readonly springs: JointId[] = [];
+  private readonly pos: Float64Array;
+
+  constructor(
+    private readonly ctx: RigContext,
+    private readonly responses: readonly number[],
+    frame: PrimaryFrame,
+  ) {
+    this.pos = new Float64Array(2 * responses.length);
+    for (const r of responses) {
+      const body = ctx.response(r, frame);
+      const [x, y, a] = ctx.pose(frame, r);
+      const ref = ctx.reference(x, y, a);
+      this.bodies.push(ref);
+      this.springs.push(ctx.world.createSpring({ bodyA: ref, bodyB: body, restLength: 0, ...restSpring(30) }));
+      ctx.restHeld.add(r);
+    }
+  }
+
+  /** Rest strength per handle (group overrides included). */
+  setParams(def: RigDef): void {
+    this.responses.forEach((r, i) => this.ctx.world.setSpringParams(this.springs[i], restSpring(this.ctx.params(def, [r]).restStrength)));
+  }
+
+  /** The references to this frame's primary pose (teleported at a reset). */
+  place(frame: PrimaryFrame, teleport: boolean): void {
+    this.responses.forEach((r, i) => {
+      const [x, y, a] = this.ctx.pose(frame, r);
+      this.pos[2 * i] = x;
+      this.pos[2 * i + 1] = y;
+      this.ctx.world.setKinematicTarget(this.bodies[i], [x, y], a, teleport);
+    });
+  }
+
+  /** Adds each handle's reference unless another rig already gave one. */
+  write(out: Record<string, [number, number]>): void {
+    this.responses.forEach((r, i) => {
+      out[this.ctx.doc.handles[r].id] ??= [this.pos[2 * i], this.pos[2 * i + 1]];
+    });
+  }
+}
