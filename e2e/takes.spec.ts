@@ -93,12 +93,12 @@ test('export through the panel: progress, cancel, then a download', async ({ pag
   await recordShort(page);
   await page.getByLabel('Export format').selectOption('webm');
   await page.getByLabel('Export size').selectOption('1280×720');
-  await page.getByRole('button', { name: 'Export take' }).click();
+  await page.getByRole('button', { name: 'Export video' }).click();
   await expect(page.getByLabel('Export progress')).toBeVisible();
   await page.getByRole('button', { name: 'Cancel export' }).click();
   await expect(page.getByLabel('Takes message')).toHaveText('Export cancelled');
   await page.getByLabel('Export size').selectOption('640×480');
-  await page.getByRole('button', { name: 'Export take' }).click();
+  await page.getByRole('button', { name: 'Export video' }).click();
   const link = page.getByRole('link', { name: 'Download export' });
   await expect(link).toBeVisible({ timeout: 60_000 });
   expect(Number(await link.getAttribute('data-frames'))).toBe(scriptFrames(parsePerformance(SHORT)));

@@ -21,6 +21,10 @@ import { ForcesPanel } from './ui/ForcesPanel';
 import { HelpDialog, ProjectsDialog } from './ui/ProjectsDialog';
 import { GalleryDialog } from './ui/GalleryDialog';
 import { TakesPanel } from './takes/TakesPanel';
+import { openSharedTake } from './sharedTake';
+import { addTake } from '../io/takes';
+import type { Take } from '../core/take/types';
+import type { CharacterDocument } from '../core/format/types';
 
 const EXAMPLES_URL = new URL('examples/', document.baseURI).href;
 const LAST_PROJECT = 'secondary-motion:last-project';
@@ -112,6 +116,32 @@ async function exportFile(): Promise<void> {
   } catch (e) {
     useEditor.getState().say(`Export failed: ${(e as Error).message}`, 'error');
   }
+}
+
+/** A `#take=…` link (or anything else after `#`): opens the take as a project, or says why not; the hash is then dropped. */
+async function openLink(atStart: boolean): Promise<boolean> {
+  const s = useEditor.getState();
+  const result = await openSharedTake(location.hash, s.projectId);
+  if (result.kind === 'none') return false;
+  if (result.kind === 'project') {
+    await openProject(result.id);
+    useEditor.getState().say(result.message);
+    return true;
+  }
+  if (!atStart && s.projectId) setUrl(s.projectId);
+  // At start the message waits until a project is open (opening one says other things).
+  if (atStart) pendingLinkError = result.message;
+  else useEditor.getState().say(result.message, 'error');
+  return false;
+}
+let pendingLinkError: string | null = null;
+
+/** A take file or link for another character, carrying its character: a new project named after the take, with the take in it. */
+async function openTakeCharacter(doc: CharacterDocument, take: Take): Promise<void> {
+  const id = await createProject({ ...doc, name: `${doc.name}: ${take.name}` }, new Map());
+  await addTake(id, take);
+  await openProject(id);
+  useEditor.getState().say(`Opened "${take.name}" with its character as a new project "${doc.name}: ${take.name}"`);
 }
 
 function toggleOverlay(k: keyof OverlayFlags) {
@@ -238,7 +268,9 @@ export function App() {
       useView.getState().set({ examples });
       const project = params.get('project');
       const example = params.get('example');
-      if (project && (await loadProject(project))) await openProject(project);
+      if (await openLink(true)) {
+        // opened the shared take
+      } else if (project && (await loadProject(project))) await openProject(project);
       else if (example && examples.some((e) => e.name === example)) await openExample(example);
       else {
         const last = localStorage.getItem(LAST_PROJECT);
@@ -247,6 +279,8 @@ export function App() {
         if (pick) await openProject(pick.id);
         else await openExample(examples[0].name);
       }
+      if (pendingLinkError) useEditor.getState().say(pendingLinkError, 'error');
+      pendingLinkError = null;
     })().catch((e: Error) => useEditor.getState().say(`Could not start: ${e.message}`, 'error'));
     const onResize = () => {
       runtime.stage?.app.resize();
@@ -257,7 +291,10 @@ export function App() {
     observer.observe(host.current!);
     window.addEventListener('resize', onResize);
     window.addEventListener('keydown', onKey);
+    const onHash = () => void openLink(false).catch((e: Error) => useEditor.getState().say(`Could not open the link: ${e.message}`, 'error'));
+    window.addEventListener('hashchange', onHash);
     return () => {
+      window.removeEventListener('hashchange', onHash);
       cancelled = true;
       observer.disconnect();
       window.removeEventListener('resize', onResize);
@@ -362,8 +399,8 @@ export function App() {
           </button>
         </div>
         <div className="group">
-          <button type="button" onClick={() => void exportFile()} aria-label="Export character file" title="Download the character as one .json file with its images embedded">
-            Export
+          <button type="button" onClick={() => void exportFile()} aria-label="Save character file" title="Download the character (artwork, rigs, parameters) as one .character.json file with its images embedded; videos are exported from Takes">
+            Save character…
           </button>
           <button type="button" onClick={() => view.set({ panels: !view.panels })} aria-pressed={!view.panels} aria-label="Large preview" title="Hide the side panels for a large preview">
             ⤢
@@ -433,7 +470,8 @@ export function App() {
               project={projectId}
               baseUrl={document.baseURI}
               readImage={readImage}
-              onOpenCharacter={(d) => void createProject({ ...d, name: d.name }, new Map()).then(openProject, (e: Error) => useEditor.getState().say(e.message, 'error'))}
+              openLinks={false}
+              onOpenCharacter={(d, take) => void openTakeCharacter(d, take).catch((e: Error) => useEditor.getState().say(e.message, 'error'))}
             />
           </aside>
         )}

@@ -405,6 +405,9 @@ export class Stage {
   }
 
   destroy(): void {
-    this.app.destroy(true, { children: true, texture: false });
+    // Not `true`: that also releases Pixi's global pools (batches), which every other Pixi app in
+    // the page still uses (the live stage, when an export stage is destroyed): next frame its
+    // batcher took a destroyed batch ("Cannot read properties of null (reading 'clear')").
+    this.app.destroy({ removeView: true }, { children: true, texture: false });
   }
 }

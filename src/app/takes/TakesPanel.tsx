@@ -11,7 +11,7 @@ import type { CharacterDocument } from '../../core/format/types';
 import { parseTakeJson } from '../../core/take/validate';
 import { takeDuration, type Take } from '../../core/take/types';
 import { ValidationError } from '../../core/format/check';
-import { decodeShare, embedImages, encodeShare, shareFragment, shareUrl, MAX_LINK_CHARS } from '../../io/share';
+import { decodeShare, embedImages, encodeShare, shareFragment, shareUrl, EMBED_BUDGET_CHARS, MAX_LINK_CHARS } from '../../io/share';
 import type { StoredTake } from '../../io/takes';
 import type { ExportFormat, ExportResult } from '../../export/export';
 import type { Background } from '../../export/offscreen';
@@ -27,6 +27,8 @@ export interface TakesPanelProps {
   readImage?: (ref: string) => Promise<Uint8Array | null>;
   /** Asked to open the character a take carries (a shared take on another character). */
   onOpenCharacter?: (doc: CharacterDocument, take: Take) => void;
+  /** Whether the panel opens a #take= link in the page's address itself (the editor does it before opening a project). */
+  openLinks?: boolean;
   /** Receives the controller (automation, tests). */
   onController?: (c: TakesController) => void;
 }
@@ -37,6 +39,17 @@ const SIZES: [string, number, number][] = [
   ['1920×1080', 1920, 1080],
   ['480×480', 480, 480],
 ];
+
+const safeName = (name: string) => name.replace(/[^\w.-]+/g, '_') || 'take';
+
+/** Starts a download of `blob` as `name`. */
+function downloadBlob(blob: Blob, name: string): void {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+}
 
 export function TakesPanel(props: TakesPanelProps) {
   const hostRef = useRef<TakesHost>({ player: null, prepared: null, textures: null, project: null, baseUrl: document.baseURI });
@@ -60,6 +73,8 @@ export function TakesPanel(props: TakesPanelProps) {
   const [bgColour, setBgColour] = useState('#ffffff');
   const [download, setDownload] = useState<{ url: string; name: string; result: ExportResult } | null>(null);
   const [link, setLink] = useState<string | null>(null);
+  /** The take whose character did not fit in its link (the panel offers the file instead). */
+  const [tooBig, setTooBig] = useState<StoredTake | null>(null);
   const fileInput = useRef<HTMLInputElement>(null);
 
   useEffect(() => {
@@ -74,7 +89,7 @@ export function TakesPanel(props: TakesPanelProps) {
   // A take in the page's link (#take=…), once a character is loaded.
   const opened = useRef(false);
   useEffect(() => {
-    if (opened.current || !props.prepared || !props.project) return;
+    if (opened.current || !props.prepared || !props.project || props.openLinks === false) return;
     const frag = shareFragment(location.hash);
     if (frag === null) return;
     opened.current = true;
@@ -118,19 +133,50 @@ export function TakesPanel(props: TakesPanelProps) {
     const r = await ctl.export(t.take, { format, width: w, height: h, fps, background });
     if (!r) return;
     if (download) URL.revokeObjectURL(download.url);
-    setDownload({ url: URL.createObjectURL(r.blob), name: `${t.take.name.replace(/[^\w.-]+/g, '_')}.${format}`, result: r });
+    const name = `${safeName(t.take.name)}.${format}`;
+    setDownload({ url: URL.createObjectURL(r.blob), name, result: r });
+    // The file downloads as soon as it is ready; the link stays for another copy.
+    downloadBlob(r.blob, name);
+  };
+
+  /** Web Share with the file itself, where the browser can share files (phones). */
+  const shareVideo = async () => {
+    if (!download) return;
+    const file = new File([download.result.blob], download.name, { type: download.result.blob.type });
+    try {
+      await navigator.share({ files: [file], title: download.name });
+    } catch (e) {
+      if ((e as Error).name !== 'AbortError') ctl.say('error', `Share failed: ${(e as Error).message}`);
+    }
+  };
+  const canShareFiles = (): boolean => {
+    if (!download || typeof navigator.canShare !== 'function') return false;
+    try {
+      return navigator.canShare({ files: [new File([download.result.blob], download.name, { type: download.result.blob.type })] });
+    } catch {
+      return false;
+    }
+  };
+
+  /** The take with the open character embedded (images inlined), when it is the take's character. */
+  const withCharacter = async (take: Take): Promise<{ take: Take; document?: CharacterDocument }> => {
+    const doc = props.prepared?.doc;
+    if (take.document || !doc || ctl.checkCharacter(take, doc)) return { take, document: take.document };
+    const document = await embedImages(doc, hostRef.current.baseUrl, props.readImage).catch(() => undefined);
+    return { take: document ? { ...take, document } : take, document };
   };
 
   const makeLink = async (t: StoredTake): Promise<string | null> => {
     try {
-      const doc = props.prepared?.doc;
-      const embedded = doc ? await embedImages(doc, hostRef.current.baseUrl, props.readImage).catch(() => undefined) : undefined;
-      const s = encodeShare(t.take, embedded);
+      const { document } = await withCharacter(t.take);
+      const s = encodeShare(t.take, document);
       const url = shareUrl(location.href, s.fragment);
       setLink(url);
+      setTooBig(document && !s.embedded ? t : null);
       return url;
     } catch (e) {
       ctl.say('error', `No link: ${(e as Error).message}`);
+      setTooBig(t);
       return null;
     }
   };
@@ -138,12 +184,14 @@ export function TakesPanel(props: TakesPanelProps) {
   const copyLink = async (t: StoredTake) => {
     const url = await makeLink(t);
     if (!url) return;
+    let copied = true;
     try {
       await navigator.clipboard.writeText(url);
-      ctl.say('info', `Link copied (${url.length} characters)`);
     } catch {
-      ctl.say('info', 'Copy the link from the box below');
+      copied = false;
     }
+    const where = copied ? `Link copied (${url.length.toLocaleString('en')} characters)` : 'Copy the link from the box below';
+    ctl.say('info', where);
   };
 
   const webShare = async (t: StoredTake) => {
@@ -156,13 +204,10 @@ export function TakesPanel(props: TakesPanelProps) {
     }
   };
 
-  const saveFile = (t: StoredTake) => {
-    const blob = new Blob([JSON.stringify(t.take)], { type: 'application/json' });
-    const a = document.createElement('a');
-    a.href = URL.createObjectURL(blob);
-    a.download = `${t.take.name.replace(/[^\w.-]+/g, '_')}.take.json`;
-    a.click();
-    setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+  /** The .take.json file, with the character (and its artwork) inside, so it opens anywhere. */
+  const saveFile = async (t: StoredTake) => {
+    const { take } = await withCharacter(t.take);
+    downloadBlob(new Blob([JSON.stringify(take)], { type: 'application/json' }), `${safeName(t.take.name)}.take.json`);
   };
 
   const canRecord = !!props.player && !!props.project;
@@ -186,30 +231,8 @@ export function TakesPanel(props: TakesPanelProps) {
         </span>
       </div>
 
-      <ul className="takes-list" aria-label="Takes list">
-        {state.takes.map((t) => (
-          <TakeRow
-            key={t.id}
-            t={t}
-            playing={state.playing === t.id}
-            playFrame={state.playFrame}
-            busy={!!state.exporting || state.recording}
-            canShare={canShare}
-            onPlay={() => (state.playing === t.id ? ctl.stopPlayback() : void ctl.play(t.take, t.id))}
-            onRename={(name) => void ctl.rename(t.id, name).catch(() => {})}
-            onTrim={(trim) => void ctl.trim(t.id, trim).catch(() => {})}
-            onDelete={() => void ctl.remove(t.id).catch(() => {})}
-            onExport={() => void doExport(t)}
-            onCopyLink={() => void copyLink(t)}
-            onShare={() => void webShare(t)}
-            onSave={() => saveFile(t)}
-          />
-        ))}
-        {state.takes.length === 0 && <li className="takes-empty">No takes yet{canRecord ? ': press Record and perform' : ''}.</li>}
-      </ul>
-
       <fieldset className="takes-export">
-        <legend>Export</legend>
+        <legend>Export video: settings for ▶ Export video on each take</legend>
         <label>
           Format{' '}
           <select aria-label="Export format" value={format} onChange={(e) => setFormat(e.target.value as ExportFormat)}>
@@ -255,10 +278,38 @@ export function TakesPanel(props: TakesPanelProps) {
         )}
         {download && (
           <a href={download.url} download={download.name} aria-label="Download export" data-frames={download.result.frames} data-codec={download.result.codec}>
-            Download {download.name} ({(download.result.blob.size / 1024).toFixed(0)} KB, {download.result.frames} frames)
+            Download {download.name} again ({(download.result.blob.size / 1024).toFixed(0)} KB, {download.result.frames} frames)
           </a>
         )}
+        {download && canShareFiles() && (
+          <button type="button" onClick={() => void shareVideo()} aria-label="Share video">
+            Share video…
+          </button>
+        )}
       </fieldset>
+
+      <ul className="takes-list" aria-label="Takes list">
+        {state.takes.map((t) => (
+          <TakeRow
+            key={t.id}
+            t={t}
+            playing={state.playing === t.id}
+            playFrame={state.playFrame}
+            busy={!!state.exporting || state.recording}
+            canShare={canShare}
+            onPlay={() => (state.playing === t.id ? ctl.stopPlayback() : void ctl.play(t.take, t.id))}
+            onRename={(name) => void ctl.rename(t.id, name).catch(() => {})}
+            onTrim={(trim) => void ctl.trim(t.id, trim).catch(() => {})}
+            onDelete={() => void ctl.remove(t.id).catch(() => {})}
+            onExport={() => void doExport(t)}
+            onCopyLink={() => void copyLink(t)}
+            onShare={() => void webShare(t)}
+            onSave={() => void saveFile(t)}
+          />
+        ))}
+        {state.takes.length === 0 && <li className="takes-empty">No takes yet{canRecord ? ': press Record and perform' : ''}.</li>}
+      </ul>
+
 
       <div className="takes-open">
         <button type="button" onClick={() => fileInput.current?.click()} aria-label="Open take file">
@@ -268,6 +319,17 @@ export function TakesPanel(props: TakesPanelProps) {
         <span className="hint">or drop a .take.json here · links hold up to {(MAX_LINK_CHARS / 1e6).toFixed(1)} M characters</span>
       </div>
       {link && <input className="takes-link" aria-label="Share link" readOnly value={link} onFocus={(e) => e.target.select()} />}
+      {tooBig && (
+        <div className="takes-toobig" role="status" aria-label="Link size">
+          <p>
+            The character's artwork is too large for a link (links carry the character up to {EMBED_BUDGET_CHARS.toLocaleString('en')} characters{link ? '' : ` and the take up to ${MAX_LINK_CHARS.toLocaleString('en')}`}).{' '}
+            {link ? 'This link holds only the take: it opens only where the character already is.' : ''} To share everything, send the take file: it carries the character.
+          </p>
+          <button type="button" onClick={() => void saveFile(tooBig)} aria-label="Save take file with its character">
+            Save {tooBig.take.name}.take.json
+          </button>
+        </div>
+      )}
       {state.message && (
         <p className={`takes-message ${state.message.kind}`} role={state.message.kind === 'error' ? 'alert' : 'status'} aria-label="Takes message">
           {state.message.text}
@@ -315,8 +377,8 @@ function TakeRow({ t, playing, playFrame, busy, canShare, ...on }: RowProps) {
         <label>
           to <input aria-label="Trim end" type="number" min={1} max={take.frames.length} defaultValue={take.trim[1]} key={`e${take.trim[1]}`} onBlur={(e) => Number(e.target.value) !== take.trim[1] && on.onTrim({ end: Number(e.target.value) })} />
         </label>
-        <button type="button" onClick={on.onExport} disabled={busy} aria-label="Export take">
-          Export
+        <button type="button" onClick={on.onExport} disabled={busy} aria-label="Export video" title="Render this take frame by frame to a video or GIF file, with the settings above; it downloads when ready">
+          Export video…
         </button>
         <button type="button" onClick={on.onCopyLink} aria-label="Copy link">
           Copy link
@@ -326,8 +388,8 @@ function TakeRow({ t, playing, playFrame, busy, canShare, ...on }: RowProps) {
             Share
           </button>
         )}
-        <button type="button" onClick={on.onSave} aria-label="Save take file">
-          Save
+        <button type="button" onClick={on.onSave} aria-label="Save take file" title="Download the take as a .take.json file with its character inside (opens in any copy of this app)">
+          Save .take.json
         </button>
         {videoUrl && (
           <a href={videoUrl} download={`${take.name.replace(/[^\w.-]+/g, '_')}.live.webm`} aria-label="Live recording">

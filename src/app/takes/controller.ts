@@ -49,7 +49,7 @@ export class TakesController {
   private recorder: TakeRecorder | null = null;
   private media: { rec: MediaRecorder; chunks: Blob[]; done: Promise<Blob | null> } | null = null;
   private stepListener: ((p: Player) => void) | null = null;
-  private playback: { replay: TakeReplay; timer: number } | null = null;
+  private playback: { replay: TakeReplay; timer: number; step: () => void; fps: number } | null = null;
   private exportAbort: AbortController | null = null;
 
   constructor(private readonly host: () => TakesHost) {}
@@ -153,7 +153,7 @@ export class TakesController {
       if (replay.frame + 1 >= take.trim[1] || !replay.next()) return this.stopPlayback();
       this.set({ playFrame: replay.frame });
     };
-    this.playback = { replay, timer: window.setInterval(step, 1000 / take.fps) };
+    this.playback = { replay, timer: window.setInterval(step, 1000 / take.fps), step, fps: take.fps };
     this.set({ playing: id, playFrame: replay.frame });
   }
 
@@ -237,10 +237,13 @@ export class TakesController {
     const abort = new AbortController();
     this.exportAbort = abort;
     this.set({ exporting: { done: 0, total: 1 }, message: null });
-    // The live stage stops drawing meanwhile: software WebGL shares the CPU with the export.
+    // The live stage stops drawing and a replay on it pauses meanwhile: software WebGL shares
+    // the CPU with the export, and racing it made exports several times slower.
     const { player } = this.host();
-    const live = player && !this.playback ? player : null;
+    const live = player;
     live?.stop();
+    const replaying = this.playback;
+    if (replaying) clearInterval(replaying.timer);
     try {
       const r = await exportTake(prepared, textures, take, {
         ...options,
@@ -259,6 +262,7 @@ export class TakesController {
     } finally {
       if (this.exportAbort === abort) this.exportAbort = null;
       live?.start();
+      if (replaying && this.playback === replaying) replaying.timer = window.setInterval(replaying.step, 1000 / replaying.fps);
       this.set({ exporting: null });
     }
   }
