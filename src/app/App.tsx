@@ -22,6 +22,8 @@ import { HelpDialog, ProjectsDialog } from './ui/ProjectsDialog';
 import { GalleryDialog } from './ui/GalleryDialog';
 import { TakesPanel } from './takes/TakesPanel';
 import { openSharedTake } from './sharedTake';
+import { confirmLargeArtwork } from './largeArtwork';
+import { ChoiceDialog, dismissQuestion } from './ui/ChoiceDialog';
 import { addTake } from '../io/takes';
 import type { Take } from '../core/take/types';
 import type { CharacterDocument } from '../core/format/types';
@@ -70,8 +72,17 @@ async function openProject(id: string): Promise<void> {
   setUrl(id);
 }
 
-async function openExample(name: string): Promise<void> {
+/** An example as a project: the copy made before (the newest one), unless `fresh` asks for a new copy. */
+async function openExample(name: string, fresh = true): Promise<void> {
   useView.getState().set({ notes: [] });
+  if (!fresh) {
+    const copy = (await listProjects()).find((p) => p.source === name);
+    if (copy) {
+      await openProject(copy.id);
+      useEditor.getState().say(`Opened your copy "${copy.name}" (your edits and takes are kept); tick "Open a fresh copy" in the Gallery for a new one`);
+      return;
+    }
+  }
   useEditor.getState().say(`Opening the ${name} example as a new project…`);
   const id = await projectFromUrl(new URL(`${name}/character.json`, EXAMPLES_URL).href, name);
   await openProject(id);
@@ -93,6 +104,10 @@ export async function openFiles(files: File[]): Promise<void> {
       const c = importCharacter(chars[0].bytes, chars[0].name);
       art = { doc: c.doc, images: c.images, notes: [] as string[] };
     } else art = characterFromPngs(read, read.length === 1 ? read[0].name.replace(/\.png$/i, '') : 'New character');
+    const label = files.length === 1 ? files[0].name : `${files.length} files`;
+    const chosen = await confirmLargeArtwork(art, label);
+    if (!chosen) return s.say(`Did not open ${label}: nothing changed`);
+    art = chosen;
     const id = await createProject(art.doc, art.images);
     await openProject(id);
     useView.getState().set({ notes: art.notes });
@@ -190,6 +205,12 @@ function onKey(e: KeyboardEvent) {
     s.redo();
     return;
   }
+  if (e.key === 'Escape' && dismissQuestion()) return;
+  if (e.key === 'Escape' && (useView.getState().help || useView.getState().projects || useView.getState().gallery)) {
+    // Escape closes every dialog, wherever the focus is.
+    useView.getState().set({ help: false, projects: false, gallery: false });
+    return;
+  }
   if (typing) return;
   if (mod && k === 'a') {
     e.preventDefault();
@@ -207,7 +228,6 @@ function onKey(e: KeyboardEvent) {
   if (mod || e.altKey) return;
   if (e.key === '?') return useView.getState().set({ help: !useView.getState().help });
   if (e.key === 'Escape') {
-    useView.getState().set({ help: false, projects: false });
     s.select({ handles: [] });
     s.setTool('select');
     return;
@@ -235,6 +255,37 @@ function onKey(e: KeyboardEvent) {
   }
 }
 
+/** Phones (either orientation) and tablets in portrait: the panels fold into a sheet beside or below the stage. */
+const COMPACT_QUERY = '(max-width: 900px), (max-height: 560px)';
+function useMedia(query: string): boolean {
+  const [m, setM] = useState(() => window.matchMedia(query).matches);
+  useEffect(() => {
+    const mq = window.matchMedia(query);
+    const on = () => setM(mq.matches);
+    mq.addEventListener('change', on);
+    on();
+    return () => mq.removeEventListener('change', on);
+  }, [query]);
+  return m;
+}
+
+/** Every control, named, for the header, the overlay bar and the sheet. */
+function OverlayToggles() {
+  const view = useView();
+  return (
+    <div className="overlay-bar" role="group" aria-label="Overlays">
+      {OVERLAYS.map((o, i) => (
+        <label key={o.key} className="toggle" title={`Toggle (${i + 1})`}>
+          <input type="checkbox" checked={!!view.overlays[o.key]} onChange={() => toggleOverlay(o.key)} aria-label={`Show ${o.label}`} /> {o.label}
+        </label>
+      ))}
+      <label className="toggle" title="Frame timing (U)">
+        <input type="checkbox" checked={view.hud} onChange={() => view.set({ hud: !view.hud })} aria-label="Show timing HUD" /> HUD
+      </label>
+    </div>
+  );
+}
+
 export function App() {
   const host = useRef<HTMLDivElement>(null);
   const doc = useEditor((s) => s.doc);
@@ -246,6 +297,11 @@ export function App() {
   const view = useView();
   const [hud, setHud] = useState('');
   const [dragOver, setDragOver] = useState(false);
+  const compact = useMedia(COMPACT_QUERY);
+  const landscape = useMedia('(orientation: landscape)');
+  // The sheet starts open for rigging (the panels are the work) and folded for performing (the stage is).
+  const [sheet, setSheet] = useState<{ rig: boolean; perform: boolean }>({ rig: true, perform: false });
+  const sheetOpen = sheet[mode];
 
   // Stage, session, tools, examples and the first project, once.
   useEffect(() => {
@@ -342,7 +398,7 @@ export function App() {
 
   return (
     <div
-      className={`app mode-${mode} ${view.panels ? '' : 'no-panels'}`}
+      className={`app mode-${mode} ${view.panels ? '' : 'no-panels'} ${compact ? `compact ${landscape ? 'landscape' : 'portrait'} ${sheetOpen ? 'sheet-open' : 'sheet-closed'}` : ''}`}
       onDragOver={(e) => {
         if (e.dataTransfer.types.includes('Files')) {
           e.preventDefault();
@@ -359,6 +415,11 @@ export function App() {
     >
       <header className="bar">
         <h1>Secondary Motion</h1>
+        {compact && (
+          <button type="button" className="sheet-toggle" onClick={() => setSheet({ ...sheet, [mode]: !sheetOpen })} aria-expanded={sheetOpen} aria-controls="panels-sheet" aria-label={sheetOpen ? 'Hide panels' : 'Show panels'} title="Layers, rig parameters, forces, takes and overlays">
+            {sheetOpen ? '✕ Panels' : '☰ Panels'}
+          </button>
+        )}
         <button type="button" onClick={() => view.set({ projects: true })} aria-label="Projects" title="Open, duplicate, rename, delete projects; new from an example or artwork">
           Projects
         </button>
@@ -373,10 +434,10 @@ export function App() {
         </span>
         <div className="group">
           <button type="button" onClick={() => useEditor.getState().undo()} disabled={past.length === 0} aria-label="Undo" title={past.length ? `Undo ${past[past.length - 1].label} (Ctrl/⌘ Z)` : 'Nothing to undo'}>
-            ↶ Undo
+            ↶<span className="wide"> Undo</span>
           </button>
           <button type="button" onClick={() => useEditor.getState().redo()} disabled={future.length === 0} aria-label="Redo" title={future.length ? `Redo ${future[0].label} (Shift Ctrl/⌘ Z)` : 'Nothing to redo'}>
-            ↷ Redo
+            ↷<span className="wide"> Redo</span>
           </button>
         </div>
         <div className="group modes" role="radiogroup" aria-label="Mode">
@@ -389,22 +450,25 @@ export function App() {
         </div>
         <div className="group transport">
           <button type="button" onClick={togglePause} aria-label={view.paused ? 'Play' : 'Pause'} title="Pause or play (Space)" disabled={mode === 'rig'}>
-            {view.paused ? '▶ Play' : '❚❚ Pause'}
+            {view.paused ? '▶' : '❚❚'}
+            <span className="wide">{view.paused ? ' Play' : ' Pause'}</span>
           </button>
           <button type="button" onClick={stepFrame} aria-label="Step one frame" title="Step one frame (.)" disabled={mode === 'rig'}>
-            Step
+            ⇥<span className="wide"> Step</span>
           </button>
           <button type="button" onClick={resetToRest} aria-label="Reset to rest" title="Every handle back to its rest pose (0)">
-            Reset
+            ⟲<span className="wide"> Reset</span>
           </button>
         </div>
         <div className="group">
           <button type="button" onClick={() => void exportFile()} aria-label="Save character file" title="Download the character (artwork, rigs, parameters) as one .character.json file with its images embedded; videos are exported from Takes">
-            Save character…
+            ⤓<span className="wide"> Save character…</span>
           </button>
-          <button type="button" onClick={() => view.set({ panels: !view.panels })} aria-pressed={!view.panels} aria-label="Large preview" title="Hide the side panels for a large preview">
-            ⤢
-          </button>
+          {!compact && (
+            <button type="button" onClick={() => view.set({ panels: !view.panels })} aria-pressed={!view.panels} aria-label="Large preview" title="Hide the side panels for a large preview">
+              ⤢
+            </button>
+          )}
           <button type="button" onClick={() => view.set({ help: true })} aria-label="Keyboard shortcuts" title="Keyboard shortcuts (?)">
             ?
           </button>
@@ -425,82 +489,86 @@ export function App() {
         </div>
       )}
       <main className="main">
-        {mode === 'rig' && view.panels && (
+        {!compact && mode === 'rig' && view.panels && (
           <aside className="panel left" aria-label="Layers">
             <LayersPanel />
           </aside>
         )}
         <div className="stage-wrap">
-          <div className="stage" ref={host} data-testid="stage" />
-          <div className="overlay-bar" role="group" aria-label="Overlays">
-            {OVERLAYS.map((o, i) => (
-              <label key={o.key} className="toggle" title={`Toggle (${i + 1})`}>
-                <input type="checkbox" checked={!!view.overlays[o.key]} onChange={() => toggleOverlay(o.key)} aria-label={`Show ${o.label}`} /> {o.label}
-              </label>
-            ))}
-            <label className="toggle" title="Frame timing (U)">
-              <input type="checkbox" checked={view.hud} onChange={() => view.set({ hud: !view.hud })} aria-label="Show timing HUD" /> HUD
-            </label>
-          </div>
-          {view.hud && (
-            <div className="hud" aria-label="Frame timing" role="status">
-              {hud}
-            </div>
-          )}
-          {mode === 'rig' && isRigTool(tool) && <div className="tool-hint">Shift-click: origin · Click: next response handle{tool === 'follow' || tool === 'rest-rope' ? ' (from the origin outwards)' : ''}</div>}
-          {mode === 'perform' && <div className="tool-hint">Drag the red control handles (several fingers at once on touch)</div>}
-          {warnings.length > 0 && (
-            <div className="stage-warnings" role="alert" aria-label="Rig warnings">
-              {warnings.map((w, i) => (
-                <div key={i}>
-                  ⚠ <b>{doc!.rigs.find((r) => r.id === w.rig)?.name ?? w.rig}</b> {w.message}
+          <div className="stage-area">
+            <div className="stage" ref={host} data-testid="stage" />
+            {view.hud && (
+              <div className="hud" aria-label="Frame timing" role="status">
+                {hud}
+              </div>
+            )}
+            {mode === 'rig' && isRigTool(tool) && <div className="tool-hint">Shift-click: origin · Click: next response handle{tool === 'follow' || tool === 'rest-rope' ? ' (from the origin outwards)' : ''}</div>}
+            {mode === 'perform' && <div className="tool-hint">Drag the red control handles (several fingers at once on touch)</div>}
+            <div className="toasts">
+              {message && (
+                <div className={`message ${message.kind}`} role={message.kind === 'error' ? 'alert' : 'status'} aria-label={message.kind === 'error' ? 'Error' : 'Message'}>
+                  <span>{message.text}</span>
+                  <button type="button" onClick={() => useEditor.setState({ message: null })} aria-label="Dismiss message">
+                    ✕
+                  </button>
                 </div>
-              ))}
+              )}
+              {view.session.error && (
+                <div className="message error" role="alert" aria-label="Preparation error">
+                  {view.session.error}
+                </div>
+              )}
+              {view.notes.length > 0 && (
+                <div className="message info notes" role="status" aria-label="Import notes">
+                  <span>{view.notes.join('; ')}</span>
+                  <button type="button" onClick={() => view.set({ notes: [] })} aria-label="Dismiss notes">
+                    ✕
+                  </button>
+                </div>
+              )}
+              {warnings.length > 0 && (
+                <div className="stage-warnings" role="alert" aria-label="Rig warnings">
+                  {warnings.map((w, i) => (
+                    <div key={i}>
+                      ⚠ <b>{doc!.rigs.find((r) => r.id === w.rig)?.name ?? w.rig}</b> {w.message}
+                    </div>
+                  ))}
+                </div>
+              )}
             </div>
-          )}
+          </div>
+          {!compact && <OverlayToggles />}
         </div>
-        {view.panels && (
-          <aside className="panel right" aria-label="Rig parameters">
-            <RigPanel />
-            <ForcesPanel />
-            <TakesPanel
-              player={runtime.session?.player ?? null}
-              prepared={runtime.session?.prepared ?? null}
-              textures={runtime.session?.textures ?? null}
-              project={projectId}
-              baseUrl={document.baseURI}
-              readImage={readImage}
-              openLinks={false}
-              onOpenCharacter={(d, take) => void openTakeCharacter(d, take).catch((e: Error) => useEditor.getState().say(e.message, 'error'))}
-            />
-          </aside>
+        {(compact || view.panels) && (
+          <div className={compact ? 'sheet' : 'side'} id="panels-sheet" role={compact ? 'region' : undefined} aria-label={compact ? 'Panels' : undefined}>
+            {compact && <OverlayToggles />}
+            {compact && mode === 'rig' && (
+              <aside className="panel left" aria-label="Layers">
+                <LayersPanel />
+              </aside>
+            )}
+            <aside className="panel right" aria-label="Rig parameters">
+              <RigPanel />
+              <ForcesPanel />
+              <TakesPanel
+                player={runtime.session?.player ?? null}
+                prepared={runtime.session?.prepared ?? null}
+                textures={runtime.session?.textures ?? null}
+                project={projectId}
+                baseUrl={document.baseURI}
+                readImage={readImage}
+                openLinks={false}
+                onOpenCharacter={(d, take) => void openTakeCharacter(d, take).catch((e: Error) => useEditor.getState().say(e.message, 'error'))}
+              />
+            </aside>
+          </div>
         )}
       </main>
-      {message && (
-        <div className={`message ${message.kind}`} role={message.kind === 'error' ? 'alert' : 'status'} aria-label={message.kind === 'error' ? 'Error' : 'Message'}>
-          {message.text}
-          <button type="button" onClick={() => useEditor.setState({ message: null })} aria-label="Dismiss message">
-            ✕
-          </button>
-        </div>
-      )}
-      {view.session.error && (
-        <div className="message error" role="alert" aria-label="Preparation error">
-          {view.session.error}
-        </div>
-      )}
-      {view.notes.length > 0 && (
-        <div className="message info notes" role="status" aria-label="Import notes">
-          {view.notes.join('; ')}
-          <button type="button" onClick={() => view.set({ notes: [] })} aria-label="Dismiss notes">
-            ✕
-          </button>
-        </div>
-      )}
       {dragOver && <div className="drop-zone">Drop PNG layers, a layered PSD, or a character file</div>}
-      <GalleryDialog examplesUrl={EXAMPLES_URL} onExample={(n) => void openExample(n).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} />
+      <GalleryDialog examplesUrl={EXAMPLES_URL} onExample={(n, fresh) => void openExample(n, fresh).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} />
       <ProjectsDialog onOpen={(id) => void openProject(id).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onExample={(n) => void openExample(n).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onFiles={(f) => void openFiles(f)} />
       <HelpDialog />
+      <ChoiceDialog />
     </div>
   );
 }

@@ -178,7 +178,10 @@ export class Session {
     this.prepared = prepared;
     this.applied = doc;
     for (const l of doc.layers) this.timings[l.id] ??= { seconds: 0, cached: true, vertices: this.geometry.get(layerKey(doc, l))!.mesh.vertices.length / 2, minAngleDeg: 0 };
-    this.setStatus({ busy: false, progress: null, text: todo.length ? `Prepared ${todo.length} layer${todo.length > 1 ? 's' : ''}` : '' });
+    // Also when every layer came from a cache (the status never goes blank after preparing).
+    const cached = todo.filter((l) => this.timings[l.id]?.cached).length;
+    const n = todo.length || doc.layers.length;
+    this.setStatus({ busy: false, progress: null, text: `Prepared ${n} layer${n > 1 ? 's' : ''}${cached ? ` (${cached === todo.length ? 'all' : cached} from the cache)` : todo.length ? '' : ' (already in memory)'}` });
     this.bump('character');
   }
 

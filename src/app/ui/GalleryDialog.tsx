@@ -98,9 +98,10 @@ function GalleryCard(props: { entry: ExampleEntry; base: string; onOpen: () => v
   );
 }
 
-export function GalleryDialog(props: { examplesUrl: string; onExample: (name: string) => void }) {
+export function GalleryDialog(props: { examplesUrl: string; onExample: (name: string, fresh: boolean) => void }) {
   const open = useView((s) => s.gallery);
   const examples = useView((s) => s.examples);
+  const [fresh, setFresh] = useState(false);
   if (!open) return null;
   const close = () => useView.getState().set({ gallery: false });
   return (
@@ -112,7 +113,10 @@ export function GalleryDialog(props: { examplesUrl: string; onExample: (name: st
             ✕
           </button>
         </div>
-        <p className="hint">Each scene opens as a new project, ready to perform: drag the red handles, or press Play on its takes.</p>
+        <p className="hint">A scene opens as a project of its own, ready to perform: drag the red handles, or press Play on its takes. Opening it again goes back to your copy, with your edits and takes.</p>
+        <label className="toggle">
+          <input type="checkbox" checked={fresh} onChange={(e) => setFresh(e.target.checked)} aria-label="Open a fresh copy" /> Open a fresh copy (a new project; your copy stays in Projects)
+        </label>
         <ul className="gallery-grid" aria-label="Scenes">
           {examples.map((e) => (
             <GalleryCard
@@ -121,7 +125,7 @@ export function GalleryDialog(props: { examplesUrl: string; onExample: (name: st
               base={new URL(`${e.name}/`, props.examplesUrl).href}
               onOpen={() => {
                 close();
-                props.onExample(e.name);
+                props.onExample(e.name, fresh);
               }}
             />
           ))}

@@ -17,8 +17,8 @@ type Key = keyof RigParams;
 
 export const PARAMS: Record<Key, { label: string; min: number; max: number; ends: [string, string]; help: string; rigs: RigDef['type'][] }> = {
   stretchiness: { label: 'Stretchiness', min: 0, max: 100, ends: ['0 tight', '100 loose'], help: 'How much the part may stretch and squash between neighbouring handles.', rigs: ['follow', 'rest', 'collision'] },
-  followStrength: { label: 'Follow strength', min: 1, max: 100, ends: ['1 loose', '100 tight'], help: 'How closely the trailing handles keep to the path the origin travelled.', rigs: ['follow'] },
-  followReturnDuration: { label: 'Follow return duration', min: 0, max: 240, ends: ['0 frames', '∞ never'], help: 'Frames until the pull along the path fades once the origin stops, so the part settles back; ∞ never fades.', rigs: ['follow'] },
+  followStrength: { label: 'Follow strength', min: 1, max: 100, ends: ['1 loose', '100 tight'], help: 'Strength of the springs tying each trailing handle to its reference point on the path the origin travelled: tight keeps to the path, loose drifts from it.', rigs: ['follow'] },
+  followReturnDuration: { label: 'Follow return duration', min: 0, max: 240, ends: ['0 frames', '∞ never'], help: 'Frames for the follow springs to fade to zero once the origin stops. Nothing pulls the part back by itself: the fading lets other rigs (a rest pose rig) and forces (gravity, wind) act on it; ∞ keeps it held to the path.', rigs: ['follow'] },
   restStrength: { label: 'Rest strength', min: 1, max: 100, ends: ['1 loose', '100 tight'], help: 'How strongly handles spring back to their rest pose: loose sways slowly, tight jiggles.', rigs: ['rest', 'collision'] },
 };
 
