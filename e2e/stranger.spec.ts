@@ -85,3 +85,123 @@ test('the takes flow in the editor raises no page or console error; export pause
   console.log(`export while replaying: ${seconds.toFixed(1)} s`);
   expect(errors).toEqual([]);
 });
+
+test('a link from the editor\'s Copy link plays the take in a fresh browser, as a new project named after it; opening it again finds that project', async ({ page, browser, context }) => {
+  const errors = watch(page);
+  await context.grantPermissions(['clipboard-read', 'clipboard-write']);
+  await page.goto('./?example=airplane');
+  await ready(page);
+  await recordTake(page);
+  await page.getByRole('button', { name: 'Copy link' }).click();
+  await expect(page.getByLabel('Takes message')).toContainText('Link copied');
+  const url = await page.evaluate(() => navigator.clipboard.readText());
+  expect(url).toMatch(/#take=1\.[0-9a-f]{16}\./);
+  await expect(page.getByRole('status', { name: 'Link size' })).toHaveCount(0); // the airplane fits
+
+  // Someone else: a new profile, nothing stored.
+  const other = await freshContext(browser);
+  await other.page.goto(url);
+  await ready(other.page);
+  await expect(other.page.getByRole('status', { name: 'Message' })).toContainText('Opened the shared take "Take 1" as a new project "Airplane with a banner: Take 1"');
+  expect(await other.page.evaluate(() => window.__sm!.doc()!.name)).toBe('Airplane with a banner: Take 1');
+  await expect(other.page).toHaveURL(/\?project=p/);
+  const row = other.page.getByRole('listitem', { name: /^Take Take 1/ });
+  await expect(row).toBeVisible();
+  // It plays: the stage shows the take's frames, and they differ from the rest pose.
+  await other.page.getByRole('radio', { name: 'Perform' }).click();
+  await ready(other.page);
+  await other.page.evaluate(() => window.__sm!.pause(true));
+  // Pixels where the plane rests: the replay flies it away from there.
+  const [rx, ry] = (await other.page.evaluate(() => window.__sm!.handleClient('plane-control')))!;
+  const before = await other.page.evaluate(([x, y]) => window.__sm!.pixelAt(x, y), [rx, ry]);
+  await row.getByRole('button', { name: 'Play take' }).click();
+  await expect(row.getByRole('button', { name: 'Stop playing' })).toBeVisible();
+  await expect(row).toContainText(/frame \d+/);
+  await expect.poll(() => other.page.evaluate(([x, y]) => window.__sm!.pixelAt(x, y), [rx, ry])).not.toEqual(before);
+  await expect(row.getByRole('button', { name: 'Play take' })).toBeVisible({ timeout: 20_000 });
+  // The same link again: the same project, no duplicate.
+  const first = await other.page.evaluate(() => window.__sm!.projectId());
+  await other.page.goto(url);
+  await ready(other.page);
+  await expect(other.page.getByRole('status', { name: 'Message' })).toContainText('opened here before');
+  expect(await other.page.evaluate(() => window.__sm!.projectId())).toBe(first);
+  await other.page.getByRole('button', { name: 'Projects' }).click();
+  await expect(other.page.getByRole('dialog', { name: 'Projects' }).getByText('Airplane with a banner: Take 1', { exact: true })).toHaveCount(1);
+  await other.page.keyboard.press('Escape');
+  await expect(other.page.getByRole('dialog', { name: 'Projects' })).toBeHidden();
+  expect(other.errors).toEqual([]);
+  await other.context.close();
+  expect(errors).toEqual([]);
+});
+
+test('every bad link shows a clear message in the editor, and the editor keeps its project', async ({ page }) => {
+  const errors = watch(page);
+  await page.goto('./?example=airplane');
+  await ready(page);
+  await recordTake(page);
+  await page.getByRole('button', { name: 'Copy link' }).click();
+  const url = await page.getByLabel('Share link').inputValue();
+  const frag = url.split('#')[1];
+  const [, checksum, data] = frag.slice('take='.length).split('.');
+  const project = await page.evaluate(() => window.__sm!.projectId());
+  const doc = await page.evaluate(() => JSON.stringify(window.__sm!.doc()));
+  const flip = (c: string) => (c === 'A' ? 'B' : 'A');
+  const cases: [string, string, RegExp][] = [
+    ['garbage', 'garbage', /not a take link/],
+    ['a bogus payload', 'take=hello', /not a take link/],
+    ['a truncated link', frag.slice(0, frag.length - 200), /damaged/],
+    ['a tampered checksum', `take=1.${checksum.slice(0, -1)}${checksum.at(-1) === '0' ? '1' : '0'}.${data}`, /checksum/],
+    ['altered data', `take=1.${checksum}.${data.slice(0, 300)}${flip(data[300])}${data.slice(301)}`, /damaged/],
+    ['a wrong version', `take=9.${checksum}.${data}`, /version 9/],
+    ['a link too large', `take=1.0123456789abcdef.${'A'.repeat(1_500_100)}`, /too long/],
+  ];
+  for (const [what, hash, message] of cases) {
+    await page.evaluate((h) => (location.hash = h), hash);
+    const alert = page.getByRole('alert', { name: 'Error' });
+    await expect(alert, what).toContainText(message);
+    await expect(alert, what).toContainText(/nothing|Nothing/);
+    expect(await page.evaluate(() => window.__sm!.projectId()), what).toBe(project);
+    expect(await page.evaluate(() => JSON.stringify(window.__sm!.doc())), what).toBe(doc);
+    await page.getByRole('button', { name: 'Dismiss message' }).click();
+  }
+  // Opening the app on a bad link in a new tab: the message, and the last project opens.
+  await page.goto(`./#take=1.${checksum}.${data.slice(0, 100)}`);
+  await ready(page);
+  await expect(page.getByRole('alert', { name: 'Error' })).toContainText('damaged');
+  expect(await page.evaluate(() => window.__sm!.projectId())).toBe(project);
+  expect(errors).toEqual([]);
+});
+
+test('the gallery reopens the copy you edited unless you ask for a fresh one; Escape closes it', async ({ page }) => {
+  const errors = watch(page);
+  await page.goto('./?example=airplane');
+  await ready(page);
+  await page.getByRole('button', { name: 'Gallery' }).click();
+  await page.getByRole('dialog', { name: 'Gallery' }).locator('[data-example="snowman"]').click();
+  await page.waitForFunction(() => window.__sm?.ready() === true && window.__sm!.layerIds().includes('scarf'), undefined, { timeout: 90_000 });
+  const first = await page.evaluate(() => window.__sm!.projectId());
+  await page.getByLabel('Character name').fill('My snowman');
+  await page.evaluate(() => window.__sm!.saved());
+  await page.getByRole('button', { name: 'Gallery' }).click();
+  await page.keyboard.press('Escape');
+  await expect(page.getByRole('dialog', { name: 'Gallery' })).toBeHidden();
+  // Reopen from the gallery: the same project, with the edit.
+  await page.getByRole('button', { name: 'Gallery' }).click();
+  await page.getByRole('dialog', { name: 'Gallery' }).locator('[data-example="snowman"]').click();
+  await expect(page.getByRole('status', { name: 'Message' })).toContainText('Opened your copy "My snowman"');
+  expect(await page.evaluate(() => window.__sm!.projectId())).toBe(first);
+  // A fresh copy when asked.
+  await page.getByRole('button', { name: 'Gallery' }).click();
+  await page.getByLabel('Open a fresh copy').check();
+  await page.getByRole('dialog', { name: 'Gallery' }).locator('[data-example="snowman"]').click();
+  await page.waitForFunction((id) => window.__sm?.ready() === true && window.__sm!.projectId() !== id, first, { timeout: 90_000 });
+  expect(await page.evaluate(() => window.__sm!.doc()!.name)).not.toBe('My snowman');
+  // Escape closes the help sheet and the projects dialog too.
+  for (const [button, dialog] of [['Keyboard shortcuts', /Keyboard shortcuts|Help/], ['Projects', 'Projects']] as const) {
+    await page.getByRole('button', { name: button }).click();
+    await expect(page.getByRole('dialog', { name: dialog })).toBeVisible();
+    await page.keyboard.press('Escape');
+    await expect(page.getByRole('dialog', { name: dialog })).toBeHidden();
+  }
+  expect(errors).toEqual([]);
+});
