@@ -1,6 +1,7 @@
 /**
  * A layered Photoshop file as a new character (ag-psd). Pixels are read as straight-alpha RGBA
- * (`useImageData`) and each layer is written as its own cropped PNG (fast-png), so this runs
+ * (`useRawData`, then each layer's image data) and each layer is written as its own cropped
+ * PNG (fast-png), so this runs
  * without a canvas (in Node tests, in a worker).
  *
  * The tree: a layer group becomes a branch of the layer tree. Its bottom-most image layer is the
@@ -9,8 +10,15 @@
  * Hidden layers (or layers in hidden groups) stay hidden; opacity is kept (a group's opacity
  * multiplies into its layers); blend modes normal, multiply, screen and linear dodge (add) are
  * kept, any other is drawn normal and listed in the notes. Empty layers are skipped (noted).
+ *
+ * Pixels: 8- and 16-bit integer and 32-bit float channels, RGB, grey and the other colour modes
+ * ag-psd decodes, all become 8-bit straight-alpha RGBA (16-bit: v/257 rounded; 32-bit float:
+ * linear light encoded to sRGB), and an enabled pixel layer mask multiplies into the alpha
+ * (noted); a vector mask or clipping is not drawn (noted). So a layer's mesh depends on its
+ * pixels only, not on the tool that wrote the file (tests/fixtures/psd, GIMP and ImageMagick).
+ * Layers are decoded one by one after a size check; one that cannot be decoded is refused by name.
  */
-import { initializeCanvas, readPsd, type Layer, type Psd } from 'ag-psd';
+import { decodeLayerPixels, initializeCanvas, readPsd, type Layer, type Psd } from 'ag-psd';
 import { encode } from 'fast-png';
 import type { LayerDef } from '../core/format/types';
 import { emptyDocument } from '../editor/commands';
@@ -41,22 +49,83 @@ interface Ctx {
   source: Map<Layer, LayerDef>;
 }
 
-function hasPixels(l: Layer): boolean {
+/** sRGB encoding of a linear value (32-bit float PSDs store linear light). */
+function linearToSrgb(v: number): number {
+  const c = Math.min(1, Math.max(0, v));
+  return c <= 0.0031308 ? 12.92 * c : 1.055 * Math.pow(c, 1 / 2.4) - 0.055;
+}
+
+/**
+ * A layer's pixels as 8-bit straight-alpha RGBA, whatever the file's depth (8, 16 or 32-bit
+ * float per channel; grey and other colour modes arrive as RGBA from ag-psd), with its layer
+ * mask applied to the alpha. So the same artwork gives the same pixels, hence the same mesh,
+ * from any tool's PSD and from a PNG.
+ */
+function layerRgba8(l: Layer, name: string, ctx: Ctx): { width: number; height: number; data: Uint8Array } | null {
   const d = l.imageData;
-  if (!d || d.width < 1 || d.height < 1) return false;
-  for (let i = 3; i < d.data.length; i += 4) if (d.data[i] > 0) return true;
+  if (!d || d.width < 1 || d.height < 1) return null;
+  const n = d.width * d.height;
+  const src = d.data as ArrayLike<number>;
+  if (src.length < n * 4) throw new ArtworkError(`layer "${name}": its pixel data is shorter than its ${d.width}×${d.height} px bounds (the file is damaged)`);
+  const out = new Uint8Array(n * 4);
+  if (src instanceof Float32Array) {
+    for (let i = 0; i < n * 4; i++) out[i] = Math.round(((i & 3) === 3 ? Math.min(1, Math.max(0, src[i])) : linearToSrgb(src[i])) * 255);
+  } else if (src instanceof Uint16Array) {
+    for (let i = 0; i < n * 4; i++) out[i] = Math.round(src[i] / 257);
+  } else out.set(src as Uint8ClampedArray);
+  applyMask(l, name, d.width, d.height, out, ctx);
+  return { width: d.width, height: d.height, data: out };
+}
+
+/** Multiplies a layer's alpha by its (enabled) pixel mask; a vector mask is not drawn and is noted. */
+function applyMask(l: Layer, name: string, width: number, height: number, rgba: Uint8Array, ctx: Ctx): void {
+  if (l.vectorMask) ctx.notes.push(`"${name}" has a vector mask, which is not applied (rasterise it into a layer mask, or into the layer, to keep its shape)`);
+  const m = l.mask;
+  if (!m || m.disabled || m.fromVectorData) return;
+  const md = m.imageData;
+  const def = (m.defaultColor ?? 255) / 255;
+  const mw = md?.width ?? 0, mh = md?.height ?? 0;
+  const scale = md?.data instanceof Uint16Array ? 1 / 65535 : md?.data instanceof Float32Array ? 1 : 1 / 255;
+  const left = (m.left ?? 0) - (l.left ?? 0), top = (m.top ?? 0) - (l.top ?? 0);
+  let changed = false;
+  for (let y = 0; y < height; y++)
+    for (let x = 0; x < width; x++) {
+      const mx = x - left, my = y - top;
+      const v = md && mx >= 0 && my >= 0 && mx < mw && my < mh ? Math.min(1, Math.max(0, (md.data as ArrayLike<number>)[4 * (my * mw + mx)] * scale)) : def;
+      if (v >= 1) continue;
+      const i = 4 * (y * width + x) + 3;
+      rgba[i] = Math.round(rgba[i] * v);
+      changed = true;
+    }
+  if (changed) ctx.notes.push(`"${name}": its layer mask is applied to the layer's pixels`);
+}
+
+function hasAlpha(rgba: Uint8Array): boolean {
+  for (let i = 3; i < rgba.length; i += 4) if (rgba[i] > 0) return true;
   return false;
+}
+
+/** Decoded layers (8-bit RGBA, masks applied), so each is converted once. */
+const pixels = new WeakMap<Layer, { width: number; height: number; data: Uint8Array } | null>();
+function pixelsOf(l: Layer, name: string, ctx: Ctx) {
+  if (!pixels.has(l)) pixels.set(l, layerRgba8(l, name, ctx));
+  return pixels.get(l)!;
+}
+
+function hasPixels(l: Layer, ctx: Ctx): boolean {
+  const p = pixelsOf(l, l.name?.trim() || 'Layer', ctx);
+  return !!p && hasAlpha(p.data);
 }
 
 function emit(l: Layer, parent: string | null, hidden: boolean, opacity: number, ctx: Ctx, fallbackName?: string): string | null {
   const name = l.name?.trim() || fallbackName?.trim() || 'Layer';
-  if (!hasPixels(l)) {
+  const d = pixelsOf(l, name, ctx);
+  if (!d || !hasAlpha(d.data)) {
     ctx.notes.push(`"${name}" is empty and was skipped`);
     return null;
   }
-  const d = l.imageData!;
   const id = layerIdFrom(name, ctx.taken);
-  const png = encode({ width: d.width, height: d.height, data: new Uint8Array(d.data.buffer, d.data.byteOffset, d.data.byteLength), channels: 4, depth: 8 });
+  const png = encode({ width: d.width, height: d.height, data: d.data, channels: 4, depth: 8 });
   const image = `${id}.png`;
   ctx.images.set(image, png);
   const def: LayerDef = { id, name, image, x: l.left ?? 0, y: l.top ?? 0, parent, order: 0 };
@@ -68,6 +137,7 @@ function emit(l: Layer, parent: string | null, hidden: boolean, opacity: number,
   const blend = BLENDS[mode];
   if (!blend) ctx.notes.push(`"${name}" uses the ${mode} blend mode, which the stage cannot draw; it is drawn normal`);
   else if (blend !== 'normal') def.blend = blend;
+  if (l.clipping) ctx.notes.push(`"${name}" is clipped to the layer below in the PSD; here it is a layer of its own, not clipped`);
   ctx.layers.push(def);
   ctx.source.set(l, def);
   return id;
@@ -79,7 +149,7 @@ function visit(children: readonly Layer[], parent: string | null, hidden: boolea
     if (l.children) {
       const groupHidden = hidden || !!l.hidden;
       const groupOpacity = opacity * (l.opacity ?? 1);
-      const base = l.children.find((c) => !c.children && hasPixels(c));
+      const base = l.children.find((c) => !c.children && hasPixels(c, ctx));
       if (!base) {
         visit(l.children, parent, groupHidden, groupOpacity, ctx);
         continue;
@@ -92,15 +162,39 @@ function visit(children: readonly Layer[], parent: string | null, hidden: boolea
   }
 }
 
+/** Most pixels one layer may have (its bounds, before cropping to visible pixels). */
+const MAX_LAYER_PIXELS = 64 * 1024 * 1024;
+
+/** Decodes every layer's pixels (and mask); a layer that cannot be decoded is refused by name. */
+function decodeLayers(children: readonly Layer[], bits: number, fileName: string): void {
+  for (const l of children) {
+    if (l.children) {
+      decodeLayers(l.children, bits, fileName);
+      continue;
+    }
+    const name = l.name?.trim() || 'Layer';
+    const w = (l.right ?? 0) - (l.left ?? 0), h = (l.bottom ?? 0) - (l.top ?? 0);
+    if (w > 16384 || h > 16384 || w * h > MAX_LAYER_PIXELS) throw new ArtworkError(`${fileName}: layer "${name}" is ${w}×${h} px; layers up to 16384 px a side and ${MAX_LAYER_PIXELS / (1024 * 1024)} M pixels are read (crop it to its artwork in your editor)`);
+    if (![1, 8, 16, 32].includes(bits)) throw new ArtworkError(`${fileName}: layer "${name}" has ${bits} bits per channel; 8, 16 and 32 are read`);
+    try {
+      decodeLayerPixels(l, true);
+    } catch (e) {
+      throw new ArtworkError(`${fileName}: layer "${name}" could not be decoded: ${(e as Error).message || 'its pixel data is damaged'}`);
+    }
+  }
+}
+
 export function characterFromPsd(bytes: Uint8Array, fileName = 'artwork.psd'): Artwork {
   if (!isPsd(bytes)) throw new ArtworkError(`${fileName} is not a Photoshop document (it does not start with the "8BPS" signature)`);
   let psd: Psd;
   try {
-    psd = readPsd(bytes, { useImageData: true, skipCompositeImageData: true, skipThumbnail: true, skipLinkedFilesData: true });
+    // The structure first; each layer's pixels are decoded below, after its size is checked.
+    psd = readPsd(bytes, { useRawData: true, skipCompositeImageData: true, skipThumbnail: true, skipLinkedFilesData: true });
   } catch (e) {
     throw new ArtworkError(`${fileName} could not be read: ${(e as Error).message || 'the file is damaged'}`);
   }
   if (!psd.width || !psd.height || psd.width > 16384 || psd.height > 16384) throw new ArtworkError(`${fileName}: a ${psd.width}×${psd.height} px canvas is outside 1–16384 px`);
+  decodeLayers(psd.children ?? [], psd.bitsPerChannel ?? 8, fileName);
   const ctx: Ctx = { taken: new Set(), layers: [], images: new Map(), notes: [], source: new Map() };
   visit(psd.children ?? [], null, false, 1, ctx);
   if (ctx.layers.length === 0) throw new ArtworkError(`${fileName} has no image layers with visible pixels (a flattened PSD has no layers: save it with layers, or export the layers as PNGs)`);
