@@ -205,3 +205,64 @@ test('the gallery reopens the copy you edited unless you ask for a fresh one; Es
   }
   expect(errors).toEqual([]);
 });
+
+test('artwork too large for a link: the panel says so with the limit and offers the take file, which opens anywhere', async ({ page, browser }) => {
+  const errors = watch(page);
+  await page.goto('./?example=airplane');
+  await ready(page);
+  // Noise does not compress: a 400×400 px layer is about 850,000 characters as a data URL.
+  const w = 400, h = 400;
+  const data = new Uint8Array(w * h * 4);
+  let seed = 7;
+  for (let i = 0; i < data.length; i++) data[i] = (i & 3) === 3 ? 255 : (seed = (Math.imul(seed, 1103515245) + 12345) >>> 0) >>> 24;
+  const { encode } = await import('fast-png');
+  const png = Buffer.from(encode({ width: w, height: h, data, channels: 4, depth: 8 }));
+  const first = await page.evaluate(() => window.__sm!.projectId());
+  await page.getByRole('button', { name: 'Projects' }).click();
+  await page.getByLabel('New from artwork: PNG layers, a layered PSD, or a character file').setInputFiles([{ name: 'noise.png', mimeType: 'image/png', buffer: png }]);
+  await page.waitForFunction((id) => window.__sm!.projectId() !== id, first);
+  await ready(page);
+  // A control handle in the middle, then a take.
+  await page.getByRole('button', { name: 'Control tool' }).click();
+  const [cx, cy] = (await page.evaluate(() => window.__sm!.characterToClient(200, 200)))!;
+  await page.mouse.click(cx, cy);
+  await ready(page);
+  await page.getByRole('radio', { name: 'Perform' }).click();
+  await ready(page);
+  await page.getByRole('button', { name: 'Record', exact: true }).click();
+  await page.mouse.move(cx, cy);
+  await page.mouse.down();
+  for (let i = 1; i <= 6; i++) {
+    await page.mouse.move(cx + i * 6, cy);
+    await page.evaluate(() => window.__sm!.step(2));
+  }
+  await page.mouse.up();
+  await page.getByRole('button', { name: 'Stop recording' }).click();
+  await page.getByRole('button', { name: 'Copy link' }).click();
+  const notice = page.getByRole('status', { name: 'Link size' });
+  await expect(notice).toContainText('too large for a link');
+  await expect(notice).toContainText('400,000 characters');
+  const url = await page.getByLabel('Share link').inputValue();
+  expect(url.length).toBeLessThan(400_000);
+  const download = page.waitForEvent('download');
+  await notice.getByRole('button', { name: 'Save take file with its character' }).click();
+  const file = await download;
+  expect(file.suggestedFilename()).toBe('Take_1.take.json');
+  const text = readFileSync((await file.path())!, 'utf8');
+  const saved = JSON.parse(text);
+  expect(saved.document.layers[0].image).toMatch(/^data:image\/png;base64,/);
+
+  // Elsewhere: the take-only link explains itself; the file opens the take with its character.
+  const other = await freshContext(browser);
+  await other.page.goto(url);
+  await ready(other.page);
+  await expect(other.page.getByRole('alert', { name: 'Error' })).toContainText('Ask the sender for the .take.json file');
+  await other.page.getByLabel('Take file', { exact: true }).setInputFiles({ name: 'Take_1.take.json', mimeType: 'application/json', buffer: Buffer.from(text) });
+  await expect(other.page.getByRole('status', { name: 'Message' })).toContainText('with its character as a new project "noise: Take 1"');
+  await ready(other.page);
+  expect(await other.page.evaluate(() => window.__sm!.doc()!.size)).toEqual([400, 400]);
+  await expect(other.page.getByRole('listitem', { name: /^Take Take 1/ })).toBeVisible();
+  expect(other.errors).toEqual([]);
+  await other.context.close();
+  expect(errors).toEqual([]);
+});

@@ -93,11 +93,17 @@ for (const [label, width, height] of VIEWPORTS) {
     expect(closed.checked).toBeGreaterThan(4);
     expect(closed.problems).toEqual([]);
     await page.screenshot({ path: `test-results/touch-${width}x${height}-perform.png` });
+    // Recording from the header, with the panels folded: the take lands in the list.
+    await page.getByRole('button', { name: 'Record a take' }).tap();
+    await page.evaluate(() => window.__sm!.step(12));
+    await page.getByRole('button', { name: 'Stop recording the take' }).tap();
+    await expect(page.getByRole('button', { name: 'Record a take' })).toBeVisible();
     // The panels open as a sheet beside or below the stage, with the takes first; nothing covered either.
     await page.getByRole('button', { name: 'Show panels' }).tap();
     const sheet = page.getByRole('region', { name: 'Panels' });
     await expect(sheet).toBeVisible();
     await expect(sheet.getByRole('button', { name: 'Record', exact: true })).toBeInViewport();
+    await expect(sheet.getByRole('listitem', { name: /^Take Take 1/ })).toBeVisible();
     const open = await controlProblems(page, 44);
     expect(open.problems).toEqual([]);
     expect(await stageShare(page)).toBeGreaterThan(0.3);

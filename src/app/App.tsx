@@ -3,7 +3,8 @@
  * perform mode with a large live preview (paper, SYSTEM UI: a rigging interface with mode
  * buttons per rig type, and an animation interface with the live preview and the parameter panel).
  */
-import { useEffect, useRef, useState } from 'react';
+import { useEffect, useRef, useState, useSyncExternalStore } from 'react';
+import type { TakesController } from './takes/controller';
 import { Stage, type OverlayFlags } from '../render/stage';
 import { Session } from '../editor/session';
 import { StageTools, isRigTool } from '../editor/tools';
@@ -286,6 +287,23 @@ function OverlayToggles() {
   );
 }
 
+/** Record and stop from the header (phones: the takes panel is folded away while performing). */
+function RecordButton({ ctl }: { ctl: TakesController }) {
+  const state = useSyncExternalStore(
+    (fn) => ctl.subscribe(fn),
+    () => ctl.state,
+  );
+  return state.recording ? (
+    <button type="button" className="record on" onClick={() => void ctl.stopRecording()} aria-label="Stop recording the take" title="Stop recording">
+      ■ {state.recordedFrames}
+    </button>
+  ) : (
+    <button type="button" className="record" onClick={() => ctl.startRecording()} disabled={!!state.exporting} aria-label="Record a take" title="Record a take: perform, then stop">
+      ● Rec
+    </button>
+  );
+}
+
 export function App() {
   const host = useRef<HTMLDivElement>(null);
   const doc = useEditor((s) => s.doc);
@@ -302,6 +320,7 @@ export function App() {
   // The sheet starts open for rigging (the panels are the work) and folded for performing (the stage is).
   const [sheet, setSheet] = useState<{ rig: boolean; perform: boolean }>({ rig: true, perform: false });
   const sheetOpen = sheet[mode];
+  const [takesCtl, setTakesCtl] = useState<TakesController | null>(null);
 
   // Stage, session, tools, examples and the first project, once.
   useEffect(() => {
@@ -448,6 +467,7 @@ export function App() {
             Perform
           </button>
         </div>
+        {compact && mode === 'perform' && takesCtl && <RecordButton ctl={takesCtl} />}
         <div className="group transport">
           <button type="button" onClick={togglePause} aria-label={view.paused ? 'Play' : 'Pause'} title="Pause or play (Space)" disabled={mode === 'rig'}>
             {view.paused ? '▶' : '❚❚'}
@@ -558,6 +578,7 @@ export function App() {
                 baseUrl={document.baseURI}
                 readImage={readImage}
                 openLinks={false}
+              onController={setTakesCtl}
                 onOpenCharacter={(d, take) => void openTakeCharacter(d, take).catch((e: Error) => useEditor.getState().say(e.message, 'error'))}
               />
             </aside>

@@ -69,6 +69,11 @@ export function LayersPanel() {
                 ))}
             </select>
           </label>
+          {layer.parent === null && doc.layers.length > 1 && (
+            <p className="hint" aria-label="How to attach a part">
+              A separate part (a tail on a body)? 1. pick the body as its <b>Parent</b> here; 2. with the <b>Hinge</b> tool (swivels) or <b>Weld</b> tool (keeps its angle), click where the two join; 3. rig it, e.g. the <b>Follow</b> tool: shift-click the origin, then click along the part.
+            </p>
+          )}
           {layer.parent !== null && (
             <div className="field">
               Attachment
