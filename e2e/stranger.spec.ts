@@ -73,6 +73,8 @@ test('the takes flow in the editor raises no page or console error; export pause
   // Start a replay, then export while it runs: the replay waits, the file downloads by itself.
   await page.getByRole('button', { name: 'Play take' }).click();
   await page.getByLabel('Export format').selectOption('webm');
+  // The export settings and the button are on screen together (not below the fold).
+  for (const c of [page.getByLabel('Export format'), page.getByLabel('Export size'), page.getByRole('button', { name: 'Export video' })]) await expect(c).toBeInViewport({ ratio: 1 });
   const download = page.waitForEvent('download');
   const started = Date.now();
   await page.getByRole('button', { name: 'Export video' }).click();
@@ -169,6 +171,8 @@ test('every bad link shows a clear message in the editor, and the editor keeps i
   await ready(page);
   await expect(page.getByRole('alert', { name: 'Error' })).toContainText('damaged');
   expect(await page.evaluate(() => window.__sm!.projectId())).toBe(project);
+  // The meshes and weights came from the cache this time: the status still says so.
+  await expect(page.getByRole('status', { name: 'Preparation status' })).toHaveText(/^Prepared \d+ layers? \(all from the cache\)$/);
   expect(errors).toEqual([]);
 });
 
