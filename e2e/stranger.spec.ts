@@ -10,7 +10,7 @@ import { expect, test, type Browser, type Page } from '@playwright/test';
 /** Page errors and console errors, collected for the whole test. */
 function watch(page: Page): string[] {
   const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(`page error: ${e.message}${process.env.STACKS ? e.stack : ''}`));
+  page.on('pageerror', (e) => errors.push(`page error: ${e.message}\n${e.stack ?? ''}`));
   page.on('console', (m) => m.type() === 'error' && errors.push(`console error: ${m.text()}`));
   return errors;
 }
