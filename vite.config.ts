@@ -16,7 +16,8 @@ export default defineConfig({
   build: {
     target: 'es2022',
     chunkSizeWarningLimit: 4000,
+    // live.html: the stage alone, driven from the editor (docs/live-output.md).
     // render.html: a fixed-size stage with the takes panel, for automated performances and export.
-    rollupOptions: { input: { main: 'index.html', render: 'render.html' } },
+    rollupOptions: { input: { main: 'index.html', render: 'render.html', live: 'live.html' } },
   },
 });

@@ -21,6 +21,8 @@ import { ForcesPanel } from './ui/ForcesPanel';
 import { HelpDialog, ProjectsDialog } from './ui/ProjectsDialog';
 import { GalleryDialog } from './ui/GalleryDialog';
 import { TakesPanel } from './takes/TakesPanel';
+import { LiveSender } from '../live/sender';
+import { LiveButton } from '../live/LiveButton';
 
 const EXAMPLES_URL = new URL('examples/', document.baseURI).href;
 const LAST_PROJECT = 'secondary-motion:last-project';
@@ -257,8 +259,10 @@ export function App() {
     observer.observe(host.current!);
     window.addEventListener('resize', onResize);
     window.addEventListener('keydown', onKey);
+    const live = new LiveSender(() => runtime.session?.player ?? null, readImage);
     return () => {
       cancelled = true;
+      live.destroy();
       observer.disconnect();
       window.removeEventListener('resize', onResize);
       window.removeEventListener('keydown', onKey);
@@ -372,6 +376,7 @@ export function App() {
             ?
           </button>
         </div>
+        <LiveButton />
         <span className="status" role="status" aria-label="Preparation status">
           {view.session.busy && view.session.progress !== null && <progress max={1} value={view.session.progress} aria-label="Preparing meshes and weights" />}
           {view.session.text}

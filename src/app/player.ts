@@ -30,6 +30,8 @@ export class Player {
   onFrame: ((p: Player) => void) | null = null;
   /** Called after every simulation frame (recorders, HUDs); add and remove freely. */
   readonly stepListeners = new Set<(p: Player) => void>();
+  /** Called after every drawn frame, live or paused (live output); add and remove freely. */
+  readonly frameListeners = new Set<(p: Player) => void>();
 
   constructor(public sim: Simulation, readonly stage: Stage) {
     const c = stage.app.canvas;
@@ -74,6 +76,7 @@ export class Player {
     this.stage.render();
     this.timing.renderMs = performance.now() - t0;
     this.onFrame?.(this);
+    for (const l of this.frameListeners) l(this);
   }
 
   /**
