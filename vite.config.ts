@@ -1,5 +1,6 @@
 import { defineConfig } from 'vite';
 import react from '@vitejs/plugin-react';
+import { offlinePlugin } from './scripts/vite-plugin-offline';
 
 // Cross-origin isolation gives the page precise performance.now() (the HUD's timings).
 const isolation = {
@@ -8,7 +9,7 @@ const isolation = {
 };
 
 export default defineConfig({
-  plugins: [react()],
+  plugins: [react(), offlinePlugin()],
   base: './',
   server: { headers: isolation },
   preview: { headers: isolation },

@@ -23,6 +23,8 @@ import { GalleryDialog } from './ui/GalleryDialog';
 import { TakesPanel } from './takes/TakesPanel';
 import { LiveSender } from '../live/sender';
 import { LiveButton } from '../live/LiveButton';
+import { registerServiceWorker } from '../offline/register';
+import { UpdateNotice } from '../offline/UpdateNotice';
 
 const EXAMPLES_URL = new URL('examples/', document.baseURI).href;
 const LAST_PROJECT = 'secondary-motion:last-project';
@@ -260,6 +262,7 @@ export function App() {
     window.addEventListener('resize', onResize);
     window.addEventListener('keydown', onKey);
     const live = new LiveSender(() => runtime.session?.player ?? null, readImage);
+    registerServiceWorker().catch((e: Error) => useEditor.getState().say(`Offline use is not available: ${e.message}`, 'error'));
     return () => {
       cancelled = true;
       live.destroy();
@@ -468,6 +471,7 @@ export function App() {
       <GalleryDialog examplesUrl={EXAMPLES_URL} onExample={(n) => void openExample(n).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} />
       <ProjectsDialog onOpen={(id) => void openProject(id).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onExample={(n) => void openExample(n).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onFiles={(f) => void openFiles(f)} />
       <HelpDialog />
+      <UpdateNotice />
     </div>
   );
 }
