@@ -1,6 +1,7 @@
 import { defineConfig } from 'vite';
 import react from '@vitejs/plugin-react';
 import { offlinePlugin } from './scripts/vite-plugin-offline';
+import { faceModelsPlugin } from './scripts/vite-plugin-face-models';
 
 // Cross-origin isolation gives the page precise performance.now() (the HUD's timings).
 const isolation = {
@@ -9,7 +10,7 @@ const isolation = {
 };
 
 export default defineConfig({
-  plugins: [react(), offlinePlugin()],
+  plugins: [react(), faceModelsPlugin(), offlinePlugin()],
   base: './',
   server: { headers: isolation },
   preview: { headers: isolation },

@@ -25,6 +25,7 @@ import { LiveSender } from '../live/sender';
 import { LiveButton } from '../live/LiveButton';
 import { registerServiceWorker } from '../offline/register';
 import { UpdateNotice } from '../offline/UpdateNotice';
+import { FacePanel, faceHud } from '../face/FacePanel';
 
 const EXAMPLES_URL = new URL('examples/', document.baseURI).href;
 const LAST_PROJECT = 'secondary-motion:last-project';
@@ -220,6 +221,7 @@ export function App() {
   const view = useView();
   const [hud, setHud] = useState('');
   const [dragOver, setDragOver] = useState(false);
+  const [facePanel, setFacePanel] = useState(false);
 
   // Stage, session, tools, examples and the first project, once.
   useEffect(() => {
@@ -302,7 +304,7 @@ export function App() {
       const p = runtime.session?.player;
       if (!p) return;
       const t = p.timing;
-      setHud(`frame ${p.sim.frame} · simulation ${t.simulationMs.toFixed(2)} ms · deformation ${t.deformationMs.toFixed(2)} ms · render ${t.renderMs.toFixed(2)} ms · total ${(t.simulationMs + t.deformationMs + t.renderMs).toFixed(2)} ms`);
+      setHud(`frame ${p.sim.frame} · simulation ${t.simulationMs.toFixed(2)} ms · deformation ${t.deformationMs.toFixed(2)} ms · render ${t.renderMs.toFixed(2)} ms · total ${(t.simulationMs + t.deformationMs + t.renderMs).toFixed(2)} ms${faceHud()}`);
     }, 250);
     return () => clearInterval(id);
   }, [view.hud]);
@@ -380,6 +382,9 @@ export function App() {
           </button>
         </div>
         <LiveButton />
+        <button type="button" onClick={() => setFacePanel(!facePanel)} aria-pressed={facePanel} aria-label="Face performance" title="Perform with your face through the webcam (stays on this machine)">
+          ☺ Face
+        </button>
         <span className="status" role="status" aria-label="Preparation status">
           {view.session.busy && view.session.progress !== null && <progress max={1} value={view.session.progress} aria-label="Preparing meshes and weights" />}
           {view.session.text}
@@ -413,6 +418,7 @@ export function App() {
               <input type="checkbox" checked={view.hud} onChange={() => view.set({ hud: !view.hud })} aria-label="Show timing HUD" /> HUD
             </label>
           </div>
+          {facePanel && <FacePanel onClose={() => setFacePanel(false)} />}
           {view.hud && (
             <div className="hud" aria-label="Frame timing" role="status">
               {hud}

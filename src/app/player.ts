@@ -26,6 +26,8 @@ export class Player {
   private last = -1;
   private acc = 0;
   private grabs = new Map<number, string>();
+  /** Control handles driven by something else (the face tracker): pointers do not grab them. */
+  readonly reserved = new Set<string>();
   readonly timing: FrameTiming = { simulationMs: 0, deformationMs: 0, renderMs: 0 };
   onFrame: ((p: Player) => void) | null = null;
   /** Called after every simulation frame (recorders, HUDs); add and remove freely. */
@@ -128,7 +130,7 @@ export class Player {
     let best: string | null = null;
     let bd = GRAB_RADIUS_PX;
     for (let i = 0; i < hs.length; i++) {
-      if (hs[i].kind !== 'control' || taken.has(hs[i].id)) continue;
+      if (hs[i].kind !== 'control' || taken.has(hs[i].id) || this.reserved.has(hs[i].id)) continue;
       const [x, y] = this.stage.toCanvas(sim.final[3 * i], sim.final[3 * i + 1]);
       const d = Math.hypot(x - cx, y - cy);
       if (d < bd) {
