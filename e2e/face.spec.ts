@@ -178,3 +178,68 @@ test('the head follows a real face on the fake camera, with secondary motion, re
     await browser.close();
   }
 });
+
+/** A still of the same face: turned by `angle` (radians, clockwise) with its centre at (160 + dx, 120) on 320×240 grey. */
+function still(angle: number, dx: number): string {
+  const out = join(mkdtempSync(join(tmpdir(), 'face-still-')), 'still.png');
+  const deg = (angle * 180) / Math.PI;
+  execFileSync('convert', ['-size', '320x240', 'xc:#808080', '(', PHOTO, '-crop', '360x400+600+220', '+repage', '-resize', '126x140!', '-background', '#808080', '-rotate', String(deg), ')', '-gravity', 'center', '-geometry', `${dx >= 0 ? '+' : ''}${dx}+0`, '-composite', out]);
+  return `data:image/png;base64,${readFileSync(out).toString('base64')}`;
+}
+
+test('face tracker speed and accuracy per configuration (printed; the default must be accurate)', async ({ page }) => {
+  test.setTimeout(600_000);
+  const images = { base: still(0, 0), left: still(-0.25, 0), right: still(0.25, 0), shifted: still(0, 40) };
+  await page.goto('./?example=bunny');
+  await ready(page);
+  await page.getByRole('button', { name: 'Face performance' }).click();
+  const configs = [
+    { backend: 'cpu', landmarks: 'tiny' },
+    { backend: 'cpu', landmarks: 'full' },
+    { backend: 'webgl', landmarks: 'tiny' },
+  ] as const;
+  const rows: { name: string; detectMs: number; trackMs: number; rollError: number; shiftError: number }[] = [];
+  for (const config of configs) {
+    const r = await page.evaluate(
+      async ({ config, images }) => {
+        const tracker = await window.__face!.tracker(config);
+        const load = async (src: string) => {
+          const img = new Image();
+          img.src = src;
+          await img.decode();
+          return img;
+        };
+        const poses: Record<string, { x: number; roll: number }> = {};
+        let detectMs = 0;
+        const tracked: number[] = [];
+        for (const [name, src] of Object.entries(images)) {
+          const img = await load(src);
+          tracker.reset();
+          const first = await tracker.track(img);
+          if (!first.pose) throw new Error(`${config.backend}/${config.landmarks}: no face in the ${name} still`);
+          detectMs = Math.max(detectMs, first.ms);
+          let last = first;
+          for (let i = 0; i < 3; i++) {
+            last = await tracker.track(img);
+            tracked.push(last.ms);
+          }
+          poses[name] = last.pose ?? first.pose;
+        }
+        tracked.sort((a, b) => a - b);
+        return {
+          name: `${tracker.backend}/${tracker.landmarks}`,
+          detectMs,
+          trackMs: tracked[tracked.length >> 1],
+          rollError: (Math.abs(poses.right.roll - poses.base.roll - 0.25) + Math.abs(poses.left.roll - poses.base.roll + 0.25)) / 2,
+          shiftError: Math.abs(poses.shifted.x - poses.base.x - 40),
+        };
+      },
+      { config, images },
+    );
+    rows.push(r);
+    console.log(`face tracker ${r.name}: detector + landmarks ${r.detectMs.toFixed(0)} ms, landmarks in the tracked box ${r.trackMs.toFixed(0)} ms (median); roll error ${r.rollError.toFixed(3)} rad for ±0.25 rad turns, shift error ${r.shiftError.toFixed(1)} px for a 40 px move`);
+  }
+  const def = rows[0];
+  expect(def.rollError).toBeLessThan(0.08);
+  expect(def.shiftError).toBeLessThan(6);
+});

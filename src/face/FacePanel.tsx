@@ -8,11 +8,18 @@ import { useEditor } from '../editor/store';
 import { runtime } from '../app/runtime';
 import { FaceController, useFace, type FaceSample, type FaceState } from './controller';
 import { defaultBindings, type FaceAxis, type FaceBinding } from './mapping';
+import type { FaceBackend, FaceTracker, LandmarkModel } from './tracker';
 import './face.css';
 
 declare global {
   interface Window {
-    __face?: { samples(): FaceSample[]; state(): FaceState; controller(): FaceController };
+    __face?: {
+      samples(): FaceSample[];
+      state(): FaceState;
+      controller(): FaceController;
+      /** A tracker of its own (speed and accuracy measurements). */
+      tracker(options: { backend?: FaceBackend; landmarks?: LandmarkModel }): Promise<FaceTracker>;
+    };
   }
 }
 
@@ -63,7 +70,7 @@ export function FacePanel({ onClose }: { onClose: () => void }) {
 
   useEffect(() => {
     preview.current?.appendChild(ctl.video);
-    window.__face = { samples: () => ctl.log, state: () => useFace.getState(), controller: () => ctl };
+    window.__face = { samples: () => ctl.log, state: () => useFace.getState(), controller: () => ctl, tracker: (o) => import('./tracker').then((m) => m.FaceTracker.create(o)) };
     return () => {
       ctl.destroy();
       ctl.video.remove();
