@@ -107,6 +107,30 @@ test('the head follows a real face on the fake camera, with secondary motion, re
       );
       await page.waitForTimeout(100);
     }
+    // The mouse keeps working on another handle meanwhile: drag the body while the face drives the head.
+    const body0 = (await page.evaluate(() => window.__sm!.handle('body-control')))!;
+    const [bx, by] = (await page.evaluate(() => window.__sm!.handleClient('body-control')))!;
+    const samplesBefore = await trackedNow();
+    await page.mouse.move(bx, by);
+    await page.mouse.down();
+    for (let i = 1; i <= 10; i++) await page.mouse.move(bx + 6 * i, by);
+    await page.waitForFunction((n) => window.__face!.samples().filter((s) => s.raw).length >= n + 2, samplesBefore, { timeout: 120_000 });
+    const held = await page.evaluate(() => window.__sm!.held().map((h) => h.id).sort());
+    const body1 = (await page.evaluate(() => window.__sm!.handle('body-control')))!;
+    await page.mouse.up();
+    expect(held).toEqual(['body-control', 'head', 'head-tilt']);
+    expect(body1[0] - body0[0]).toBeGreaterThan(40);
+    // A face-driven handle cannot be grabbed by the mouse.
+    const [hx, hy] = (await page.evaluate(() => window.__sm!.handleClient('head')))!;
+    await page.mouse.move(hx, hy);
+    await page.mouse.down();
+    await page.mouse.move(hx + 30, hy + 30);
+    await page.waitForTimeout(200);
+    // Grabbed, it would sit under the pointer; the face still has it.
+    const head = (await page.evaluate(() => window.__sm!.handleClient('head')))!;
+    expect(Math.hypot(head[0] - hx - 30, head[1] - hy - 30)).toBeGreaterThan(10);
+    expect(await page.evaluate(() => window.__sm!.held().filter((h) => h.id === 'body-control').length)).toBe(0);
+    await page.mouse.up();
     await page.getByRole('button', { name: 'Stop recording' }).click();
     await page.keyboard.press('u');
     await expect(page.getByRole('status', { name: 'Frame timing' })).toContainText('face tracking', { timeout: 10_000 });
