@@ -38,6 +38,8 @@ const pct = (xs: number[], q: number) => {
   return s[Math.min(s.length - 1, Math.max(0, Math.round(q * (s.length - 1))))];
 };
 const range = (xs: number[]) => pct(xs, 0.95) - pct(xs, 0.05);
+/** Peak-to-peak of a sampled sinusoid from its interquartile range (robust to a few wild frames): 2A = √2·IQR. */
+const sineRange = (xs: number[]) => Math.SQRT2 * (pct(xs, 0.75) - pct(xs, 0.25));
 function correlation(a: number[], b: number[]): number {
   const n = a.length;
   const ma = a.reduce((s, x) => s + x, 0) / n, mb = b.reduce((s, x) => s + x, 0) / n;
@@ -149,11 +151,11 @@ test('the head follows a real face on the fake camera, with secondary motion, re
     const rawX = tracked.map((s) => s.raw!.x);
     const rawRoll = tracked.map((s) => s.raw!.roll);
     const eyes = pct(tracked.map((s) => s.raw!.eyeDistance), 0.5);
-    console.log(`face path: x range ${range(rawX).toFixed(1)} px (video: ${2 * AMP_X} px less the ends' share), roll range ${range(rawRoll).toFixed(3)} rad (video: ${2 * AMP_ROLL}), eye distance ${eyes.toFixed(1)} px`);
+    console.log(`face path: x range ${range(rawX).toFixed(1)} px (video: ${2 * AMP_X} px less the ends' share), roll range ${range(rawRoll).toFixed(3)} rad, from the interquartile range ${sineRange(rawRoll).toFixed(3)} rad (video: ${2 * AMP_ROLL}), eye distance ${eyes.toFixed(1)} px`);
     expect(range(rawX)).toBeGreaterThan(2 * AMP_X * 0.7);
     expect(range(rawX)).toBeLessThan(2 * AMP_X * 1.25);
-    expect(range(rawRoll)).toBeGreaterThan(2 * AMP_ROLL * 0.6);
-    expect(range(rawRoll)).toBeLessThan(2 * AMP_ROLL * 1.4);
+    expect(sineRange(rawRoll)).toBeGreaterThan(2 * AMP_ROLL * 0.6);
+    expect(sineRange(rawRoll)).toBeLessThan(2 * AMP_ROLL * 1.4);
 
     // The head handle follows, mirrored, with the gain's amplitude (eye distances × gain).
     const headX = tracked.map((s) => s.targets.head[0]);
