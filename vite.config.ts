@@ -1,5 +1,7 @@
 import { defineConfig } from 'vite';
 import react from '@vitejs/plugin-react';
+import { offlinePlugin } from './scripts/vite-plugin-offline';
+import { faceModelsPlugin } from './scripts/vite-plugin-face-models';
 
 // Cross-origin isolation gives the page precise performance.now() (the HUD's timings).
 const isolation = {
@@ -8,7 +10,7 @@ const isolation = {
 };
 
 export default defineConfig({
-  plugins: [react()],
+  plugins: [react(), faceModelsPlugin(), offlinePlugin()],
   base: './',
   server: { headers: isolation },
   preview: { headers: isolation },
@@ -16,7 +18,8 @@ export default defineConfig({
   build: {
     target: 'es2022',
     chunkSizeWarningLimit: 4000,
+    // live.html: the stage alone, driven from the editor (docs/live-output.md).
     // render.html: a fixed-size stage with the takes panel, for automated performances and export.
-    rollupOptions: { input: { main: 'index.html', render: 'render.html' } },
+    rollupOptions: { input: { main: 'index.html', render: 'render.html', live: 'live.html' } },
   },
 });

@@ -28,6 +28,11 @@ import { ChoiceDialog, dismissQuestion } from './ui/ChoiceDialog';
 import { addTake } from '../io/takes';
 import type { Take } from '../core/take/types';
 import type { CharacterDocument } from '../core/format/types';
+import { LiveSender } from '../live/sender';
+import { LiveButton } from '../live/LiveButton';
+import { registerServiceWorker } from '../offline/register';
+import { UpdateNotice } from '../offline/UpdateNotice';
+import { FacePanel, faceHud } from '../face/FacePanel';
 
 const EXAMPLES_URL = new URL('examples/', document.baseURI).href;
 const LAST_PROJECT = 'secondary-motion:last-project';
@@ -321,6 +326,7 @@ export function App() {
   const [sheet, setSheet] = useState<{ rig: boolean; perform: boolean }>({ rig: true, perform: false });
   const sheetOpen = sheet[mode];
   const [takesCtl, setTakesCtl] = useState<TakesController | null>(null);
+  const [facePanel, setFacePanel] = useState(false);
 
   // Stage, session, tools, examples and the first project, once.
   useEffect(() => {
@@ -368,9 +374,12 @@ export function App() {
     window.addEventListener('keydown', onKey);
     const onHash = () => void openLink(false).catch((e: Error) => useEditor.getState().say(`Could not open the link: ${e.message}`, 'error'));
     window.addEventListener('hashchange', onHash);
+    const live = new LiveSender(() => runtime.session?.player ?? null, readImage);
+    registerServiceWorker().catch((e: Error) => useEditor.getState().say(`Offline use is not available: ${e.message}`, 'error'));
     return () => {
       window.removeEventListener('hashchange', onHash);
       cancelled = true;
+      live.destroy();
       observer.disconnect();
       window.removeEventListener('resize', onResize);
       window.removeEventListener('keydown', onKey);
@@ -407,7 +416,7 @@ export function App() {
       const p = runtime.session?.player;
       if (!p) return;
       const t = p.timing;
-      setHud(`frame ${p.sim.frame} · simulation ${t.simulationMs.toFixed(2)} ms · deformation ${t.deformationMs.toFixed(2)} ms · render ${t.renderMs.toFixed(2)} ms · total ${(t.simulationMs + t.deformationMs + t.renderMs).toFixed(2)} ms`);
+      setHud(`frame ${p.sim.frame} · simulation ${t.simulationMs.toFixed(2)} ms · deformation ${t.deformationMs.toFixed(2)} ms · render ${t.renderMs.toFixed(2)} ms · total ${(t.simulationMs + t.deformationMs + t.renderMs).toFixed(2)} ms${faceHud()}`);
     }, 250);
     return () => clearInterval(id);
   }, [view.hud]);
@@ -493,6 +502,12 @@ export function App() {
             ?
           </button>
         </div>
+        <div className="group">
+          <LiveButton />
+          <button type="button" onClick={() => setFacePanel(!facePanel)} aria-pressed={facePanel} aria-label="Face performance" title="Perform with your face through the webcam (stays on this machine)">
+            ☺<span className="wide"> Face</span>
+          </button>
+        </div>
         <span className="status" role="status" aria-label="Preparation status">
           {view.session.busy && view.session.progress !== null && <progress max={1} value={view.session.progress} aria-label="Preparing meshes and weights" />}
           {view.session.text}
@@ -517,6 +532,7 @@ export function App() {
         <div className="stage-wrap">
           <div className="stage-area">
             <div className="stage" ref={host} data-testid="stage" />
+            {facePanel && <FacePanel onClose={() => setFacePanel(false)} />}
             {view.hud && (
               <div className="hud" aria-label="Frame timing" role="status">
                 {hud}
@@ -590,6 +606,7 @@ export function App() {
       <ProjectsDialog onOpen={(id) => void openProject(id).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onExample={(n) => void openExample(n).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onFiles={(f) => void openFiles(f)} />
       <HelpDialog />
       <ChoiceDialog />
+      <UpdateNotice />
     </div>
   );
 }
