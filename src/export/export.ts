@@ -1,20 +1,31 @@
 /**
- * Frame-exact export of a take, independent of real time: the take is replayed (TakeReplay, the
- * same function as live replay and the tests), each output frame is drawn on an OffscreenStage
- * and handed to a WebCodecs VideoEncoder whose packets mediabunny muxes into WebM (VP9, else
- * VP8) or MP4 (H.264); or quantised into a GIF (gifenc). The file has exactly
- * round(duration x fps) frames, duration being the take's trimmed length. The page stays
- * responsive: the exporter yields to the event loop between frames, and an AbortSignal cancels.
+ * Frame-exact export of a take, independent of real time. The take is replayed (TakeReplay, the
+ * same function as live replay and the tests), each output frame is drawn and handed to a
+ * WebCodecs VideoEncoder whose packets mediabunny muxes into WebM (VP9, else VP8) or MP4
+ * (H.264); or quantised into a GIF (gifenc). The file has exactly round(duration x fps) frames,
+ * duration being the take's trimmed length.
+ *
+ * Off the main thread, on every core: the frames are split into consecutive ranges (plan.ts),
+ * each starting on a key frame; one export worker per range (src/worker/export.worker.ts)
+ * replays the take, draws its range with Pixi on an OffscreenCanvas and encodes it; the ranges
+ * are joined in order (mux.ts). Where workers cannot draw WebGL the page draws instead (one
+ * range, yielding to the event loop between frames). An AbortSignal cancels (the workers are
+ * terminated at once).
  */
+import * as Comlink from 'comlink';
 import type { Texture } from 'pixi.js';
-import { BufferTarget, EncodedPacket, EncodedVideoPacketSource, Mp4OutputFormat, Output, WebMOutputFormat, type VideoCodec } from 'mediabunny';
-import { GIFEncoder, applyPalette, quantize } from 'gifenc';
+import type { VideoCodec } from 'mediabunny';
 import type { PreparedCharacter } from '../core/sim/prepare';
 import { TakeReplay } from '../core/take/replay';
-import { takeDuration, type Take } from '../core/take/types';
-import { OffscreenStage, type Background } from './offscreen';
+import type { Take } from '../core/take/types';
+import { NO_WORKER_WEBGL, captureFor, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type RangeRequest, type RangeTiming } from './encode';
+import { exportSchedule, keyFrameInterval, minRangeFrames, splitFrames, type FrameRange } from './plan';
+import { joinGif, muxVideo, rangesJoinable } from './mux';
+import { OffscreenStage, frameDrawer, type Background } from './offscreen';
+import type { ExportWorkerApi } from '../worker/export.worker';
 
-export type ExportFormat = 'webm' | 'mp4' | 'gif';
+export type { ExportFormat } from './encode';
+export { exportSchedule } from './plan';
 
 export interface ExportOptions {
   format: ExportFormat;
@@ -25,7 +36,14 @@ export interface ExportOptions {
   background?: Background;
   /** Bits per second for video (default: about 0.1 bit per pixel per frame, at least 1 Mbit/s). */
   bitrate?: number;
-  onProgress?: (done: number, total: number) => void;
+  /** The encoder's latency mode (default 'quality'). */
+  latencyMode?: LatencyMode;
+  /** Where frames are drawn: export workers (default where the browser can) or the page. */
+  renderIn?: 'worker' | 'page';
+  /** At most this many workers (default: navigator.hardwareConcurrency, at most 8). */
+  workers?: number;
+  /** Called after each frame with the frames done, the total and the estimated seconds left. */
+  onProgress?: (done: number, total: number, etaSeconds?: number) => void;
   signal?: AbortSignal;
 }
 
@@ -41,8 +59,16 @@ export interface ExportResult {
   /** Whether the file keeps transparency. */
   transparent: boolean;
   seconds: number;
-  /** Where the time went, ms: replaying the simulation, drawing frames, encoding and muxing (the rest). */
+  /**
+   * Where the time went, ms. setupMs: wall time until the last range could draw; the others are
+   * summed over the ranges (so with several workers they can add up to more than `seconds`).
+   */
   timing: { setupMs: number; simulateMs: number; drawMs: number; yieldMs: number; captureMs: number; encodeWaitMs: number };
+  /** Where the frames were drawn, and by how many workers at once. */
+  renderer?: 'worker' | 'page';
+  workers?: number;
+  /** Whether the encoder was a hardware one. */
+  hardware?: boolean;
 }
 
 export const MAX_EXPORT_SIZE = 3840;
@@ -54,28 +80,16 @@ export class ExportCancelled extends Error {
   }
 }
 
-/** How many frames an export of `take` at `fps` has, and which take frame each shows. */
-export function exportSchedule(take: Take, fps: number): number[] {
-  const n = Math.max(1, Math.round(takeDuration(take) * fps));
-  const [start, end] = take.trim;
-  return Array.from({ length: n }, (_, k) => Math.min(end - 1, start + Math.floor((k * take.fps) / fps + 1e-9)));
+async function supported(config: VideoEncoderConfig): Promise<boolean> {
+  const s = await VideoEncoder.isConfigSupported(config).catch(() => ({ supported: false }));
+  return !!s.supported;
 }
 
-let yieldTiming: ExportResult['timing'] | null = null;
-const yieldToPage = async () => {
-  const t = performance.now();
-  await new Promise<void>((r) => setTimeout(r, 0));
-  if (yieldTiming) yieldTiming.yieldMs += performance.now() - t;
-};
-
-interface CodecChoice {
-  config: VideoEncoderConfig;
-  muxCodec: VideoCodec;
-  alpha: boolean;
-}
-
-/** The first codec this browser encodes at this size: VP9 then VP8 for WebM, H.264 for MP4. */
-export async function chooseCodec(format: 'webm' | 'mp4', width: number, height: number, fps: number, bitrate: number, wantAlpha: boolean): Promise<CodecChoice> {
+/**
+ * The first codec this browser encodes at this size: VP9 then VP8 for WebM, H.264 for MP4; a
+ * hardware encoder where the browser offers one for it, else any.
+ */
+export async function chooseCodec(format: 'webm' | 'mp4', width: number, height: number, fps: number, bitrate: number, wantAlpha: boolean, latencyMode: LatencyMode = 'quality'): Promise<CodecChoice> {
   if (typeof VideoEncoder === 'undefined') throw new Error('this browser has no WebCodecs VideoEncoder; export a GIF instead');
   const tries: [string, VideoCodec][] =
     format === 'webm'
@@ -83,18 +97,19 @@ export async function chooseCodec(format: 'webm' | 'mp4', width: number, height:
       : [[width * height > 1280 * 720 ? 'avc1.640033' : 'avc1.42001f', 'avc'], ['avc1.640033', 'avc'], ['avc1.4d0033', 'avc']];
   for (const alpha of wantAlpha && format === 'webm' ? [true, false] : [false]) {
     for (const [codec, muxCodec] of tries) {
-      const config: VideoEncoderConfig = {
+      const base: VideoEncoderConfig = {
         codec,
         width,
         height,
         bitrate,
         framerate: fps,
-        latencyMode: 'quality',
+        latencyMode,
         alpha: alpha ? 'keep' : 'discard',
         ...(muxCodec === 'avc' ? { avc: { format: 'avc' as const } } : {}),
       };
-      const s = await VideoEncoder.isConfigSupported(config).catch(() => ({ supported: false }));
-      if (s.supported) return { config, muxCodec, alpha };
+      const hw: VideoEncoderConfig = { ...base, hardwareAcceleration: 'prefer-hardware' };
+      if (await supported(hw)) return { config: hw, muxCodec, alpha, hardware: true };
+      if (await supported(base)) return { config: base, muxCodec, alpha, hardware: false };
     }
   }
   throw new Error(format === 'mp4' ? `this browser cannot encode H.264 (MP4) at ${width}x${height}; export WebM instead` : `this browser cannot encode VP9 or VP8 at ${width}x${height}`);
@@ -107,129 +122,216 @@ function checkOptions(o: ExportOptions): void {
   if (o.format === 'mp4' && (o.width % 2 || o.height % 2)) throw new Error('MP4 (H.264) needs an even width and height');
   const fps = o.fps ?? 24;
   if (!Number.isFinite(fps) || fps < 1 || fps > 120) throw new Error(`export FPS must be from 1 to 120, got ${fps}`);
+  if (o.workers !== undefined && (!Number.isInteger(o.workers) || o.workers < 1)) throw new Error(`export workers must be a whole number of at least 1, got ${o.workers}`);
 }
 
-export async function exportTake(prepared: PreparedCharacter, textures: Map<string, Texture>, take: Take, options: ExportOptions): Promise<ExportResult> {
-  checkOptions(options);
-  const t0 = performance.now();
-  const fps = options.fps ?? 24;
-  const background = options.background ?? { kind: 'document' };
-  const { width, height, format, signal } = options;
-  const schedule = exportSchedule(take, fps);
-  const replay = await TakeReplay.create(prepared, take, { transparent: background.kind !== 'document' });
+const defaultBitrate = (o: ExportOptions, fps: number) => o.bitrate ?? Math.max(1_000_000, Math.round(0.1 * o.width * o.height * fps));
+
+/** What one export needs besides its ranges. */
+interface Plan {
+  prepared: PreparedCharacter;
+  textures: Map<string, Texture>;
+  take: Take;
+  options: ExportOptions;
+  fps: number;
+  background: Background;
+  schedule: number[];
+  choice: CodecChoice | null;
+}
+
+/** Counts frames done over all ranges; reports progress with an estimate of the time left. */
+function progressCounter(total: number, t0: number, report?: ExportOptions['onProgress']): () => void {
+  let done = 0;
+  return () => {
+    done++;
+    const elapsed = (performance.now() - t0) / 1000;
+    report?.(done, total, done > 0 ? (elapsed / done) * (total - done) : undefined);
+  };
+}
+
+function sumTiming(ranges: EncodedRange[], yieldMs: number, wallSetupMs: number): ExportResult['timing'] {
+  const sum = (k: keyof RangeTiming) => ranges.reduce((s, r) => s + r.timing[k], 0);
+  return { setupMs: wallSetupMs, simulateMs: sum('simulateMs'), drawMs: sum('drawMs'), yieldMs, captureMs: sum('captureMs'), encodeWaitMs: sum('encodeWaitMs') };
+}
+
+/** The layer images as ImageBitmaps (cloned into each worker). */
+async function layerImages(textures: Map<string, Texture>): Promise<[string, ImageBitmap][]> {
+  const out: [string, ImageBitmap][] = [];
+  for (const [id, t] of textures) {
+    const r: unknown = t.source.resource;
+    if (r instanceof ImageBitmap) out.push([id, r]);
+    else if (r && typeof r === 'object') out.push([id, await createImageBitmap(r as ImageBitmapSource)]);
+  }
+  return out;
+}
+
+function workersWanted(o: ExportOptions): number {
+  const cores = typeof navigator !== 'undefined' && navigator.hardwareConcurrency ? navigator.hardwareConcurrency : 1;
+  return o.workers ?? Math.max(1, Math.min(8, cores));
+}
+
+/** Renders and encodes `ranges` in one worker each; rejects with ExportCancelled on abort. */
+async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => void): Promise<EncodedRange[]> {
+  const { options, schedule, fps, background, choice } = plan;
+  const images = await layerImages(plan.textures);
+  const workers = ranges.map(() => new Worker(new URL('../worker/export.worker.ts', import.meta.url), { type: 'module', name: 'export' }));
+  const signal = options.signal;
+  let onAbort: () => void = () => {};
+  const aborted = new Promise<never>((_, reject) => {
+    onAbort = () => reject(new ExportCancelled());
+    signal?.addEventListener('abort', onAbort, { once: true });
+  });
+  try {
+    if (signal?.aborted) throw new ExportCancelled();
+    const onFrame = Comlink.proxy(tick);
+    const jobs = ranges.map((range, i) => {
+      const req: RangeRequest = {
+        prepared: plan.prepared,
+        take: plan.take,
+        images,
+        width: options.width,
+        height: options.height,
+        background,
+        schedule,
+        job: choice
+          ? { kind: 'video', video: { choice, fps, range, keyEvery: keyFrameInterval(fps) } }
+          : { kind: 'gif', gif: { fps, range, transparent: background.kind === 'transparent', width: options.width, height: options.height } },
+      };
+      return Comlink.wrap<ExportWorkerApi>(workers[i]).encodeRange(req, onFrame);
+    });
+    return await Promise.race([Promise.all(jobs), aborted]);
+  } finally {
+    signal?.removeEventListener('abort', onAbort);
+    aborted.catch(() => {});
+    for (const w of workers) w.terminate();
+  }
+}
+
+/** The page fallback: one range drawn on a hidden stage, yielding to the page between frames. */
+async function encodeOnPage(plan: Plan, tick: () => void, yieldMs: { ms: number }): Promise<EncodedRange[]> {
+  const { options, fps, background, choice, schedule } = plan;
+  const replay = await TakeReplay.create(plan.prepared, plan.take, { transparent: background.kind !== 'document' });
   let out: OffscreenStage | null = null;
   try {
-    out = await OffscreenStage.create(replay.sim, textures, width, height, background);
+    out = await OffscreenStage.create(replay.sim, plan.textures, options.width, options.height, background);
     const stage = out;
-    const timing = { setupMs: performance.now() - t0, simulateMs: 0, drawMs: 0, yieldMs: 0, captureMs: 0, encodeWaitMs: 0 };
-    yieldTiming = timing;
-    const frameAt = async (k: number) => {
-      if (signal?.aborted) throw new ExportCancelled();
-      const a = performance.now();
-      replay.seek(schedule[k]);
-      const b = performance.now();
-      const canvas = stage.draw();
-      timing.simulateMs += b - a;
-      timing.drawMs += performance.now() - b;
-      options.onProgress?.(k + 1, schedule.length);
-      return canvas;
+    const drawn = frameDrawer(replay, schedule, () => stage.draw());
+    const draw = async (k: number, timing: RangeTiming) => {
+      const t = performance.now();
+      await new Promise<void>((r) => setTimeout(r, 0));
+      yieldMs.ms += performance.now() - t;
+      if (options.signal?.aborted) throw new ExportCancelled();
+      return drawn(k, timing);
     };
-    let result: Omit<ExportResult, 'seconds' | 'timing'>;
-    if (format === 'gif') result = await encodeGif(stage, schedule.length, fps, background.kind === 'transparent', frameAt);
-    else result = await encodeVideo(format, width, height, fps, schedule.length, options.bitrate ?? Math.max(1_000_000, Math.round(0.1 * width * height * fps)), background.kind === 'transparent', frameAt, signal);
-    return { ...result, seconds: (performance.now() - t0) / 1000, timing };
+    const range = { from: 0, to: schedule.length };
+    const aborted = () => !!options.signal?.aborted;
+    const r = choice
+      ? await encodeVideoRange({ choice, fps, range, keyEvery: keyFrameInterval(fps) }, draw, captureFor(choice, stage.canvas, options.width, options.height), aborted, tick)
+      : await encodeGifRange({ fps, range, transparent: background.kind === 'transparent', width: options.width, height: options.height }, draw, stage.pixels, aborted, tick);
+    if (options.signal?.aborted) throw new ExportCancelled();
+    return [r];
   } finally {
     out?.destroy();
     replay.destroy();
   }
 }
 
-async function encodeVideo(
-  format: 'webm' | 'mp4',
-  width: number,
-  height: number,
-  fps: number,
-  count: number,
-  bitrate: number,
-  wantAlpha: boolean,
-  frameAt: (k: number) => Promise<HTMLCanvasElement>,
-  signal?: AbortSignal,
-): Promise<Omit<ExportResult, 'seconds' | 'timing'>> {
-  const choice = await chooseCodec(format, width, height, fps, bitrate, wantAlpha);
-  const output = new Output({ format: format === 'webm' ? new WebMOutputFormat() : new Mp4OutputFormat({ fastStart: 'in-memory' }), target: new BufferTarget() });
-  const source = new EncodedVideoPacketSource(choice.muxCodec);
-  output.addVideoTrack(source, { frameRate: fps });
-  await output.start();
-  let failure: Error | null = null;
-  let muxing: Promise<void> = Promise.resolve();
-  let first = true;
-  const encoder = new VideoEncoder({
-    output: (chunk, meta) => {
-      const packet = EncodedPacket.fromEncodedChunk(chunk);
-      const m = first ? meta : undefined;
-      first = false;
-      muxing = muxing.then(() => source.add(packet, m)).catch((e: Error) => {
-        failure ??= e;
-      });
-    },
-    error: (e) => {
-      failure ??= new Error(`video encoder: ${e.message}`);
-    },
-  });
-  encoder.configure(choice.config);
-  const frameUs = 1e6 / fps;
-  const keyEvery = Math.max(1, Math.round(fps * 2));
-  try {
-    for (let k = 0; k < count; k++) {
-      const canvas = await frameAt(k);
-      if (failure) throw failure;
-      const c0 = performance.now();
-      const frame = new VideoFrame(canvas, { timestamp: Math.round(k * frameUs), duration: Math.round((k + 1) * frameUs) - Math.round(k * frameUs), alpha: choice.alpha ? 'keep' : 'discard' });
-      const c1 = performance.now();
-      encoder.encode(frame, { keyFrame: k % keyEvery === 0 });
-      frame.close();
-      // Backpressure: let the encoder drain, and let the page breathe.
-      while (encoder.encodeQueueSize > 4) await new Promise<void>((r) => encoder.addEventListener('dequeue', () => r(), { once: true }));
-      if (yieldTiming) {
-        yieldTiming.captureMs += c1 - c0;
-        yieldTiming.encodeWaitMs += performance.now() - c1;
+const canUseWorkers = () => typeof Worker !== 'undefined' && typeof OffscreenCanvas !== 'undefined';
+
+export async function exportTake(prepared: PreparedCharacter, textures: Map<string, Texture>, take: Take, options: ExportOptions): Promise<ExportResult> {
+  checkOptions(options);
+  const t0 = performance.now();
+  const fps = options.fps ?? 24;
+  const background = options.background ?? { kind: 'document' };
+  const { width, height, format } = options;
+  const schedule = exportSchedule(take, fps);
+  const choice = format === 'gif' ? null : await chooseCodec(format, width, height, fps, defaultBitrate(options, fps), background.kind === 'transparent', options.latencyMode);
+  const plan: Plan = { prepared, textures, take, options, fps, background, schedule, choice };
+  const yieldMs = { ms: 0 };
+  let renderer: 'worker' | 'page' = options.renderIn ?? (canUseWorkers() ? 'worker' : 'page');
+  let ranges: EncodedRange[] = [];
+  let workers = 1;
+  if (renderer === 'worker') {
+    let parts = splitFrames(schedule.length, workersWanted(options), minRangeFrames(fps));
+    try {
+      ranges = await encodeInWorkers(plan, parts, progressCounter(schedule.length, t0, options.onProgress));
+      // Parallel H.264 encoders may choose different parameter sets: then one range, one encoder.
+      if (choice && !rangesJoinable(ranges) && parts.length > 1) {
+        parts = [{ from: 0, to: schedule.length }];
+        ranges = await encodeInWorkers(plan, parts, progressCounter(schedule.length, performance.now(), options.onProgress));
       }
-      await yieldToPage();
+      workers = parts.length;
+    } catch (e) {
+      if ((e as Error).name !== NO_WORKER_WEBGL) throw e;
+      renderer = 'page';
     }
-    const f0 = performance.now();
-    await encoder.flush();
-    await muxing;
-    if (yieldTiming) yieldTiming.encodeWaitMs += performance.now() - f0;
-    if (failure) throw failure;
-    if (signal?.aborted) throw new ExportCancelled();
-    await output.finalize();
-  } catch (e) {
-    if (encoder.state !== 'closed') encoder.close();
-    if (output.state !== 'finalized') await output.cancel().catch(() => {});
-    throw e;
   }
-  if (encoder.state !== 'closed') encoder.close();
-  const buffer = output.target.buffer!;
-  const mime = format === 'webm' ? 'video/webm' : 'video/mp4';
-  return { blob: new Blob([buffer], { type: mime }), mime, codec: choice.config.codec, frames: count, fps, width, height, transparent: choice.alpha };
+  if (renderer === 'page') ranges = await encodeOnPage(plan, progressCounter(schedule.length, t0, options.onProgress), yieldMs);
+  if (options.signal?.aborted) throw new ExportCancelled();
+  const setupMs = Math.max(...ranges.map((r) => r.timing.setupMs));
+  const timing = sumTiming(ranges, yieldMs.ms, setupMs);
+  const blob = choice ? await muxVideo(format as 'webm' | 'mp4', choice, fps, ranges) : joinGif(ranges);
+  return {
+    blob,
+    mime: blob.type,
+    codec: choice ? choice.config.codec : 'gif',
+    frames: schedule.length,
+    fps,
+    width,
+    height,
+    transparent: choice ? choice.alpha : background.kind === 'transparent',
+    seconds: (performance.now() - t0) / 1000,
+    timing,
+    renderer,
+    workers,
+    hardware: choice?.hardware ?? false,
+  };
 }
 
-async function encodeGif(stage: OffscreenStage, count: number, fps: number, transparent: boolean, frameAt: (k: number) => Promise<HTMLCanvasElement>): Promise<Omit<ExportResult, 'seconds' | 'timing'>> {
-  const gif = GIFEncoder();
-  const { width, height } = stage;
-  // GIF delays are whole centiseconds: spread the rounding so frame k starts at round(k/fps) cs.
-  const cs = (k: number) => Math.round((k * 100) / fps);
-  for (let k = 0; k < count; k++) {
-    await frameAt(k);
-    const rgba = stage.pixels();
-    const format = transparent ? 'rgba4444' : 'rgb565';
-    const palette = quantize(rgba, 256, transparent ? { format, oneBitAlpha: true } : { format });
-    const index = applyPalette(rgba, palette, format);
-    const transparentIndex = transparent ? Math.max(0, palette.findIndex((c) => c[3] === 0)) : 0;
-    gif.writeFrame(index, width, height, { palette, delay: Math.max(1, cs(k + 1) - cs(k)) * 10, repeat: 0, ...(transparent ? { transparent: true, transparentIndex, dispose: 2 } : {}) });
-    await yieldToPage();
+/**
+ * The bare encoder, for the benchmark: the export's frames drawn first (on the page, not timed),
+ * then encoded by one VideoEncoder with the configuration the export would use, with nothing
+ * else running. Returns the encoding's wall time (first frame in to flush done), ms.
+ */
+export async function bareEncoderMs(prepared: PreparedCharacter, textures: Map<string, Texture>, take: Take, options: ExportOptions): Promise<{ ms: number; frames: number; codec: string }> {
+  checkOptions(options);
+  if (options.format === 'gif') throw new Error('the bare encoder is for video formats');
+  const fps = options.fps ?? 24;
+  const background = options.background ?? { kind: 'document' };
+  const schedule = exportSchedule(take, fps);
+  const choice = await chooseCodec(options.format, options.width, options.height, fps, defaultBitrate(options, fps), background.kind === 'transparent', options.latencyMode);
+  const replay = await TakeReplay.create(prepared, take, { transparent: background.kind !== 'document' });
+  const stage = await OffscreenStage.create(replay.sim, textures, options.width, options.height, background);
+  // Frames as plain RGBA in memory, so that the timed part is the encoder's work alone.
+  const frames: VideoFrame[] = [];
+  try {
+    const frameUs = 1e6 / fps;
+    for (let k = 0; k < schedule.length; k++) {
+      replay.seek(schedule[k]);
+      stage.draw();
+      const rgba = stage.pixels();
+      const timestamp = Math.round(k * frameUs);
+      frames.push(new VideoFrame(rgba, { format: 'RGBA', codedWidth: options.width, codedHeight: options.height, timestamp, duration: Math.round((k + 1) * frameUs) - timestamp }));
+    }
+  } finally {
+    stage.destroy();
+    replay.destroy();
   }
-  gif.finish();
-  const bytes = gif.bytes();
-  return { blob: new Blob([bytes as Uint8Array<ArrayBuffer>], { type: 'image/gif' }), mime: 'image/gif', codec: 'gif', frames: count, fps, width, height, transparent };
+  let packets = 0;
+  let failure: Error | null = null;
+  const encoder = new VideoEncoder({ output: () => void packets++, error: (e) => void (failure ??= new Error(e.message)) });
+  encoder.configure(choice.config);
+  const keyEvery = keyFrameInterval(fps);
+  const t0 = performance.now();
+  for (let k = 0; k < frames.length; k++) {
+    encoder.encode(frames[k], { keyFrame: k % keyEvery === 0 });
+    frames[k].close();
+    while (encoder.encodeQueueSize > 2) await new Promise<void>((r) => encoder.addEventListener('dequeue', () => r(), { once: true }));
+  }
+  await encoder.flush();
+  const ms = performance.now() - t0;
+  encoder.close();
+  if (failure) throw failure;
+  if (packets !== frames.length) throw new Error(`bare encoder gave ${packets} packets for ${frames.length} frames`);
+  return { ms, frames: frames.length, codec: choice.config.codec };
 }

@@ -22,7 +22,7 @@ import { TakeReplay, replayHashes } from '../core/take/replay';
 import { captureFrame, type Trace } from '../core/sim/trace';
 import { parseTake } from '../core/take/validate';
 import type { Take } from '../core/take/types';
-import type { ExportOptions, ExportResult } from '../export/export';
+import { bareEncoderMs, type ExportOptions, type ExportResult } from '../export/export';
 import { decodeShare, embedImages, encodeShare, shareUrl } from '../io/share';
 import type { CharacterDocument } from '../core/format/types';
 import './render-page.css';
@@ -46,6 +46,8 @@ export interface TakesAutomation {
   trace(take: Take): Promise<Trace>;
   resimulate(take: Take, changes: Resimulation): Take;
   export(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<ExportedFile>;
+  /** The benchmark's yardstick: ms one bare encoder takes for the export's frames (src/export/export.ts). */
+  bareEncoder(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<{ ms: number; frames: number; codec: string }>;
   /** Demuxes a file with mediabunny: codec, size and packet (frame) count of its video track. */
   probe(base64: string): Promise<{ codec: string | null; width: number; height: number; frames: number; duration: number }>;
   shareLink(take: Take, embed: boolean): Promise<string>;
@@ -136,6 +138,7 @@ function RenderPage() {
         const { blob: _blob, ...meta } = r;
         return { ...meta, base64: toBase64(bytes), bytes: bytes.length };
       },
+      bareEncoder: (take, options) => bareEncoderMs(state!.loaded.prepared, state!.loaded.textures, parseTake(take), options),
       probe: async (b64) => {
         const input = new Input({ source: new BufferSource(fromBase64(b64)), formats: ALL_FORMATS });
         const track = await input.getPrimaryVideoTrack();

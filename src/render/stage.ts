@@ -99,6 +99,13 @@ export class Stage {
     return new Stage(app);
   }
 
+  /** A stage drawing into an OffscreenCanvas of a fixed size, at resolution 1 (export workers: set Pixi's WebWorkerAdapter first). */
+  static async createOffscreen(canvas: OffscreenCanvas, options: { preserveDrawingBuffer?: boolean } = {}): Promise<Stage> {
+    const app = new Application();
+    await app.init({ preference: 'webgl', canvas, width: canvas.width, height: canvas.height, antialias: true, backgroundAlpha: 0, resolution: 1, preserveDrawingBuffer: options.preserveDrawingBuffer ?? false, autoStart: false });
+    return new Stage(app);
+  }
+
   get renderer(): Renderer {
     return this.app.renderer;
   }

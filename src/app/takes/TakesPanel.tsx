@@ -247,6 +247,7 @@ export function TakesPanel(props: TakesPanelProps) {
             <progress aria-label="Export progress" max={state.exporting.total} value={state.exporting.done} />
             <span>
               {state.exporting.done}/{state.exporting.total}
+              {state.exporting.eta !== undefined && ` · ${Math.ceil(state.exporting.eta)} s left`}
             </span>
             <button type="button" onClick={() => ctl.cancelExport()} aria-label="Cancel export">
               Cancel

@@ -31,7 +31,8 @@ export type TakesState = {
   recordedFrames: number;
   playing: string | null;
   playFrame: number;
-  exporting: { done: number; total: number } | null;
+  /** Frames done of the total, and the estimated seconds left (once known). */
+  exporting: { done: number; total: number; eta?: number } | null;
   takes: StoredTake[];
   message: { kind: 'error' | 'info'; text: string } | null;
 };
@@ -245,8 +246,8 @@ export class TakesController {
       const r = await exportTake(prepared, textures, take, {
         ...options,
         signal: abort.signal,
-        onProgress: (done, total) => {
-          if (done === total || done % 2 === 0) this.set({ exporting: { done, total } });
+        onProgress: (done, total, eta) => {
+          if (done === total || done % 2 === 0) this.set({ exporting: { done, total, ...(eta !== undefined ? { eta } : {}) } });
         },
       });
       const lostAlpha = options.background?.kind === 'transparent' && !r.transparent;

@@ -1,0 +1,87 @@
+/**
+ * Export off the main thread: the export workers draw the same pixels as the page does, the
+ * ranges they encode in parallel join into one frame-exact file (WebM, MP4, GIF), and the
+ * result says how it was made.
+ */
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { expect, test, type Page } from '@playwright/test';
+import { readFileSync } from 'node:fs';
+import { exportInPage, openRenderPage } from './helpers/perform';
+import { ffprobe } from './helpers/media';
+import type { Take } from '../src/core/take/types';
+
+const SCRIPT = JSON.parse(readFileSync(new URL('../public/examples/airplane/performance.json', import.meta.url), 'utf8'));
+const [W, H] = [320, 240];
+
+/** The decoded frames of a file as RGB24, one Buffer per frame. */
+function decode(path: string): Buffer[] {
+  const raw = execFileSync('ffmpeg', ['-v', 'error', '-i', path, '-f', 'rawvideo', '-pix_fmt', 'rgb24', '-'], { maxBuffer: 1 << 28 });
+  const size = W * H * 3;
+  return Array.from({ length: raw.length / size }, (_, i) => raw.subarray(i * size, (i + 1) * size));
+}
+
+const meanDiff = (a: Buffer, b: Buffer) => {
+  let s = 0;
+  for (let i = 0; i < a.length; i++) s += Math.abs(a[i] - b[i]);
+  return s / a.length;
+};
+
+async function scriptedTake(page: Page, frames: number): Promise<Take> {
+  await openRenderPage(page, { example: 'airplane' });
+  return page.evaluate(([s, n]) => window.__takes!.takeFromScript(s, n), [SCRIPT, frames] as const);
+}
+
+test('workers and the page export the same pixels; parallel ranges join frame-exactly', async ({ page }) => {
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  const take = await scriptedTake(page, 48);
+  const cores = await page.evaluate(() => navigator.hardwareConcurrency);
+  const dir = mkdtempSync(join(tmpdir(), 'export-'));
+  for (const format of ['webm', 'gif'] as const) {
+    const inWorkers = await exportInPage(page, take, { format, width: W, height: H, fps: 24 });
+    const onPage = await exportInPage(page, take, { format, width: W, height: H, fps: 24, renderIn: 'page' });
+    expect(inWorkers.renderer).toBe('worker');
+    expect(inWorkers.workers).toBe(cores >= 2 ? 2 : 1);
+    expect(onPage.renderer).toBe('page');
+    const paths = [inWorkers, onPage].map((f, i) => {
+      const p = join(dir, `${i}.${format}`);
+      writeFileSync(p, f.data);
+      return p;
+    });
+    for (const p of paths) expect(ffprobe(p)).toMatchObject({ width: W, height: H, frames: 48 });
+    const [a, b] = paths.map(decode);
+    expect(a).toHaveLength(48);
+    expect(b).toHaveLength(48);
+    // Same pictures (up to the encoder's noise), and the comparison can tell frames apart.
+    const diffs = a.map((f, i) => meanDiff(f, b[i]));
+    expect(Math.max(...diffs)).toBeLessThan(format === 'gif' ? 0.1 : 2);
+    expect(meanDiff(a[0], a[47])).toBeGreaterThan(4 * Math.max(...diffs, 0.25));
+  }
+  expect(errors).toEqual([]);
+});
+
+test('MP4 from parallel workers: H.264 with exactly duration × FPS frames, progress reaches the total', async ({ page }) => {
+  const take = await scriptedTake(page, 40);
+  const file = await exportInPage(page, take, { format: 'mp4', width: W, height: H, fps: 30 });
+  expect(file.frames).toBe(50);
+  // Two H.264 encoders with one configuration write the same parameter sets, so the ranges join.
+  expect(file.workers).toBe((await page.evaluate(() => navigator.hardwareConcurrency)) >= 2 ? 2 : 1);
+  const path = join(mkdtempSync(join(tmpdir(), 'export-')), 'take.mp4');
+  writeFileSync(path, file.data);
+  expect(ffprobe(path)).toEqual({ codec: 'h264', width: W, height: H, frames: 50 });
+  // Progress comes from all workers together, with a time estimate.
+  const seen = await page.evaluate(async (t) => {
+    const ctl = window.__takes!.controller()!;
+    const states: { done: number; total: number; eta?: number }[] = [];
+    const off = ctl.subscribe(() => ctl.state.exporting && states.push(ctl.state.exporting));
+    await ctl.export(t, { format: 'webm', width: 160, height: 120, fps: 24 });
+    off();
+    return states;
+  }, take);
+  expect(seen.at(-1)).toMatchObject({ done: 40, total: 40 });
+  expect(seen.some((s) => s.eta !== undefined && s.eta >= 0)).toBe(true);
+});
