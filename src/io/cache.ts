@@ -49,3 +49,18 @@ export async function cachePut(key: string, value: unknown): Promise<void> {
     }
   });
 }
+
+/** Deletes every entry whose key starts with `<prefix>/` for one of `prefixes` (an artwork's geometry, all its versions). */
+export async function cacheDeletePrefixes(prefixes: string[]): Promise<void> {
+  const db = await open();
+  if (!db || prefixes.length === 0) return;
+  await new Promise<void>((resolve) => {
+    try {
+      const tx = db.transaction(STORE, 'readwrite');
+      for (const p of prefixes) tx.objectStore(STORE).delete(IDBKeyRange.bound(`${p}/`, `${p}/\uffff`));
+      tx.oncomplete = tx.onerror = tx.onabort = () => resolve();
+    } catch {
+      resolve();
+    }
+  });
+}

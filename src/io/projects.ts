@@ -17,6 +17,10 @@ import { unzipSync } from 'fflate';
 import { parseCharacterJson } from '../core/format/validate';
 import type { CharacterDocument } from '../core/format/types';
 import { contentHash, dataUrlBytes, isPng, pngDataUrl } from './images';
+import { artworkKey } from '../core/sim/prepare';
+import { decodeAlphaMask } from '../core/geometry/png';
+import { cacheDeletePrefixes } from './cache';
+import { deleteProjectTakes } from './takes';
 
 const DB_NAME = 'secondary-motion-projects';
 const VERSION = 1;
@@ -188,7 +192,10 @@ export async function renameProject(id: string, name: string): Promise<void> {
   await request(PROJECTS, 'readwrite', (s) => s.put({ ...rec, name, doc: { ...rec.doc, name }, updated: Date.now() }));
 }
 
-/** Deletes a project and every stored image no other project uses. */
+/**
+ * Deletes a project and everything it owns: its takes (with their live videos), every stored
+ * image no other project uses, and the cached meshes and weights of those images.
+ */
 export async function deleteProject(id: string): Promise<void> {
   await flushSaves();
   await request(PROJECTS, 'readwrite', (s) => s.delete(id));
@@ -196,7 +203,24 @@ export async function deleteProject(id: string): Promise<void> {
   const used = new Set(all.flatMap((p) => imageRefs(p.doc)).filter((r) => r.startsWith(ASSET_PREFIX)).map((r) => r.slice(ASSET_PREFIX.length)));
   const keys = await request<IDBValidKey[]>(IMAGES, 'readonly', (s) => s.getAllKeys());
   const unused = keys.filter((k) => !used.has(String(k)));
+  await cacheDeletePrefixes(await artworkKeys(unused.map((k) => ASSET_PREFIX + String(k))));
   if (unused.length) await request(IMAGES, 'readwrite', (s) => void unused.forEach((k) => s.delete(k)));
+  for (const k of unused) imageCache.delete(ASSET_PREFIX + String(k));
+  await deleteProjectTakes(id);
+}
+
+/** The geometry cache's artwork keys of stored images (those that are not PNGs have none). */
+async function artworkKeys(refs: string[]): Promise<string[]> {
+  const out: string[] = [];
+  for (const ref of refs) {
+    const bytes = await getImage(ref).catch(() => null);
+    try {
+      if (bytes && isPng(bytes)) out.push(artworkKey(decodeAlphaMask(bytes)));
+    } catch {
+      // An image that does not decode was never meshed: nothing cached for it.
+    }
+  }
+  return out;
 }
 
 /** Copy-on-open: an example (or any character folder on the web) as a new project. */

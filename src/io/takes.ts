@@ -104,3 +104,14 @@ export function trimTake(id: string, trim: { start?: number; end?: number }): Pr
 export async function deleteTake(id: string): Promise<void> {
   await run('readwrite', (s) => s.delete(id));
 }
+
+/** Deletes every take of a project (and with them their live videos); how many there were. */
+export async function deleteProjectTakes(project: string): Promise<number> {
+  const keys = await run<IDBValidKey[]>('readonly', (s) => s.index('project').getAllKeys(IDBKeyRange.only(project)));
+  if (keys.length)
+    await run('readwrite', (s) => {
+      for (const k of keys.slice(1)) s.delete(k);
+      return s.delete(keys[0]);
+    });
+  return keys.length;
+}

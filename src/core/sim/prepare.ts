@@ -98,9 +98,14 @@ export function layerJob(doc: CharacterDocument, layer: LayerDef): LayerJob {
   };
 }
 
-/** Cache key of a layer's geometry: the artwork's bytes and everything in the job. */
+/** The artwork part of a geometry cache key (every key of that artwork starts with it and "/"). */
+export function artworkKey(mask: AlphaMask): string {
+  return hashStrings([hashBytes(mask.data), `${mask.width}x${mask.height}`]);
+}
+
+/** Cache key of a layer's geometry: `<artworkKey>/<hash of the version and everything in the job>`. */
 export function layerJobKey(job: LayerJob, mask: AlphaMask): string {
-  return hashStrings([`v${GEOMETRY_VERSION}`, hashBytes(mask.data), `${mask.width}x${mask.height}`, JSON.stringify(job)]);
+  return `${artworkKey(mask)}/${hashStrings([`v${GEOMETRY_VERSION}`, JSON.stringify(job)])}`;
 }
 
 export class LayerPrepareError extends Error {
