@@ -148,8 +148,8 @@ export function installDebugHook(get?: () => DebugRefs): void {
     held: () => sim()?.heldControls() ?? [],
     reference: (id) => sim()?.references()[id] ?? null,
     runningRigParams: (id) => {
-      const sys = sim()?.secondaryMotion as unknown as { rigs?: { def: { id: string; params: Record<string, unknown> } }[] } | null;
-      return sys?.rigs?.find((r) => r.def.id === id)?.def.params ?? null;
+      const params = sim()?.secondaryMotion?.describe?.().rigs.find((r) => r.id === id)?.params;
+      return params ? { ...params } : null;
     },
   };
   window.__sm = hook;

@@ -10,6 +10,8 @@
 import { Application, Container, Graphics, MeshSimple, Sprite, Text, Texture, type Renderer } from 'pixi.js';
 import type { Simulation } from '../core/sim/simulation';
 import type { CharacterDocument, HandleKind } from '../core/format/types';
+import type { MotionDescription } from '../core/sim/description';
+import { overlaySprings } from './springOverlay';
 
 export const HANDLE_COLOURS: Record<HandleKind, number> = {
   control: 0xe8403a,
@@ -220,9 +222,14 @@ export class Stage {
         for (let i = 0; i < p.length; i++) p[i] = v[i];
       }
     }
+    const o = this.overlays;
+    this.described = sim && (o.springs || o.collision || o.particles) ? (sim.secondaryMotion?.describe?.() ?? null) : null;
     this.drawParticles();
     this.drawOverlay();
   }
+
+  /** What the engine simulates this frame (read once per sync, for the overlays). */
+  private described: MotionDescription | null = null;
 
   render(): void {
     this.sync();
@@ -233,8 +240,7 @@ export class Stage {
     const sim = this.sim;
     const ps = this.overlays.particles && sim ? sim.particles() : [];
     // The rig system knows which emitter each particle came from (same order as particles()).
-    const secondary = sim?.secondaryMotion as { particleEmitters?: () => number[] } | null | undefined;
-    const from = secondary?.particleEmitters?.() ?? [];
+    const from = this.described?.particles.map((p) => p.emitter) ?? [];
     const aligned = from.length === ps.length;
     let n = 0;
     const dots = this.overlay;
@@ -304,8 +310,7 @@ export class Stage {
       g.stroke({ width: 0.75 * s, color: 0x000000, alpha: 0.25 });
     }
     if (sim && this.overlays.collision) {
-      const sys = sim.secondaryMotion as unknown as { collisionGeometry?: () => Float64Array[] } | null;
-      const quads = sys?.collisionGeometry?.() ?? [];
+      const quads = this.described?.collision ?? [];
       if (quads.length) {
         g.beginPath();
         for (const q of quads) g.poly(Array.from(q), true);
@@ -333,33 +338,18 @@ export class Stage {
       }
     }
     if (doc && this.overlays.springs) {
-      for (const r of doc.rigs) {
-        const colour = RIG_COLOURS[r.type];
-        const alpha = r.enabled === false ? 0.3 : r.id === e.currentRig ? 1 : 0.6;
-        const width = (r.id === e.currentRig ? 2.5 : 1.5) * s;
-        const pts = r.handles.map((id) => this.handlePosition(id)).filter((p) => !!p);
-        const origins = (r.type === 'follow' ? (r.origin ? [r.origin] : []) : r.origins).map((id) => this.handlePosition(id)).filter((p) => !!p);
-        if (r.type === 'rest' && r.structure === 'lattice') {
-          // Lattice: each response to its nearest neighbours (as the rig connects them) and to the origins.
-          g.beginPath();
-          for (let i = 0; i < pts.length; i++) {
-            const near = pts.map((p, j) => ({ j, d: (p[0] - pts[i][0]) ** 2 + (p[1] - pts[i][1]) ** 2 })).filter((x) => x.j !== i).sort((a, b) => a.d - b.d).slice(0, 3);
-            for (const { j } of near) g.moveTo(pts[i][0], pts[i][1]).lineTo(pts[j][0], pts[j][1]);
-          }
-          for (const o of origins) {
-            const nearest = pts.slice().sort((a, b) => (a[0] - o[0]) ** 2 + (a[1] - o[1]) ** 2 - ((b[0] - o[0]) ** 2 + (b[1] - o[1]) ** 2))[0];
-            if (nearest) g.moveTo(o[0], o[1]).lineTo(nearest[0], nearest[1]);
-          }
-          g.stroke({ width, color: colour, alpha });
-        } else {
-          const chain = r.type === 'collision' ? pts : [...origins.slice(0, 1), ...pts];
-          if (chain.length > 1) {
-            g.moveTo(chain[0][0], chain[0][1]);
-            for (let i = 1; i < chain.length; i++) g.lineTo(chain[i][0], chain[i][1]);
-            if (r.type === 'collision' && r.closed && chain.length > 2) g.closePath();
-            g.stroke({ width, color: colour, alpha });
-          }
-        }
+      // Exactly the engine's springs (SecondaryMotion.describe), drawn where their handles are drawn.
+      const byRig = new Map<string, [number, number][][]>();
+      for (const sp of overlaySprings(this.described)) {
+        const a = this.handlePosition(sp.a), b = this.handlePosition(sp.b);
+        if (a && b) byRig.set(sp.rig, [...(byRig.get(sp.rig) ?? []), [a, b]]);
+      }
+      for (const [id, segments] of byRig) {
+        const r = doc.rigs.find((x) => x.id === id);
+        if (!r) continue;
+        g.beginPath();
+        for (const [a, b] of segments) g.moveTo(a[0], a[1]).lineTo(b[0], b[1]);
+        g.stroke({ width: (r.id === e.currentRig ? 2.5 : 1.5) * s, color: RIG_COLOURS[r.type], alpha: r.enabled === false ? 0.3 : r.id === e.currentRig ? 1 : 0.6 });
       }
     }
     if (doc && this.overlays.handles) {

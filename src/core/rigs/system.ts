@@ -23,6 +23,8 @@ import { gravityVector, Wind } from './forces';
 import { followSpring, HANDLE_MASS, restSpring, stretchSpring, WIND_DRAG } from './params';
 import { Particles } from './particles';
 import { LatticeRestRig, RopeRestRig } from './rest';
+import { JointLog, describeRigSystem } from './describe';
+import type { MotionDescription } from '../sim/description';
 
 /** A rig torn or folded for this long (in 24-FPS frames) is put back at rest. */
 const BROKEN_FRAMES_24 = 6;
@@ -94,6 +96,8 @@ export class RigSystem implements SecondaryMotion {
   private readonly jamAllowance: Map<number, number>;
   private readonly followRigs: FollowRig[];
   private readonly collisionHeld: Set<number>;
+  /** Every joint the rigs made (describe()). */
+  private readonly joints: JointLog;
 
   private constructor(
     readonly world: PhysicsWorld,
@@ -101,6 +105,7 @@ export class RigSystem implements SecondaryMotion {
     frame: PrimaryFrame,
   ) {
     const doc = character.doc;
+    this.joints = new JointLog(world);
     this.ctx = new RigContext(world, character);
     this.warnings = rigWarnings(character);
     this.substeps = this.substepsFor(frame.dt);
@@ -112,6 +117,7 @@ export class RigSystem implements SecondaryMotion {
     const order = [...doc.rigs].sort((a, b) => (a.type === 'follow' ? 1 : 0) - (b.type === 'follow' ? 1 : 0));
     for (const def of order) {
       if (def.enabled === false || blocked.has(def.id)) continue;
+      this.joints.rig = def.id;
       if (def.type === 'follow') this.rigs.push(new FollowRig(def, this.ctx, frame));
       else if (def.type === 'rest') this.rigs.push(def.structure === 'rope' ? new RopeRestRig(def, this.ctx, frame) : new LatticeRestRig(def, this.ctx, frame));
       else this.rigs.push(new CollisionRig(def, this.ctx, frame, group--));
@@ -387,6 +393,11 @@ export class RigSystem implements SecondaryMotion {
       const d = defs.find((x) => x.id === r.def.id);
       if (d && d.type === r.def.type) r.updateParams(d as never);
     }
+  }
+
+  describe(): MotionDescription {
+    const { world, ctx, rigs, warnings, recoveries, lastRecovery } = this;
+    return describeRigSystem({ world, log: this.joints, ctx, doc: this.character.doc, rigs, warnings, references: this.references(), collision: this.collisionGeometry(), particles: this.lastParticles, particleEmitters: this.lastEmitters, recoveries, lastRecovery });
   }
 
   collisionGeometry(): Float64Array[] {

@@ -14,6 +14,7 @@
  * parent's final and primary deformations put its attachment, so children stay attached.
  */
 import type { PreparedCharacter, PreparedLayer } from './prepare';
+import type { MotionDescription } from './description';
 import { aKind } from '../format/check';
 import { Skinner } from '../deform/lbs';
 import { boundAngle, boundPosition } from '../deform/binding';
@@ -40,6 +41,8 @@ export interface SecondaryMotion {
   /** Reference point of each driven response handle, for traces and overlays. */
   references(): Record<string, [number, number]>;
   particles(): [number, number][];
+  /** What it simulates, read-only (springs, references, collision geometry, emitters, particles, guard). */
+  describe?(): MotionDescription;
   destroy(): void;
 }
 
