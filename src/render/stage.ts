@@ -164,6 +164,11 @@ export class Stage {
     this.layerRoot.children.sort((a, b) => rank(a.label) - rank(b.label));
   }
 
+  /** Whether the stage draws the document background itself (exporters may clear to it instead). */
+  set backdropVisible(visible: boolean) {
+    this.backdrop.visible = visible;
+  }
+
   setLayerVisible(id: string, visible: boolean): void {
     const l = this.layers.find((x) => x.id === id);
     if (l) l.mesh.visible = visible;

@@ -9,7 +9,7 @@ import { DOMAdapter, Texture, WebWorkerAdapter } from 'pixi.js';
 import { Stage } from '../render/stage';
 import { TakeReplay } from '../core/take/replay';
 import { NO_WORKER_WEBGL, captureFor, encodeGifRange, encodeVideoRange, type EncodedRange, type RangeRequest } from '../export/encode';
-import { dressExportStage, frameDrawer, pixelReader } from '../export/offscreen';
+import { clearedBackgroundRenderer, dressExportStage, frameDrawer, pixelReader } from '../export/offscreen';
 
 DOMAdapter.set(WebWorkerAdapter);
 
@@ -33,8 +33,9 @@ const api = {
       dressExportStage(stage, replay.sim, textures, req.width, req.height, req.background);
       // Simulate up to the range's first frame (nothing drawn before it).
       replay.seek(req.schedule[range.from]);
+      const render = clearedBackgroundRenderer(stage, canvas, replay.sim, req.width, req.height, req.background);
       const draw = frameDrawer(replay, req.schedule, () => {
-        stage.render();
+        render();
         return canvas;
       });
       const setupMs = performance.now() - t0;
