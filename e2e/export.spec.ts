@@ -41,14 +41,16 @@ test('workers and the page export the same pixels; parallel ranges join frame-ex
   const take = await scriptedTake(page, 48);
   const cores = await page.evaluate(() => navigator.hardwareConcurrency);
   const dir = mkdtempSync(join(tmpdir(), 'export-'));
-  for (const format of ['webm', 'gif'] as const) {
-    const inWorkers = await exportInPage(page, take, { format, width: W, height: H, fps: 24 });
-    const onPage = await exportInPage(page, take, { format, width: W, height: H, fps: 24, renderIn: 'page' });
+  // The document's background (letterboxed: its edges fall inside pixels) and a chosen colour.
+  const cases = [['webm', { kind: 'document' }], ['gif', { kind: 'document' }], ['gif', { kind: 'colour', colour: '#336699' }]] as const;
+  for (const [format, background] of cases) {
+    const inWorkers = await exportInPage(page, take, { format, width: W, height: H, fps: 24, background });
+    const onPage = await exportInPage(page, take, { format, width: W, height: H, fps: 24, background, renderIn: 'page' });
     expect(inWorkers.renderer).toBe('worker');
     expect(inWorkers.workers).toBe(cores >= 2 ? 2 : 1);
     expect(onPage.renderer).toBe('page');
     const paths = [inWorkers, onPage].map((f, i) => {
-      const p = join(dir, `${i}.${format}`);
+      const p = join(dir, `${i}-${background.kind}.${format}`);
       writeFileSync(p, f.data);
       return p;
     });
