@@ -7,7 +7,7 @@ import { cpSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { expect, test } from '@playwright/test';
-import { ffprobe } from './helpers/media';
+import { probeMedia } from './helpers/media';
 
 const ROOT = new URL('..', import.meta.url).pathname;
 
@@ -38,8 +38,8 @@ test('npm run perform writes playable videos with the expected frame counts, and
   // Two --script/--out pairs in one run; the format follows each output's extension.
   expect(out1).toContain('one.webm: 36 frames, 640x480 @ 24 FPS');
   expect(out1).toContain('one.mp4: 36 frames, 640x480 @ 24 FPS');
-  expect(ffprobe(join(dir, 'one.webm'))).toEqual({ codec: 'vp9', width: 640, height: 480, frames: 36 });
-  expect(ffprobe(join(dir, 'one.mp4'))).toEqual({ codec: 'h264', width: 640, height: 480, frames: 36 });
+  expect(await probeMedia(join(dir, 'one.webm'))).toEqual({ codec: 'vp9', width: 640, height: 480, frames: 36 });
+  expect(await probeMedia(join(dir, 'one.mp4'))).toEqual({ codec: 'h264', width: 640, height: 480, frames: 36 });
   const trace = JSON.parse(readFileSync(join(dir, 'traces', 'one.trace.json'), 'utf8'));
   expect(trace.frames).toHaveLength(36);
   // The control followed the script through real pointer events (within a pixel).
@@ -52,7 +52,7 @@ test('npm run perform writes playable videos with the expected frame counts, and
 
   const out2 = execFileSync(tsx, [join(ROOT, 'src/cli/perform.ts'), '--character', character, '--script', join(dir, 'two.json'), '--out', join(dir, 'two.gif'), '--size', '320x240', '--fps', '12', '--trace', join(dir, 'two.trace.json')], { encoding: 'utf8', cwd: ROOT, timeout: 400_000 });
   expect(out2).toContain('two.gif: 12 frames, 320x240 @ 12 FPS');
-  expect(ffprobe(join(dir, 'two.gif'))).toEqual({ codec: 'gif', width: 320, height: 240, frames: 12 });
+  expect(await probeMedia(join(dir, 'two.gif'))).toEqual({ codec: 'gif', width: 320, height: 240, frames: 12 });
   const t2 = JSON.parse(readFileSync(join(dir, 'two.trace.json'), 'utf8'));
   const last = t2.frames.at(-1).handles;
   expect(Math.hypot(last['plane-control'][0] - 557.5, last['plane-control'][1] - 299.625)).toBeLessThan(1.5);

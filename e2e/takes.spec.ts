@@ -7,7 +7,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
 import { exportInPage, openRenderPage, performScript, scriptFrames } from './helpers/perform';
-import { ffprobe } from './helpers/media';
+import { probeMedia } from './helpers/media';
 import type { Take } from '../src/core/take/types';
 import { parsePerformance, sampleTrack } from '../src/core/sim/performance';
 
@@ -71,7 +71,7 @@ test('WebM and MP4 exports have the codec, size and exactly duration × FPS fram
     expect(probed).toMatchObject({ width: 640, height: 480, frames: expected });
     const path = join(dir, `take.${format}`);
     writeFileSync(path, file.data);
-    const ff = ffprobe(path);
+    const ff = await probeMedia(path);
     expect(ff.codec).toMatch(ffCodec);
     expect([ff.width, ff.height]).toEqual([640, 480]);
     expect(ff.frames).toBe(expected);
@@ -85,7 +85,7 @@ test('GIF export: frame count and size; transparent background', async ({ page }
   expect(file.frames).toBe(expected);
   const path = join(mkdtempSync(join(tmpdir(), 'takes-')), 'take.gif');
   writeFileSync(path, file.data);
-  const ff = ffprobe(path);
+  const ff = await probeMedia(path);
   expect([ff.width, ff.height, ff.frames]).toEqual([320, 240, expected]);
 });
 
