@@ -1,20 +1,21 @@
 /**
- * npm run simulate -- <character.json | folder | example> --script performance.json --frames N [--fps 24] > trace.json
- * Prints the trace (docs/cli.md) on stdout and nothing else; errors go to stderr, exit 1.
+ * npm run simulate -- <character.json | folder | example> --script performance.json --frames N [--fps 24] [--time-limit S] > trace.json
+ * Prints the trace (docs/character-format.md) on stdout and nothing else; errors go to stderr, exit 1.
+ * --time-limit stops a preparation that takes longer than S seconds, with a message (exit 1).
  */
-import { loadCharacter, loadPerformance } from '../node/load';
+import { deadlineSignal, loadCharacter, loadPerformance } from '../node/load';
 import { Simulation } from '../core/sim/simulation';
 import { runTrace } from '../core/sim/trace';
 import { createSecondaryMotion } from '../core/rigs/index';
 
 function usage(msg: string): never {
-  process.stderr.write(`simulate: ${msg}\nusage: npm run simulate -- <character.json|folder|example> --script performance.json --frames N [--fps 24|30|60] [--backend planck|box2d3] > trace.json\n`);
+  process.stderr.write(`simulate: ${msg}\nusage: npm run simulate -- <character.json|folder|example> --script performance.json --frames N [--fps 24|30|60] [--backend planck|box2d3] [--time-limit S] > trace.json\n`);
   process.exit(2);
 }
 
 async function main(): Promise<void> {
   const args = process.argv.slice(2);
-  let character: string | undefined, script: string | undefined, frames: number | undefined, fps: number | undefined, backend: string | undefined;
+  let character: string | undefined, script: string | undefined, frames: number | undefined, fps: number | undefined, backend: string | undefined, timeLimit: number | undefined;
   for (let i = 0; i < args.length; i++) {
     const a = args[i];
     const val = () => (i + 1 < args.length ? args[++i] : usage(`${a} needs a value`));
@@ -22,6 +23,7 @@ async function main(): Promise<void> {
     else if (a === '--frames') frames = Number(val());
     else if (a === '--fps') fps = Number(val());
     else if (a === '--backend') backend = val();
+    else if (a === '--time-limit') timeLimit = Number(val());
     else if (a.startsWith('--')) usage(`unknown option ${a}`);
     else if (character === undefined) character = a;
     else usage(`unexpected argument ${a}`);
@@ -31,7 +33,8 @@ async function main(): Promise<void> {
   if (frames === undefined || !Number.isInteger(frames) || frames < 1 || frames > 1_000_000) usage('--frames must be a whole number from 1 to 1000000');
   if (fps !== undefined && ![24, 30, 60].includes(fps)) usage('--fps must be 24, 30 or 60');
   if (backend !== undefined && backend !== 'planck' && backend !== 'box2d3') usage('--backend must be planck or box2d3');
-  const loaded = loadCharacter(character);
+  if (timeLimit !== undefined && !(timeLimit > 0 && Number.isFinite(timeLimit))) usage('--time-limit must be a positive number of seconds');
+  const loaded = loadCharacter(character, timeLimit !== undefined ? deadlineSignal(timeLimit) : undefined);
   const doc = loaded.prepared.doc;
   if (fps !== undefined) doc.simulation.fps = fps as 24 | 30 | 60;
   if (backend !== undefined) doc.simulation.backend = backend as 'planck' | 'box2d3';

@@ -6,10 +6,11 @@ import { existsSync, readFileSync, statSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseCharacterJson } from '../core/format/validate';
+import { ValidationError } from '../core/format/check';
 import type { CharacterDocument } from '../core/format/types';
 import type { AlphaMask } from '../core/geometry/types';
 import { decodeAlphaMask } from '../core/geometry/png';
-import type { PreparedCharacter } from '../core/sim/prepare';
+import { LayerPrepareError, checkPrepareBudget, pngSize, prepareRefusal, type PrepareSignal, type PreparedCharacter } from '../core/sim/prepare';
 import { prepareCharacter } from '../core/sim/build';
 import { parsePerformance, type PerformanceScript } from '../core/sim/performance';
 
@@ -25,24 +26,50 @@ export function resolveCharacterPath(arg: string): string {
   throw new Error(`no character at "${arg}" (tried a file, a folder with character.json, and the examples in public/examples/)`);
 }
 
+/** Largest image file read (bytes): a PNG within the pixel budget is far smaller. */
+const MAX_IMAGE_BYTES = 256 * 1024 * 1024;
+
 export function readImageBytes(image: string, baseDir: string): Uint8Array {
   const m = /^data:image\/png;base64,(.*)$/s.exec(image);
   if (m) return new Uint8Array(Buffer.from(m[1], 'base64'));
-  if (/^[a-z]+:/i.test(image)) throw new Error(`image "${image.slice(0, 40)}": only relative paths and data:image/png;base64 URLs are supported`);
+  if (/^[a-z]+:/i.test(image)) throw new Error(`image ${JSON.stringify(image.slice(0, 40))}: only relative paths and data:image/png;base64 URLs are supported`);
   const p = join(baseDir, image);
-  if (!existsSync(p)) throw new Error(`image "${image}" not found (looked in ${baseDir})`);
+  if (!existsSync(p)) throw new Error(`image ${JSON.stringify(image.slice(0, 200))} not found (looked in ${baseDir})`);
+  const st = statSync(p);
+  if (!st.isFile()) throw new Error(`image ${JSON.stringify(image.slice(0, 200))} is not a file (a folder?)`);
+  if (st.size > MAX_IMAGE_BYTES) throw new Error(`image ${JSON.stringify(image.slice(0, 200))} is ${st.size} bytes; at most ${MAX_IMAGE_BYTES} are read`);
   return new Uint8Array(readFileSync(p));
 }
 
+/**
+ * Every layer's image, checked before any work: found and a file, a PNG whose header is within
+ * the image budget, the layers' vertex budget (checkPrepareBudget), then decoded. Problems refuse
+ * the document with the JSON path of the layer's image (all of them, not just the first).
+ */
 export function loadMasks(doc: CharacterDocument, baseDir: string): Map<string, AlphaMask> {
+  const problems: LayerPrepareError[] = [];
+  const bytes = new Map<string, Uint8Array>();
+  const sizes = new Map<string, { width: number; height: number }>();
+  for (const l of doc.layers) {
+    try {
+      const b = readImageBytes(l.image, baseDir);
+      sizes.set(l.id, pngSize(b));
+      bytes.set(l.id, b);
+    } catch (e) {
+      problems.push(new LayerPrepareError(l.id, (e as Error).message, { field: 'image' }));
+    }
+  }
+  problems.push(...checkPrepareBudget(doc, sizes));
+  if (problems.length > 0) throw prepareRefusal(doc, problems);
   const masks = new Map<string, AlphaMask>();
   for (const l of doc.layers) {
     try {
-      masks.set(l.id, decodeAlphaMask(readImageBytes(l.image, baseDir)));
+      masks.set(l.id, decodeAlphaMask(bytes.get(l.id)!));
     } catch (e) {
-      throw new Error(`layer "${l.id}": ${(e as Error).message}`);
+      problems.push(new LayerPrepareError(l.id, (e as Error).message, { field: 'image' }));
     }
   }
+  if (problems.length > 0) throw prepareRefusal(doc, problems);
   return masks;
 }
 
@@ -52,16 +79,28 @@ export interface LoadedCharacter {
   prepared: PreparedCharacter;
 }
 
-export function loadCharacter(arg: string): LoadedCharacter {
+/** `signal` stops the preparation (PrepareCancelled); see `deadlineSignal`. */
+export function loadCharacter(arg: string, signal?: PrepareSignal): LoadedCharacter {
   const path = resolveCharacterPath(arg);
-  let doc: CharacterDocument;
   try {
-    doc = parseCharacterJson(readFileSync(path, 'utf8'));
+    const doc = parseCharacterJson(readFileSync(path, 'utf8'));
+    const prepared = prepareCharacter(doc, loadMasks(doc, dirname(path)), signal);
+    return { path, doc, prepared };
   } catch (e) {
-    throw new Error(`${path}: ${(e as Error).message}`);
+    if (e instanceof ValidationError) throw new Error(`${path}: ${e.message}`, { cause: e });
+    throw e;
   }
-  const prepared = prepareCharacter(doc, loadMasks(doc, dirname(path)));
-  return { path, doc, prepared };
+}
+
+/** A signal that aborts once `seconds` have passed (a CLI's --time-limit). */
+export function deadlineSignal(seconds: number, what = '--time-limit'): PrepareSignal {
+  const deadline = Date.now() + seconds * 1000;
+  return {
+    get aborted() {
+      return Date.now() > deadline;
+    },
+    reason: `preparation took longer than ${seconds} s (${what}); stopped`,
+  };
 }
 
 export function loadPerformance(path: string, doc?: CharacterDocument): PerformanceScript {

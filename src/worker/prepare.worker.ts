@@ -5,7 +5,7 @@
  */
 import * as Comlink from 'comlink';
 import { decodeAlphaMask } from '../core/geometry/png';
-import { layerJobKey, type LayerGeometry, type LayerJob } from '../core/sim/prepare';
+import { imageBudgetProblem, layerJobKey, LayerPrepareError, PrepareCancelled, pngSize, type LayerGeometry, type LayerJob, type PrepareSignal } from '../core/sim/prepare';
 import { runLayerJob } from '../core/sim/build';
 import { cacheGet, cachePut } from '../io/cache';
 
@@ -15,13 +15,41 @@ export interface PrepareResult {
   key: string;
 }
 
+/**
+ * Cancellation: `cancel()` stops every job asked for before it. A job yields to the message
+ * queue once before its work starts, so jobs queued behind the running one see the cancel and
+ * stop (PrepareCancelled) without meshing or solving. The running job is synchronous: to stop it
+ * mid-solve the app terminates the worker.
+ */
+let generation = 0;
+
 const api = {
+  cancel(): void {
+    generation++;
+  },
   async prepareLayer(job: LayerJob, png: Uint8Array, onProgress?: (fraction: number) => void): Promise<PrepareResult> {
+    const mine = generation;
+    const signal: PrepareSignal = {
+      get aborted() {
+        return generation !== mine;
+      },
+    };
+    await new Promise((resolve) => setTimeout(resolve, 0)); // let a queued cancel() through
+    if (signal.aborted) throw new PrepareCancelled();
+    // Budgets before work: a PNG whose header asks for too many pixels is not decoded.
+    let size;
+    try {
+      size = pngSize(png);
+    } catch (e) {
+      throw new LayerPrepareError(job.layerId, (e as Error).message, { field: 'image' });
+    }
+    const tooBig = imageBudgetProblem(size.width, size.height);
+    if (tooBig) throw new LayerPrepareError(job.layerId, tooBig, { field: 'image' });
     const mask = decodeAlphaMask(png);
     const key = layerJobKey(job, mask);
     const hit = await cacheGet<LayerGeometry>(key);
     if (hit) return Comlink.transfer({ geometry: hit, cached: true, key }, transferables(hit));
-    const geometry = runLayerJob(mask, job, onProgress ? (f) => void onProgress(f) : undefined);
+    const geometry = runLayerJob(mask, job, onProgress ? (f) => void onProgress(f) : undefined, signal);
     await cachePut(key, geometry);
     return Comlink.transfer({ geometry, cached: false, key }, transferables(geometry));
   },

@@ -8,37 +8,54 @@ export interface Problem {
   message: string;
 }
 
+import { LIMITS, quote } from './limits';
+
 export class ValidationError extends Error {
   readonly problems: Problem[];
-  constructor(what: string, problems: Problem[]) {
+  /** `total` counts problems found beyond those kept in `problems` (a Checker keeps the first MAX_KEPT_PROBLEMS). */
+  constructor(what: string, problems: Problem[], total = problems.length) {
     const shown = problems.slice(0, 20).map((p) => `  ${p.path}: ${p.message}`);
-    if (problems.length > 20) shown.push(`  … and ${problems.length - 20} more`);
-    super(`${what} is invalid (${problems.length} problem${problems.length === 1 ? '' : 's'}):\n${shown.join('\n')}`);
+    if (total > 20) shown.push(`  … and ${total - 20} more`);
+    super(`${what} is invalid (${total} problem${total === 1 ? '' : 's'}):\n${shown.join('\n')}`);
     this.name = 'ValidationError';
     this.problems = problems;
   }
 }
 
+/** What a value is, for a message: never "undefined", never a bare NaN, never a huge string. */
 export function describe(value: unknown): string {
+  if (value === undefined) return 'nothing';
   if (value === null) return 'null';
   if (Array.isArray(value)) return `an array of ${value.length}`;
-  if (typeof value === 'number') return Number.isFinite(value) ? `the number ${value}` : String(value);
-  if (typeof value === 'string') return value.length > 40 ? 'a long string' : `"${value}"`;
+  if (typeof value === 'number') return Number.isFinite(value) ? `the number ${value}` : `the non-finite number ${String(value)}`;
+  if (typeof value === 'string') return value.length > 40 ? `a string of ${value.length} characters` : quote(value);
+  if (typeof value === 'object') return 'an object';
   return typeof value;
 }
 
 export function joinPath(base: string, key: string | number): string {
   if (typeof key === 'number') return `${base}[${key}]`;
-  if (/^[A-Za-z_$][\w$]*$/.test(key)) return base ? `${base}.${key}` : key;
-  return `${base}[${JSON.stringify(key)}]`;
+  if (/^[A-Za-z_$][\w$]*$/.test(key) && key.length <= 40) return base ? `${base}.${key}` : key;
+  return `${base}[${quote(key)}]`;
 }
+
+/** A document can hold millions of mistakes; the first this many are kept, the rest only counted. */
+export const MAX_KEPT_PROBLEMS = 1000;
 
 /** Collects problems while walking a JSON value. */
 export class Checker {
   readonly problems: Problem[] = [];
+  /** Every problem found, kept or not. */
+  total = 0;
 
   fail(path: string, message: string): void {
-    this.problems.push({ path: path || '(root)', message });
+    this.total++;
+    if (this.problems.length < MAX_KEPT_PROBLEMS) this.problems.push({ path: path || '(root)', message });
+  }
+
+  /** Throws the problems found, if any. */
+  throwIfAny(what: string): void {
+    if (this.total > 0) throw new ValidationError(what, this.problems, this.total);
   }
 
   isObject(value: unknown, path: string): value is Record<string, unknown> {
@@ -53,19 +70,33 @@ export class Checker {
     return false;
   }
 
-  string(obj: Record<string, unknown>, key: string, path: string, opts: { optional?: boolean; nonEmpty?: boolean } = {}): string | undefined {
+  /** A string of at most `maxChars` characters (LIMITS.idChars unless told). */
+  string(obj: Record<string, unknown>, key: string, path: string, opts: { optional?: boolean; nonEmpty?: boolean; maxChars?: number } = {}): string | undefined {
     const v = obj[key];
     const p = joinPath(path, key);
     if (v === undefined && opts.optional) return undefined;
     if (typeof v !== 'string') {
-      this.fail(p, `expected a string, got ${v === undefined ? 'nothing' : describe(v)}`);
+      this.fail(p, `expected a string, got ${describe(v)}`);
       return undefined;
     }
     if (opts.nonEmpty && v.length === 0) {
       this.fail(p, 'expected a non-empty string');
       return undefined;
     }
+    const max = opts.maxChars ?? LIMITS.idChars;
+    if (v.length > max) {
+      this.fail(p, `expected at most ${max} characters, got ${v.length}`);
+      return undefined;
+    }
     return v;
+  }
+
+  /** An array of at most `max` entries (larger ones are not walked); `what` names them ("layers"). */
+  list(value: unknown, path: string, max: number, what: string): value is unknown[] {
+    if (!this.isArray(value, path)) return false;
+    if (value.length <= max) return true;
+    this.fail(path, `expected at most ${max} ${what}, got ${value.length}`);
+    return false;
   }
 
   number(
@@ -83,7 +114,7 @@ export class Checker {
 
   numberValue(v: unknown, p: string, opts: { min?: number; max?: number; integer?: boolean } = {}): number | undefined {
     if (typeof v !== 'number' || !Number.isFinite(v)) {
-      this.fail(p, `expected a finite number, got ${v === undefined ? 'nothing' : describe(v)}`);
+      this.fail(p, `expected a finite number, got ${describe(v)}`);
       return undefined;
     }
     if (opts.integer && !Number.isInteger(v)) {
@@ -105,7 +136,7 @@ export class Checker {
     const v = obj[key];
     if (v === undefined && opts.optional) return undefined;
     if (typeof v !== 'boolean') {
-      this.fail(joinPath(path, key), `expected true or false, got ${v === undefined ? 'nothing' : describe(v)}`);
+      this.fail(joinPath(path, key), `expected true or false, got ${describe(v)}`);
       return undefined;
     }
     return v;
@@ -115,19 +146,19 @@ export class Checker {
     const v = obj[key];
     if (v === undefined && opts.optional) return undefined;
     if (!options.includes(v as T)) {
-      this.fail(joinPath(path, key), `expected one of ${options.map((o) => JSON.stringify(o)).join(', ')}, got ${v === undefined ? 'nothing' : describe(v)}`);
+      this.fail(joinPath(path, key), `expected one of ${options.map((o) => JSON.stringify(o)).join(', ')}, got ${describe(v)}`);
       return undefined;
     }
     return v as T;
   }
 
-  vec2(v: unknown, p: string): [number, number] | undefined {
+  vec2(v: unknown, p: string, opts: { min?: number; max?: number } = {}): [number, number] | undefined {
     if (!Array.isArray(v) || v.length !== 2) {
       this.fail(p, `expected [x, y], got ${describe(v)}`);
       return undefined;
     }
-    const x = this.numberValue(v[0], `${p}[0]`);
-    const y = this.numberValue(v[1], `${p}[1]`);
+    const x = this.numberValue(v[0], `${p}[0]`, opts);
+    const y = this.numberValue(v[1], `${p}[1]`, opts);
     return x === undefined || y === undefined ? undefined : [x, y];
   }
 

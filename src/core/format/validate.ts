@@ -3,7 +3,8 @@
  * whole document, reports every problem with its JSON path, and returns a normalised copy with
  * defaults filled in. A document with any problem is refused whole: nothing half-loads.
  */
-import { Checker, ValidationError, aKind, describe } from './check';
+import { Checker, ValidationError, aKind, describe, joinPath } from './check';
+import { LIMITS, coordinateBound, quote } from './limits';
 import {
   FORMAT_ID,
   FORMAT_VERSION,
@@ -29,6 +30,11 @@ export const RIG_PARAM_RANGES = {
 export const DEFAULT_SIMULATION: SimulationDef = { fps: 24, substeps: 4, seed: 1, backend: 'planck' };
 export const MAX_SUBSTEPS = 32;
 
+/** Largest stage side, px. */
+export const MAX_STAGE_SIDE = 16384;
+/** Directions are radians; beyond this many the number is a mistake (degrees, or garbage). */
+const ANGLE = { min: -1e4, max: 1e4 } as const;
+
 const HANDLE_KINDS = ['control', 'attachment', 'origin', 'response'] as const;
 const TAGS = ['trailing', 'rest', 'collision'] as const;
 const BLENDS = ['normal', 'add', 'multiply', 'screen'] as const;
@@ -38,7 +44,8 @@ const ORIGIN_KINDS = new Set(['origin', 'control', 'attachment']);
 export function parseCharacter(input: unknown): CharacterDocument {
   const c = new Checker();
   const doc = checkDocument(input, c);
-  if (c.problems.length > 0 || !doc) throw new ValidationError('Character document', c.problems);
+  c.throwIfAny('Character document');
+  if (!doc) throw new ValidationError('Character document', c.problems);
   return doc;
 }
 
@@ -63,18 +70,21 @@ function checkDocument(input: unknown, c: Checker): CharacterDocument | undefine
   }
   const name = c.string(input, 'name', '', { optional: true }) ?? 'Untitled';
   const size = c.vec2(input.size, 'size');
-  if (size && (size[0] < 1 || size[1] < 1 || size[0] > 16384 || size[1] > 16384)) c.fail('size', `expected a width and height from 1 to 16384, got [${size.join(', ')}]`);
+  const sizeOk = size !== undefined && size[0] >= 1 && size[1] >= 1 && size[0] <= MAX_STAGE_SIDE && size[1] <= MAX_STAGE_SIDE;
+  if (size && !sizeOk) c.fail('size', `expected a width and height from 1 to ${MAX_STAGE_SIDE}, got [${size.join(', ')}]`);
   const background = c.string(input, 'background', '', { optional: true });
+  // Every coordinate lies in a box around the stage (LIMITS.coordinateSpan × its larger side).
+  const bound = coordinateBound(sizeOk ? size : [MAX_STAGE_SIDE, MAX_STAGE_SIDE]);
 
-  const layers = checkLayers(input.layers, c);
+  const layers = checkLayers(input.layers, c, bound);
   const layerIds = new Set(layers.map((l) => l.id));
-  const handles = checkHandles(input.handles, c, layers, layerIds);
+  const handles = checkHandles(input.handles, c, layers, layerIds, bound);
   const handleById = new Map(handles.map((h) => [h.id, h]));
   const rigs = input.rigs === undefined ? [] : checkRigs(input.rigs, c, handleById);
   const rigIds = new Set(rigs.map((r) => r.id));
   const groups = input.groups === undefined ? [] : checkGroups(input.groups, c, handleById, rigIds);
   const forces = input.forces === undefined ? {} : checkForces(input.forces, c);
-  const emitters = input.emitters === undefined ? [] : checkEmitters(input.emitters, c);
+  const emitters = input.emitters === undefined ? [] : checkEmitters(input.emitters, c, bound);
   const simulation = input.simulation === undefined ? { ...DEFAULT_SIMULATION } : checkSimulation(input.simulation, c);
   if (!size || !simulation) return undefined;
   return {
@@ -93,8 +103,8 @@ function checkDocument(input: unknown, c: Checker): CharacterDocument | undefine
   };
 }
 
-function checkLayers(value: unknown, c: Checker): LayerDef[] {
-  if (!c.isArray(value, 'layers')) return [];
+function checkLayers(value: unknown, c: Checker, bound: number): LayerDef[] {
+  if (!c.list(value, 'layers', LIMITS.layers, 'layers')) return [];
   if (value.length === 0) c.fail('layers', 'expected at least one layer');
   const out: LayerDef[] = [];
   const seen = new Map<string, number>();
@@ -107,9 +117,10 @@ function checkLayers(value: unknown, c: Checker): LayerDef[] {
       if (seen.has(id)) c.fail(`${p}.id`, `duplicate layer id "${id}" (also layers[${seen.get(id)}])`);
       seen.set(id, i);
     }
-    const image = c.string(raw, 'image', p, { nonEmpty: true });
-    const x = c.number(raw, 'x', p);
-    const y = c.number(raw, 'y', p);
+    const image = c.string(raw, 'image', p, { nonEmpty: true, maxChars: LIMITS.imageRefChars });
+    const x = c.number(raw, 'x', p, { min: -bound, max: bound });
+    const y = c.number(raw, 'y', p, { min: -bound, max: bound });
+    const name = c.string(raw, 'name', p, { optional: true });
     let parent: string | null = null;
     if (raw.parent !== null && raw.parent !== undefined) parent = c.string(raw, 'parent', p) ?? null;
     const order = c.number(raw, 'order', p, { optional: true }) ?? i;
@@ -129,7 +140,7 @@ function checkLayers(value: unknown, c: Checker): LayerDef[] {
     }
     if (id === undefined || image === undefined || x === undefined || y === undefined) return;
     const layer: LayerDef = { id, image, x, y, parent, order };
-    if (typeof raw.name === 'string') layer.name = raw.name;
+    if (name !== undefined) layer.name = name;
     if (visible !== undefined) layer.visible = visible;
     if (opacity !== undefined) layer.opacity = opacity;
     if (blend !== undefined) layer.blend = blend;
@@ -152,7 +163,8 @@ function checkLayers(value: unknown, c: Checker): LayerDef[] {
     let cur: LayerDef | undefined = l;
     while (cur && cur.parent !== null) {
       if (visited.has(cur.id)) {
-        c.fail(`layers[${index.get(l.id)}].parent`, `layer "${l.id}" is in a parent cycle (${[...visited].join(' → ')})`);
+        const ids = [...visited];
+        c.fail(`layers[${index.get(l.id)}].parent`, `layer "${l.id}" is in a parent cycle (${ids.slice(0, 6).map(quote).join(' → ')}${ids.length > 6 ? ` → … ${ids.length - 6} more` : ''})`);
         break;
       }
       visited.add(cur.id);
@@ -162,9 +174,10 @@ function checkLayers(value: unknown, c: Checker): LayerDef[] {
   return out;
 }
 
-function checkHandles(value: unknown, c: Checker, layers: LayerDef[], layerIds: Set<string>): HandleDef[] {
+function checkHandles(value: unknown, c: Checker, layers: LayerDef[], layerIds: Set<string>, bound: number): HandleDef[] {
   if (value === undefined) return [];
-  if (!c.isArray(value, 'handles')) return [];
+  if (!c.list(value, 'handles', LIMITS.handles, 'handles')) return [];
+  const perLayer = new Map<string, number>();
   const out: HandleDef[] = [];
   const seen = new Map<string, number>();
   const attachmentOf = new Map<string, number>();
@@ -181,8 +194,14 @@ function checkHandles(value: unknown, c: Checker, layers: LayerDef[], layerIds: 
     const kind = c.oneOf(raw, 'kind', p, HANDLE_KINDS);
     const layer = c.string(raw, 'layer', p, { nonEmpty: true });
     if (layer !== undefined && !layerIds.has(layer)) c.fail(`${p}.layer`, `no layer "${layer}"`);
-    const x = c.number(raw, 'x', p);
-    const y = c.number(raw, 'y', p);
+    if (layer !== undefined) {
+      const n = (perLayer.get(layer) ?? 0) + 1;
+      perLayer.set(layer, n);
+      if (n === LIMITS.handlesPerLayer + 1) c.fail(`${p}.layer`, `layer "${layer}" has more than ${LIMITS.handlesPerLayer} handles`);
+    }
+    const x = c.number(raw, 'x', p, { min: -bound, max: bound });
+    const y = c.number(raw, 'y', p, { min: -bound, max: bound });
+    const name = c.string(raw, 'name', p, { optional: true });
     const h: Partial<HandleDef> = { id, kind, layer, x, y };
     if (kind === 'attachment') {
       h.attach = c.oneOf(raw, 'attach', p, ['hinge', 'weld'] as const);
@@ -198,7 +217,7 @@ function checkHandles(value: unknown, c: Checker, layers: LayerDef[], layerIds: 
     }
     if (raw.tags !== undefined) {
       if (kind !== 'response') c.fail(`${p}.tags`, `only response handles have tags (this is ${aKind(kind ?? 'other')} handle)`);
-      else if (c.isArray(raw.tags, `${p}.tags`)) {
+      else if (c.list(raw.tags, `${p}.tags`, 3 * TAGS.length, 'tags')) {
         const tags: HandleDef['tags'] = [];
         raw.tags.forEach((t, j) => {
           if (!TAGS.includes(t as (typeof TAGS)[number])) c.fail(`${p}.tags[${j}]`, `expected one of ${TAGS.join(', ')}, got ${describe(t)}`);
@@ -207,7 +226,7 @@ function checkHandles(value: unknown, c: Checker, layers: LayerDef[], layerIds: 
         h.tags = tags;
       }
     } else if (kind === 'response') h.tags = [];
-    if (typeof raw.name === 'string') h.name = raw.name;
+    if (name !== undefined) h.name = name;
     if (id !== undefined && kind !== undefined && layer !== undefined && x !== undefined && y !== undefined) out.push(h as HandleDef);
   });
   return out;
@@ -231,13 +250,15 @@ function checkParams(value: unknown, c: Checker, p: string): RigParams {
 }
 
 function checkHandleList(value: unknown, c: Checker, p: string, handles: Map<string, HandleDef>, want: (h: HandleDef) => string | null): string[] {
-  if (!c.isArray(value, p)) return [];
+  if (!c.list(value, p, LIMITS.handlesPerRig, 'handles')) return [];
   const out: string[] = [];
+  const listed = new Set<string>();
   value.forEach((v, i) => {
     if (typeof v !== 'string') return c.fail(`${p}[${i}]`, `expected a handle id, got ${describe(v)}`);
     const h = handles.get(v);
-    if (!h) return c.fail(`${p}[${i}]`, `no handle "${v}"`);
-    if (out.includes(v)) return c.fail(`${p}[${i}]`, `handle "${v}" is listed twice`);
+    if (!h) return c.fail(`${p}[${i}]`, `no handle ${quote(v)}`);
+    if (listed.has(v)) return c.fail(`${p}[${i}]`, `handle "${v}" is listed twice`);
+    listed.add(v);
     const problem = want(h);
     if (problem) return c.fail(`${p}[${i}]`, problem);
     out.push(v);
@@ -246,7 +267,7 @@ function checkHandleList(value: unknown, c: Checker, p: string, handles: Map<str
 }
 
 function checkRigs(value: unknown, c: Checker, handles: Map<string, HandleDef>): RigDef[] {
-  if (!c.isArray(value, 'rigs')) return [];
+  if (!c.list(value, 'rigs', LIMITS.rigs, 'rigs')) return [];
   const out: RigDef[] = [];
   const seen = new Set<string>();
   const originProblem = (h: HandleDef) => (ORIGIN_KINDS.has(h.kind) ? null : `handle "${h.id}" is ${aKind(h.kind)} handle; an origin must be an origin, control or attachment handle`);
@@ -263,7 +284,8 @@ function checkRigs(value: unknown, c: Checker, handles: Map<string, HandleDef>):
     const type = c.oneOf(raw, 'type', p, ['follow', 'rest', 'collision'] as const);
     const params = checkParams(raw.params, c, `${p}.params`);
     const enabled = c.boolean(raw, 'enabled', p, { optional: true });
-    const base = { id: id ?? '', params, ...(enabled !== undefined ? { enabled } : {}), ...(typeof raw.name === 'string' ? { name: raw.name } : {}) };
+    const name = c.string(raw, 'name', p, { optional: true });
+    const base = { id: id ?? '', params, ...(enabled !== undefined ? { enabled } : {}), ...(name !== undefined ? { name } : {}) };
     if (type === 'follow') {
       c.noUnknownKeys(raw, p, ['id', 'name', 'type', 'enabled', 'params', 'origin', 'handles']);
       let origin: string | null = null;
@@ -292,22 +314,27 @@ function checkRigs(value: unknown, c: Checker, handles: Map<string, HandleDef>):
 }
 
 function checkGroups(value: unknown, c: Checker, handles: Map<string, HandleDef>, rigIds: Set<string>): HandleGroupDef[] {
-  if (!c.isArray(value, 'groups')) return [];
+  if (!c.list(value, 'groups', LIMITS.groups, 'groups')) return [];
   const out: HandleGroupDef[] = [];
   value.forEach((raw, i) => {
     const p = `groups[${i}]`;
     if (!c.isObject(raw, p)) return;
     c.noUnknownKeys(raw, p, ['id', 'name', 'handles', 'overrides']);
     const id = c.string(raw, 'id', p, { nonEmpty: true });
+    const name = c.string(raw, 'name', p, { optional: true });
     const list = checkHandleList(raw.handles, c, `${p}.handles`, handles, () => null);
     const overrides: Record<string, RigParams> = {};
     if (raw.overrides !== undefined && c.isObject(raw.overrides, `${p}.overrides`)) {
-      for (const [rig, params] of Object.entries(raw.overrides)) {
-        if (rig !== '*' && !rigIds.has(rig)) c.fail(`${p}.overrides.${rig}`, `no rig "${rig}" (use a rig id or "*")`);
-        overrides[rig] = checkParams(params, c, `${p}.overrides.${rig}`);
-      }
+      const entries = Object.entries(raw.overrides);
+      if (entries.length > LIMITS.overridesPerGroup) c.fail(`${p}.overrides`, `expected at most ${LIMITS.overridesPerGroup} overrides, got ${entries.length}`);
+      else
+        for (const [rig, params] of entries) {
+          const rp = joinPath(`${p}.overrides`, rig);
+          if (rig !== '*' && !rigIds.has(rig)) c.fail(rp, `no rig ${quote(rig)} (use a rig id or "*")`);
+          overrides[rig] = checkParams(params, c, rp);
+        }
     }
-    if (id !== undefined) out.push({ id, handles: list, overrides, ...(typeof raw.name === 'string' ? { name: raw.name } : {}) });
+    if (id !== undefined) out.push({ id, handles: list, overrides, ...(name !== undefined ? { name } : {}) });
   });
   return out;
 }
@@ -318,44 +345,51 @@ function checkForces(value: unknown, c: Checker): ForcesDef {
   c.noUnknownKeys(value, 'forces', ['gravity', 'wind']);
   if (value.gravity !== undefined && c.isObject(value.gravity, 'forces.gravity')) {
     const magnitude = c.number(value.gravity, 'magnitude', 'forces.gravity', { min: 0, max: 100000 });
-    const direction = c.number(value.gravity, 'direction', 'forces.gravity');
+    const direction = c.number(value.gravity, 'direction', 'forces.gravity', ANGLE);
     if (magnitude !== undefined && direction !== undefined) out.gravity = { magnitude, direction };
   }
   if (value.wind !== undefined && c.isObject(value.wind, 'forces.wind')) {
     const speed = c.number(value.wind, 'speed', 'forces.wind', { min: 0, max: 100000 });
-    const direction = c.number(value.wind, 'direction', 'forces.wind');
+    const direction = c.number(value.wind, 'direction', 'forces.wind', ANGLE);
     const randomness = c.number(value.wind, 'randomness', 'forces.wind', { min: 0, max: 1 });
     if (speed !== undefined && direction !== undefined && randomness !== undefined) out.wind = { speed, direction, randomness };
   }
   return out;
 }
 
-function checkEmitters(value: unknown, c: Checker): EmitterDef[] {
-  if (!c.isArray(value, 'emitters')) return [];
+function checkEmitters(value: unknown, c: Checker, bound: number): EmitterDef[] {
+  if (!c.list(value, 'emitters', LIMITS.emitters, 'emitters')) return [];
   const out: EmitterDef[] = [];
+  let alive = 0;
   value.forEach((raw, i) => {
     const p = `emitters[${i}]`;
     if (!c.isObject(raw, p)) return;
     c.noUnknownKeys(raw, p, ['id', 'name', 'a', 'b', 'direction', 'speed', 'rate', 'lifetime', 'radius', 'bounce', 'friction', 'image', 'enabled']);
     const id = c.string(raw, 'id', p, { nonEmpty: true });
-    const a = c.vec2(raw.a, `${p}.a`);
-    const b = c.vec2(raw.b, `${p}.b`);
-    const direction = c.number(raw, 'direction', p);
+    const a = c.vec2(raw.a, `${p}.a`, { min: -bound, max: bound });
+    const b = c.vec2(raw.b, `${p}.b`, { min: -bound, max: bound });
+    const direction = c.number(raw, 'direction', p, ANGLE);
     const speed = c.number(raw, 'speed', p, { min: 0, max: 100000 });
     const rate = c.number(raw, 'rate', p, { min: 0, max: 2000 });
     const lifetime = c.number(raw, 'lifetime', p, { min: 0, max: 600 });
     const radius = c.number(raw, 'radius', p, { min: 0.5, max: 500 });
     const bounce = c.number(raw, 'bounce', p, { optional: true, min: 0, max: 1 });
     const friction = c.number(raw, 'friction', p, { optional: true, min: 0, max: 1 });
-    const image = c.string(raw, 'image', p, { optional: true });
+    const image = c.string(raw, 'image', p, { optional: true, maxChars: LIMITS.imageRefChars });
     const enabled = c.boolean(raw, 'enabled', p, { optional: true });
+    const name = c.string(raw, 'name', p, { optional: true });
+    if (rate !== undefined && lifetime !== undefined) {
+      const before = alive;
+      alive += rate * lifetime;
+      if (alive > LIMITS.particlesAlive && before <= LIMITS.particlesAlive) c.fail(p, `the emitters so far keep about ${Math.round(alive)} particles alive (rate × lifetime); at most ${LIMITS.particlesAlive}`);
+    }
     if (id === undefined || !a || !b || direction === undefined || speed === undefined || rate === undefined || lifetime === undefined || radius === undefined) return;
     const e: EmitterDef = { id, a, b, direction, speed, rate, lifetime, radius };
     if (bounce !== undefined) e.bounce = bounce;
     if (friction !== undefined) e.friction = friction;
     if (image !== undefined) e.image = image;
     if (enabled !== undefined) e.enabled = enabled;
-    if (typeof raw.name === 'string') e.name = raw.name;
+    if (name !== undefined) e.name = name;
     out.push(e);
   });
   return out;

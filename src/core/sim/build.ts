@@ -7,7 +7,7 @@ import type { AlphaMask, TriMesh } from '../geometry/types';
 import type { WeightMatrix } from '../weights/types';
 import { buildLayerMesh } from '../geometry/layerMesh';
 import { computeBBW } from '../weights/bbw';
-import { assembleCharacter, layerJob, LayerPrepareError, type LayerGeometry, type LayerJob, type PreparedCharacter } from './prepare';
+import { assembleCharacter, layerJob, LayerPrepareError, prepareRefusal, throwIfAborted, type LayerGeometry, type LayerJob, type PrepareSignal, type PreparedCharacter } from './prepare';
 
 function nearestVertex(mesh: TriMesh, x: number, y: number): number {
   let best = 0, bd = Infinity;
@@ -31,16 +31,23 @@ function ones(vertexCount: number): WeightMatrix {
   return { vertexCount, handleCount: 1, weights: new Float32Array(vertexCount).fill(1) };
 }
 
-function weightsFor(mesh: TriMesh, vertices: number[], progress?: (f: number) => void): WeightMatrix | null {
+function weightsFor(mesh: TriMesh, vertices: number[], progress?: (f: number) => void, signal?: PrepareSignal): WeightMatrix | null {
   const n = mesh.vertices.length / 2;
   if (vertices.length === 0) return null;
   if (vertices.length === 1) return ones(n);
-  const r = computeBBW(mesh, vertices, { onProgress: progress ? (d, t) => progress(d / t) : undefined });
+  const r = computeBBW(mesh, vertices, {
+    onProgress: (d, t) => {
+      throwIfAborted(signal);
+      progress?.(d / t);
+    },
+  });
   return { vertexCount: r.vertexCount, handleCount: r.handleCount, weights: r.weights };
 }
 
-export function runLayerJob(mask: AlphaMask, job: LayerJob, onProgress?: (fraction: number) => void): LayerGeometry {
+/** `signal` is checked between steps and after each handle's weights: setting it stops the job (PrepareCancelled). */
+export function runLayerJob(mask: AlphaMask, job: LayerJob, onProgress?: (fraction: number) => void, signal?: PrepareSignal): LayerGeometry {
   const t0 = typeof performance !== 'undefined' ? performance.now() : Date.now();
+  throwIfAborted(signal);
   let built;
   try {
     built = buildLayerMesh(mask, {
@@ -69,7 +76,7 @@ export function runLayerJob(mask: AlphaMask, job: LayerJob, onProgress?: (fracti
     const v = pointVertex[i];
     const clash = deformerVertex.indexOf(v);
     if (clash >= 0) {
-      throw new LayerPrepareError(job.layerId, `handle "${job.handleIds[i]}" falls on the same mesh vertex as ${labels[clash]}; move them apart or use a denser mesh`);
+      throw new LayerPrepareError(job.layerId, `handle "${job.handleIds[i]}" falls on the same mesh vertex as ${labels[clash]}; move them apart or use a denser mesh`, { handleId: job.handleIds[i] });
     }
     deformerVertex.push(v);
     deformerRest.push(job.points[i][0], job.points[i][1]);
@@ -78,8 +85,9 @@ export function runLayerJob(mask: AlphaMask, job: LayerJob, onProgress?: (fracti
   const primaryCount = job.primary.length + (job.implicitWeld ? 1 : 0);
   const hasSecondary = job.secondary.length > 0;
   const split = hasSecondary && primaryCount >= 2;
-  const full = weightsFor(mesh, deformerVertex, onProgress ? (f) => onProgress(split ? f / 2 : f) : undefined);
-  const primary = !hasSecondary ? full : weightsFor(mesh, deformerVertex.slice(0, primaryCount), onProgress ? (f) => onProgress(0.5 + f / 2) : undefined);
+  throwIfAborted(signal);
+  const full = weightsFor(mesh, deformerVertex, onProgress ? (f) => onProgress(split ? f / 2 : f) : undefined, signal);
+  const primary = !hasSecondary ? full : weightsFor(mesh, deformerVertex.slice(0, primaryCount), onProgress ? (f) => onProgress(0.5 + f / 2) : undefined, signal);
   onProgress?.(1);
   const t1 = typeof performance !== 'undefined' ? performance.now() : Date.now();
   return {
@@ -96,13 +104,21 @@ export function runLayerJob(mask: AlphaMask, job: LayerJob, onProgress?: (fracti
   };
 }
 
-/** Convenience for Node and tests: prepares every layer inline. */
-export function prepareCharacter(doc: CharacterDocument, masks: Map<string, AlphaMask>): PreparedCharacter {
+/**
+ * Convenience for Node and tests: prepares every layer inline. A layer that cannot be prepared
+ * refuses the document with a ValidationError naming its JSON path (prepareRefusal).
+ */
+export function prepareCharacter(doc: CharacterDocument, masks: Map<string, AlphaMask>, signal?: PrepareSignal): PreparedCharacter {
   const geometries = new Map<string, LayerGeometry>();
-  for (const layer of doc.layers) {
-    const mask = masks.get(layer.id);
-    if (!mask) throw new LayerPrepareError(layer.id, `no image was loaded for "${layer.image}"`);
-    geometries.set(layer.id, runLayerJob(mask, layerJob(doc, layer)));
+  try {
+    for (const layer of doc.layers) {
+      const mask = masks.get(layer.id);
+      if (!mask) throw new LayerPrepareError(layer.id, `no image was loaded for ${JSON.stringify(layer.image.slice(0, 60))}`, { field: 'image' });
+      geometries.set(layer.id, runLayerJob(mask, layerJob(doc, layer), undefined, signal));
+    }
+    return assembleCharacter(doc, geometries);
+  } catch (e) {
+    if (e instanceof LayerPrepareError) throw prepareRefusal(doc, [e]);
+    throw e;
   }
-  return assembleCharacter(doc, geometries);
 }

@@ -3,8 +3,13 @@
  *   {"fps": 24, "tracks": [{"handle": "<control id>", "keys": [[t_seconds, x, y], ...]}]}
  * Positions are linear between keys and held after the last key (and before the first).
  */
-import { Checker, ValidationError, aKind } from '../format/check';
+import { Checker, aKind } from '../format/check';
 import type { CharacterDocument } from '../format/types';
+import { LIMITS, coordinateBound, quote } from '../format/limits';
+import { MAX_STAGE_SIDE } from '../format/validate';
+
+/** Longest script, seconds (an hour): key times beyond this are mistakes. */
+export const MAX_SCRIPT_SECONDS = 3600;
 
 export interface PerformanceTrack {
   handle: string;
@@ -22,26 +27,29 @@ export function parsePerformance(input: unknown, doc?: CharacterDocument): Perfo
   if (c.isObject(input, '')) {
     c.noUnknownKeys(input, '', ['fps', 'tracks', 'name', 'description', 'duration']);
     out.fps = c.number(input, 'fps', '', { optional: true, min: 1, max: 240 }) ?? 24;
-    if (c.isArray(input.tracks, 'tracks')) {
+    // Key positions lie in the character's coordinate box (the largest stage's without a character).
+    const bound = coordinateBound(doc ? doc.size : [MAX_STAGE_SIDE, MAX_STAGE_SIDE]);
+    const handleById = new Map(doc?.handles.map((h) => [h.id, h]));
+    if (c.list(input.tracks, 'tracks', LIMITS.tracks, 'tracks')) {
       input.tracks.forEach((t, i) => {
         const p = `tracks[${i}]`;
         if (!c.isObject(t, p)) return;
         c.noUnknownKeys(t, p, ['handle', 'keys']);
         const handle = c.string(t, 'handle', p, { nonEmpty: true });
         if (handle !== undefined && doc) {
-          const h = doc.handles.find((x) => x.id === handle);
-          if (!h) c.fail(`${p}.handle`, `no handle "${handle}" in character "${doc.name}"`);
+          const h = handleById.get(handle);
+          if (!h) c.fail(`${p}.handle`, `no handle "${handle}" in character ${quote(doc.name)}`);
           else if (h.kind !== 'control') c.fail(`${p}.handle`, `handle "${handle}" is ${aKind(h.kind)} handle; a track drives a control handle`);
         }
         const keys: [number, number, number][] = [];
-        if (c.isArray(t.keys, `${p}.keys`)) {
+        if (c.list(t.keys, `${p}.keys`, LIMITS.keysPerTrack, 'keys')) {
           if (t.keys.length === 0) c.fail(`${p}.keys`, 'expected at least one key [t, x, y]');
           t.keys.forEach((k, j) => {
             const kp = `${p}.keys[${j}]`;
             if (!Array.isArray(k) || k.length !== 3) return c.fail(kp, 'expected [t_seconds, x, y]');
-            const tt = c.numberValue(k[0], `${kp}[0]`, { min: 0 });
-            const x = c.numberValue(k[1], `${kp}[1]`);
-            const y = c.numberValue(k[2], `${kp}[2]`);
+            const tt = c.numberValue(k[0], `${kp}[0]`, { min: 0, max: MAX_SCRIPT_SECONDS });
+            const x = c.numberValue(k[1], `${kp}[1]`, { min: -bound, max: bound });
+            const y = c.numberValue(k[2], `${kp}[2]`, { min: -bound, max: bound });
             if (tt === undefined || x === undefined || y === undefined) return;
             if (keys.length > 0 && tt < keys[keys.length - 1][0]) return c.fail(`${kp}[0]`, `key times must not decrease (${tt} after ${keys[keys.length - 1][0]})`);
             keys.push([tt, x, y]);
@@ -51,7 +59,7 @@ export function parsePerformance(input: unknown, doc?: CharacterDocument): Perfo
       });
     }
   }
-  if (c.problems.length > 0) throw new ValidationError('Performance script', c.problems);
+  c.throwIfAny('Performance script');
   return out;
 }
 

@@ -23,6 +23,8 @@ import type { WeightMatrix } from '../weights/types';
 import type { LayerMeshStats } from '../geometry/layerMesh';
 import { bindPoint, type PointBinding } from '../deform/binding';
 import { hashStrings, hashBytes } from '../util/hash';
+import { ValidationError } from '../format/check';
+import { LIMITS, layerVertexEstimate, quote } from '../format/limits';
 
 /**
  * Default target edge length (px) of a layer's mesh: fine where handles bend the layer, coarse
@@ -103,11 +105,101 @@ export function layerJobKey(job: LayerJob, mask: AlphaMask): string {
   return hashStrings([`v${GEOMETRY_VERSION}`, hashBytes(mask.data), `${mask.width}x${mask.height}`, JSON.stringify(job)]);
 }
 
+/**
+ * A problem found while preparing a layer (its image, its mesh, its handles). `field` is the
+ * layer's field at fault (`image`, `mesh.spacing`), `handleId` a handle at fault; `prepareRefusal`
+ * turns it into a refusal with the JSON path, like the validator's.
+ */
 export class LayerPrepareError extends Error {
-  constructor(readonly layerId: string, message: string) {
-    super(`layer "${layerId}": ${message}`);
+  constructor(readonly layerId: string, readonly detail: string, readonly where: { field?: string; handleId?: string } = {}) {
+    super(`layer "${layerId}": ${detail}`);
     this.name = 'LayerPrepareError';
   }
+}
+
+/** Preparation stopped on request (the app's Cancel, or a time budget). */
+export class PrepareCancelled extends Error {
+  constructor(reason = 'preparation was cancelled') {
+    super(reason);
+    this.name = 'PrepareCancelled';
+  }
+}
+
+/** Checked between the steps of a layer's preparation; set `aborted` to stop it. */
+export interface PrepareSignal {
+  aborted: boolean;
+  reason?: string;
+}
+
+export function throwIfAborted(signal: PrepareSignal | undefined): void {
+  if (signal?.aborted) throw new PrepareCancelled(signal.reason);
+}
+
+/** The JSON path of what a preparation problem is about. */
+export function preparePath(doc: CharacterDocument, e: LayerPrepareError): string {
+  if (e.where.handleId !== undefined) {
+    const h = doc.handles.findIndex((x) => x.id === e.where.handleId);
+    if (h >= 0) return `handles[${h}]`;
+  }
+  const i = doc.layers.findIndex((l) => l.id === e.layerId);
+  const base = i >= 0 ? `layers[${i}]` : 'layers';
+  return e.where.field ? `${base}.${e.where.field}` : base;
+}
+
+/** Preparation problems as a refusal of the document, each with its JSON path. */
+export function prepareRefusal(doc: CharacterDocument, errors: LayerPrepareError[]): ValidationError {
+  return new ValidationError('Character document', errors.map((e) => ({ path: preparePath(doc, e), message: `layer ${quote(e.layerId)}: ${e.detail}` })));
+}
+
+/** Width and height from a PNG's header (IHDR), without decoding it; throws for what is not a PNG. */
+export function pngSize(bytes: Uint8Array): { width: number; height: number } {
+  const sig = [137, 80, 78, 71, 13, 10, 26, 10];
+  if (bytes.length < 8 || sig.some((b, i) => bytes[i] !== b)) throw new Error('not a PNG file');
+  if (bytes.length < 24 || String.fromCharCode(bytes[12], bytes[13], bytes[14], bytes[15]) !== 'IHDR') throw new Error('corrupt PNG (no header chunk)');
+  const u32 = (o: number) => ((bytes[o] << 24) >>> 0) + (bytes[o + 1] << 16) + (bytes[o + 2] << 8) + bytes[o + 3];
+  const width = u32(16), height = u32(20);
+  if (width === 0 || height === 0) throw new Error(`corrupt PNG (size ${width}×${height})`);
+  return { width, height };
+}
+
+/** Why an image of this size is refused (LIMITS.imageSide, LIMITS.imagePixels), or null. */
+export function imageBudgetProblem(width: number, height: number): string | null {
+  if (width <= LIMITS.imageSide && height <= LIMITS.imageSide && width * height <= LIMITS.imagePixels) return null;
+  return `the image is ${width}×${height} px; at most ${LIMITS.imageSide} px a side and ${LIMITS.imagePixels / (1024 * 1024)} M pixels`;
+}
+
+/**
+ * Budgets checked before any meshing or solving (docs/character-format.md, "Limits"): each image's
+ * sides and pixel count, and the mesh vertices the layers ask for (image area over the spacing;
+ * a spacing the document sets explicitly must stay within the per-layer budget, a default one is
+ * coarsened by the mesher). `sizes` has each layer's image size, from `pngSize`.
+ */
+export function checkPrepareBudget(doc: CharacterDocument, sizes: Map<string, { width: number; height: number }>): LayerPrepareError[] {
+  const out: LayerPrepareError[] = [];
+  let total = 0;
+  for (const layer of doc.layers) {
+    const size = sizes.get(layer.id);
+    if (!size) continue;
+    const { width, height } = size;
+    const tooBig = imageBudgetProblem(width, height);
+    if (tooBig) {
+      out.push(new LayerPrepareError(layer.id, tooBig, { field: 'image' }));
+      continue;
+    }
+    const job = layerJob(doc, layer);
+    const estimate = layerVertexEstimate(width, height, job.spacing, job.dilate ?? 0);
+    if (layer.mesh?.spacing !== undefined && estimate > LIMITS.layerVertices) {
+      let s = job.spacing;
+      while (layerVertexEstimate(width, height, s, job.dilate ?? 0) > LIMITS.layerVertices) s = Math.ceil(s * 1.1);
+      out.push(new LayerPrepareError(layer.id, `a mesh spacing of ${job.spacing} px on a ${width}×${height} px image asks for up to ${estimate} vertices; at most ${LIMITS.layerVertices} per layer (use a spacing of ${s} px or more)`, { field: 'mesh.spacing' }));
+      continue;
+    }
+    total += Math.min(estimate, LIMITS.layerVertices);
+  }
+  if (out.length === 0 && total > LIMITS.totalVertices && doc.layers.length > 0) {
+    out.push(new LayerPrepareError(doc.layers[doc.layers.length - 1].id, `the layers ask for up to ${total} mesh vertices in all; at most ${LIMITS.totalVertices} per character (use fewer or smaller layers, or a coarser mesh spacing)`));
+  }
+  return out;
 }
 
 /** A layer ready to deform: its geometry plus the bindings it needs at run time. */
@@ -139,7 +231,10 @@ export interface PreparedCharacter {
   handleVertex: Int32Array;
 }
 
-/** Layers ordered parents first (stable by document order within a depth). */
+/**
+ * Layers ordered parents first: depth-first, children in document order (an explicit stack, no
+ * recursion, so a deep chain of layers cannot overflow the call stack).
+ */
 export function treeOrder(doc: CharacterDocument): { layer: LayerDef; depth: number }[] {
   const byParent = new Map<string | null, LayerDef[]>();
   for (const l of doc.layers) {
@@ -148,13 +243,17 @@ export function treeOrder(doc: CharacterDocument): { layer: LayerDef; depth: num
     byParent.set(l.parent, list);
   }
   const out: { layer: LayerDef; depth: number }[] = [];
-  const visit = (parent: string | null, depth: number) => {
-    for (const l of byParent.get(parent) ?? []) {
-      out.push({ layer: l, depth });
-      visit(l.id, depth + 1);
-    }
+  const stack: { layer: LayerDef; depth: number }[] = [];
+  const pushChildren = (parent: string | null, depth: number) => {
+    const children = byParent.get(parent) ?? [];
+    for (let i = children.length - 1; i >= 0; i--) stack.push({ layer: children[i], depth });
   };
-  visit(null, 0);
+  pushChildren(null, 0);
+  while (stack.length > 0) {
+    const top = stack.pop()!;
+    out.push(top);
+    pushChildren(top.layer.id, top.depth + 1);
+  }
   return out;
 }
 

@@ -7,6 +7,7 @@
 import { Checker, ValidationError, describe, aKind, type Problem } from '../format/check';
 import { parseCharacter, MAX_SUBSTEPS } from '../format/validate';
 import { FORMAT_ID, FORMAT_VERSION, type CharacterDocument } from '../format/types';
+import { LIMITS, coordinateBound } from '../format/limits';
 import { documentHash as documentHashOf, shapeHash } from './identity';
 import { MAX_TAKE_CONTROLS, MAX_TAKE_FRAMES, TAKE_FORMAT_ID, TAKE_FORMAT_VERSION, type HeldInput, type Take } from './types';
 
@@ -27,7 +28,8 @@ export function parseTakeJson(text: string): Take {
 export function parseTake(input: unknown): Take {
   const c = new Checker();
   const take = checkTake(input, c);
-  if (c.problems.length > 0 || !take) throw new ValidationError('Take', c.problems);
+  c.throwIfAny('Take');
+  if (!take) throw new ValidationError('Take', c.problems);
   return take;
 }
 
@@ -62,7 +64,7 @@ function checkTake(input: unknown, c: Checker): Take | undefined {
   // Physics inputs: their structure here; against real handles in takeDocument. Forces and
   // emitters need no handles, so the character validator checks them fully now.
   const rigs = input.rigs === undefined ? [] : input.rigs;
-  if (c.isArray(rigs, 'rigs')) {
+  if (c.list(rigs, 'rigs', LIMITS.rigs, 'rigs')) {
     rigs.forEach((r, i) => {
       if (!c.isObject(r, `rigs[${i}]`)) return;
       c.string(r, 'id', `rigs[${i}]`, { nonEmpty: true });
@@ -71,7 +73,7 @@ function checkTake(input: unknown, c: Checker): Take | undefined {
     });
   }
   const groups = input.groups === undefined ? [] : input.groups;
-  if (c.isArray(groups, 'groups')) groups.forEach((g, i) => c.isObject(g, `groups[${i}]`));
+  if (c.list(groups, 'groups', LIMITS.groups, 'groups')) groups.forEach((g, i) => c.isObject(g, `groups[${i}]`));
   const physics = checkFreePhysics(input.forces, input.emitters, c);
 
   const controls: string[] = [];
@@ -222,6 +224,16 @@ export function matchTake(take: Take, doc: CharacterDocument): TakeMatch {
  */
 export function takeDocument(take: Take, doc: CharacterDocument): CharacterDocument {
   const problems: Problem[] = [];
+  // Held positions lie in the character's coordinate box, like its handles (docs/character-format.md, "Limits").
+  const bound = coordinateBound(doc.size);
+  const outside = (x: number, y: number) => Math.abs(x) > bound || Math.abs(y) > bound;
+  let far = 0;
+  take.frames.forEach((f, i) => f.forEach((h, j) => {
+    if (outside(h[1], h[2]) && far++ < 20) problems.push({ path: `frames[${i}][${j}]`, message: `position [${h[1]}, ${h[2]}] is outside the character's coordinate box (±${bound} px)` });
+  }));
+  take.releases.forEach((r, i) => {
+    if (outside(r[2], r[3]) && far++ < 20) problems.push({ path: `releases[${i}]`, message: `position [${r[2]}, ${r[3]}] is outside the character's coordinate box (±${bound} px)` });
+  });
   take.controls.forEach((id, i) => {
     const h = doc.handles.find((x) => x.id === id);
     if (!h) problems.push({ path: `controls[${i}]`, message: `no handle "${id}" in character "${doc.name}"` });
