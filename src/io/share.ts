@@ -80,7 +80,10 @@ function inflateCapped(data: Uint8Array, cap: number): Uint8Array {
     if (final) done = true;
   });
   try {
-    inf.push(data, true);
+    // Small input slices: one slice inflates to at most ~1,032 × its size, so no more than the
+    // cap plus one slice's output is ever held (a bomb stops at the cap, not after inflating).
+    const SLICE = 4096;
+    for (let i = 0; i < data.length || i === 0; i += SLICE) inf.push(data.subarray(i, i + SLICE), i + SLICE >= data.length);
   } catch (e) {
     if (e instanceof ShareLinkError) throw e;
     throw new ShareLinkError('the link is damaged (its data does not unpack)');

@@ -45,8 +45,9 @@ export function readImageBytes(image: string, baseDir: string): Uint8Array {
  * Every layer's image, checked before any work: found and a file, a PNG whose header is within
  * the image budget, the layers' vertex budget (checkPrepareBudget), then decoded. Problems refuse
  * the document with the JSON path of the layer's image (all of them, not just the first).
+ * `decode` turns PNG bytes into a mask (a caller may memoise it).
  */
-export function loadMasks(doc: CharacterDocument, baseDir: string): Map<string, AlphaMask> {
+export function loadMasks(doc: CharacterDocument, baseDir: string, decode: (png: Uint8Array) => AlphaMask = decodeAlphaMask): Map<string, AlphaMask> {
   const problems: LayerPrepareError[] = [];
   const bytes = new Map<string, Uint8Array>();
   const sizes = new Map<string, { width: number; height: number }>();
@@ -64,7 +65,7 @@ export function loadMasks(doc: CharacterDocument, baseDir: string): Map<string, 
   const masks = new Map<string, AlphaMask>();
   for (const l of doc.layers) {
     try {
-      masks.set(l.id, decodeAlphaMask(bytes.get(l.id)!));
+      masks.set(l.id, decode(bytes.get(l.id)!));
     } catch (e) {
       problems.push(new LayerPrepareError(l.id, (e as Error).message, { field: 'image' }));
     }

@@ -31,6 +31,8 @@ export const LIMITS = {
   /** A layer image: each side, and the pixel count. */
   imageSide: 8192,
   imagePixels: 16 * 1024 * 1024,
+  /** All layer images together, pixels (meshing reads every pixel: about a second per few M). */
+  characterPixels: 32 * 1024 * 1024,
   /** Most mesh vertices one layer may ask for (image area over the mesh spacing). */
   layerVertices: 20_000,
   /** Most mesh vertices over the whole character. */

@@ -77,12 +77,15 @@ function checkDocument(input: unknown, c: Checker): CharacterDocument | undefine
   const bound = coordinateBound(sizeOk ? size : [MAX_STAGE_SIDE, MAX_STAGE_SIDE]);
 
   const layers = checkLayers(input.layers, c, bound);
-  const layerIds = new Set(layers.map((l) => l.id));
+  // A list refused whole (over its limit) is not walked, so references into it are not checked
+  // either (one problem, not thousands of "no layer" after it).
+  // A layer refused for another field (its x, say) still exists for the handles that name it.
+  const layerIds = tooMany(input.layers, LIMITS.layers) ? null : new Set([...layers.map((l) => l.id), ...rawIds(input.layers)]);
   const handles = checkHandles(input.handles, c, layers, layerIds, bound);
-  const handleById = new Map(handles.map((h) => [h.id, h]));
-  const rigs = input.rigs === undefined ? [] : checkRigs(input.rigs, c, handleById);
+  const handleById = tooMany(input.handles, LIMITS.handles) || layerIds === null ? null : new Map(handles.map((h) => [h.id, h]));
+  const rigs = input.rigs === undefined || !handleById ? [] : checkRigs(input.rigs, c, handleById);
   const rigIds = new Set(rigs.map((r) => r.id));
-  const groups = input.groups === undefined ? [] : checkGroups(input.groups, c, handleById, rigIds);
+  const groups = input.groups === undefined || !handleById ? [] : checkGroups(input.groups, c, handleById, rigIds);
   const forces = input.forces === undefined ? {} : checkForces(input.forces, c);
   const emitters = input.emitters === undefined ? [] : checkEmitters(input.emitters, c, bound);
   const simulation = input.simulation === undefined ? { ...DEFAULT_SIMULATION } : checkSimulation(input.simulation, c);
@@ -174,7 +177,16 @@ function checkLayers(value: unknown, c: Checker, bound: number): LayerDef[] {
   return out;
 }
 
-function checkHandles(value: unknown, c: Checker, layers: LayerDef[], layerIds: Set<string>, bound: number): HandleDef[] {
+/** The string ids of a raw list's entries. */
+function rawIds(value: unknown): string[] {
+  return Array.isArray(value) ? value.flatMap((v) => (typeof (v as { id?: unknown })?.id === 'string' ? [(v as { id: string }).id] : [])) : [];
+}
+
+function tooMany(value: unknown, max: number): boolean {
+  return Array.isArray(value) && value.length > max;
+}
+
+function checkHandles(value: unknown, c: Checker, layers: LayerDef[], layerIds: Set<string> | null, bound: number): HandleDef[] {
   if (value === undefined) return [];
   if (!c.list(value, 'handles', LIMITS.handles, 'handles')) return [];
   const perLayer = new Map<string, number>();
@@ -193,7 +205,7 @@ function checkHandles(value: unknown, c: Checker, layers: LayerDef[], layerIds: 
     }
     const kind = c.oneOf(raw, 'kind', p, HANDLE_KINDS);
     const layer = c.string(raw, 'layer', p, { nonEmpty: true });
-    if (layer !== undefined && !layerIds.has(layer)) c.fail(`${p}.layer`, `no layer "${layer}"`);
+    if (layer !== undefined && layerIds && !layerIds.has(layer)) c.fail(`${p}.layer`, `no layer "${layer}"`);
     if (layer !== undefined) {
       const n = (perLayer.get(layer) ?? 0) + 1;
       perLayer.set(layer, n);

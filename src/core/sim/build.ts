@@ -7,7 +7,7 @@ import type { AlphaMask, TriMesh } from '../geometry/types';
 import type { WeightMatrix } from '../weights/types';
 import { buildLayerMesh } from '../geometry/layerMesh';
 import { computeBBW } from '../weights/bbw';
-import { assembleCharacter, layerJob, LayerPrepareError, prepareRefusal, throwIfAborted, type LayerGeometry, type LayerJob, type PrepareSignal, type PreparedCharacter } from './prepare';
+import { assembleCharacter, layerJob, layerJobKey, LayerPrepareError, prepareRefusal, throwIfAborted, type LayerGeometry, type LayerJob, type PrepareSignal, type PreparedCharacter } from './prepare';
 
 function nearestVertex(mesh: TriMesh, x: number, y: number): number {
   let best = 0, bd = Infinity;
@@ -106,15 +106,20 @@ export function runLayerJob(mask: AlphaMask, job: LayerJob, onProgress?: (fracti
 
 /**
  * Convenience for Node and tests: prepares every layer inline. A layer that cannot be prepared
- * refuses the document with a ValidationError naming its JSON path (prepareRefusal).
+ * refuses the document with a ValidationError naming its JSON path (prepareRefusal). `cache`
+ * (keyed by layerJobKey) reuses geometry of layers whose artwork and job did not change.
  */
-export function prepareCharacter(doc: CharacterDocument, masks: Map<string, AlphaMask>, signal?: PrepareSignal): PreparedCharacter {
+export function prepareCharacter(doc: CharacterDocument, masks: Map<string, AlphaMask>, signal?: PrepareSignal, cache?: Map<string, LayerGeometry>): PreparedCharacter {
   const geometries = new Map<string, LayerGeometry>();
   try {
     for (const layer of doc.layers) {
       const mask = masks.get(layer.id);
       if (!mask) throw new LayerPrepareError(layer.id, `no image was loaded for ${JSON.stringify(layer.image.slice(0, 60))}`, { field: 'image' });
-      geometries.set(layer.id, runLayerJob(mask, layerJob(doc, layer), undefined, signal));
+      const job = layerJob(doc, layer);
+      const key = cache ? layerJobKey(job, mask) : '';
+      const geometry = cache?.get(key) ?? runLayerJob(mask, job, undefined, signal);
+      cache?.set(key, geometry);
+      geometries.set(layer.id, geometry);
     }
     return assembleCharacter(doc, geometries);
   } catch (e) {

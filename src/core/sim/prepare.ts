@@ -177,6 +177,7 @@ export function imageBudgetProblem(width: number, height: number): string | null
 export function checkPrepareBudget(doc: CharacterDocument, sizes: Map<string, { width: number; height: number }>): LayerPrepareError[] {
   const out: LayerPrepareError[] = [];
   let total = 0;
+  let pixels = 0;
   for (const layer of doc.layers) {
     const size = sizes.get(layer.id);
     if (!size) continue;
@@ -186,11 +187,16 @@ export function checkPrepareBudget(doc: CharacterDocument, sizes: Map<string, { 
       out.push(new LayerPrepareError(layer.id, tooBig, { field: 'image' }));
       continue;
     }
+    const before = pixels;
+    pixels += width * height;
+    if (pixels > LIMITS.characterPixels && before <= LIMITS.characterPixels) {
+      out.push(new LayerPrepareError(layer.id, `the layer images up to this one hold ${(pixels / 1048576).toFixed(1)} M pixels; at most ${LIMITS.characterPixels / 1048576} M in all`, { field: 'image' }));
+    }
     const job = layerJob(doc, layer);
     const estimate = layerVertexEstimate(width, height, job.spacing, job.dilate ?? 0);
     if (layer.mesh?.spacing !== undefined && estimate > LIMITS.layerVertices) {
-      let s = job.spacing;
-      while (layerVertexEstimate(width, height, s, job.dilate ?? 0) > LIMITS.layerVertices) s = Math.ceil(s * 1.1);
+      let s = Math.ceil(job.spacing);
+      while (layerVertexEstimate(width, height, s, job.dilate ?? 0) > LIMITS.layerVertices) s++;
       out.push(new LayerPrepareError(layer.id, `a mesh spacing of ${job.spacing} px on a ${width}×${height} px image asks for up to ${estimate} vertices; at most ${LIMITS.layerVertices} per layer (use a spacing of ${s} px or more)`, { field: 'mesh.spacing' }));
       continue;
     }
