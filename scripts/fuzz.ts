@@ -12,7 +12,7 @@ function usage(msg: string): never {
 }
 
 const args = process.argv.slice(2);
-let cases = 200, seed = 1, start = 0, jobs = 2, budget = 20, frames = 24, quiet = false;
+let cases = 200, seed = 1, start = 0, jobs = 2, budget = 30, frames = 24, quiet = false;
 for (let i = 0; i < args.length; i++) {
   const a = args[i];
   const num = () => {

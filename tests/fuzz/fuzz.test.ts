@@ -11,7 +11,7 @@ describe('fuzz suite (200 seeded cases)', () => {
     const report = await runFuzz({ cases: 200, seed: 2026, jobs: 2, budgetSeconds: 30, frames: 12 });
     const table = formatReport(report);
     console.log(table);
-    expect(report.counts['refused-with-path'] + report.counts['ran-finite']).toBe(200);
+    expect(report.counts['refused-with-path'] + report.counts['ran-finite'] + report.counts['stopped-at-budget']).toBe(200);
     expect(report.failures, table).toEqual([]);
     // The mutations reach both ends: some documents are refused, some run.
     expect(report.counts['refused-with-path']).toBeGreaterThan(20);

@@ -7,7 +7,7 @@ import type { AlphaMask, TriMesh } from '../geometry/types';
 import type { WeightMatrix } from '../weights/types';
 import { buildLayerMesh } from '../geometry/layerMesh';
 import { computeBBW } from '../weights/bbw';
-import { assembleCharacter, layerJob, layerJobKey, LayerPrepareError, prepareRefusal, throwIfAborted, type LayerGeometry, type LayerJob, type PrepareSignal, type PreparedCharacter } from './prepare';
+import { assembleCharacter, layerJob, layerJobKey, LayerPrepareError, PrepareCancelled, prepareRefusal, throwIfAborted, type LayerGeometry, type LayerJob, type PrepareSignal, type PreparedCharacter } from './prepare';
 
 function nearestVertex(mesh: TriMesh, x: number, y: number): number {
   let best = 0, bd = Infinity;
@@ -111,8 +111,10 @@ export function runLayerJob(mask: AlphaMask, job: LayerJob, onProgress?: (fracti
  */
 export function prepareCharacter(doc: CharacterDocument, masks: Map<string, AlphaMask>, signal?: PrepareSignal, cache?: Map<string, LayerGeometry>): PreparedCharacter {
   const geometries = new Map<string, LayerGeometry>();
+  let current = doc.layers[0]?.id ?? '';
   try {
     for (const layer of doc.layers) {
+      current = layer.id;
       const mask = masks.get(layer.id);
       if (!mask) throw new LayerPrepareError(layer.id, `no image was loaded for ${JSON.stringify(layer.image.slice(0, 60))}`, { field: 'image' });
       const job = layerJob(doc, layer);
@@ -124,6 +126,8 @@ export function prepareCharacter(doc: CharacterDocument, masks: Map<string, Alph
     return assembleCharacter(doc, geometries);
   } catch (e) {
     if (e instanceof LayerPrepareError) throw prepareRefusal(doc, [e]);
+    // Stopped (a time budget, a cancel): say at which layer.
+    if (e instanceof PrepareCancelled) throw prepareRefusal(doc, [new LayerPrepareError(current, `${e.message} while preparing this layer`)]);
     throw e;
   }
 }

@@ -13,10 +13,10 @@ const cache = new Map<string, LayerGeometry>();
 const masks = new Map<string, AlphaMask>();
 const MAX_CACHED = 400;
 
-process.on('message', (msg: { seed: number; index: number; frames: number }) => {
+process.on('message', (msg: { seed: number; index: number; frames: number; prepareSeconds: number }) => {
   void (async () => {
     const c = makeCase(examples, msg.seed, msg.index);
-    const result = await runCase(c, { frames: msg.frames, cache, masks });
+    const result = await runCase(c, { frames: msg.frames, cache, masks, prepareSeconds: msg.prepareSeconds });
     if (cache.size > MAX_CACHED) cache.clear();
     if (masks.size > MAX_CACHED) masks.clear();
     process.send!({ index: msg.index, ...result });

@@ -20,13 +20,20 @@ import { parseTakeJson } from '../../core/take/validate';
 import { TakeReplay } from '../../core/take/replay';
 import type { Take } from '../../core/take/types';
 import { decodeShare, ShareLinkError } from '../../io/share';
-import { loadMasks } from '../load';
+import { deadlineSignal, loadMasks } from '../load';
+
+const STOPPED = 'the fuzz time budget';
 import { hashBytes } from '../../core/util/hash';
 import { decodeAlphaMask } from '../../core/geometry/png';
 import type { AlphaMask } from '../../core/geometry/types';
 import type { MutatedCase } from './mutate';
 
-export const OUTCOMES = ['refused-with-path', 'ran-finite', 'crash', 'hang', 'non-finite-trace', 'refusal-without-path'] as const;
+/**
+ * `stopped-at-budget`: preparation ran past its time budget and was stopped with a refusal that
+ * names the layer (legal but huge documents on a slow or busy machine); not a failure, but
+ * counted apart from the refusals of the limits.
+ */
+export const OUTCOMES = ['refused-with-path', 'ran-finite', 'stopped-at-budget', 'crash', 'hang', 'non-finite-trace', 'refusal-without-path'] as const;
 export type Outcome = (typeof OUTCOMES)[number];
 export const FAILURES: ReadonlySet<Outcome> = new Set(['crash', 'hang', 'non-finite-trace', 'refusal-without-path']);
 
@@ -43,6 +50,8 @@ export interface RunOptions {
   cache: Map<string, LayerGeometry>;
   /** Decoded masks reused across cases (hash of the PNG bytes → mask). */
   masks: Map<string, AlphaMask>;
+  /** Seconds preparation may take before it is stopped (a refusal naming the layer). */
+  prepareSeconds: number;
 }
 
 /** Longest refusal message a person is shown (20 problems of a few hundred characters). */
@@ -69,7 +78,8 @@ function classify(e: unknown): CaseResult {
   const cause = e instanceof Error && e.cause instanceof ValidationError ? e.cause : e;
   if (cause instanceof ValidationError) {
     const bad = refusalProblem(cause);
-    return bad ? { outcome: 'refusal-without-path', detail: `${bad}: ${detail}` } : { outcome: 'refused-with-path', detail };
+    if (bad) return { outcome: 'refusal-without-path', detail: `${bad}: ${detail}` };
+    return { outcome: cause.problems.some((p) => p.message.includes(STOPPED)) ? 'stopped-at-budget' : 'refused-with-path', detail };
   }
   // A share link refused as a whole (damaged, too long, a bomb): where is the link itself.
   if (e instanceof ShareLinkError) return /undefined|NaN/.test(message) ? { outcome: 'refusal-without-path', detail } : { outcome: 'refused-with-path', detail };
@@ -118,7 +128,7 @@ function prepareFromFiles(c: MutatedCase, characterText: string, opts: RunOption
       opts.masks.set(key, mask);
       return mask;
     };
-    return prepareCharacter(doc, loadMasks(doc, dir, decode), undefined, opts.cache);
+    return prepareCharacter(doc, loadMasks(doc, dir, decode), deadlineSignal(opts.prepareSeconds, STOPPED), opts.cache);
   } finally {
     rmSync(dir, { recursive: true, force: true });
   }

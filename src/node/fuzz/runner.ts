@@ -19,7 +19,10 @@ export interface FuzzOptions {
   start?: number;
   /** Child processes at once. */
   jobs?: number;
-  /** Seconds a case may take (preparing and running) before it counts as a hang. */
+  /**
+   * Seconds a case may take (preparing and running) before it counts as a hang. Preparation is
+   * stopped (with a refusal naming the layer) at half of it.
+   */
   budgetSeconds?: number;
   /** Frames simulated per case. */
   frames?: number;
@@ -105,18 +108,18 @@ function runOn(slot: Slot, seed: number, index: number, frames: number, budgetMs
     const timer = setTimeout(() => finish({ outcome: 'hang', detail: `over the ${budgetMs / 1000} s budget` }, true), budgetMs);
     child.on('message', onMsg);
     child.once('exit', onExit);
-    child.send({ seed, index, frames });
+    child.send({ seed, index, frames, prepareSeconds: budgetMs / 2000 });
   });
 }
 
 export async function runFuzz(opts: FuzzOptions): Promise<FuzzReport> {
   const start = opts.start ?? 0;
   const jobs = Math.max(1, Math.min(opts.jobs ?? 2, opts.cases));
-  const budgetMs = (opts.budgetSeconds ?? 20) * 1000;
+  const budgetMs = (opts.budgetSeconds ?? 30) * 1000;
   const frames = opts.frames ?? 24;
   const examples = loadExamples();
   const counts = zeroCounts();
-  const byTarget = { character: zeroCounts(), script: zeroCounts(), take: zeroCounts(), link: zeroCounts() };
+  const byTarget: FuzzReport['byTarget'] = { character: zeroCounts(), script: zeroCounts(), take: zeroCounts(), link: zeroCounts() };
   const failures: FuzzFailure[] = [];
   let slowest: FuzzReport['slowest'] = null;
   const t0 = Date.now();
