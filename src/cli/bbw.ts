@@ -8,6 +8,11 @@
 import { readFileSync } from 'node:fs';
 import { computeBBW } from '../core/weights/bbw';
 import { parseBBWInput } from '../core/weights/meshInput';
+import { LIMITS } from '../core/format/limits';
+
+/** The largest problem solved: a layer's vertex budget many times over, and a layer's handle limit. */
+const MAX_VERTICES = 200_000;
+const MAX_HANDLES = LIMITS.handlesPerLayer;
 
 function main(argv: string[]): number {
   if (argv.length !== 1 || argv[0] === '-h' || argv[0] === '--help') {
@@ -24,6 +29,9 @@ function main(argv: string[]): number {
   }
   try {
     const { mesh, handleVertices } = parseBBWInput(text);
+    // Budgets before the solve (a solve per handle over the whole mesh).
+    if (mesh.vertices.length / 2 > MAX_VERTICES) throw new Error(`vertices: at most ${MAX_VERTICES} vertices, got ${mesh.vertices.length / 2}`);
+    if (handleVertices.length > MAX_HANDLES) throw new Error(`handles: at most ${MAX_HANDLES} handles, got ${handleVertices.length}`);
     const result = computeBBW(mesh, handleVertices);
     const h = result.handleCount;
     const rows: string[] = [];

@@ -396,12 +396,14 @@ export class Simulation {
       if (hi === undefined) continue;
       const L = this.layers[this.character.handleLayer[hi]];
       refs[id] = applyRigid(L.delta, p[0], p[1], [0, 0]);
+      if (!Number.isFinite(refs[id][0]) || !Number.isFinite(refs[id][1])) delete refs[id]; // nothing non-finite is handed on
     }
     return refs;
   }
 
   particles(): [number, number][] {
-    return this.secondary?.particles() ?? [];
+    const ps = this.secondary?.particles() ?? [];
+    return ps.every(([x, y]) => Number.isFinite(x) && Number.isFinite(y)) ? ps : ps.filter(([x, y]) => Number.isFinite(x) && Number.isFinite(y));
   }
 
   destroy(): void {
