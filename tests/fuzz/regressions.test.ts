@@ -2,6 +2,7 @@
  * Hostile and huge input (issue 9): the cases the fuzz suite and the first report found, each
  * refused with a JSON path before work starts, or run finite.
  */
+import { spawnSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -16,7 +17,7 @@ import { prepareCharacter } from '../../src/core/sim/build';
 import { parsePerformance } from '../../src/core/sim/performance';
 import { takeFromScript } from '../../src/core/take/record';
 import { parseTake, takeDocument } from '../../src/core/take/validate';
-import { loadMasks } from '../../src/node/load';
+import { loadMasks, REPO_ROOT } from '../../src/node/load';
 import { refusalProblem } from '../../src/node/fuzz/run';
 import { puppetDoc } from '../helpers/puppet';
 
@@ -211,5 +212,20 @@ describe('problems found while preparing name the layer or handle', () => {
     // 960×500 = 480,000 px: the 70th image (layers[69]) is the one that crosses 32 M.
     expect(p[0].layerId).toBe(doc.layers[Math.ceil((32 * 1048576) / 480_000) - 1].id);
     expect(p[0].where.field).toBe('image');
+  });
+});
+
+describe('a preparation can be stopped', () => {
+  it('npm run simulate --time-limit exits with a message naming the layer it stopped at', () => {
+    const r = spawnSync(join(REPO_ROOT, 'node_modules/.bin/tsx'), ['src/cli/simulate.ts', 'octopus', '--script', 'public/examples/octopus/performance.json', '--frames', '2', '--time-limit', '0.001'], { cwd: REPO_ROOT, encoding: 'utf8', timeout: 120_000 });
+    expect(r.status).toBe(1);
+    expect(r.stdout).toBe('');
+    expect(r.stderr).toMatch(/layers\[\d+\]: layer "[\w-]+": preparation took longer than 0\.001 s \(--time-limit\); stopped while preparing this layer/);
+  });
+  it('a signal set before the work stops it before any meshing', () => {
+    const dir = puppetFolder();
+    const doc = puppetDoc();
+    const masks = loadMasks(doc, dir);
+    expect(refusal(() => prepareCharacter(doc, masks, { aborted: true, reason: 'cancelled by the test' }))).toEqual(['layers[0]: layer "body": cancelled by the test while preparing this layer']);
   });
 });
