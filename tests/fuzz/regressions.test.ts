@@ -229,3 +229,18 @@ describe('a preparation can be stopped', () => {
     expect(refusal(() => prepareCharacter(doc, masks, { aborted: true, reason: 'cancelled by the test' }))).toEqual(['layers[0]: layer "body": cancelled by the test while preparing this layer']);
   });
 });
+
+describe("the fuzz suite's judge of refusals", () => {
+  const judge = (path: string, message: string) => refusalProblem(new ValidationError('X', [{ path, message }]));
+  it('accepts paths with words, and quoted user values', () => {
+    expect(judge('layers[0].x', 'expected a finite number, got "NaN"')).toBeNull();
+    expect(judge('handles[2].layer', 'no layer "undefined"')).toBeNull();
+    expect(judge('(root)', 'not valid JSON: Unexpected token N, "NaN" is not valid JSON')).toBeNull();
+  });
+  it('refuses "(root)" for a problem inside, our own "undefined" or bare NaN, and floods', () => {
+    expect(judge('(root)', 'layer "a": image not found')).toMatch(/only "\(root\)"/);
+    expect(judge('a', 'expected a number, got undefined')).toMatch(/"undefined"/);
+    expect(judge('a', 'position is NaN')).toMatch(/bare "NaN"/);
+    expect(refusalProblem(new ValidationError('X', [{ path: 'a', message: 'x'.repeat(20_000) }]))).toMatch(/message of/);
+  });
+});

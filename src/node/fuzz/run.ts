@@ -62,12 +62,15 @@ const ROOT_OK = /^(not valid JSON|expected an object)/;
 /** Whether a refusal says where and what, readably (item 2 of issue 9). */
 export function refusalProblem(e: ValidationError): string | null {
   if (e.message.length > MAX_MESSAGE_CHARS) return `message of ${e.message.length} characters`;
-  if (/\bundefined\b/.test(e.message)) return 'message says "undefined"';
-  if (/(^|[^-\w])NaN\b/.test(e.message.replace(/non-finite number NaN/g, ''))) return 'message says "NaN"';
   if (e.problems.length === 0) return 'no problem listed';
   for (const p of e.problems) {
     if (!p.path) return `no path for "${p.message}"`;
     if (p.path === '(root)' && !ROOT_OK.test(p.message)) return `only "(root)" for "${p.message.slice(0, 80)}"`;
+    // Our own words, not the user's quoted values (`got "NaN"` is fine) nor the JSON parser's excerpt.
+    if (/^not valid JSON/.test(p.message)) continue;
+    const words = p.message.replace(/"(?:[^"\\]|\\.)*"/g, '""');
+    if (/\bundefined\b/.test(words)) return `"undefined" in "${p.message.slice(0, 80)}"`;
+    if (/(^|[^-\w])NaN\b/.test(words.replace(/non-finite number NaN/g, ''))) return `a bare "NaN" in "${p.message.slice(0, 80)}"`;
   }
   return null;
 }
