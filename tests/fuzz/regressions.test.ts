@@ -202,6 +202,18 @@ describe('problems found while preparing name the layer or handle', () => {
     d.layers[0].mesh = { spacing: suggested - 1 };
     expect(checkPrepareBudget(parseCharacter(d), sizes)).toHaveLength(1);
   });
+  it('a mesh spacing of 1000 px on a 960×150 image is refused before meshing (fuzz seed 1, cases 3631 and 3660: over 30 s)', () => {
+    const d = raw();
+    d.layers[0].mesh = { spacing: 1000 };
+    const sizes = new Map<string, { width: number; height: number }>(d.layers.map((l: LayerDef) => [l.id, { width: 100, height: 100 }]));
+    sizes.set('body', { width: 960, height: 150 });
+    const [e, more] = checkPrepareBudget(parseCharacter(d), sizes);
+    expect(more).toBeUndefined();
+    expect(e.where.field).toBe('mesh.spacing');
+    expect(e.detail).toBe('a mesh spacing of 1000 px is coarser than the 960×150 px image allows; at most 75 px (half its smaller side)');
+    d.layers[0].mesh = { spacing: 75 };
+    expect(checkPrepareBudget(parseCharacter(d), sizes)).toEqual([]);
+  });
   it('100 copies of a 960×500 layer are over the pixel budget of the character', () => {
     const d = raw();
     for (let i = 0; i < 100; i++) d.layers.push({ id: `copy${i}`, image: 'big.png', x: 0, y: 0, parent: i === 0 ? 'arm' : `copy${i - 1}` });

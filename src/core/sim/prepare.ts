@@ -193,6 +193,13 @@ export function checkPrepareBudget(doc: CharacterDocument, sizes: Map<string, { 
       out.push(new LayerPrepareError(layer.id, `the layer images up to this one hold ${(pixels / 1048576).toFixed(1)} M pixels; at most ${LIMITS.characterPixels / 1048576} M in all`, { field: 'image' }));
     }
     const job = layerJob(doc, layer);
+    // A spacing coarser than half the layer's smaller side gives no mesh worth having, and the
+    // mesher retries (dilating) for a long time to find one.
+    const coarsest = Math.max(2, Math.floor(Math.min(width, height) / 2));
+    if (layer.mesh?.spacing !== undefined && job.spacing > coarsest) {
+      out.push(new LayerPrepareError(layer.id, `a mesh spacing of ${job.spacing} px is coarser than the ${width}×${height} px image allows; at most ${coarsest} px (half its smaller side)`, { field: 'mesh.spacing' }));
+      continue;
+    }
     const estimate = layerVertexEstimate(width, height, job.spacing, job.dilate ?? 0);
     if (layer.mesh?.spacing !== undefined && estimate > LIMITS.layerVertices) {
       let s = Math.ceil(job.spacing);
