@@ -10,7 +10,7 @@ import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { exportInPage, openRenderPage } from './helpers/perform';
-import { ffprobe } from './helpers/media';
+import { probeMedia } from './helpers/media';
 import type { Take } from '../src/core/take/types';
 
 const SCRIPT = JSON.parse(readFileSync(new URL('../public/examples/airplane/performance.json', import.meta.url), 'utf8'));
@@ -54,7 +54,7 @@ test('workers and the page export the same pixels; parallel ranges join frame-ex
       writeFileSync(p, f.data);
       return p;
     });
-    for (const p of paths) expect(ffprobe(p)).toMatchObject({ width: W, height: H, frames: 48 });
+    for (const p of paths) expect(await probeMedia(p)).toMatchObject({ width: W, height: H, frames: 48 });
     const [a, b] = paths.map(decode);
     expect(a).toHaveLength(48);
     expect(b).toHaveLength(48);
@@ -74,7 +74,7 @@ test('MP4 from parallel workers: H.264 with exactly duration × FPS frames, prog
   expect(file.workers).toBe((await page.evaluate(() => navigator.hardwareConcurrency)) >= 2 ? 2 : 1);
   const path = join(mkdtempSync(join(tmpdir(), 'export-')), 'take.mp4');
   writeFileSync(path, file.data);
-  expect(ffprobe(path)).toEqual({ codec: 'h264', width: W, height: H, frames: 50 });
+  expect(await probeMedia(path)).toEqual({ codec: 'h264', width: W, height: H, frames: 50 });
   // Progress comes from all workers together, with a time estimate.
   const seen = await page.evaluate(async (t) => {
     const ctl = window.__takes!.controller()!;
