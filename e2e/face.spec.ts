@@ -191,7 +191,7 @@ test('the head follows a real face on the fake camera, with secondary motion, re
     const takeX = take.frames.map((f) => f.find((h) => h[0] === hi)?.[1]).filter((x): x is number => x !== undefined);
     expect(takeX.length).toBeGreaterThan(take.frames.length * 0.8);
     expect(range(takeX)).toBeGreaterThan(expected * 0.5);
-    await row.getByRole('button', { name: 'Export take' }).click();
+    await row.getByRole('button', { name: 'Export video' }).click();
     const link = page.getByRole('link', { name: 'Download export' });
     await expect(link).toBeVisible({ timeout: 180_000 });
     expect(Number(await link.getAttribute('data-frames'))).toBeGreaterThan(24);

@@ -35,6 +35,7 @@ test('a drag in the editor moves the character in the live output page', async (
   await page.goto('./?example=airplane');
   await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
   await page.getByRole('radio', { name: 'Perform' }).click();
+  await page.getByRole('button', { name: 'Live window settings' }).click();
   await page.getByLabel('Live output size').selectOption('960x640');
   await page.getByLabel('Live output background').selectOption('green');
   const [live] = await Promise.all([context.waitForEvent('page'), page.getByRole('button', { name: 'Live output' }).click()]);

@@ -65,7 +65,7 @@ test('after one visit the app opens, performs, records and exports with the netw
   await expect(row).toBeVisible();
 
   // Export it (WebM) offline.
-  await row.getByRole('button', { name: 'Export take' }).click();
+  await row.getByRole('button', { name: 'Export video' }).click();
   const link = page.getByRole('link', { name: 'Download export' });
   await expect(link).toBeVisible({ timeout: 120_000 });
   expect(Number(await link.getAttribute('data-frames'))).toBeGreaterThan(5);

@@ -14,29 +14,45 @@ export function liveUrl(size: string, bg: string): string {
 export function LiveButton() {
   const [size, setSize] = useState('1280x720');
   const [bg, setBg] = useState('transparent');
-  const open = () => {
+  const [open, setOpen] = useState(false);
+  const launch = () => {
     const [w, h] = size === 'window' ? [960, 640] : size.split('x').map(Number);
     window.open(liveUrl(size, bg), 'secondary-motion-live', `popup,width=${Math.min(w, screen.availWidth)},height=${Math.min(h, screen.availHeight)}`);
+    setOpen(false);
   };
+  // The header keeps one small button; size and background sit in a popover beside it.
   return (
-    <div className="group live-output">
-      <button type="button" onClick={open} aria-label="Live output" title="Open the stage alone in a window, driven live from here (add it to streaming software with window capture)">
-        ◉ Live
+    <div className="live-output" onKeyDown={(e) => e.key === 'Escape' && setOpen(false)}>
+      <button type="button" onClick={() => setOpen(!open)} aria-expanded={open} aria-label="Live window settings" title="Live output: the stage alone in a window, driven live from here (add it to streaming software with window capture)">
+        ◉<span className="wide"> Live</span>
       </button>
-      <select aria-label="Live output size" value={size} onChange={(e) => setSize(e.target.value)} title="Live output size (pixels)">
-        {SIZES.map((s) => (
-          <option key={s} value={s}>
-            {s === 'window' ? 'fit window' : s.replace('x', '×')}
-          </option>
-        ))}
-      </select>
-      <select aria-label="Live output background" value={bg} onChange={(e) => setBg(e.target.value)} title="Live output background (transparent, or a chroma key)">
-        {BACKGROUNDS.map((b) => (
-          <option key={b} value={b}>
-            {b}
-          </option>
-        ))}
-      </select>
+      {open && (
+        <div className="popover" role="group" aria-label="Live window">
+          <label>
+            Size{' '}
+            <select aria-label="Live output size" value={size} onChange={(e) => setSize(e.target.value)} title="Live output size (pixels)">
+              {SIZES.map((s) => (
+                <option key={s} value={s}>
+                  {s === 'window' ? 'fit window' : s.replace('x', '×')}
+                </option>
+              ))}
+            </select>
+          </label>
+          <label>
+            Background{' '}
+            <select aria-label="Live output background" value={bg} onChange={(e) => setBg(e.target.value)} title="Live output background (transparent, or a chroma key)">
+              {BACKGROUNDS.map((b) => (
+                <option key={b} value={b}>
+                  {b}
+                </option>
+              ))}
+            </select>
+          </label>
+          <button type="button" onClick={launch} aria-label="Live output" title="Open the live output window">
+            Open
+          </button>
+        </div>
+      )}
     </div>
   );
 }
