@@ -8,7 +8,7 @@ import { runTrace } from '../core/sim/trace';
 import { createSecondaryMotion } from '../core/rigs/index';
 
 function usage(msg: string): never {
-  process.stderr.write(`simulate: ${msg}\nusage: npm run simulate -- <character.json|folder|example> --script performance.json --frames N [--fps 24|30|60] [--backend planck|box2d3] > trace.json\n`);
+  process.stderr.write(`simulate: ${msg}\nusage: npm run simulate -- <character.json|folder|example> --script performance.json --frames N [--fps 24|30|60|120] [--backend planck|box2d3] > trace.json\n`);
   process.exit(2);
 }
 
@@ -29,11 +29,11 @@ async function main(): Promise<void> {
   if (!character) usage('no character given');
   if (!script) usage('no --script given');
   if (frames === undefined || !Number.isInteger(frames) || frames < 1 || frames > 1_000_000) usage('--frames must be a whole number from 1 to 1000000');
-  if (fps !== undefined && ![24, 30, 60].includes(fps)) usage('--fps must be 24, 30 or 60');
+  if (fps !== undefined && ![24, 30, 60, 120].includes(fps)) usage('--fps must be 24, 30, 60 or 120');
   if (backend !== undefined && backend !== 'planck' && backend !== 'box2d3') usage('--backend must be planck or box2d3');
   const loaded = loadCharacter(character);
   const doc = loaded.prepared.doc;
-  if (fps !== undefined) doc.simulation.fps = fps as 24 | 30 | 60;
+  if (fps !== undefined) doc.simulation.fps = fps as 24 | 30 | 60 | 120;
   if (backend !== undefined) doc.simulation.backend = backend as 'planck' | 'box2d3';
   const perf = loadPerformance(script, doc);
   const secondary = await createSecondaryMotion(loaded.prepared);

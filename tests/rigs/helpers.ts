@@ -241,3 +241,136 @@ export function polygonArea(p: [number, number][]): number {
 export { crossings, period } from '../physics/helpers';
 
 export const dist = (a: readonly [number, number] | number[], b: readonly [number, number] | number[]) => Math.hypot(a[0] - b[0], a[1] - b[1]);
+
+// ------------------------------------------------------------------ robustness scenes (issue 10)
+
+/**
+ * An umbrella in the rain: an open collision rig of `n` handles along a shallow arc (a canopy
+ * `width` px wide and `rise` px high) carried by one control at the handle; a rain emitter
+ * across the top of the stage. Built from numbers, not from any example.
+ */
+export interface UmbrellaOptions {
+  n?: number;
+  width?: number;
+  rise?: number;
+  restStrength?: number;
+  stretchiness?: number;
+  /** Rain speed px/s (straight down) and drops per second. */
+  rainSpeed?: number;
+  rate?: number;
+  radius?: number;
+  fps?: number;
+}
+
+export const UMBRELLA_HOLD: [number, number] = [450, 420];
+
+export function umbrellaScene(o: UmbrellaOptions = {}): PreparedCharacter {
+  const n = o.n ?? 10, width = o.width ?? 260, rise = o.rise ?? 70;
+  const [hx, hy] = UMBRELLA_HOLD;
+  const top = hy - 150;
+  const ids: string[] = [];
+  const handles: Record<string, unknown>[] = [{ id: 'hold', kind: 'control', layer: 'umbrella', x: hx, y: hy }];
+  for (let k = 0; k < n; k++) {
+    const u = k / (n - 1) - 0.5; // -0.5 .. 0.5 across
+    const x = hx + u * width;
+    const y = top + rise * 4 * u * u; // a parabola: highest in the middle
+    ids.push(`c${k}`);
+    handles.push({ id: `c${k}`, kind: 'response', layer: 'umbrella', x: Math.round(x * 1e6) / 1e6, y: Math.round(y * 1e6) / 1e6, tags: ['collision'] });
+  }
+  return buildScene({
+    size: [900, 700],
+    layers: [{ id: 'umbrella', x: hx - width / 2 - 10, y: top - 10, w: width + 20, h: hy - top + 20, cols: 14, rows: 8 }],
+    handles,
+    rigs: [{ id: 'canopy', type: 'collision', closed: false, origins: ['hold'], handles: ids, params: { restStrength: o.restStrength ?? 20, stretchiness: o.stretchiness ?? 50 } }],
+    forces: { gravity: { magnitude: 980, direction: Math.PI / 2 } },
+    emitters: [{ id: 'rain', a: [0, -40], b: [900, -40], direction: Math.PI / 2, speed: o.rainSpeed ?? 400, rate: o.rate ?? 120, lifetime: 2.5, radius: o.radius ?? 3, bounce: 0.2, friction: 0.1 }],
+    simulation: { fps: o.fps ?? 24 },
+  });
+}
+
+/**
+ * Counts particles passing through a collision boundary (handles `c0..c{n-1}`), following each
+ * particle by id: over a segment (its projection within the segment) more than 0.5 px on one
+ * side of it in one frame, and over the same segment more than 0.5 px on the other side in the
+ * next. `hits` counts particle-frames within 10 px above the boundary.
+ */
+export class ThroughCounter {
+  through = 0;
+  hits = 0;
+  private last = new Map<number, Float64Array>();
+  constructor(private readonly run: Run, private readonly n: number) {}
+  frame(): void {
+    const ps = this.run.sim.particles(), ids = this.run.sim.particleIds();
+    const segs: [number, number, number, number][] = [];
+    for (let k = 0; k + 1 < this.n; k++) {
+      const [ax, ay] = pos(this.run, `c${k}`), [bx, by] = pos(this.run, `c${k + 1}`);
+      segs.push([ax, ay, bx, by]);
+    }
+    const now = new Map<number, Float64Array>();
+    ps.forEach(([x, y], i) => {
+      // Per segment: signed distance (NaN when not over the segment).
+      const sides = new Float64Array(segs.length);
+      segs.forEach(([ax, ay, bx, by], k) => {
+        const ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
+        const u = ((x - ax) * ex + (y - ay) * ey) / l2;
+        sides[k] = u >= 0 && u <= 1 ? (ex * (y - ay) - ey * (x - ax)) / Math.sqrt(l2) : NaN;
+        if (sides[k] < 0 && sides[k] > -10) this.hits++;
+      });
+      const before = this.last.get(ids[i]);
+      if (before && sides.some((d, k) => Math.abs(d) > 0.5 && Math.abs(before[k]) > 0.5 && Math.sign(d) !== Math.sign(before[k]))) this.through++;
+      now.set(ids[i], sides);
+    });
+    this.last = now;
+  }
+}
+
+/** Largest per-frame displacement of any response handle, and of any primary handle. */
+export function frameMotion(run: Run, last: Float64Array): { response: number; primary: number } {
+  const doc = run.prepared.doc;
+  let response = 0, primary = 0;
+  for (let i = 0; i < doc.handles.length; i++) {
+    const d = Math.hypot(run.sim.final[3 * i] - last[3 * i], run.sim.final[3 * i + 1] - last[3 * i + 1]);
+    if (doc.handles[i].kind === 'response') response = Math.max(response, d);
+    const p = Math.hypot(run.sim.primary[3 * i] - last[3 * doc.handles.length + 3 * i], run.sim.primary[3 * i + 1] - last[3 * doc.handles.length + 3 * i + 1]);
+    primary = Math.max(primary, p);
+  }
+  return { response, primary };
+}
+
+/** Copies the final and primary poses (for frameMotion). */
+export function snapshot(run: Run, into?: Float64Array): Float64Array {
+  const n = run.sim.final.length;
+  const out = into ?? new Float64Array(2 * n);
+  out.set(run.sim.final, 0);
+  out.set(run.sim.primary, n);
+  return out;
+}
+
+/**
+ * A rest lattice plate hanging below two origins: `cols` x `rows` responses (spacing 35 px) under
+ * a control between two origins. Built from numbers.
+ */
+export function plateScene(restStrength: number, stretchiness = 40, cols = 4, rows = 3, fps = 24, extra: Partial<SceneSpec> = {}): PreparedCharacter {
+  const sp = 35, x0 = 300, y0 = 200;
+  const w = sp * (cols - 1);
+  const handles: Record<string, unknown>[] = [
+    { id: 'c', kind: 'control', layer: 'plate', x: x0 + w / 2, y: y0 },
+    { id: 'o1', kind: 'origin', layer: 'plate', x: x0, y: y0 },
+    { id: 'o2', kind: 'origin', layer: 'plate', x: x0 + w, y: y0 },
+  ];
+  const ids: string[] = [];
+  for (let j = 1; j <= rows; j++)
+    for (let i = 0; i < cols; i++) {
+      ids.push(`p${i}_${j}`);
+      handles.push({ id: `p${i}_${j}`, kind: 'response', layer: 'plate', x: x0 + sp * i, y: y0 + sp * j, tags: ['rest'] });
+    }
+  return buildScene({
+    size: [1600, 900],
+    layers: [{ id: 'plate', x: x0, y: y0, w, h: sp * rows, cols: 3 * (cols - 1), rows: 3 * rows }],
+    handles,
+    rigs: [{ id: 'plate', type: 'rest', structure: 'lattice', origins: ['o1', 'o2'], handles: ids, params: { restStrength, stretchiness } }],
+    forces: { gravity: { magnitude: 980, direction: Math.PI / 2 } },
+    simulation: { fps },
+    ...extra,
+  });
+}

@@ -103,6 +103,8 @@ interface RigBase {
   name?: string;
   enabled?: boolean;
   params: RigParams;
+  /** "drawn" (default): the drawn pose is the pose under gravity; "sag": drawn weightless, gravity pulls it down. */
+  gravity?: 'drawn' | 'sag';
 }
 
 export interface FollowRigDef extends RigBase {
@@ -171,8 +173,8 @@ export interface EmitterDef {
 export type PhysicsBackendName = 'planck' | 'box2d3';
 
 export interface SimulationDef {
-  /** Animation frame rate: 24 (paper default), 30 or 60. */
-  fps: 24 | 30 | 60;
+  /** Animation frame rate: 24 (paper default), 30, 60 or 120. */
+  fps: 24 | 30 | 60 | 120;
   /** Physics substeps per animation frame. */
   substeps: number;
   seed: number;

@@ -263,9 +263,10 @@ function checkRigs(value: unknown, c: Checker, handles: Map<string, HandleDef>):
     const type = c.oneOf(raw, 'type', p, ['follow', 'rest', 'collision'] as const);
     const params = checkParams(raw.params, c, `${p}.params`);
     const enabled = c.boolean(raw, 'enabled', p, { optional: true });
-    const base = { id: id ?? '', params, ...(enabled !== undefined ? { enabled } : {}), ...(typeof raw.name === 'string' ? { name: raw.name } : {}) };
+    const gravity = c.oneOf(raw, 'gravity', p, ['drawn', 'sag'] as const, { optional: true });
+    const base = { id: id ?? '', params, ...(enabled !== undefined ? { enabled } : {}), ...(typeof raw.name === 'string' ? { name: raw.name } : {}), ...(gravity ? { gravity } : {}) };
     if (type === 'follow') {
-      c.noUnknownKeys(raw, p, ['id', 'name', 'type', 'enabled', 'params', 'origin', 'handles']);
+      c.noUnknownKeys(raw, p, ['id', 'name', 'type', 'enabled', 'params', 'origin', 'handles', 'gravity']);
       let origin: string | null = null;
       if (raw.origin !== null && raw.origin !== undefined) {
         origin = checkHandleList([raw.origin], c, `${p}.origin`, handles, originProblem)[0] ?? null;
@@ -273,13 +274,13 @@ function checkRigs(value: unknown, c: Checker, handles: Map<string, HandleDef>):
       const list = checkHandleList(raw.handles, c, `${p}.handles`, handles, responseProblem('trailing'));
       if (id !== undefined) out.push({ ...base, type, origin, handles: list });
     } else if (type === 'rest') {
-      c.noUnknownKeys(raw, p, ['id', 'name', 'type', 'enabled', 'params', 'structure', 'origins', 'handles']);
+      c.noUnknownKeys(raw, p, ['id', 'name', 'type', 'enabled', 'params', 'structure', 'origins', 'handles', 'gravity']);
       const structure = c.oneOf(raw, 'structure', p, ['lattice', 'rope'] as const);
       const origins = raw.origins === undefined ? [] : checkHandleList(raw.origins, c, `${p}.origins`, handles, originProblem);
       const list = checkHandleList(raw.handles, c, `${p}.handles`, handles, responseProblem('rest'));
       if (id !== undefined && structure) out.push({ ...base, type, structure, origins, handles: list });
     } else if (type === 'collision') {
-      c.noUnknownKeys(raw, p, ['id', 'name', 'type', 'enabled', 'params', 'closed', 'origins', 'handles']);
+      c.noUnknownKeys(raw, p, ['id', 'name', 'type', 'enabled', 'params', 'closed', 'origins', 'handles', 'gravity']);
       const closed = c.boolean(raw, 'closed', p);
       const origins = raw.origins === undefined ? [] : checkHandleList(raw.origins, c, `${p}.origins`, handles, originProblem);
       const list = checkHandleList(raw.handles, c, `${p}.handles`, handles, responseProblem('collision'));
@@ -364,7 +365,7 @@ function checkEmitters(value: unknown, c: Checker): EmitterDef[] {
 function checkSimulation(value: unknown, c: Checker): SimulationDef | undefined {
   if (!c.isObject(value, 'simulation')) return undefined;
   c.noUnknownKeys(value, 'simulation', ['fps', 'substeps', 'seed', 'backend']);
-  const fps = c.oneOf(value, 'fps', 'simulation', [24, 30, 60] as const, { optional: true }) ?? DEFAULT_SIMULATION.fps;
+  const fps = c.oneOf(value, 'fps', 'simulation', [24, 30, 60, 120] as const, { optional: true }) ?? DEFAULT_SIMULATION.fps;
   const substeps = c.number(value, 'substeps', 'simulation', { optional: true, integer: true, min: 1, max: MAX_SUBSTEPS }) ?? DEFAULT_SIMULATION.substeps;
   const seed = c.number(value, 'seed', 'simulation', { optional: true, integer: true, min: 0, max: 2 ** 32 - 1 }) ?? DEFAULT_SIMULATION.seed;
   const backend = c.oneOf(value, 'backend', 'simulation', ['planck', 'box2d3'] as const, { optional: true }) ?? DEFAULT_SIMULATION.backend;

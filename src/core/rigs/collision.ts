@@ -117,6 +117,11 @@ export class CollisionRig implements RigRuntime {
     this.refs.write(out);
   }
 
+  /** Adjacent handle pairs (document indices) joined by a segment. */
+  pairs(): [number, number][] {
+    return this.segments.map((s) => [s.a, s.b]);
+  }
+
   /** The collision geometry now: each rectangle as four corners (x, y interleaved), for overlays and tests. */
   rectangles(): Float64Array[] {
     const out: Float64Array[] = [];

@@ -18,13 +18,25 @@ export interface Particle {
   body: BodyId;
   emitter: number;
   age: number;
+  /** Stable for the particle's life: the count of particles emitted before it since the reset. */
+  id: number;
+  /** Position at the end of the previous frame (where it spawned, in its first frame). */
+  px: number;
+  py: number;
+  radius: number;
+  bounce: number;
+  mass: number;
 }
 
 export class Particles {
   readonly alive: Particle[] = [];
   private readonly carry: number[];
   private rng: Random;
-  private readonly positions = new Float64Array(2 * MAX_PARTICLES);
+  /** Positions and velocities of the alive particles, read once per frame (x, y interleaved). */
+  readonly positions = new Float64Array(2 * MAX_PARTICLES);
+  readonly velocities = new Float64Array(2 * MAX_PARTICLES);
+  private readonly ids: BodyId[] = [];
+  private nextId = 0;
 
   constructor(
     private readonly world: PhysicsWorld,
@@ -45,6 +57,7 @@ export class Particles {
     for (const p of this.alive) this.world.destroyBody(p.body);
     this.alive.length = 0;
     this.carry.fill(0);
+    this.nextId = 0;
     this.rng = new Random(this.seed ^ 0x9a271c1e);
   }
 
@@ -53,17 +66,19 @@ export class Particles {
     const [W, H] = this.stage;
     const margin = Math.max(W, H);
     let keep = 0;
-    for (const p of this.alive) {
+    for (let i = 0; i < this.alive.length; i++) {
+      const p = this.alive[i];
       p.age += dt;
       const e = this.emitters[p.emitter];
-      const [x, y] = this.world.getPosition(p.body);
+      const x = p.px, y = p.py;
       const gone = !e || p.age > e.lifetime || x < -margin || x > W + margin || y < -margin || y > H + margin;
       if (gone) this.world.destroyBody(p.body);
       else this.alive[keep++] = p;
     }
     this.alive.length = keep;
-    this.emitters.forEach((e, i) => {
-      if (e.enabled === false) return;
+    for (let i = 0; i < this.emitters.length; i++) {
+      const e = this.emitters[i];
+      if (e.enabled === false) continue;
       this.carry[i] += e.rate * dt;
       while (this.carry[i] >= 1) {
         this.carry[i] -= 1;
@@ -82,18 +97,32 @@ export class Particles {
           fixedRotation: true,
           shapes: [{ type: 'circle', radius: e.radius, density: PARTICLE_DENSITY, friction: e.friction ?? 0.2, restitution: e.bounce ?? 0.2, filter: { category: CATEGORY_PARTICLE, mask: CATEGORY_COLLISION } }],
         });
-        this.alive.push({ body, emitter: i, age: 0 });
+        this.alive.push({ body, emitter: i, age: 0, id: this.nextId++, px: x, py: y, radius: e.radius, bounce: e.bounce ?? 0.2, mass: this.world.getMass(body) });
       }
-    });
+    }
   }
 
+  /** Body ids of the alive particles (one array, refilled). */
   bodies(): BodyId[] {
-    return this.alive.map((p) => p.body);
+    const ids = this.ids;
+    ids.length = this.alive.length;
+    for (let i = 0; i < ids.length; i++) ids[i] = this.alive[i].body;
+    return ids;
   }
 
-  read(): [number, number][] {
+  /** Reads positions (and with `velocities`, velocities) of the alive particles into the pools. */
+  read(velocities = false): number {
     const ids = this.bodies();
     this.world.readPositions(ids, this.positions);
-    return ids.map((_, i) => [this.positions[2 * i], this.positions[2 * i + 1]]);
+    if (velocities) this.world.readVelocities(ids, this.velocities);
+    return ids.length;
+  }
+
+  /** The end of a frame: remembers where each particle is (positions as last read). */
+  remember(): void {
+    for (let i = 0; i < this.alive.length; i++) {
+      this.alive[i].px = this.positions[2 * i];
+      this.alive[i].py = this.positions[2 * i + 1];
+    }
   }
 }

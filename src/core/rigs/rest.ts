@@ -22,11 +22,30 @@ import type { RigContext, RigRuntime } from './context';
 import { HANDLE_MASS, chainSegmentDamping, chainSegmentHz, handlePairHz, restSpring, rigParams, stretchModeHz, stretchSpring } from './params';
 
 const LATTICE_NEIGHBOURS = 5;
+/**
+ * Unfolding (docs/rigs.md, "Recovery"): a lattice with a neighbourhood turned inside out for
+ * longer than FOLD_GRACE seconds lets go of its neighbour springs over FOLD_FADE seconds, so the
+ * reference springs alone bring every handle home; once nothing is inverted the neighbour springs
+ * come back at the same pace. A triangle counts as inverted when its signed area has the other
+ * sign from the primary pose's and is more than INVERTED of it.
+ */
+const FOLD_GRACE = 0.2;
+const FOLD_FADE = 0.3;
+const INVERTED = 0.05;
 
 interface Edge {
   a: number;
   b: number;
   spring: JointId;
+  /** Frequency and damping from the parameters (before any unfolding slack). */
+  hz: number;
+  zeta: number;
+}
+
+/** A triangle of lattice neighbours: document handle indices, and slots into the rig's positions (-1: an origin). */
+interface Triangle {
+  h: [number, number, number];
+  slot: [number, number, number];
 }
 
 export class LatticeRestRig implements RigRuntime {
@@ -34,6 +53,13 @@ export class LatticeRestRig implements RigRuntime {
   private readonly origins: number[];
   private readonly refs: RestReferences;
   private readonly edges: Edge[] = [];
+  private readonly triangles: Triangle[] = [];
+  private readonly bodies: BodyId[];
+  private readonly positions: Float64Array;
+  /** Seconds some neighbourhood has been inverted (decays when none is), capped. */
+  private foldSeconds = 0;
+  /** Factor on the neighbour springs' frequencies now (1: as the parameters say). */
+  private slack = 1;
 
   constructor(
     public def: RestRigDef,
@@ -61,11 +87,14 @@ export class LatticeRestRig implements RigRuntime {
         if (seen.has(key)) continue;
         seen.add(key);
         const bodyN = this.origins.includes(n) ? ctx.origin(n, frame) : ctx.response(n, frame);
-        this.edges.push({ a: r, b: n, spring: ctx.world.createSpring({ bodyA: ctx.response(r, frame), bodyB: bodyN, restLength: Math.max(1e-3, d), ...stretchSpring(50) }) });
+        this.edges.push({ a: r, b: n, spring: ctx.world.createSpring({ bodyA: ctx.response(r, frame), bodyB: bodyN, restLength: Math.max(1e-3, d), ...stretchSpring(50) }), hz: 0, zeta: 0 });
         ctx.link(r, n);
         ctx.join(r, n);
       }
     }
+    this.bodies = this.responses.map((r) => ctx.response(r, frame));
+    this.positions = new Float64Array(2 * this.responses.length);
+    this.findTriangles(seen);
     this.updateParams(def);
     this.reset(frame);
   }
@@ -76,7 +105,9 @@ export class LatticeRestRig implements RigRuntime {
     for (const e of this.edges) {
       const sp = stretchSpring(this.ctx.params(def, [e.a, e.b]).stretchiness);
       const bothDynamic = !this.origins.includes(e.b);
-      this.ctx.world.setSpringParams(e.spring, { frequencyHz: this.ctx.capHz(handlePairHz(sp.frequencyHz, bothDynamic)), dampingRatio: sp.dampingRatio });
+      e.hz = this.ctx.capHz(handlePairHz(sp.frequencyHz, bothDynamic));
+      e.zeta = sp.dampingRatio;
+      this.ctx.world.setSpringParams(e.spring, { frequencyHz: e.hz * this.slack, dampingRatio: e.zeta });
     }
   }
 
@@ -96,10 +127,61 @@ export class LatticeRestRig implements RigRuntime {
 
   reset(frame: PrimaryFrame): void {
     this.place(frame, true);
+    this.foldSeconds = 0;
+    this.setSlack(1);
   }
 
   beforeStep(frame: PrimaryFrame): void {
     this.place(frame, false);
+  }
+
+  /** Triangles of mutual neighbours that are not degenerate in the rest pose. */
+  private findTriangles(joined: Set<string>): void {
+    const key = (a: number, b: number) => (a < b ? `${a}:${b}` : `${b}:${a}`);
+    const nodes = [...new Set([...this.origins, ...this.responses])].sort((a, b) => a - b);
+    const slot = (h: number) => this.responses.indexOf(h);
+    for (let x = 0; x < nodes.length; x++)
+      for (let y = x + 1; y < nodes.length; y++) {
+        if (!joined.has(key(nodes[x], nodes[y]))) continue;
+        for (let z = y + 1; z < nodes.length; z++) {
+          const [i, j, k] = [nodes[x], nodes[y], nodes[z]];
+          if (!joined.has(key(i, k)) || !joined.has(key(j, k))) continue;
+          const [ax, ay] = this.ctx.rest(i), [bx, by] = this.ctx.rest(j), [cx, cy] = this.ctx.rest(k);
+          const area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+          const longest = Math.max(Math.hypot(bx - ax, by - ay), Math.hypot(cx - ax, cy - ay), Math.hypot(cx - bx, cy - by));
+          if (Math.abs(area) < 0.1 * longest * longest) continue;
+          this.triangles.push({ h: [i, j, k], slot: [slot(i), slot(j), slot(k)] });
+        }
+      }
+  }
+
+  /** Any neighbourhood turned inside out relative to the primary pose? */
+  private folded(frame: PrimaryFrame): boolean {
+    if (this.triangles.length === 0) return false;
+    this.ctx.world.readPositions(this.bodies, this.positions);
+    const p = frame.primary, q = this.positions;
+    for (const t of this.triangles) {
+      const [i, j, k] = t.h, [si, sj, sk] = t.slot;
+      const a0 = (p[3 * j] - p[3 * i]) * (p[3 * k + 1] - p[3 * i + 1]) - (p[3 * j + 1] - p[3 * i + 1]) * (p[3 * k] - p[3 * i]);
+      const ax = si < 0 ? p[3 * i] : q[2 * si], ay = si < 0 ? p[3 * i + 1] : q[2 * si + 1];
+      const bx = sj < 0 ? p[3 * j] : q[2 * sj], by = sj < 0 ? p[3 * j + 1] : q[2 * sj + 1];
+      const cx = sk < 0 ? p[3 * k] : q[2 * sk], cy = sk < 0 ? p[3 * k + 1] : q[2 * sk + 1];
+      const a1 = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+      if (a0 * a1 < 0 && Math.abs(a1) > INVERTED * Math.abs(a0)) return true;
+    }
+    return false;
+  }
+
+  afterStep(frame: PrimaryFrame): void {
+    const folded = this.folded(frame);
+    this.foldSeconds = Math.min(FOLD_GRACE + FOLD_FADE, Math.max(0, this.foldSeconds + (folded ? frame.dt : -frame.dt)));
+    this.setSlack(1 - Math.min(1, Math.max(0, (this.foldSeconds - FOLD_GRACE) / FOLD_FADE)));
+  }
+
+  private setSlack(slack: number): void {
+    if (slack === this.slack) return;
+    this.slack = slack;
+    for (const e of this.edges) this.ctx.world.setSpringParams(e.spring, { frequencyHz: e.hz * slack, dampingRatio: e.zeta });
   }
 
   references(out: Record<string, [number, number]>): void {

@@ -23,6 +23,8 @@ import { gravityVector, Wind } from './forces';
 import { followSpring, HANDLE_MASS, restSpring, stretchSpring, WIND_DRAG } from './params';
 import { Particles } from './particles';
 import { LatticeRestRig, RopeRestRig } from './rest';
+import { ParticleSweep, type SweepHit, type SweepSegment } from './sweep';
+import { COLLISION_THICKNESS } from './params';
 
 /** A rig torn or folded for this long (in 24-FPS frames) is put back at rest. */
 const BROKEN_FRAMES_24 = 6;
@@ -69,6 +71,8 @@ export class RigSystem implements SecondaryMotion {
   readonly rigs: RigRuntime[] = [];
   readonly warnings: RigWarning[];
   recoveries = 0;
+  /** Particles the swept boundary test put back on their side of a collision rig, so far. */
+  sweepCorrections = 0;
   /** What the guard last reset the rigs for (for the HUD, tests and bug reports). */
   lastRecovery: { frame: number; why: 'runaway' | 'torn' | 'jammed'; rigs: string[]; handle: string | null } | null = null;
   private readonly emitted: Particles;
@@ -80,8 +84,25 @@ export class RigSystem implements SecondaryMotion {
   private readonly velocities: Float64Array;
   private readonly limit: number;
   private time = 0;
-  private lastParticles: [number, number][] = [];
-  private lastEmitters: number[] = [];
+  private readonly lastParticles: [number, number][] = [];
+  private readonly lastEmitters: number[] = [];
+  private readonly lastParticleIds: number[] = [];
+  /** Pooled [x, y] pairs handed out by particles(). */
+  private readonly particlePool: [number, number][] = [];
+  /** Rig ids the guard reset this frame (empty on most frames). */
+  private readonly resetRigs: string[] = [];
+  /** Rest-held handles whose drawn pose is their pose under gravity (gravity "drawn"). */
+  private readonly pretensioned = new Set<number>();
+  /** Collision segments as pairs of indices into responseList, for the particle sweep. */
+  private readonly sweepSegments: SweepSegment[] = [];
+  private readonly sweep = new ParticleSweep();
+  private readonly force: [number, number] = [0, 0];
+  private readonly windVelocity: [number, number] = [0, 0];
+  private readonly onSweepHit = (i: number, c: SweepHit): void => {
+    const body = this.emitted.alive[i].body;
+    this.world.setTransform(body, [c.x, c.y]);
+    this.world.setVelocity(body, [c.vx, c.vy]);
+  };
   private substeps: number;
   /** Consecutive frames some rig has reported its structure torn or folded (RigRuntime.intact). */
   private brokenFrames = 0;
@@ -123,6 +144,10 @@ export class RigSystem implements SecondaryMotion {
     this.responseList = [...this.ctx.responseBodies.keys()].sort((a, b) => a - b);
     this.responseIds = this.responseList.map((h) => this.ctx.responseBodies.get(h)!);
     this.positions = new Float64Array(2 * this.responseList.length);
+    this.lastPositions = new Float64Array(2 * this.responseList.length);
+    const slot = new Map(this.responseList.map((h, i) => [h, i] as const));
+    for (const r of this.rigs) if (r instanceof CollisionRig) for (const [a, b] of r.pairs()) this.sweepSegments.push({ a: slot.get(a)!, b: slot.get(b)! });
+    this.updatePretension();
     this.velocities = new Float64Array(2 * this.responseList.length);
     this.limit = 3 * Math.hypot(doc.size[0], doc.size[1]);
     this.lastPrimary = Float64Array.from(frame.primary);
@@ -161,8 +186,18 @@ export class RigSystem implements SecondaryMotion {
     return Math.min(64, Math.max(wanted * backendFactor, recommendedSubsteps(dt, maxSpringHz(this.character.doc.rigs))));
   }
 
+  /** Which rest-held handles get the gravity pre-tension: those of a rig with gravity "drawn". */
+  private updatePretension(): void {
+    this.pretensioned.clear();
+    for (const r of this.rigs) {
+      if (r.def.type === 'follow' || r.def.gravity === 'sag') continue;
+      for (const h of r.responses) if (this.ctx.restHeld.has(h)) this.pretensioned.add(h);
+    }
+  }
+
   step(frame: PrimaryFrame, out: Float64Array): void {
     const w = this.world;
+    this.resetRigs.length = 0;
     for (const [hi, body] of this.ctx.originBodies) {
       const p = frame.primary;
       w.setKinematicTarget(body, [p[3 * hi], p[3 * hi + 1]], p[3 * hi + 2]);
@@ -186,17 +221,36 @@ export class RigSystem implements SecondaryMotion {
       };
       this.reset(frame);
       this.readResponses(frame);
+      for (const r of this.rigs) this.resetRigs.push(r.def.id);
     }
     this.writeOut(frame, out);
-    this.lastPositions = Float64Array.from(this.positions);
-    const read = this.emitted.read();
-    this.lastParticles = [];
-    this.lastEmitters = [];
-    read.forEach(([x, y], i) => {
-      if (!Number.isFinite(x) || !Number.isFinite(y)) return;
-      this.lastParticles.push([x, y]);
-      this.lastEmitters.push(this.emitted.alive[i].emitter);
-    });
+    const sweeping = this.sweepSegments.length > 0 && !why;
+    const n = this.emitted.read(sweeping);
+    if (sweeping && n > 0) this.sweepCorrections += this.sweep.run(this.sweepSegments, this.lastPositions, this.positions, this.emitted.alive, this.emitted.positions, this.emitted.velocities, n, frame.dt, COLLISION_THICKNESS / 2, this.onSweepHit);
+    this.emitted.remember();
+    this.lastPositions.set(this.positions);
+    this.collectParticles(n);
+  }
+
+  /** Fills the pooled particle list (finite positions only), with emitters and ids alongside. */
+  private collectParticles(n: number): void {
+    const pos = this.emitted.positions, alive = this.emitted.alive;
+    let k = 0;
+    for (let i = 0; i < n; i++) {
+      const x = pos[2 * i], y = pos[2 * i + 1];
+      if (!Number.isFinite(x) || !Number.isFinite(y)) continue;
+      let p = this.particlePool[k];
+      if (!p) this.particlePool.push((p = [0, 0]));
+      p[0] = x;
+      p[1] = y;
+      this.lastParticles[k] = p;
+      this.lastEmitters[k] = alive[i].emitter;
+      this.lastParticleIds[k] = alive[i].id;
+      k++;
+    }
+    this.lastParticles.length = k;
+    this.lastEmitters.length = k;
+    this.lastParticleIds.length = k;
   }
 
   private applyForces(frame: PrimaryFrame): void {
@@ -204,12 +258,12 @@ export class RigSystem implements SecondaryMotion {
     const [gx, gy] = this.gravity;
     const hasGravity = gx !== 0 || gy !== 0;
     if (this.wind) w.readVelocities(this.responseIds, this.velocities);
-    const v: [number, number] = [0, 0];
+    const v = this.windVelocity;
     for (let i = 0; i < this.responseList.length; i++) {
       const hi = this.responseList[i];
       const body = this.responseIds[i];
       let fx = 0, fy = 0;
-      if (hasGravity && this.ctx.restHeld.has(hi)) {
+      if (hasGravity && this.pretensioned.has(hi)) {
         // The artwork is drawn as it hangs: in the layer's rest orientation the rest springs are
         // pre-tensioned against gravity, so the drawn pose is the equilibrium; as the layer turns
         // the compensation turns with it and the part sags towards the real down.
@@ -224,18 +278,23 @@ export class RigSystem implements SecondaryMotion {
         fx += WIND_DRAG * HANDLE_MASS * (v[0] - this.velocities[2 * i]);
         fy += WIND_DRAG * HANDLE_MASS * (v[1] - this.velocities[2 * i + 1]);
       }
-      if (fx !== 0 || fy !== 0) w.applyForce(body, [fx, fy]);
+      if (fx !== 0 || fy !== 0) {
+        this.force[0] = fx;
+        this.force[1] = fy;
+        w.applyForce(body, this.force);
+      }
     }
     if (this.wind && this.emitted.alive.length > 0) {
-      const ids = this.emitted.bodies();
-      const pos = new Float64Array(2 * ids.length), vel = new Float64Array(2 * ids.length);
-      w.readPositions(ids, pos);
-      w.readVelocities(ids, vel);
-      ids.forEach((id, i) => {
-        this.wind!.velocity(this.time, pos[2 * i], pos[2 * i + 1], v);
-        const m = w.getMass(id);
-        w.applyForce(id, [WIND_DRAG * m * (v[0] - vel[2 * i]), WIND_DRAG * m * (v[1] - vel[2 * i + 1])]);
-      });
+      const n = this.emitted.read(true);
+      const pos = this.emitted.positions, vel = this.emitted.velocities, alive = this.emitted.alive;
+      const f = this.force;
+      for (let i = 0; i < n; i++) {
+        this.wind.velocity(this.time, pos[2 * i], pos[2 * i + 1], v);
+        const m = alive[i].mass;
+        f[0] = WIND_DRAG * m * (v[0] - vel[2 * i]);
+        f[1] = WIND_DRAG * m * (v[1] - vel[2 * i + 1]);
+        w.applyForce(alive[i].body, f);
+      }
     }
   }
 
@@ -288,7 +347,7 @@ export class RigSystem implements SecondaryMotion {
   private jamHistory: number[] = [];
 
   /** Positions of the response masses at the end of the previous frame (jam detection). */
-  private lastPositions = new Float64Array(0);
+  private readonly lastPositions: Float64Array;
 
   /** Reads response positions; false when the guard trips. */
   private readResponses(frame: PrimaryFrame): boolean {
@@ -356,8 +415,14 @@ export class RigSystem implements SecondaryMotion {
     this.jamHistory.length = 0;
     this.lastPrimary.set(frame.primary);
     this.emitted.reset();
-    this.lastParticles = [];
-    this.lastEmitters = [];
+    this.lastParticles.length = 0;
+    this.lastEmitters.length = 0;
+    this.lastParticleIds.length = 0;
+    for (let i = 0; i < this.responseList.length; i++) {
+      const hi = this.responseList[i];
+      this.lastPositions[2 * i] = frame.primary[3 * hi];
+      this.lastPositions[2 * i + 1] = frame.primary[3 * hi + 1];
+    }
   }
 
   references(): Record<string, [number, number]> {
@@ -375,6 +440,16 @@ export class RigSystem implements SecondaryMotion {
     return this.lastEmitters;
   }
 
+  /** Each particle's id (same order as particles()), stable for its life. */
+  particleIds(): number[] {
+    return this.lastParticleIds;
+  }
+
+  /** Ids of the rigs the guard reset this frame (empty on most frames). */
+  resets(): string[] {
+    return this.resetRigs;
+  }
+
   /**
    * Live parameter change: the edited rig definitions (and, when given, handle groups with their
    * overrides) take effect on the next frame, without rebuilding anything.
@@ -387,6 +462,7 @@ export class RigSystem implements SecondaryMotion {
       const d = defs.find((x) => x.id === r.def.id);
       if (d && d.type === r.def.type) r.updateParams(d as never);
     }
+    this.updatePretension();
   }
 
   collisionGeometry(): Float64Array[] {

@@ -40,6 +40,10 @@ export interface SecondaryMotion {
   /** Reference point of each driven response handle, for traces and overlays. */
   references(): Record<string, [number, number]>;
   particles(): [number, number][];
+  /** Each particle's id, parallel to particles(), stable for the particle's life. */
+  particleIds?(): number[];
+  /** Ids of the rigs the guard put back at rest in the last step (empty on most frames). */
+  resets?(): string[];
   destroy(): void;
 }
 
@@ -79,6 +83,8 @@ export class Simulation {
   private readonly controlLocal: Float64Array;
   private secondary: SecondaryMotion | null;
   private readonly tmp: [number, number] = [0, 0];
+  /** The last step fell back to the primary pose (a non-finite response). */
+  private guardReset = false;
   /** Wall time of the last step, ms: secondary motion (rigs and physics) and deformation (the rest). */
   readonly timing = { simulationMs: 0, deformationMs: 0 };
 
@@ -314,6 +320,7 @@ export class Simulation {
     this.response.set(this.primary);
     // At reset the responses start at their primary pose, which is the rest pose.
     this.timing.simulationMs = 0;
+    this.guardReset = false;
     if (this.secondary && advanceSecondary) {
       const t0 = now();
       this.secondary.step(this.primaryFrame(), this.response);
@@ -367,6 +374,7 @@ export class Simulation {
       if (!Number.isFinite(r[i])) { bad = true; break; }
     }
     if (!bad) return;
+    this.guardReset = true;
     this.response.set(this.primary);
     this.secondary?.reset(this.primaryFrame());
   }
@@ -402,6 +410,18 @@ export class Simulation {
 
   particles(): [number, number][] {
     return this.secondary?.particles() ?? [];
+  }
+
+  /** Ids parallel to particles(), stable for a particle's life. */
+  particleIds(): number[] {
+    return this.secondary?.particleIds?.() ?? [];
+  }
+
+  /** Rig ids the guard reset in the last step (empty on most frames). */
+  resets(): string[] {
+    const own = this.secondary?.resets?.() ?? [];
+    if (!this.guardReset) return own;
+    return this.character.doc.rigs.filter((r) => r.enabled !== false).map((r) => r.id);
   }
 
   destroy(): void {

@@ -3,6 +3,8 @@
  *   {"fps": 24, "frames": [{"frame": 0, "handles": {"<id>": [x, y, angle]}, "references":
  *    {"<response id>": [x, y]}, "particles": [[x, y], ...], "layers": {"<layer id>":
  *    [minX, minY, maxX, maxY]}}, ...]}
+ * Frames with particles add "particleIds": [id, ...] (parallel to "particles", stable for a
+ * particle's life); frames where the guard reset rigs add "resets": ["<rig id>", ...].
  * Numbers are rounded to 1e-4 so traces are compact; the same input gives the same bytes.
  */
 import type { Simulation } from './simulation';
@@ -13,7 +15,9 @@ export interface TraceFrame {
   handles: Record<string, [number, number, number]>;
   references: Record<string, [number, number]>;
   particles: [number, number][];
+  particleIds?: number[];
   layers: Record<string, [number, number, number, number]>;
+  resets?: string[];
 }
 
 export interface Trace {
@@ -54,7 +58,17 @@ export function captureFrame(sim: Simulation): TraceFrame {
     }
     layers[l.id] = [round(minX), round(minY), round(maxX), round(maxY)];
   }
-  return { frame: sim.frame, handles, references, particles, layers };
+  const ids = sim.particleIds();
+  const resets = sim.resets();
+  return {
+    frame: sim.frame,
+    handles,
+    references,
+    particles,
+    ...(particles.length > 0 && ids.length === particles.length ? { particleIds: [...ids] } : {}),
+    layers,
+    ...(resets.length > 0 ? { resets: [...resets] } : {}),
+  };
 }
 
 /**

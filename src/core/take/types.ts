@@ -39,7 +39,7 @@ export interface Take {
   /** ISO 8601 time of recording. */
   created: string;
   /** Animation frames per second the take was recorded (and is replayed) at. */
-  fps: 24 | 30 | 60;
+  fps: 24 | 30 | 60 | 120;
   seed: number;
   backend: PhysicsBackendName;
   substeps: number;

@@ -41,7 +41,7 @@ function checkTake(input: unknown, c: Checker): Take | undefined {
   if (name.length > 200) c.fail('name', `expected at most 200 characters, got ${name.length}`);
   const created = c.string(input, 'created', '', { optional: true }) ?? '';
   if (created && Number.isNaN(Date.parse(created))) c.fail('created', `expected an ISO 8601 date, got ${describe(created)}`);
-  const fps = c.oneOf(input, 'fps', '', [24, 30, 60] as const);
+  const fps = c.oneOf(input, 'fps', '', [24, 30, 60, 120] as const);
   const seed = c.number(input, 'seed', '', { integer: true, min: 0, max: 2 ** 32 - 1 });
   const backend = c.oneOf(input, 'backend', '', ['planck', 'box2d3'] as const);
   const substeps = c.number(input, 'substeps', '', { integer: true, min: 1, max: MAX_SUBSTEPS });
