@@ -1,7 +1,9 @@
 /**
  * The live loop: pointer input -> Simulation (fixed animation step, 24 FPS by default) -> Stage.
  * The simulation advances in whole frames of 1/fps seconds however fast the display refreshes;
- * the stage redraws on every display frame. Each pointer (mouse, pen, each finger) grabs the
+ * the stage redraws on every display frame, interpolating the layers (and particles, by id)
+ * between the last two simulation frames by the time left over, so a 24 FPS performance moves
+ * smoothly on a 60 or 120 Hz display (no extra physics: takes and export see whole frames only). Each pointer (mouse, pen, each finger) grabs the
  * nearest control handle under it, so several fingers move several handles at once.
  */
 import type { Simulation } from '../core/sim/simulation';
@@ -70,6 +72,7 @@ export class Player {
       }
       if (n === MAX_CATCH_UP) this.acc = 0;
     }
+    this.stage.setInterpolation(this.paused ? 1 : this.acc / this.sim.dt);
     const t0 = performance.now();
     this.stage.render();
     this.timing.renderMs = performance.now() - t0;
@@ -92,6 +95,7 @@ export class Player {
   /** One animation frame of simulation. */
   stepOnce(): void {
     this.sim.step();
+    this.stage.captureStep();
     for (const l of this.stepListeners) l(this);
     this.timing.simulationMs = this.sim.timing.simulationMs;
     this.timing.deformationMs = this.sim.timing.deformationMs;
@@ -100,6 +104,7 @@ export class Player {
   /** Advance exactly one frame while paused (the step button). */
   stepFrame(): void {
     this.stepOnce();
+    this.stage.setInterpolation(1);
     this.stage.render();
     this.onFrame?.(this);
   }
@@ -108,6 +113,7 @@ export class Player {
     this.grabs.clear();
     this.sim.reset();
     this.acc = 0;
+    this.stage.setInterpolation(1);
     this.stage.render();
     this.onFrame?.(this);
   }

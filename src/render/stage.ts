@@ -73,6 +73,19 @@ export class Stage {
   private labelPool: Text[] = [];
   /** Character-space size being shown. */
   private size: [number, number] = [960, 640];
+  /**
+   * Display-rate interpolation (the live loop): the vertices of the last two simulation steps
+   * per layer, and particles of the previous step by id. `alpha` 0 draws the older step, 1 the
+   * newer. Only used between captureStep() calls on consecutive frames of the same simulation;
+   * otherwise (paused, reset, export, editing) the stage draws the simulation's pose as it is.
+   */
+  private interp: { prev: Float64Array; cur: Float64Array }[] = [];
+  private interpFrame = -1;
+  private interpSim: Simulation | null = null;
+  private alpha = 1;
+  private readonly prevParticles = new Map<number, number>();
+  private prevParticleXY = new Float64Array(0);
+  private readonly drawnParticles: [number, number][] = [];
 
   private constructor(app: Application) {
     this.app = app;
@@ -203,14 +216,80 @@ export class Stage {
     return null;
   }
 
-  /** Copies the simulation's current vertices into the meshes and redraws overlays. */
+  /**
+   * The live loop calls this after each simulation step: the step before becomes the one to
+   * interpolate from. Steps that skip frames (or another simulation) start afresh.
+   */
+  captureStep(): void {
+    const sim = this.sim;
+    if (!sim) return;
+    const fresh = sim !== this.interpSim || sim.frame !== this.interpFrame + 1 || this.interp.length !== this.layers.length;
+    if (fresh) this.interp = this.layers.map((l) => ({ prev: new Float64Array(l.positions.length), cur: Float64Array.from(sim.layerVertices(l.id)) }));
+    for (let k = 0; k < this.layers.length; k++) {
+      const b = this.interp[k];
+      const v = sim.layerVertices(this.layers[k].id);
+      if (fresh) b.prev.set(v);
+      else {
+        const t = b.prev;
+        b.prev = b.cur;
+        b.cur = t;
+        b.cur.set(v);
+      }
+    }
+    // Particles of the previous step by id (they are interpolated only while alive in both).
+    const ps = sim.particles(), ids = sim.particleIds();
+    this.prevParticles.clear();
+    if (!fresh && this.drawnParticlesFrom === sim.frame - 1) {
+      if (this.prevParticleXY.length < 2 * this.lastIds.length) this.prevParticleXY = new Float64Array(4 * this.lastIds.length + 16);
+      for (let i = 0; i < this.lastIds.length; i++) {
+        this.prevParticles.set(this.lastIds[i], i);
+        this.prevParticleXY[2 * i] = this.lastXY[2 * i];
+        this.prevParticleXY[2 * i + 1] = this.lastXY[2 * i + 1];
+      }
+    }
+    this.lastIds.length = ids.length;
+    if (this.lastXY.length < 2 * ps.length) this.lastXY = new Float64Array(4 * ps.length + 16);
+    for (let i = 0; i < ps.length && i < ids.length; i++) {
+      this.lastIds[i] = ids[i];
+      this.lastXY[2 * i] = ps[i][0];
+      this.lastXY[2 * i + 1] = ps[i][1];
+    }
+    this.drawnParticlesFrom = sim.frame;
+    this.interpSim = sim;
+    this.interpFrame = sim.frame;
+  }
+
+  private lastIds: number[] = [];
+  private lastXY = new Float64Array(0);
+  private drawnParticlesFrom = -1;
+
+  /** Where between the last two captured steps to draw (0 the older, 1 the newer). */
+  setInterpolation(alpha: number): void {
+    this.alpha = Math.min(1, Math.max(0, alpha));
+  }
+
+  /** Interpolating now: the simulation is where the last captureStep() left it. */
+  private interpolating(): boolean {
+    const sim = this.sim;
+    return !!sim && sim === this.interpSim && sim.frame === this.interpFrame && this.interp.length === this.layers.length && this.alpha < 1;
+  }
+
+  /** Copies the simulation's current vertices (or, live, the interpolated ones) into the meshes and redraws overlays. */
   sync(): void {
     const sim = this.sim;
     if (sim) {
-      for (const l of this.layers) {
-        const v = sim.layerVertices(l.id);
+      const lerp = this.interpolating();
+      const a = this.alpha;
+      for (let k = 0; k < this.layers.length; k++) {
+        const l = this.layers[k];
         const p = l.positions;
-        for (let i = 0; i < p.length; i++) p[i] = v[i];
+        if (lerp) {
+          const { prev, cur } = this.interp[k];
+          for (let i = 0; i < p.length; i++) p[i] = prev[i] + (cur[i] - prev[i]) * a;
+        } else {
+          const v = sim.layerVertices(l.id);
+          for (let i = 0; i < p.length; i++) p[i] = v[i];
+        }
       }
     }
     this.drawParticles();
@@ -222,9 +301,32 @@ export class Stage {
     this.app.render();
   }
 
-  private drawParticles(): void {
+  /** Particles to draw: as simulated, or live between the last two steps (matched by id). */
+  private particlesToDraw(): [number, number][] {
     const sim = this.sim;
     const ps = this.overlays.particles && sim ? sim.particles() : [];
+    if (!this.interpolating() || this.prevParticles.size === 0) return ps;
+    const ids = sim!.particleIds();
+    const out = this.drawnParticles;
+    out.length = ps.length;
+    const a = this.alpha;
+    for (let i = 0; i < ps.length; i++) {
+      const q = out[i] ?? (out[i] = [0, 0]);
+      const j = i < ids.length ? this.prevParticles.get(ids[i]) : undefined;
+      if (j === undefined) {
+        q[0] = ps[i][0];
+        q[1] = ps[i][1];
+      } else {
+        q[0] = this.prevParticleXY[2 * j] + (ps[i][0] - this.prevParticleXY[2 * j]) * a;
+        q[1] = this.prevParticleXY[2 * j + 1] + (ps[i][1] - this.prevParticleXY[2 * j + 1]) * a;
+      }
+    }
+    return out;
+  }
+
+  private drawParticles(): void {
+    const sim = this.sim;
+    const ps = this.particlesToDraw();
     // The rig system knows which emitter each particle came from (same order as particles()).
     const secondary = sim?.secondaryMotion as { particleEmitters?: () => number[] } | null | undefined;
     const from = secondary?.particleEmitters?.() ?? [];

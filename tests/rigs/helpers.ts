@@ -374,3 +374,24 @@ export function plateScene(restStrength: number, stretchiness = 40, cols = 4, ro
     ...extra,
   });
 }
+
+/**
+ * A rope drawn horizontal: a control (the origin) at its left end (200, 200), `n` responses every
+ * `spacing` px to the right, a rest rope rig with the given gravity mode, gravity 980 px/s² down.
+ */
+export function horizontalRope(restStrength: number, gravity: 'drawn' | 'sag' | undefined, n = 8, spacing = 30, fps = 24): PreparedCharacter {
+  const L = n * spacing;
+  const handles: Record<string, unknown>[] = [{ id: 'c', kind: 'control', layer: 'rope', x: 200, y: 200 }];
+  const ids: string[] = [];
+  for (let k = 1; k <= n; k++) {
+    ids.push(`r${k}`);
+    handles.push({ id: `r${k}`, kind: 'response', layer: 'rope', x: 200 + k * spacing, y: 200, tags: ['rest'] });
+  }
+  return buildScene({
+    layers: [{ id: 'rope', x: 200, y: 192, w: L, h: 16, cols: Math.round(L / 10), rows: 2 }],
+    handles,
+    rigs: [{ id: 'rope', type: 'rest', structure: 'rope', origins: ['c'], handles: ids, params: { restStrength, stretchiness: 20 }, ...(gravity ? { gravity } : {}) }],
+    forces: { gravity: { magnitude: 980, direction: Math.PI / 2 } },
+    simulation: { fps },
+  });
+}

@@ -39,9 +39,9 @@ describe.each(BACKENDS)('rest pose rig on %s', (backend) => {
     expect(tTight).toBeLessThan(tLoose / 2);
   });
 
-  it('swings with the same period and settles to the same pose at 24, 30 and 60 FPS', async () => {
+  it('swings with the same period and settles to the same pose at 24, 30, 60 and 120 FPS', async () => {
     const results: { fps: number; period: number; windOffset: number }[] = [];
-    for (const fps of [24, 30, 60]) {
+    for (const fps of [24, 30, 60, 120]) {
       const run = await start(squareScene({ restStrength: 20, stretchiness: 50 }, { forces: { wind: { speed: 200, direction: 0, randomness: 0 } }, simulation: { fps } }), backend);
       const [x0, y0] = primaryPos(run, 'c');
       drive(run, 'c', (t) => [x0 + 120 * Math.min(1, t / 0.25), y0], 0.25);
