@@ -8,11 +8,13 @@ const all: Record<string, () => Promise<{ run: () => Promise<void> }>> = {
   bbw: () => import('./bbw' as string),
   physics: () => import('./physics'),
   scenes: () => import('./scenes' as string),
+  'scenes-browser': () => import('./scenes-browser' as string),
   export: () => import('./export' as string),
 };
 
 const wanted = process.argv.slice(2).filter((a) => !a.startsWith('-'));
-for (const name of wanted.length ? wanted : Object.keys(all)) {
+// The browser bench starts Chromium: only when asked for by name.
+for (const name of wanted.length ? wanted : Object.keys(all).filter((k) => k !== 'scenes-browser')) {
   const load = all[name];
   if (!load) {
     console.error(`bench: no benchmark "${name}" (have: ${Object.keys(all).join(', ')})`);

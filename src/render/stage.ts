@@ -8,6 +8,7 @@
  * them; it owns no state of the character.
  */
 import { Application, Container, Graphics, MeshSimple, Sprite, Text, Texture, type Renderer } from 'pixi.js';
+import { PoseInterpolator } from './interpolate';
 import type { Simulation } from '../core/sim/simulation';
 import type { CharacterDocument, HandleKind } from '../core/format/types';
 
@@ -73,19 +74,10 @@ export class Stage {
   private labelPool: Text[] = [];
   /** Character-space size being shown. */
   private size: [number, number] = [960, 640];
-  /**
-   * Display-rate interpolation (the live loop): the vertices of the last two simulation steps
-   * per layer, and particles of the previous step by id. `alpha` 0 draws the older step, 1 the
-   * newer. Only used between captureStep() calls on consecutive frames of the same simulation;
-   * otherwise (paused, reset, export, editing) the stage draws the simulation's pose as it is.
-   */
-  private interp: { prev: Float64Array; cur: Float64Array }[] = [];
-  private interpFrame = -1;
-  private interpSim: Simulation | null = null;
-  private alpha = 1;
-  private readonly prevParticles = new Map<number, number>();
-  private prevParticleXY = new Float64Array(0);
-  private readonly drawnParticles: [number, number][] = [];
+  /** Display-rate interpolation between the last two simulation frames (the live loop). */
+  private readonly interp = new PoseInterpolator();
+  /** Layer ids in mesh order (one array per setCharacter, so the interpolator sees a rebuild). */
+  private layerIds: readonly string[] = [];
 
   private constructor(app: Application) {
     this.app = app;
@@ -143,6 +135,7 @@ export class Stage {
       this.layerRoot.addChild(mesh);
       this.layers.push({ id: l.def.id, mesh, positions: mesh.vertices as Float32Array });
     }
+    this.layerIds = this.layers.map((l) => l.id);
     this.applyDisplay(doc);
     if (resized || !this.fitted) this.fit();
   }
@@ -216,77 +209,26 @@ export class Stage {
     return null;
   }
 
-  /**
-   * The live loop calls this after each simulation step: the step before becomes the one to
-   * interpolate from. Steps that skip frames (or another simulation) start afresh.
-   */
+  /** The live loop calls this after each simulation step (the step before becomes the one to blend from). */
   captureStep(): void {
-    const sim = this.sim;
-    if (!sim) return;
-    const fresh = sim !== this.interpSim || sim.frame !== this.interpFrame + 1 || this.interp.length !== this.layers.length;
-    if (fresh) this.interp = this.layers.map((l) => ({ prev: new Float64Array(l.positions.length), cur: Float64Array.from(sim.layerVertices(l.id)) }));
-    for (let k = 0; k < this.layers.length; k++) {
-      const b = this.interp[k];
-      const v = sim.layerVertices(this.layers[k].id);
-      if (fresh) b.prev.set(v);
-      else {
-        const t = b.prev;
-        b.prev = b.cur;
-        b.cur = t;
-        b.cur.set(v);
-      }
-    }
-    // Particles of the previous step by id (they are interpolated only while alive in both).
-    const ps = sim.particles(), ids = sim.particleIds();
-    this.prevParticles.clear();
-    if (!fresh && this.drawnParticlesFrom === sim.frame - 1) {
-      if (this.prevParticleXY.length < 2 * this.lastIds.length) this.prevParticleXY = new Float64Array(4 * this.lastIds.length + 16);
-      for (let i = 0; i < this.lastIds.length; i++) {
-        this.prevParticles.set(this.lastIds[i], i);
-        this.prevParticleXY[2 * i] = this.lastXY[2 * i];
-        this.prevParticleXY[2 * i + 1] = this.lastXY[2 * i + 1];
-      }
-    }
-    this.lastIds.length = ids.length;
-    if (this.lastXY.length < 2 * ps.length) this.lastXY = new Float64Array(4 * ps.length + 16);
-    for (let i = 0; i < ps.length && i < ids.length; i++) {
-      this.lastIds[i] = ids[i];
-      this.lastXY[2 * i] = ps[i][0];
-      this.lastXY[2 * i + 1] = ps[i][1];
-    }
-    this.drawnParticlesFrom = sim.frame;
-    this.interpSim = sim;
-    this.interpFrame = sim.frame;
+    if (this.sim) this.interp.capture(this.sim, this.layerIds);
   }
 
-  private lastIds: number[] = [];
-  private lastXY = new Float64Array(0);
-  private drawnParticlesFrom = -1;
-
-  /** Where between the last two captured steps to draw (0 the older, 1 the newer). */
+  /** Where between the last two captured steps to draw (0 the older, 1 the newer: as simulated). */
   setInterpolation(alpha: number): void {
-    this.alpha = Math.min(1, Math.max(0, alpha));
-  }
-
-  /** Interpolating now: the simulation is where the last captureStep() left it. */
-  private interpolating(): boolean {
-    const sim = this.sim;
-    return !!sim && sim === this.interpSim && sim.frame === this.interpFrame && this.interp.length === this.layers.length && this.alpha < 1;
+    this.interp.setAlpha(alpha);
   }
 
   /** Copies the simulation's current vertices (or, live, the interpolated ones) into the meshes and redraws overlays. */
   sync(): void {
     const sim = this.sim;
     if (sim) {
-      const lerp = this.interpolating();
-      const a = this.alpha;
+      const lerp = this.interp.active(sim, this.layerIds);
       for (let k = 0; k < this.layers.length; k++) {
         const l = this.layers[k];
         const p = l.positions;
-        if (lerp) {
-          const { prev, cur } = this.interp[k];
-          for (let i = 0; i < p.length; i++) p[i] = prev[i] + (cur[i] - prev[i]) * a;
-        } else {
+        if (lerp) this.interp.layerInto(k, p);
+        else {
           const v = sim.layerVertices(l.id);
           for (let i = 0; i < p.length; i++) p[i] = v[i];
         }
@@ -304,24 +246,8 @@ export class Stage {
   /** Particles to draw: as simulated, or live between the last two steps (matched by id). */
   private particlesToDraw(): [number, number][] {
     const sim = this.sim;
-    const ps = this.overlays.particles && sim ? sim.particles() : [];
-    if (!this.interpolating() || this.prevParticles.size === 0) return ps;
-    const ids = sim!.particleIds();
-    const out = this.drawnParticles;
-    out.length = ps.length;
-    const a = this.alpha;
-    for (let i = 0; i < ps.length; i++) {
-      const q = out[i] ?? (out[i] = [0, 0]);
-      const j = i < ids.length ? this.prevParticles.get(ids[i]) : undefined;
-      if (j === undefined) {
-        q[0] = ps[i][0];
-        q[1] = ps[i][1];
-      } else {
-        q[0] = this.prevParticleXY[2 * j] + (ps[i][0] - this.prevParticleXY[2 * j]) * a;
-        q[1] = this.prevParticleXY[2 * j + 1] + (ps[i][1] - this.prevParticleXY[2 * j + 1]) * a;
-      }
-    }
-    return out;
+    if (!this.overlays.particles || !sim) return [];
+    return this.interp.active(sim, this.layerIds) ? this.interp.particles(sim) : sim.particles();
   }
 
   private drawParticles(): void {

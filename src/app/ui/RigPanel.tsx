@@ -150,6 +150,15 @@ export function RigPanel() {
               </select>
             </label>
           )}
+          {rig.type !== 'follow' && (
+            <label className="field" title="As drawn: the drawn pose is how the part hangs under gravity. Sags: the part is drawn weightless and gravity pulls it down (a rope drawn straight droops).">
+              Gravity
+              <select aria-label="Rig gravity" value={rig.gravity ?? 'drawn'} onChange={(e) => apply('rig gravity', (d) => ({ ...d, rigs: d.rigs.map((r) => (r.id !== rig.id ? r : e.target.value === 'sag' ? { ...r, gravity: 'sag' as const } : { ...r, gravity: undefined })) }))}>
+                <option value="drawn">Drawn as it hangs</option>
+                <option value="sag">Sags (drawn weightless)</option>
+              </select>
+            </label>
+          )}
           <ParamControls rig={rig} params={rig.params} prefix={rig.id} onSet={(k, v) => apply(PARAMS[k].label, (d) => C.setRigParams(d, rig.id, { [k]: v }), { coalesce: `${rig.id}.${k}` })} />
           <div className="chain" aria-label="Rig handles">
             <div>

@@ -23,15 +23,19 @@ import { HANDLE_MASS, chainSegmentDamping, chainSegmentHz, handlePairHz, restSpr
 
 const LATTICE_NEIGHBOURS = 5;
 /**
- * Unfolding (docs/rigs.md, "Recovery"): a lattice with a neighbourhood turned inside out for
+ * Unfolding (docs/rigs.md, "Recovery"): a lattice stuck with a neighbourhood turned inside out
+ * (inverted and hardly moving relative to its references, slower than FOLD_SPEED px/s) for
  * longer than FOLD_GRACE seconds lets go of its neighbour springs over FOLD_FADE seconds, so the
  * reference springs alone bring every handle home; once nothing is inverted the neighbour springs
  * come back at the same pace. A triangle counts as inverted when its signed area has the other
- * sign from the primary pose's and is more than INVERTED of it.
+ * sign from the primary pose's and is more than INVERTED of it. A loose lattice swinging through
+ * an inverted shape is moving, so it is left alone; once letting go has begun, it goes on while
+ * anything is inverted (the handles move as they unfold).
  */
 const FOLD_GRACE = 0.2;
 const FOLD_FADE = 0.3;
 const INVERTED = 0.05;
+const FOLD_SPEED = 40;
 
 interface Edge {
   a: number;
@@ -56,10 +60,13 @@ export class LatticeRestRig implements RigRuntime {
   private readonly triangles: Triangle[] = [];
   private readonly bodies: BodyId[];
   private readonly positions: Float64Array;
+  /** Offsets of the handles from their references at the end of the previous frame (x, y). */
+  private readonly lastOffset: Float64Array;
   /** Seconds some neighbourhood has been inverted (decays when none is), capped. */
   private foldSeconds = 0;
   /** Factor on the neighbour springs' frequencies now (1: as the parameters say). */
   private slack = 1;
+  private readonly update: { restLength: number } = { restLength: 1 };
 
   constructor(
     public def: RestRigDef,
@@ -94,6 +101,7 @@ export class LatticeRestRig implements RigRuntime {
     }
     this.bodies = this.responses.map((r) => ctx.response(r, frame));
     this.positions = new Float64Array(2 * this.responses.length);
+    this.lastOffset = new Float64Array(2 * this.responses.length);
     this.findTriangles(seen);
     this.updateParams(def);
     this.reset(frame);
@@ -119,14 +127,16 @@ export class LatticeRestRig implements RigRuntime {
     this.refs.place(frame, teleport);
     // Neighbour springs keep the spacing of the references, so a primary stretch or squash of
     // the layer is the new rest shape rather than a strain.
+    const p = frame.primary, u = this.update;
     for (const e of this.edges) {
-      const pa = this.ctx.pose(frame, e.a), pb = this.ctx.pose(frame, e.b);
-      this.ctx.world.setSpringParams(e.spring, { restLength: Math.max(1e-3, Math.hypot(pa[0] - pb[0], pa[1] - pb[1])) });
+      u.restLength = Math.max(1e-3, Math.hypot(p[3 * e.a] - p[3 * e.b], p[3 * e.a + 1] - p[3 * e.b + 1]));
+      this.ctx.world.setSpringParams(e.spring, u);
     }
   }
 
   reset(frame: PrimaryFrame): void {
     this.place(frame, true);
+    this.lastOffset.fill(0);
     this.foldSeconds = 0;
     this.setSlack(1);
   }
@@ -155,11 +165,22 @@ export class LatticeRestRig implements RigRuntime {
       }
   }
 
-  /** Any neighbourhood turned inside out relative to the primary pose? */
+  /** Stuck folded: some neighbourhood inside out relative to the primary pose, and hardly moving? */
   private folded(frame: PrimaryFrame): boolean {
     if (this.triangles.length === 0) return false;
     this.ctx.world.readPositions(this.bodies, this.positions);
-    const p = frame.primary, q = this.positions;
+    const p = frame.primary, q = this.positions, o = this.lastOffset;
+    let speed = 0;
+    for (let i = 0; i < this.responses.length; i++) {
+      const r = this.responses[i];
+      const ox = q[2 * i] - p[3 * r], oy = q[2 * i + 1] - p[3 * r + 1];
+      speed = Math.max(speed, Math.hypot(ox - o[2 * i], oy - o[2 * i + 1]) / frame.dt);
+      o[2 * i] = ox;
+      o[2 * i + 1] = oy;
+    }
+    // Moving, and not yet letting go: a swing, not a jam. Once letting go, it keeps going
+    // (the handles move as they unfold) until nothing is inverted.
+    if (speed > FOLD_SPEED && this.slack === 1) return false;
     for (const t of this.triangles) {
       const [i, j, k] = t.h, [si, sj, sk] = t.slot;
       const a0 = (p[3 * j] - p[3 * i]) * (p[3 * k + 1] - p[3 * i + 1]) - (p[3 * j + 1] - p[3 * i + 1]) * (p[3 * k] - p[3 * i]);

@@ -37,13 +37,16 @@ export class RestReferences {
 
   /** The references to this frame's primary pose (teleported at a reset). */
   place(frame: PrimaryFrame, teleport: boolean): void {
-    this.responses.forEach((r, i) => {
-      const [x, y, a] = this.ctx.pose(frame, r);
-      this.pos[2 * i] = x;
-      this.pos[2 * i + 1] = y;
-      this.ctx.world.setKinematicTarget(this.bodies[i], [x, y], a, teleport);
-    });
+    const p = frame.primary, at = this.at;
+    for (let i = 0; i < this.responses.length; i++) {
+      const r = this.responses[i];
+      at[0] = this.pos[2 * i] = p[3 * r];
+      at[1] = this.pos[2 * i + 1] = p[3 * r + 1];
+      this.ctx.world.setKinematicTarget(this.bodies[i], at, p[3 * r + 2], teleport);
+    }
   }
+
+  private readonly at: [number, number] = [0, 0];
 
   /** Adds each handle's reference unless another rig already gave one. */
   write(out: Record<string, [number, number]>): void {

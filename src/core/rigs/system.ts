@@ -96,6 +96,8 @@ export class RigSystem implements SecondaryMotion {
   /** Collision segments as pairs of indices into responseList, for the particle sweep. */
   private readonly sweepSegments: SweepSegment[] = [];
   private readonly sweep = new ParticleSweep();
+  /** Index of each response handle in responseList. */
+  private readonly slots: Map<number, number>;
   private readonly force: [number, number] = [0, 0];
   private readonly windVelocity: [number, number] = [0, 0];
   private readonly onSweepHit = (i: number, c: SweepHit): void => {
@@ -145,7 +147,7 @@ export class RigSystem implements SecondaryMotion {
     this.responseIds = this.responseList.map((h) => this.ctx.responseBodies.get(h)!);
     this.positions = new Float64Array(2 * this.responseList.length);
     this.lastPositions = new Float64Array(2 * this.responseList.length);
-    const slot = new Map(this.responseList.map((h, i) => [h, i] as const));
+    const slot = (this.slots = new Map(this.responseList.map((h, i) => [h, i] as const)));
     for (const r of this.rigs) if (r instanceof CollisionRig) for (const [a, b] of r.pairs()) this.sweepSegments.push({ a: slot.get(a)!, b: slot.get(b)! });
     this.updatePretension();
     this.velocities = new Float64Array(2 * this.responseList.length);
@@ -198,9 +200,11 @@ export class RigSystem implements SecondaryMotion {
   step(frame: PrimaryFrame, out: Float64Array): void {
     const w = this.world;
     this.resetRigs.length = 0;
+    const p = frame.primary, at = this.force;
     for (const [hi, body] of this.ctx.originBodies) {
-      const p = frame.primary;
-      w.setKinematicTarget(body, [p[3 * hi], p[3 * hi + 1]], p[3 * hi + 2]);
+      at[0] = p[3 * hi];
+      at[1] = p[3 * hi + 1];
+      w.setKinematicTarget(body, at, p[3 * hi + 2]);
     }
     for (const r of this.rigs) r.beforeStep(frame);
     this.emitted.beforeStep(frame.dt);
@@ -372,12 +376,7 @@ export class RigSystem implements SecondaryMotion {
 
   /** Positions from the masses, orientations by best-fit rotation of each handle's rig neighbours. */
   private writeOut(frame: PrimaryFrame, out: Float64Array): void {
-    const index = new Map<number, number>();
-    this.responseList.forEach((hi, i) => index.set(hi, i));
-    const at = (hi: number): [number, number] => {
-      const i = index.get(hi);
-      return i === undefined ? [frame.primary[3 * hi], frame.primary[3 * hi + 1]] : [this.positions[2 * i], this.positions[2 * i + 1]];
-    };
+    const index = this.slots;
     const hs = this.character.doc.handles;
     for (let i = 0; i < this.responseList.length; i++) {
       const hi = this.responseList[i];
@@ -387,7 +386,9 @@ export class RigSystem implements SecondaryMotion {
       let dot = 0, cross = 0;
       for (const n of this.ctx.neighbours.get(hi) ?? []) {
         const ax = hs[n].x - hs[hi].x, ay = hs[n].y - hs[hi].y;
-        const [nx, ny] = at(n);
+        const k = index.get(n);
+        const nx = k === undefined ? frame.primary[3 * n] : this.positions[2 * k];
+        const ny = k === undefined ? frame.primary[3 * n + 1] : this.positions[2 * k + 1];
         const bx = nx - x, by = ny - y;
         dot += ax * bx + ay * by;
         cross += ax * by - ay * bx;

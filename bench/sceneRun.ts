@@ -1,0 +1,73 @@
+/**
+ * One scene benchmark run, shared by the Node bench (bench/scenes.ts) and the browser bench
+ * page (bench/browser/): plays a performance through a Simulation on one backend and records,
+ * per frame, the rig step (SecondaryMotion.step: physics and rigs), the rest of Simulation.step
+ * (primary pose, LBS of every layer) and, when given, what `draw` costs (the browser's render).
+ * Imports only the core, so it runs in Node and in a page.
+ */
+import { Simulation, type SecondaryMotion } from '../src/core/sim/simulation';
+import { applyScript } from '../src/core/sim/trace';
+import type { PerformanceScript } from '../src/core/sim/performance';
+import type { PreparedCharacter } from '../src/core/sim/prepare';
+import { createSecondaryMotion } from '../src/core/rigs/index';
+import type { BackendName } from '../src/core/physics/types';
+
+export const SCENE_FRAMES = 240;
+/** Frames dropped at the start (JIT warm-up). */
+export const SCENE_WARMUP = 24;
+
+export interface SceneSamples {
+  sim: number[];
+  deform: number[];
+  draw: number[];
+}
+
+/** Wraps a SecondaryMotion so each step's wall time is recorded. */
+function timed(inner: SecondaryMotion, out: number[]): SecondaryMotion {
+  return {
+    step(frame, poses) {
+      const t0 = performance.now();
+      inner.step(frame, poses);
+      out.push(performance.now() - t0);
+    },
+    reset: (f) => inner.reset(f),
+    references: () => inner.references(),
+    particles: () => inner.particles(),
+    particleIds: () => inner.particleIds?.() ?? [],
+    resets: () => inner.resets?.() ?? [],
+    destroy: () => inner.destroy(),
+  };
+}
+
+export async function timeScene(prepared: PreparedCharacter, script: PerformanceScript, backend: BackendName, draw?: (sim: Simulation) => void, frames = SCENE_FRAMES): Promise<SceneSamples> {
+  const simMs: number[] = [];
+  const totalMs: number[] = [];
+  const drawMs: number[] = [];
+  prepared.doc.simulation.backend = backend;
+  const inner = await createSecondaryMotion(prepared, { backend });
+  const sim = new Simulation(prepared, { secondary: inner ? timed(inner, simMs) : null });
+  sim.reset();
+  for (let f = 0; f < frames; f++) {
+    applyScript(sim, script, f);
+    if (f === 0) {
+      sim.reset(true);
+      continue;
+    }
+    const t0 = performance.now();
+    sim.step();
+    totalMs.push(performance.now() - t0);
+    if (!inner) simMs.push(0);
+    if (draw) {
+      const t1 = performance.now();
+      draw(sim);
+      drawMs.push(performance.now() - t1);
+    }
+  }
+  sim.destroy();
+  const w = SCENE_WARMUP;
+  return {
+    sim: simMs.slice(w),
+    deform: totalMs.slice(w).map((t, i) => t - simMs[w + i]),
+    draw: drawMs.slice(w),
+  };
+}
