@@ -18,17 +18,21 @@ export const SCENE_WARMUP = 24;
 
 export interface SceneSamples {
   sim: number[];
+  /** The rig step's CPU time (ms) where a CPU clock was given (Node), else empty. */
+  simCpu: number[];
   deform: number[];
   draw: number[];
 }
 
 /** Wraps a SecondaryMotion so each step's wall time is recorded. */
-function timed(inner: SecondaryMotion, out: number[]): SecondaryMotion {
+function timed(inner: SecondaryMotion, out: number[], cpuOut: number[], cpu?: () => number): SecondaryMotion {
   return {
     step(frame, poses) {
+      const c0 = cpu ? cpu() : 0;
       const t0 = performance.now();
       inner.step(frame, poses);
       out.push(performance.now() - t0);
+      if (cpu) cpuOut.push(cpu() - c0);
     },
     reset: (f) => inner.reset(f),
     references: () => inner.references(),
@@ -39,13 +43,18 @@ function timed(inner: SecondaryMotion, out: number[]): SecondaryMotion {
   };
 }
 
-export async function timeScene(prepared: PreparedCharacter, script: PerformanceScript, backend: BackendName, draw?: (sim: Simulation) => void, frames = SCENE_FRAMES): Promise<SceneSamples> {
+/**
+ * `cpu`: a CPU-time clock in ms (Node: process.cpuUsage), so a shared machine's scheduling
+ * (other processes running while a frame is timed) can be told apart from the step's own cost.
+ */
+export async function timeScene(prepared: PreparedCharacter, script: PerformanceScript, backend: BackendName, draw?: (sim: Simulation) => void, frames = SCENE_FRAMES, cpu?: () => number): Promise<SceneSamples> {
   const simMs: number[] = [];
+  const simCpu: number[] = [];
   const totalMs: number[] = [];
   const drawMs: number[] = [];
   prepared.doc.simulation.backend = backend;
   const inner = await createSecondaryMotion(prepared, { backend });
-  const sim = new Simulation(prepared, { secondary: inner ? timed(inner, simMs) : null });
+  const sim = new Simulation(prepared, { secondary: inner ? timed(inner, simMs, simCpu, cpu) : null });
   sim.reset();
   for (let f = 0; f < frames; f++) {
     applyScript(sim, script, f);
@@ -56,7 +65,10 @@ export async function timeScene(prepared: PreparedCharacter, script: Performance
     const t0 = performance.now();
     sim.step();
     totalMs.push(performance.now() - t0);
-    if (!inner) simMs.push(0);
+    if (!inner) {
+      simMs.push(0);
+      if (cpu) simCpu.push(0);
+    }
     if (draw) {
       const t1 = performance.now();
       draw(sim);
@@ -67,6 +79,7 @@ export async function timeScene(prepared: PreparedCharacter, script: Performance
   const w = SCENE_WARMUP;
   return {
     sim: simMs.slice(w),
+    simCpu: simCpu.slice(w),
     deform: totalMs.slice(w).map((t, i) => t - simMs[w + i]),
     draw: drawMs.slice(w),
   };

@@ -4,7 +4,8 @@
  * SIMD build and performance.now() is precise) and driven by Playwright. Prints per scene and
  * backend the rig step's median and p95, the deformation's, and the stage's render (Pixi
  * WebGL; headless Chromium renders in software, so render times are pessimistic).
- *   npm run bench -- scenes-browser      (port: BENCH_PORT, default 5183; CHROMIUM_PATH)
+ *   npm run bench -- scenes-browser      (port: BENCH_PORT, default 5183; CHROMIUM_PATH;
+ *   BENCH_SCENES=rain,ghost for some scenes only; BENCH_VERBOSE=1 for the page's progress)
  */
 import { createServer } from 'vite';
 import { chromium } from '@playwright/test';
@@ -14,7 +15,8 @@ import { summarize, table } from './stats';
 import { encode } from './browser/transfer';
 
 export async function run(): Promise<void> {
-  const scenes = loadScenes();
+  const only = process.env.BENCH_SCENES?.split(',').filter(Boolean);
+  const scenes = loadScenes().filter((s) => !only || only.includes(s.name));
   const payload = encode(scenes.map(({ name, prepared, script }) => ({ name, doc: prepared.doc, geometries: new Map(prepared.layers.map((l) => [l.def.id, l.geometry])), script })));
   const port = Number(process.env.BENCH_PORT || 5183);
   // No file watching or HMR (edits elsewhere must not reload the page mid-run); the first load
@@ -27,7 +29,10 @@ export async function run(): Promise<void> {
     const page = await browser.newPage();
     const errors: string[] = [];
     page.on('pageerror', (e) => errors.push(e.message));
-    page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+    page.on('console', (m) => {
+      if (m.type() === 'error') errors.push(m.text());
+      else if (process.env.BENCH_VERBOSE) console.error(`page: ${m.text()}`);
+    });
     let results;
     for (let attempt = 1; ; attempt++) {
       try {

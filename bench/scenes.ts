@@ -42,15 +42,22 @@ export function goalMet(median: number, p95: number): string {
   return median <= GOAL.median && p95 <= GOAL.p95 ? 'met' : 'MISSED';
 }
 
+/** Process CPU time in ms (user + system; includes GC helper threads). */
+const cpuMs = (): number => {
+  const u = process.cpuUsage();
+  return (u.user + u.system) / 1000;
+};
+
 export async function run(): Promise<void> {
-  const rows: (string | number)[][] = [sceneHeader()];
+  const rows: (string | number)[][] = [sceneHeader(['sim cpu median ms', 'sim cpu p95 ms'])];
   for (const { name, prepared, script } of loadScenes()) {
     for (const backend of BACKEND_NAMES) {
-      const r = await timeScene(prepared, script, backend);
-      const s = summarize(r.sim), d = summarize(r.deform);
-      rows.push([name, backend, s.median, s.p95, goalMet(s.median, s.p95), d.median, d.p95, PAPER[name]?.sim ?? '', PAPER[name]?.anim ?? '']);
+      const r = await timeScene(prepared, script, backend, undefined, undefined, cpuMs);
+      const s = summarize(r.sim), d = summarize(r.deform), c = summarize(r.simCpu);
+      rows.push([name, backend, s.median, s.p95, goalMet(s.median, s.p95), d.median, d.p95, c.median, c.p95, PAPER[name]?.sim ?? '', PAPER[name]?.anim ?? '']);
     }
   }
+  console.log(`(load average ${(await import('node:os')).loadavg().map((x) => x.toFixed(1)).join(' ')} on ${(await import('node:os')).cpus().length} CPUs: wall-time p95s include time other processes held the CPU; the cpu columns do not)`);
   console.log(`\n## Scenes (Node): per frame over ${SCENE_FRAMES} frames of each performance; goal sim median <= 1 ms, p95 <= 3 ms (paper: sim 1.03 ghost .. 5.97 frog; animation 4.83 snowman .. 17.16 swinging girl). Render: see scenes-browser.`);
   console.log(table(rows));
 }

@@ -41,9 +41,11 @@ window.sceneBench = async (payload, backends) => {
       };
       out.push({ name: job.name, backend, samples: await timeScene(prepared, job.script, backend, draw) });
       document.getElementById('out')!.textContent = `${job.name} ${backend} done`;
+      console.log(`${job.name} ${backend} done`);
     }
   }
   return out;
 };
 window.sceneBenchReady = true;
+console.log('scene bench page ready');
 document.getElementById('out')!.textContent = 'ready';

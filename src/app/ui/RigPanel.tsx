@@ -153,7 +153,7 @@ export function RigPanel() {
           {rig.type !== 'follow' && (
             <label className="field" title="As drawn: the drawn pose is how the part hangs under gravity. Sags: the part is drawn weightless and gravity pulls it down (a rope drawn straight droops).">
               Gravity
-              <select aria-label="Rig gravity" value={rig.gravity ?? 'drawn'} onChange={(e) => apply('rig gravity', (d) => ({ ...d, rigs: d.rigs.map((r) => (r.id !== rig.id ? r : e.target.value === 'sag' ? { ...r, gravity: 'sag' as const } : { ...r, gravity: undefined })) }))}>
+              <select aria-label="Rig gravity" value={rig.gravity ?? 'drawn'} onChange={(e) => apply('rig gravity', (d) => ({ ...d, rigs: d.rigs.map((r) => (r.id !== rig.id ? r : withGravity(r, e.target.value === 'sag'))) }))}>
                 <option value="drawn">Drawn as it hangs</option>
                 <option value="sag">Sags (drawn weightless)</option>
               </select>
@@ -270,4 +270,12 @@ function GroupsPanel() {
       )}
     </Section>
   );
+}
+
+/** The rig with `"gravity": "sag"`, or without the field (the default, "drawn"). */
+function withGravity<R extends { gravity?: 'drawn' | 'sag' }>(rig: R, sag: boolean): R {
+  const out = { ...rig };
+  delete out.gravity;
+  if (sag) out.gravity = 'sag';
+  return out;
 }
