@@ -9,6 +9,7 @@
  */
 import { createServer } from 'vite';
 import { chromium } from '@playwright/test';
+import type { BackendName } from '../src/core/physics/types';
 import { BACKEND_NAMES, PAPER, goalMet, loadScenes, sceneHeader } from './scenes';
 import { SCENE_FRAMES } from './sceneRun';
 import { summarize, table } from './stats';
@@ -40,7 +41,15 @@ export async function run(): Promise<void> {
         await page.waitForFunction(() => window.sceneBenchReady === true, null, { timeout: 120_000 });
         await page.waitForTimeout(1500);
         await page.waitForFunction(() => window.sceneBenchReady === true, null, { timeout: 120_000 });
-        results = await page.evaluate(([p, b]) => window.sceneBench(p, b), [payload, BACKEND_NAMES] as const);
+        // One scene and backend per call, each row printed as it comes (a slow scene still leaves the rest).
+        results = [];
+        for (const job of payload as unknown[])
+          for (const backend of BACKEND_NAMES) {
+            const [r] = await page.evaluate(([p, b]) => window.sceneBench(p, b), [[job], [backend]] as [unknown[], BackendName[]]);
+            results.push(r);
+            const s = summarize(r.samples.sim), d = summarize(r.samples.deform), g = summarize(r.samples.draw);
+            console.log(`scenes-browser: ${r.name} ${r.backend}: sim ${s.median.toFixed(3)} / ${s.p95.toFixed(3)} ms, deform ${d.median.toFixed(3)} / ${d.p95.toFixed(3)} ms, render ${g.median.toFixed(3)} / ${g.p95.toFixed(3)} ms (median / p95)`);
+          }
         break;
       } catch (e) {
         if (attempt >= 3 || !/context was destroyed|navigation/i.test((e as Error).message)) throw e;
