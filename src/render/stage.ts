@@ -8,6 +8,7 @@
  * them; it owns no state of the character.
  */
 import { Application, Container, Graphics, MeshSimple, Sprite, Text, Texture, type Renderer } from 'pixi.js';
+import { PoseInterpolator } from './interpolate';
 import type { Simulation } from '../core/sim/simulation';
 import type { CharacterDocument, HandleKind } from '../core/format/types';
 import type { MotionDescription } from '../core/sim/description';
@@ -75,6 +76,10 @@ export class Stage {
   private labelPool: Text[] = [];
   /** Character-space size being shown. */
   private size: [number, number] = [960, 640];
+  /** Display-rate interpolation between the last two simulation frames (the live loop). */
+  private readonly interp = new PoseInterpolator();
+  /** Layer ids in mesh order (one array per setCharacter, so the interpolator sees a rebuild). */
+  private layerIds: readonly string[] = [];
 
   private constructor(app: Application) {
     this.app = app;
@@ -139,6 +144,7 @@ export class Stage {
       this.layerRoot.addChild(mesh);
       this.layers.push({ id: l.def.id, mesh, positions: mesh.vertices as Float32Array });
     }
+    this.layerIds = this.layers.map((l) => l.id);
     this.applyDisplay(doc);
     if (resized || !this.fitted) this.fit();
   }
@@ -217,14 +223,29 @@ export class Stage {
     return null;
   }
 
-  /** Copies the simulation's current vertices into the meshes and redraws overlays. */
+  /** The live loop calls this after each simulation step (the step before becomes the one to blend from). */
+  captureStep(): void {
+    if (this.sim) this.interp.capture(this.sim, this.layerIds);
+  }
+
+  /** Where between the last two captured steps to draw (0 the older, 1 the newer: as simulated). */
+  setInterpolation(alpha: number): void {
+    this.interp.setAlpha(alpha);
+  }
+
+  /** Copies the simulation's current vertices (or, live, the interpolated ones) into the meshes and redraws overlays. */
   sync(): void {
     const sim = this.sim;
     if (sim) {
-      for (const l of this.layers) {
-        const v = sim.layerVertices(l.id);
+      const lerp = this.interp.active(sim, this.layerIds);
+      for (let k = 0; k < this.layers.length; k++) {
+        const l = this.layers[k];
         const p = l.positions;
-        for (let i = 0; i < p.length; i++) p[i] = v[i];
+        if (lerp) this.interp.layerInto(k, p);
+        else {
+          const v = sim.layerVertices(l.id);
+          for (let i = 0; i < p.length; i++) p[i] = v[i];
+        }
       }
     }
     const o = this.overlays;
@@ -241,9 +262,16 @@ export class Stage {
     this.app.render();
   }
 
+  /** Particles to draw: as simulated, or live between the last two steps (matched by id). */
+  private particlesToDraw(): [number, number][] {
+    const sim = this.sim;
+    if (!this.overlays.particles || !sim) return [];
+    return this.interp.active(sim, this.layerIds) ? this.interp.particles(sim) : sim.particles();
+  }
+
   private drawParticles(): void {
     const sim = this.sim;
-    const ps = this.overlays.particles && sim ? sim.particles() : [];
+    const ps = this.particlesToDraw();
     // The rig system knows which emitter each particle came from (same order as particles()).
     const from = this.described?.particles.map((p) => p.emitter) ?? [];
     const aligned = from.length === ps.length;

@@ -43,6 +43,10 @@ export interface SecondaryMotion {
   particles(): [number, number][];
   /** What it simulates, read-only (springs, references, collision geometry, emitters, particles, guard). */
   describe?(): MotionDescription;
+  /** Each particle's id, parallel to particles(), stable for the particle's life. */
+  particleIds?(): number[];
+  /** Ids of the rigs the guard put back at rest in the last step (empty on most frames). */
+  resets?(): string[];
   destroy(): void;
 }
 
@@ -82,6 +86,8 @@ export class Simulation {
   private readonly controlLocal: Float64Array;
   private secondary: SecondaryMotion | null;
   private readonly tmp: [number, number] = [0, 0];
+  /** The last step fell back to the primary pose (a non-finite response). */
+  private guardReset = false;
   /** Wall time of the last step, ms: secondary motion (rigs and physics) and deformation (the rest). */
   readonly timing = { simulationMs: 0, deformationMs: 0 };
 
@@ -317,6 +323,7 @@ export class Simulation {
     this.response.set(this.primary);
     // At reset the responses start at their primary pose, which is the rest pose.
     this.timing.simulationMs = 0;
+    this.guardReset = false;
     if (this.secondary && advanceSecondary) {
       const t0 = now();
       this.secondary.step(this.primaryFrame(), this.response);
@@ -370,6 +377,7 @@ export class Simulation {
       if (!Number.isFinite(r[i])) { bad = true; break; }
     }
     if (!bad) return;
+    this.guardReset = true;
     this.response.set(this.primary);
     this.secondary?.reset(this.primaryFrame());
   }
@@ -407,6 +415,21 @@ export class Simulation {
   particles(): [number, number][] {
     const ps = this.secondary?.particles() ?? [];
     return ps.every(([x, y]) => Number.isFinite(x) && Number.isFinite(y)) ? ps : ps.filter(([x, y]) => Number.isFinite(x) && Number.isFinite(y));
+  }
+
+  /** Ids parallel to particles(), stable for a particle's life. */
+  particleIds(): number[] {
+    const ids = this.secondary?.particleIds?.() ?? [];
+    const ps = this.secondary?.particles() ?? [];
+    // Parallel to particles(), which leaves out a particle that is not finite.
+    return ps.every(([x, y]) => Number.isFinite(x) && Number.isFinite(y)) ? ids : ids.filter((_, i) => Number.isFinite(ps[i]?.[0]) && Number.isFinite(ps[i]?.[1]));
+  }
+
+  /** Rig ids the guard reset in the last step (empty on most frames). */
+  resets(): string[] {
+    const own = this.secondary?.resets?.() ?? [];
+    if (!this.guardReset) return own;
+    return this.character.doc.rigs.filter((r) => r.enabled !== false).map((r) => r.id);
   }
 
   destroy(): void {
