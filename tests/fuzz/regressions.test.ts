@@ -18,7 +18,7 @@ import { parsePerformance } from '../../src/core/sim/performance';
 import { takeFromScript } from '../../src/core/take/record';
 import { parseTake, takeDocument } from '../../src/core/take/validate';
 import { loadMasks, REPO_ROOT } from '../../src/node/load';
-import { refusalProblem } from '../../src/node/fuzz/run';
+import { ownWordsProblem, refusalProblem } from '../../src/node/fuzz/run';
 import { puppetDoc } from '../helpers/puppet';
 
 function raw(): Record<string, any> {
@@ -248,6 +248,9 @@ describe("the fuzz suite's judge of refusals", () => {
     expect(judge('layers[0].x', 'expected a finite number, got "NaN"')).toBeNull();
     expect(judge('handles[2].layer', 'no layer "undefined"')).toBeNull();
     expect(judge('(root)', 'not valid JSON: Unexpected token N, "NaN" is not valid JSON')).toBeNull();
+    // fuzz seed 1, case 5116: a link whose take quotes the user's "secondary-motion/taNaNke".
+    expect(ownWordsProblem('the take in the link is invalid: format: expected "secondary-motion/take", got "secondary-motion/taNaNke"')).toBeNull();
+    expect(ownWordsProblem('the link holds NaN')).toMatch(/bare "NaN"/);
   });
   it('refuses "(root)" for a problem inside, our own "undefined" or bare NaN, and floods', () => {
     expect(judge('(root)', 'layer "a": image not found')).toMatch(/only "\(root\)"/);

@@ -68,10 +68,17 @@ export function refusalProblem(e: ValidationError): string | null {
     if (p.path === '(root)' && !ROOT_OK.test(p.message)) return `only "(root)" for "${p.message.slice(0, 80)}"`;
     // Our own words, not the user's quoted values (`got "NaN"` is fine) nor the JSON parser's excerpt.
     if (/^not valid JSON/.test(p.message)) continue;
-    const words = p.message.replace(/"(?:[^"\\]|\\.)*"/g, '""');
-    if (/\bundefined\b/.test(words)) return `"undefined" in "${p.message.slice(0, 80)}"`;
-    if (/(^|[^-\w])NaN\b/.test(words.replace(/non-finite number NaN/g, ''))) return `a bare "NaN" in "${p.message.slice(0, 80)}"`;
+    const bad = ownWordsProblem(p.message);
+    if (bad) return bad;
   }
+  return null;
+}
+
+/** "undefined" or a bare NaN in a message's own words (quoted values are the user's). */
+export function ownWordsProblem(message: string): string | null {
+  const words = message.replace(/"(?:[^"\\]|\\.)*"/g, '""');
+  if (/\bundefined\b/.test(words)) return `"undefined" in "${message.slice(0, 80)}"`;
+  if (/(^|[^-\w])NaN\b/.test(words.replace(/non-finite number NaN/g, ''))) return `a bare "NaN" in "${message.slice(0, 80)}"`;
   return null;
 }
 
@@ -85,7 +92,7 @@ function classify(e: unknown): CaseResult {
     return { outcome: cause.problems.some((p) => p.message.includes(STOPPED)) ? 'stopped-at-budget' : 'refused-with-path', detail };
   }
   // A share link refused as a whole (damaged, too long, a bomb): where is the link itself.
-  if (e instanceof ShareLinkError) return /undefined|NaN/.test(message) ? { outcome: 'refusal-without-path', detail } : { outcome: 'refused-with-path', detail };
+  if (e instanceof ShareLinkError) return ownWordsProblem(message) ? { outcome: 'refusal-without-path', detail } : { outcome: 'refused-with-path', detail };
   return { outcome: 'crash', detail: `${e instanceof Error ? e.name : 'throw'}: ${detail}` };
 }
 
