@@ -6,8 +6,10 @@
 import { useEffect, useRef, useState, useSyncExternalStore } from 'react';
 import type { TakesController } from './takes/controller';
 import { Stage, type OverlayFlags } from '../render/stage';
-import { Session } from '../editor/session';
-import { StageTools, isRigTool } from '../editor/tools';
+import { Session } from './session';
+import { isRigTool } from '../editor/tools';
+import { dispatchKey, editorActions, toolKey, type ActionHandler } from '../editor/keymap';
+import { bindStageTools } from './stageInput';
 import { useEditor, type Tool } from '../editor/store';
 import { editorWarnings } from '../editor/warnings';
 import * as C from '../editor/commands';
@@ -32,19 +34,19 @@ import type { CharacterDocument } from '../core/format/types';
 const EXAMPLES_URL = new URL('examples/', document.baseURI).href;
 const LAST_PROJECT = 'secondary-motion:last-project';
 
-const TOOLS: { tool: Tool; label: string; key: string; title: string }[] = [
-  { tool: 'select', label: 'Select', key: 'V', title: 'Select and drag handles; drag a box to select several' },
-  { tool: 'control', label: 'Control', key: 'C', title: 'Click the artwork to add a control handle (what you drag when performing)' },
-  { tool: 'hinge', label: 'Hinge', key: 'H', title: 'Click where a child layer pivots on its parent' },
-  { tool: 'weld', label: 'Weld', key: 'J', title: 'Click where a child layer is fixed to its parent (keeps its orientation)' },
-  { tool: 'follow', label: 'Follow', key: 'F', title: 'Follow rig: shift-click the origin, then click along the part from the origin outwards' },
-  { tool: 'rest-lattice', label: 'Rest lattice', key: 'L', title: 'Rest pose rig (lattice): shift-click the origin, click handles over the part (or auto-fill)' },
-  { tool: 'rest-rope', label: 'Rest rope', key: 'O', title: 'Rest pose rig (rope): shift-click the origin, click along the part in order' },
-  { tool: 'collision-open', label: 'Collision open', key: 'K', title: 'Collision rig (open): click along the edge in order' },
-  { tool: 'collision-closed', label: 'Collision closed', key: '⇧K', title: 'Collision rig (closed): click around the outline in order' },
-  { tool: 'wind', label: 'Wind', key: 'W', title: 'Drag the direction the wind blows; longer is stronger' },
-  { tool: 'gravity', label: 'Gravity', key: 'G', title: 'Drag the direction of gravity (a click sets normal gravity, down)' },
-  { tool: 'emitter', label: 'Emitter', key: 'E', title: 'Drag the line particles spawn along' },
+const TOOLS: { tool: Tool; label: string; title: string }[] = [
+  { tool: 'select', label: 'Select', title: 'Select and drag handles; drag a box to select several' },
+  { tool: 'control', label: 'Control', title: 'Click the artwork to add a control handle (what you drag when performing)' },
+  { tool: 'hinge', label: 'Hinge', title: 'Click where a child layer pivots on its parent' },
+  { tool: 'weld', label: 'Weld', title: 'Click where a child layer is fixed to its parent (keeps its orientation)' },
+  { tool: 'follow', label: 'Follow', title: 'Follow rig: shift-click the origin, then click along the part from the origin outwards' },
+  { tool: 'rest-lattice', label: 'Rest lattice', title: 'Rest pose rig (lattice): shift-click the origin, click handles over the part (or auto-fill)' },
+  { tool: 'rest-rope', label: 'Rest rope', title: 'Rest pose rig (rope): shift-click the origin, click along the part in order' },
+  { tool: 'collision-open', label: 'Collision open', title: 'Collision rig (open): click along the edge in order' },
+  { tool: 'collision-closed', label: 'Collision closed', title: 'Collision rig (closed): click around the outline in order' },
+  { tool: 'wind', label: 'Wind', title: 'Drag the direction the wind blows; longer is stronger' },
+  { tool: 'gravity', label: 'Gravity', title: 'Drag the direction of gravity (a click sets normal gravity, down)' },
+  { tool: 'emitter', label: 'Emitter', title: 'Drag the line particles spawn along' },
 ];
 
 const OVERLAYS: { key: keyof OverlayFlags; label: string }[] = [
@@ -189,71 +191,29 @@ function stepFrame() {
   p.stepFrame();
 }
 
+/** The app's side of the keymap (src/editor/keymap.ts): the player, the view and the dialogs. */
+const appActions: Record<string, ActionHandler> = {
+  'dismiss-question': () => dismissQuestion(),
+  'close-dialogs': () => {
+    const v = useView.getState();
+    if (!(v.help || v.projects || v.gallery)) return false;
+    // Escape closes every dialog, wherever the focus is.
+    v.set({ help: false, projects: false, gallery: false });
+  },
+  help: () => useView.getState().set({ help: !useView.getState().help }),
+  pause: () => togglePause(),
+  step: () => stepFrame(),
+  rest: () => resetToRest(),
+  hud: () => useView.getState().set({ hud: !useView.getState().hud }),
+  ...Object.fromEntries(OVERLAYS.map((o, i) => [`overlay:${i}`, () => toggleOverlay(o.key)])),
+};
+const keyActions = { ...editorActions(useEditor), ...appActions };
+
 function onKey(e: KeyboardEvent) {
-  const s = useEditor.getState();
   const t = e.target as HTMLElement | null;
   const typing = !!t && (t.tagName === 'INPUT' || t.tagName === 'TEXTAREA' || t.tagName === 'SELECT' || t.isContentEditable) && (t as HTMLInputElement).type !== 'range' && (t as HTMLInputElement).type !== 'checkbox';
-  const mod = e.ctrlKey || e.metaKey;
-  const k = e.key.toLowerCase();
-  if (mod && k === 'z' && !typing) {
-    e.preventDefault();
-    if (e.shiftKey) s.redo();
-    else s.undo();
-    return;
-  }
-  if (mod && k === 'y' && !typing) {
-    e.preventDefault();
-    s.redo();
-    return;
-  }
-  if (e.key === 'Escape' && dismissQuestion()) return;
-  if (e.key === 'Escape' && (useView.getState().help || useView.getState().projects || useView.getState().gallery)) {
-    // Escape closes every dialog, wherever the focus is.
-    useView.getState().set({ help: false, projects: false, gallery: false });
-    return;
-  }
-  if (typing) return;
-  if (mod && k === 'a') {
-    e.preventDefault();
-    s.select({ handles: s.doc?.handles.map((h) => h.id) ?? [] });
-    return;
-  }
-  if (mod && k === 'g') {
-    e.preventDefault();
-    if (s.selection.handles.length) {
-      const id = C.freshId(s.doc!, 'group');
-      s.apply('group handles', (d) => C.addGroup(d, s.selection.handles, `Group ${d.groups.length + 1}`, id).doc, { select: { group: id } });
-    }
-    return;
-  }
-  if (mod || e.altKey) return;
-  if (e.key === '?') return useView.getState().set({ help: !useView.getState().help });
-  if (e.key === 'Escape') {
-    s.select({ handles: [] });
-    s.setTool('select');
-    return;
-  }
-  if (e.key === ' ') {
-    e.preventDefault();
-    return togglePause();
-  }
-  if (e.key === '.') return stepFrame();
-  if (e.key === '0') return resetToRest();
-  if (k === 'm') return setMode(s.mode === 'rig' ? 'perform' : 'rig');
-  if (k === 'u') return useView.getState().set({ hud: !useView.getState().hud });
-  if ((e.key === 'Delete' || e.key === 'Backspace') && s.selection.handles.length) {
-    e.preventDefault();
-    const ids = s.selection.handles;
-    s.apply(ids.length > 1 ? `delete ${ids.length} handles` : 'delete handle', (d) => C.deleteHandles(d, ids), { select: { handles: [] } });
-    return;
-  }
-  const n = Number(e.key);
-  if (n >= 1 && n <= 6) return toggleOverlay(OVERLAYS[n - 1].key);
-  const byKey: Record<string, Tool> = { v: 'select', c: 'control', h: 'hinge', j: 'weld', f: 'follow', l: 'rest-lattice', o: 'rest-rope', k: e.shiftKey ? 'collision-closed' : 'collision-open', w: 'wind', g: 'gravity', e: 'emitter' };
-  if (byKey[k]) {
-    if (s.mode !== 'rig') s.setMode('rig');
-    s.setTool(byKey[k]);
-  }
+  const ran = dispatchKey({ key: e.key, shift: e.shiftKey, ctrl: e.ctrlKey, meta: e.metaKey, alt: e.altKey, typing }, keyActions);
+  if (ran?.preventDefault) e.preventDefault();
 }
 
 /** Phones (either orientation) and tablets in portrait: the panels fold into a sheet beside or below the stage. */
@@ -333,7 +293,7 @@ export function App() {
       const session = new Session(stage);
       runtime.stage = stage;
       runtime.session = session;
-      runtime.tools = new StageTools(stage, session, useEditor);
+      runtime.tools = bindStageTools(stage, session, useEditor);
       session.onStatus = (st) => useView.getState().set({ session: st });
       session.onRebuilt = (kind) => {
         if (kind === 'character') syncMode();
@@ -374,7 +334,7 @@ export function App() {
       observer.disconnect();
       window.removeEventListener('resize', onResize);
       window.removeEventListener('keydown', onKey);
-      runtime.tools?.destroy();
+      runtime.tools?.unbind();
       runtime.session?.destroy();
       runtime.stage?.destroy();
     };
@@ -501,9 +461,9 @@ export function App() {
       {mode === 'rig' && (
         <div className="toolbar" role="toolbar" aria-label="Rigging tools">
           {TOOLS.map((t) => (
-            <button key={t.tool} type="button" className={`tool tool-${t.tool}`} aria-pressed={tool === t.tool} onClick={() => useEditor.getState().setTool(t.tool)} title={`${t.title} (${t.key})`} aria-label={`${t.label} tool`}>
+            <button key={t.tool} type="button" className={`tool tool-${t.tool}`} aria-pressed={tool === t.tool} onClick={() => useEditor.getState().setTool(t.tool)} title={`${t.title} (${toolKey(t.tool)})`} aria-label={`${t.label} tool`}>
               {t.label}
-              <kbd>{t.key}</kbd>
+              <kbd>{toolKey(t.tool)}</kbd>
             </button>
           ))}
         </div>
@@ -598,7 +558,7 @@ export function App() {
 function syncMode() {
   const p = runtime.session?.player;
   const mode = useEditor.getState().mode;
-  if (runtime.tools) runtime.tools.enabled = mode === 'rig';
+  if (runtime.tools) runtime.tools.tools.enabled = mode === 'rig';
   if (!p) return;
   p.inputEnabled = mode === 'perform';
   if (mode === 'rig') {

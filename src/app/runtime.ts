@@ -1,11 +1,11 @@
 /** The app's long-lived objects (one stage, one running character, one set of tools), for the panels. */
 import type { Stage } from '../render/stage';
-import type { Session, SessionStatus } from '../editor/session';
-import type { StageTools } from '../editor/tools';
+import type { Session, SessionStatus } from './session';
+import type { bindStageTools } from './stageInput';
 import { create } from 'zustand';
 import { DEFAULT_OVERLAYS, type OverlayFlags } from '../render/stage';
 
-export const runtime: { stage: Stage | null; session: Session | null; tools: StageTools | null } = { stage: null, session: null, tools: null };
+export const runtime: { stage: Stage | null; session: Session | null; tools: ReturnType<typeof bindStageTools> | null } = { stage: null, session: null, tools: null };
 
 export interface ExampleEntry {
   name: string;

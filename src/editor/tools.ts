@@ -6,23 +6,63 @@
  * sets a child layer's attachment point), wind and gravity (drag the direction, its length is
  * the strength), emitters (drag the segment particles spawn along).
  *
- * Active only in rig mode; in perform mode the Player owns the pointer.
+ * Headless: the tools are a small state machine fed by plain pointer events (src/editor/input.ts)
+ * and reading the stage through `ToolView`; no DOM. Active only in rig mode; in perform mode the
+ * Player owns the pointer. States (`Tools.state`), by tool group:
+ *   <group>.idle       nothing pressed
+ *   <group>.pointing   pressed on a handle, not moved past the click slop yet
+ *   <group>.dragging   dragging a handle
+ *   select.brushing    dragging a selection box
+ *   rig|control|attach.placing   pressed on the artwork: the release places a handle
+ *   force|emitter.aiming         dragging a direction (wind, gravity) or a segment (emitter)
+ * where the groups are select, rig (the five rig tools), control, attach (hinge, weld), force
+ * (wind, gravity) and emitter; `disabled` outside rig mode.
  */
 import type { CharacterDocument, LayerDef } from '../core/format/types';
-import type { Stage } from '../render/stage';
 import * as C from './commands';
 import type { EditorState, Tool } from './store';
-import type { Session } from './session';
+import type { PointerInput } from './input';
+import { commandKey } from './input';
 
 /** Screen distance (CSS px) within which a click picks a handle. */
 export const PICK_RADIUS_PX = 12;
 /** A press that moves less than this (CSS px) is a click. */
-const CLICK_SLOP_PX = 4;
+export const CLICK_SLOP_PX = 4;
 
 export const RIG_TOOLS: readonly Tool[] = ['follow', 'rest-lattice', 'rest-rope', 'collision-open', 'collision-closed'];
 
 export function isRigTool(t: Tool): t is C.RigKind {
   return (RIG_TOOLS as readonly string[]).includes(t);
+}
+
+export type ToolGroup = 'select' | 'rig' | 'control' | 'attach' | 'force' | 'emitter';
+
+export function toolGroup(t: Tool): ToolGroup {
+  if (isRigTool(t)) return 'rig';
+  if (t === 'hinge' || t === 'weld') return 'attach';
+  if (t === 'wind' || t === 'gravity') return 'force';
+  return t as 'select' | 'control' | 'emitter';
+}
+
+/** What the tools draw while a gesture runs (the stage shows it; character space). */
+export interface ToolPreview {
+  dragging: { id: string; x: number; y: number } | null;
+  marquee: [number, number, number, number] | null;
+  arrow: { from: [number, number]; to: [number, number]; kind: 'wind' | 'gravity' | 'emitter' } | null;
+}
+
+/** What the tools need from the stage and the running character, in plain terms. */
+export interface ToolView {
+  /** Canvas CSS px -> character space, and back. */
+  toCharacter(x: number, y: number): [number, number];
+  toCanvas(x: number, y: number): [number, number];
+  /** Where a handle is drawn now (character space), including the dragged preview. */
+  handlePosition(id: string): [number, number] | null;
+  /** The layer's rest mesh (character space) if one is prepared for the layer where it is now. */
+  layerMesh(layer: LayerDef): { vertices: ArrayLike<number>; triangles: ArrayLike<number> } | null;
+  /** The size of the layer's image, if loaded (the fallback hit area before meshes exist). */
+  imageSize(layer: LayerDef): { width: number; height: number } | null;
+  setPreview(preview: ToolPreview): void;
 }
 
 type Store = { getState(): EditorState };
@@ -41,34 +81,36 @@ function inTriangle(px: number, py: number, ax: number, ay: number, bx: number, 
   return !(neg && pos);
 }
 
-export class StageTools {
+const NO_PREVIEW: ToolPreview = { dragging: null, marquee: null, arrow: null };
+
+export class Tools {
   private gesture: Gesture | null = null;
   private pointer: number | null = null;
+  private preview: ToolPreview = NO_PREVIEW;
   enabled = true;
 
-  constructor(private readonly stage: Stage, private readonly session: Session, private readonly store: Store) {
-    const c = stage.app.canvas;
-    c.addEventListener('pointerdown', this.down);
-    c.addEventListener('pointermove', this.move);
-    c.addEventListener('pointerup', this.up);
-    c.addEventListener('pointercancel', this.cancel);
-  }
-
-  destroy(): void {
-    const c = this.stage.app.canvas;
-    c.removeEventListener('pointerdown', this.down);
-    c.removeEventListener('pointermove', this.move);
-    c.removeEventListener('pointerup', this.up);
-    c.removeEventListener('pointercancel', this.cancel);
-  }
+  constructor(private readonly view: ToolView, private readonly store: Store) {}
 
   private get s(): EditorState {
     return this.store.getState();
   }
 
-  private local(e: PointerEvent): [number, number] {
-    const r = this.stage.app.canvas.getBoundingClientRect();
-    return [e.clientX - r.left, e.clientY - r.top];
+  /** The state machine's state, e.g. 'select.idle', 'rig.placing', 'select.dragging' (see the header). */
+  get state(): string {
+    const s = this.s;
+    if (!this.enabled || s.mode !== 'rig') return 'disabled';
+    const group = toolGroup(s.tool);
+    const g = this.gesture;
+    if (!g) return `${group}.idle`;
+    if (g.kind === 'handle') return `${group}.${g.moved ? 'dragging' : 'pointing'}`;
+    if (g.kind === 'marquee') return 'select.brushing';
+    if (g.kind === 'arrow') return `${group}.aiming`;
+    return `${group}.placing`;
+  }
+
+  private show(patch: Partial<ToolPreview>): void {
+    this.preview = { ...this.preview, ...patch };
+    this.view.setPreview(this.preview);
   }
 
   /** The handle drawn nearest a canvas point, within the pick radius. */
@@ -79,9 +121,9 @@ export class StageTools {
     let bd = PICK_RADIUS_PX;
     for (const h of doc.handles) {
       if (filter && !filter(h)) continue;
-      const p = this.stage.handlePosition(h.id);
+      const p = this.view.handlePosition(h.id);
       if (!p) continue;
-      const [x, y] = this.stage.toCanvas(p[0], p[1]);
+      const [x, y] = this.view.toCanvas(p[0], p[1]);
       const d = Math.hypot(x - cx, y - cy);
       if (d < bd) {
         bd = d;
@@ -95,14 +137,12 @@ export class StageTools {
   layersAt(x: number, y: number): LayerDef[] {
     const doc = this.s.doc;
     if (!doc) return [];
-    const prepared = this.session.prepared;
     const hits: LayerDef[] = [];
     for (const l of C.drawOrder(doc).reverse()) {
       if (l.visible === false) continue;
-      const li = prepared?.layerIndex.get(l.id);
-      const g = li !== undefined ? prepared!.layers[li].geometry : null;
-      if (g && prepared!.layers[li!].def.x === l.x && prepared!.layers[li!].def.y === l.y) {
-        const V = g.mesh.vertices, T = g.mesh.triangles;
+      const mesh = this.view.layerMesh(l);
+      if (mesh) {
+        const V = mesh.vertices, T = mesh.triangles;
         for (let t = 0; t < T.length; t += 3) {
           if (inTriangle(x, y, V[2 * T[t]], V[2 * T[t] + 1], V[2 * T[t + 1]], V[2 * T[t + 1] + 1], V[2 * T[t + 2]], V[2 * T[t + 2] + 1])) {
             hits.push(l);
@@ -110,8 +150,8 @@ export class StageTools {
           }
         }
       } else {
-        const tex = this.session.textures.get(l.id);
-        if (tex && x >= l.x && y >= l.y && x <= l.x + tex.width && y <= l.y + tex.height) hits.push(l);
+        const size = this.view.imageSize(l);
+        if (size && x >= l.x && y >= l.y && x <= l.x + size.width && y <= l.y + size.height) hits.push(l);
       }
     }
     return hits;
@@ -124,61 +164,64 @@ export class StageTools {
     return hits.find((l) => l.id === sel) ?? hits[0] ?? null;
   }
 
-  private down = (e: PointerEvent) => {
-    if (!this.enabled || this.s.mode !== 'rig' || !this.s.doc) return;
+  /** A press at a canvas point. Returns whether the tools took the pointer (the app then captures it). */
+  pointerDown(e: PointerInput): boolean {
+    if (!this.enabled || this.s.mode !== 'rig' || !this.s.doc) return false;
+    const pid = e.id ?? 1;
     // The same pointer pressing again means its release never reached us (the page was busy or
     // the capture was lost): the old gesture is over, and this press starts a new one.
-    if (this.pointer !== null && this.pointer === e.pointerId) this.cancelGesture();
-    if (this.pointer !== null) return;
-    if (e.button !== 0 && e.pointerType === 'mouse') return;
-    const client = this.local(e);
-    const at = this.stage.toCharacter(client[0], client[1]);
+    if (this.pointer !== null && this.pointer === pid) this.cancelGesture();
+    if (this.pointer !== null) return false;
+    if ((e.button ?? 0) !== 0 && e.mouse) return false;
+    const client: [number, number] = [e.x, e.y];
+    const at = this.view.toCharacter(e.x, e.y);
     const tool = this.s.tool;
-    this.pointer = e.pointerId;
-    this.stage.app.canvas.setPointerCapture?.(e.pointerId);
-    e.preventDefault();
+    const shift = !!e.shift;
+    this.pointer = pid;
     if (tool === 'wind' || tool === 'gravity' || tool === 'emitter') {
       this.gesture = { kind: 'arrow', tool, start: at, startClient: client };
-      return;
+      return true;
     }
     const hit = this.pickHandle(client[0], client[1]);
-    if (hit && !(e.shiftKey && isRigTool(tool))) {
+    if (hit && !(shift && isRigTool(tool))) {
       const h = this.s.doc.handles.find((x) => x.id === hit)!;
-      const additive = e.shiftKey || e.metaKey || e.ctrlKey;
+      const additive = shift || commandKey(e);
       const sel = this.s.selection.handles;
       if (additive && tool === 'select') this.s.select({ handles: sel.includes(hit) ? sel.filter((x) => x !== hit) : [...sel, hit] });
       else if (!sel.includes(hit)) this.s.select({ handles: [hit], layer: h.layer });
       this.gesture = { kind: 'handle', id: hit, start: at, startClient: client, moved: false, offset: [h.x - at[0], h.y - at[1]] };
-      return;
+      return true;
     }
     if (tool === 'select') {
-      this.gesture = { kind: 'marquee', start: at, startClient: client, additive: e.shiftKey || e.metaKey || e.ctrlKey };
-      return;
+      this.gesture = { kind: 'marquee', start: at, startClient: client, additive: shift || commandKey(e) };
+      return true;
     }
-    this.gesture = { kind: 'click', start: at, startClient: client, shift: e.shiftKey };
-  };
+    this.gesture = { kind: 'click', start: at, startClient: client, shift };
+    return true;
+  }
 
-  private move = (e: PointerEvent) => {
-    if (e.pointerId !== this.pointer || !this.gesture) return;
-    const client = this.local(e);
-    const at = this.stage.toCharacter(client[0], client[1]);
+  pointerMove(e: PointerInput): void {
+    if ((e.id ?? 1) !== this.pointer || !this.gesture) return;
+    const client: [number, number] = [e.x, e.y];
+    const at = this.view.toCharacter(e.x, e.y);
     const g = this.gesture;
     const far = Math.hypot(client[0] - g.startClient[0], client[1] - g.startClient[1]) > CLICK_SLOP_PX;
     if (g.kind === 'handle') {
       if (!far && !g.moved) return;
       g.moved = true;
-      this.stage.editor.dragging = { id: g.id, x: at[0] + g.offset[0], y: at[1] + g.offset[1] };
+      this.show({ dragging: { id: g.id, x: at[0] + g.offset[0], y: at[1] + g.offset[1] } });
     } else if (g.kind === 'marquee') {
-      this.stage.editor.marquee = [g.start[0], g.start[1], at[0], at[1]];
+      this.show({ marquee: [g.start[0], g.start[1], at[0], at[1]] });
     } else if (g.kind === 'arrow') {
-      this.stage.editor.arrow = far ? { from: g.start, to: at, kind: g.tool } : null;
+      this.show({ arrow: far ? { from: g.start, to: at, kind: g.tool } : null });
     }
-  };
+  }
 
-  private cancel = (e: PointerEvent) => {
-    if (e.pointerId !== this.pointer) return;
+  /** The pointer was lost (pointercancel): the gesture ends with no edit. */
+  pointerCancel(id = 1): void {
+    if (id !== this.pointer) return;
     this.cancelGesture();
-  };
+  }
 
   private cancelGesture(): void {
     this.pointer = null;
@@ -187,22 +230,20 @@ export class StageTools {
   }
 
   private clearPreview(): void {
-    this.stage.editor.dragging = null;
-    this.stage.editor.marquee = null;
-    this.stage.editor.arrow = null;
+    this.show(NO_PREVIEW);
   }
 
-  private up = (e: PointerEvent) => {
-    if (e.pointerId !== this.pointer || !this.gesture) return;
+  pointerUp(e: PointerInput): void {
+    if ((e.id ?? 1) !== this.pointer || !this.gesture) return;
     this.pointer = null;
     const g = this.gesture;
     this.gesture = null;
-    const client = this.local(e);
-    const at = this.stage.toCharacter(client[0], client[1]);
+    const client: [number, number] = [e.x, e.y];
+    const at = this.view.toCharacter(e.x, e.y);
     const far = Math.hypot(client[0] - g.startClient[0], client[1] - g.startClient[1]) > CLICK_SLOP_PX;
     const s = this.s;
     if (g.kind === 'handle') {
-      const drag = this.stage.editor.dragging;
+      const drag = this.preview.dragging;
       this.clearPreview();
       if (g.moved && drag) {
         const x = Math.round(drag.x * 10) / 10, y = Math.round(drag.y * 10) / 10;
@@ -221,7 +262,7 @@ export class StageTools {
       const [x0, x1] = [Math.min(g.start[0], at[0]), Math.max(g.start[0], at[0])];
       const [y0, y1] = [Math.min(g.start[1], at[1]), Math.max(g.start[1], at[1])];
       const inside = (s.doc?.handles ?? []).filter((h) => {
-        const p = this.stage.handlePosition(h.id)!;
+        const p = this.view.handlePosition(h.id);
         return p && p[0] >= x0 && p[0] <= x1 && p[1] >= y0 && p[1] <= y1;
       }).map((h) => h.id);
       s.select({ handles: g.additive ? [...new Set([...s.selection.handles, ...inside])] : inside });
@@ -233,7 +274,7 @@ export class StageTools {
       return;
     }
     this.clickTool(s.tool, g.start, g.shift, client);
-  };
+  }
 
   private arrowTool(tool: 'wind' | 'gravity' | 'emitter', from: [number, number], to: [number, number], dragged: boolean): void {
     const s = this.s;

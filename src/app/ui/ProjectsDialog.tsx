@@ -3,6 +3,7 @@ import { useEffect, useState } from 'react';
 import { deleteProject, duplicateProject, listProjects, renameProject, type ProjectSummary } from '../../io/projects';
 import { useEditor } from '../../editor/store';
 import { useView } from '../runtime';
+import { shortcutRows } from '../../editor/keymap';
 
 export function ProjectsDialog(props: { onOpen: (id: string) => void; onExample: (name: string) => void; onFiles: (files: File[]) => void }) {
   const open = useView((s) => s.projects);
@@ -19,7 +20,7 @@ export function ProjectsDialog(props: { onOpen: (id: string) => void; onExample:
   const close = () => useView.getState().set({ projects: false });
   return (
     <div className="dialog-backdrop" onClick={close}>
-      <div className="dialog" role="dialog" aria-modal="true" aria-label="Projects" onClick={(e) => e.stopPropagation()} onKeyDown={(e) => e.key === 'Escape' && close()}>
+      <div className="dialog" role="dialog" aria-modal="true" aria-label="Projects" onClick={(e) => e.stopPropagation()}>
         <div className="section-head">
           <h2>Projects</h2>
           <button type="button" onClick={close} aria-label="Close projects">
@@ -112,31 +113,6 @@ export function ProjectsDialog(props: { onOpen: (id: string) => void; onExample:
   );
 }
 
-export const SHORTCUTS: [string, string][] = [
-  ['Ctrl/⌘ Z', 'Undo'],
-  ['Shift Ctrl/⌘ Z, Ctrl Y', 'Redo'],
-  ['M', 'Switch between Rig and Perform mode'],
-  ['Space', 'Pause / play (perform)'],
-  ['.', 'Step one frame (while paused)'],
-  ['0', 'Reset to rest'],
-  ['V', 'Select tool: click a handle, shift-click to add, drag a box'],
-  ['C', 'Control handle tool'],
-  ['H / J', 'Hinge / Weld attachment tool (click the point on a child layer)'],
-  ['F', 'Follow rig tool'],
-  ['L / O', 'Rest pose rig: lattice / rope'],
-  ['K / Shift K', 'Collision rig: open / closed'],
-  ['W / G / E', 'Wind / Gravity / Emitter tool'],
-  ['Click', 'In a rig tool: add a response handle to the rig (chains follow click order)'],
-  ['Shift-click', 'In a rig tool: add the origin (or shift-click a control/attachment to use it)'],
-  ['Delete, Backspace', 'Delete the selected handles'],
-  ['Ctrl/⌘ A', 'Select every handle'],
-  ['Ctrl/⌘ G', 'Group the selected handles'],
-  ['Esc', 'Clear the selection, back to the Select tool'],
-  ['1 – 6', 'Overlays: handles, springs, references, collision, particles, mesh'],
-  ['U', 'Timing HUD'],
-  ['?', 'This list'],
-];
-
 export function HelpDialog() {
   const open = useView((s) => s.help);
   if (!open) return null;
@@ -152,7 +128,7 @@ export function HelpDialog() {
         </div>
         <table className="shortcuts">
           <tbody>
-            {SHORTCUTS.map(([k, v]) => (
+            {shortcutRows().map(([k, v]) => (
               <tr key={k}>
                 <th scope="row">
                   <kbd>{k}</kbd>

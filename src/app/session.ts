@@ -17,9 +17,9 @@ import type { PrepareWorkerApi } from '../worker/prepare.worker';
 import { textureFromBytes } from '../io/loadCharacter';
 import { getImage } from '../io/projects';
 import type { Stage } from '../render/stage';
-import { Player } from '../app/player';
-import { changes, layerKey } from './changes';
-import { engineDocument } from './warnings';
+import { Player } from './player';
+import { changes, layerKey } from '../editor/changes';
+import { engineDocument } from '../editor/warnings';
 
 export interface SessionStatus {
   busy: boolean;
