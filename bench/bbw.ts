@@ -11,7 +11,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { computeBBW } from '../src/core/weights/bbw';
-import { farthestPointHandles, latticeMesh } from '../src/core/weights/testMesh';
+import { farthestPointHandles, latticeMesh } from '../tests/weights/testMesh';
 import { summarize } from './stats';
 
 const listEnv = (name: string, def: number[]): number[] =>

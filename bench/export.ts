@@ -9,7 +9,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { ensureBuild, launchBrowser, serve } from '../src/cli/perform';
 import { REPO_ROOT } from '../src/node/load';
-import { openRenderPage } from '../e2e/helpers/perform';
+import { openRenderPage } from '../src/automation/perform';
 import { summarize, table } from './stats';
 
 const RUNS = Number(process.env.BENCH_RUNS ?? 3);

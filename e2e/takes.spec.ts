@@ -6,7 +6,7 @@ import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
-import { exportInPage, openRenderPage, performScript, scriptFrames } from './helpers/perform';
+import { exportInPage, openRenderPage, performScript, scriptFrames } from '../src/automation/perform';
 import { ffprobe } from './helpers/media';
 import type { Take } from '../src/core/take/types';
 import { parsePerformance, sampleTrack } from '../src/core/sim/performance';

@@ -17,7 +17,7 @@ import { createProject, exportCharacter, flushSaves, getImage, importCharacter, 
 import { characterFromPngs, ArtworkError } from '../io/images';
 import { characterFromPsd, isPsd } from '../io/psd';
 import { installDebugHook } from './debug';
-import { runtime, useView, type ExampleEntry } from './runtime';
+import { createRuntime, useView, type AppRuntime, type ExampleEntry } from './runtime';
 import { LayersPanel } from './ui/LayersPanel';
 import { RigPanel } from './ui/RigPanel';
 import { ForcesPanel } from './ui/ForcesPanel';
@@ -65,7 +65,7 @@ function setUrl(projectId: string) {
   history.replaceState(null, '', `?project=${encodeURIComponent(projectId)}${preserve ? '&preserve' : ''}`);
 }
 
-async function openProject(id: string): Promise<void> {
+async function openProject(runtime: AppRuntime, id: string): Promise<void> {
   const rec = await loadProject(id);
   if (!rec) throw new Error('That project is not in this browser any more');
   await flushSaves();
@@ -76,23 +76,23 @@ async function openProject(id: string): Promise<void> {
 }
 
 /** An example as a project: the copy made before (the newest one), unless `fresh` asks for a new copy. */
-async function openExample(name: string, fresh = true): Promise<void> {
+async function openExample(runtime: AppRuntime, name: string, fresh = true): Promise<void> {
   useView.getState().set({ notes: [] });
   if (!fresh) {
     const copy = (await listProjects()).find((p) => p.source === name);
     if (copy) {
-      await openProject(copy.id);
+      await openProject(runtime, copy.id);
       useEditor.getState().say(`Opened your copy "${copy.name}" (your edits and takes are kept); tick "Open a fresh copy" in the Gallery for a new one`);
       return;
     }
   }
   useEditor.getState().say(`Opening the ${name} example as a new project…`);
   const id = await projectFromUrl(new URL(`${name}/character.json`, EXAMPLES_URL).href, name);
-  await openProject(id);
+  await openProject(runtime, id);
 }
 
 /** Artwork or character files: PNG layers, a PSD, or an exported character (.json / .zip). Nothing changes if any file is unusable. */
-export async function openFiles(files: File[]): Promise<void> {
+export async function openFiles(runtime: AppRuntime, files: File[]): Promise<void> {
   const s = useEditor.getState();
   try {
     const read = await Promise.all(files.map(async (f) => ({ name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) })));
@@ -112,7 +112,7 @@ export async function openFiles(files: File[]): Promise<void> {
     if (!chosen) return s.say(`Did not open ${label}: nothing changed`);
     art = chosen;
     const id = await createProject(art.doc, art.images);
-    await openProject(id);
+    await openProject(runtime, id);
     useView.getState().set({ notes: art.notes });
     s.say(`Opened ${files.length === 1 ? files[0].name : `${files.length} files`} as a new project: ${art.doc.layers.length} layer${art.doc.layers.length > 1 ? 's' : ''}${art.notes.length ? ` (${art.notes.length} notes)` : ''}`);
   } catch (e) {
@@ -137,12 +137,12 @@ async function exportFile(): Promise<void> {
 }
 
 /** A `#take=…` link (or anything else after `#`): opens the take as a project, or says why not; the hash is then dropped. */
-async function openLink(atStart: boolean): Promise<boolean> {
+async function openLink(runtime: AppRuntime, atStart: boolean): Promise<boolean> {
   const s = useEditor.getState();
   const result = await openSharedTake(location.hash, s.projectId);
   if (result.kind === 'none') return false;
   if (result.kind === 'project') {
-    await openProject(result.id);
+    await openProject(runtime, result.id);
     useEditor.getState().say(result.message);
     return true;
   }
@@ -155,14 +155,14 @@ async function openLink(atStart: boolean): Promise<boolean> {
 let pendingLinkError: string | null = null;
 
 /** A take file or link for another character, carrying its character: a new project named after the take, with the take in it. */
-async function openTakeCharacter(doc: CharacterDocument, take: Take): Promise<void> {
+async function openTakeCharacter(runtime: AppRuntime, doc: CharacterDocument, take: Take): Promise<void> {
   const id = await createProject({ ...doc, name: `${doc.name}: ${take.name}` }, new Map());
   await addTake(id, take);
-  await openProject(id);
+  await openProject(runtime, id);
   useEditor.getState().say(`Opened "${take.name}" with its character as a new project "${doc.name}: ${take.name}"`);
 }
 
-function toggleOverlay(k: keyof OverlayFlags) {
+function toggleOverlay(runtime: AppRuntime, k: keyof OverlayFlags) {
   const v = useView.getState();
   const overlays = { ...v.overlays, [k]: !v.overlays[k] };
   v.set({ overlays });
@@ -173,43 +173,44 @@ function setMode(mode: 'rig' | 'perform') {
   useEditor.getState().setMode(mode);
 }
 
-function togglePause() {
+function togglePause(runtime: AppRuntime) {
   const p = runtime.session?.player;
   if (!p) return;
   p.paused = !p.paused;
   useView.getState().set({ paused: p.paused });
 }
 
-function resetToRest() {
+function resetToRest(runtime: AppRuntime) {
   runtime.session?.player?.reset();
 }
 
-function stepFrame() {
+function stepFrame(runtime: AppRuntime) {
   const p = runtime.session?.player;
   if (!p) return;
-  if (!p.paused) togglePause();
+  if (!p.paused) togglePause(runtime);
   p.stepFrame();
 }
 
 /** The app's side of the keymap (src/editor/keymap.ts): the player, the view and the dialogs. */
-const appActions: Record<string, ActionHandler> = {
-  'dismiss-question': () => dismissQuestion(),
-  'close-dialogs': () => {
-    const v = useView.getState();
-    if (!(v.help || v.projects || v.gallery)) return false;
-    // Escape closes every dialog, wherever the focus is.
-    v.set({ help: false, projects: false, gallery: false });
-  },
-  help: () => useView.getState().set({ help: !useView.getState().help }),
-  pause: () => togglePause(),
-  step: () => stepFrame(),
-  rest: () => resetToRest(),
-  hud: () => useView.getState().set({ hud: !useView.getState().hud }),
-  ...Object.fromEntries(OVERLAYS.map((o, i) => [`overlay:${i}`, () => toggleOverlay(o.key)])),
-};
-const keyActions = { ...editorActions(useEditor), ...appActions };
+function appActions(runtime: AppRuntime): Record<string, ActionHandler> {
+  return {
+    'dismiss-question': () => dismissQuestion(),
+    'close-dialogs': () => {
+      const v = useView.getState();
+      if (!(v.help || v.projects || v.gallery)) return false;
+      // Escape closes every dialog, wherever the focus is.
+      v.set({ help: false, projects: false, gallery: false });
+    },
+    help: () => useView.getState().set({ help: !useView.getState().help }),
+    pause: () => togglePause(runtime),
+    step: () => stepFrame(runtime),
+    rest: () => resetToRest(runtime),
+    hud: () => useView.getState().set({ hud: !useView.getState().hud }),
+    ...Object.fromEntries(OVERLAYS.map((o, i) => [`overlay:${i}`, () => toggleOverlay(runtime, o.key)])),
+  };
+}
 
-function onKey(e: KeyboardEvent) {
+function onKey(e: KeyboardEvent, keyActions: Record<string, ActionHandler>) {
   const t = e.target as HTMLElement | null;
   const typing = !!t && (t.tagName === 'INPUT' || t.tagName === 'TEXTAREA' || t.tagName === 'SELECT' || t.isContentEditable) && (t as HTMLInputElement).type !== 'range' && (t as HTMLInputElement).type !== 'checkbox';
   const ran = dispatchKey({ key: e.key, shift: e.shiftKey, ctrl: e.ctrlKey, meta: e.metaKey, alt: e.altKey, typing }, keyActions);
@@ -231,13 +232,13 @@ function useMedia(query: string): boolean {
 }
 
 /** Every control, named, for the header, the overlay bar and the sheet. */
-function OverlayToggles() {
+function OverlayToggles({ runtime }: { runtime: AppRuntime }) {
   const view = useView();
   return (
     <div className="overlay-bar" role="group" aria-label="Overlays">
       {OVERLAYS.map((o, i) => (
         <label key={o.key} className="toggle" title={`Toggle (${i + 1})`}>
-          <input type="checkbox" checked={!!view.overlays[o.key]} onChange={() => toggleOverlay(o.key)} aria-label={`Show ${o.label}`} /> {o.label}
+          <input type="checkbox" checked={!!view.overlays[o.key]} onChange={() => toggleOverlay(runtime, o.key)} aria-label={`Show ${o.label}`} /> {o.label}
         </label>
       ))}
       <label className="toggle" title="Frame timing (U)">
@@ -266,6 +267,8 @@ function RecordButton({ ctl }: { ctl: TakesController }) {
 
 export function App() {
   const host = useRef<HTMLDivElement>(null);
+  // The app's long-lived objects (stage, session, tools), made by the app, handed to what needs them.
+  const [runtime] = useState(createRuntime);
   const doc = useEditor((s) => s.doc);
   const mode = useEditor((s) => s.mode);
   const tool = useEditor((s) => s.tool);
@@ -296,23 +299,23 @@ export function App() {
       runtime.tools = bindStageTools(stage, session, useEditor);
       session.onStatus = (st) => useView.getState().set({ session: st });
       session.onRebuilt = (kind) => {
-        if (kind === 'character') syncMode();
+        if (kind === 'character') syncMode(runtime);
       };
-      installDebugHook();
+      installDebugHook(undefined, runtime);
       const examples = (await (await fetch(new URL('index.json', EXAMPLES_URL))).json()) as ExampleEntry[];
       useView.getState().set({ examples });
       const project = params.get('project');
       const example = params.get('example');
-      if (await openLink(true)) {
+      if (await openLink(runtime, true)) {
         // opened the shared take
-      } else if (project && (await loadProject(project))) await openProject(project);
-      else if (example && examples.some((e) => e.name === example)) await openExample(example);
+      } else if (project && (await loadProject(project))) await openProject(runtime, project);
+      else if (example && examples.some((e) => e.name === example)) await openExample(runtime, example);
       else {
         const last = localStorage.getItem(LAST_PROJECT);
         const list = await listProjects();
         const pick = list.find((p) => p.id === last) ?? list[0];
-        if (pick) await openProject(pick.id);
-        else await openExample(examples[0].name);
+        if (pick) await openProject(runtime, pick.id);
+        else await openExample(runtime, examples[0].name);
       }
       if (pendingLinkError) useEditor.getState().say(pendingLinkError, 'error');
       pendingLinkError = null;
@@ -325,15 +328,17 @@ export function App() {
     const observer = new ResizeObserver(onResize);
     observer.observe(host.current!);
     window.addEventListener('resize', onResize);
-    window.addEventListener('keydown', onKey);
-    const onHash = () => void openLink(false).catch((e: Error) => useEditor.getState().say(`Could not open the link: ${e.message}`, 'error'));
+    const keyActions = { ...editorActions(useEditor), ...appActions(runtime) };
+    const onKeyDown = (e: KeyboardEvent) => onKey(e, keyActions);
+    window.addEventListener('keydown', onKeyDown);
+    const onHash = () => void openLink(runtime, false).catch((e: Error) => useEditor.getState().say(`Could not open the link: ${e.message}`, 'error'));
     window.addEventListener('hashchange', onHash);
     return () => {
       window.removeEventListener('hashchange', onHash);
       cancelled = true;
       observer.disconnect();
       window.removeEventListener('resize', onResize);
-      window.removeEventListener('keydown', onKey);
+      window.removeEventListener('keydown', onKeyDown);
       runtime.tools?.unbind();
       runtime.session?.destroy();
       runtime.stage?.destroy();
@@ -354,8 +359,8 @@ export function App() {
             );
           }
         }
-        if (s.mode !== prev.mode) syncMode();
-        syncOverlay();
+        if (s.mode !== prev.mode) syncMode(runtime);
+        syncOverlay(runtime);
       }),
     [],
   );
@@ -389,7 +394,7 @@ export function App() {
         e.preventDefault();
         setDragOver(false);
         const files = [...e.dataTransfer.files];
-        if (files.length) void openFiles(files);
+        if (files.length) void openFiles(runtime, files);
       }}
     >
       <header className="bar">
@@ -429,14 +434,14 @@ export function App() {
         </div>
         {compact && mode === 'perform' && takesCtl && <RecordButton ctl={takesCtl} />}
         <div className="group transport">
-          <button type="button" onClick={togglePause} aria-label={view.paused ? 'Play' : 'Pause'} title="Pause or play (Space)" disabled={mode === 'rig'}>
+          <button type="button" onClick={() => togglePause(runtime)} aria-label={view.paused ? 'Play' : 'Pause'} title="Pause or play (Space)" disabled={mode === 'rig'}>
             {view.paused ? '▶' : '❚❚'}
             <span className="wide">{view.paused ? ' Play' : ' Pause'}</span>
           </button>
-          <button type="button" onClick={stepFrame} aria-label="Step one frame" title="Step one frame (.)" disabled={mode === 'rig'}>
+          <button type="button" onClick={() => stepFrame(runtime)} aria-label="Step one frame" title="Step one frame (.)" disabled={mode === 'rig'}>
             ⇥<span className="wide"> Step</span>
           </button>
-          <button type="button" onClick={resetToRest} aria-label="Reset to rest" title="Every handle back to its rest pose (0)">
+          <button type="button" onClick={() => resetToRest(runtime)} aria-label="Reset to rest" title="Every handle back to its rest pose (0)">
             ⟲<span className="wide"> Reset</span>
           </button>
         </div>
@@ -471,7 +476,7 @@ export function App() {
       <main className="main">
         {!compact && mode === 'rig' && view.panels && (
           <aside className="panel left" aria-label="Layers">
-            <LayersPanel />
+            <LayersPanel session={runtime.session} />
           </aside>
         )}
         <div className="stage-wrap">
@@ -517,14 +522,14 @@ export function App() {
               )}
             </div>
           </div>
-          {!compact && <OverlayToggles />}
+          {!compact && <OverlayToggles runtime={runtime} />}
         </div>
         {(compact || view.panels) && (
           <div className={compact ? 'sheet' : 'side'} id="panels-sheet" role={compact ? 'region' : undefined} aria-label={compact ? 'Panels' : undefined}>
-            {compact && <OverlayToggles />}
+            {compact && <OverlayToggles runtime={runtime} />}
             {compact && mode === 'rig' && (
               <aside className="panel left" aria-label="Layers">
-                <LayersPanel />
+                <LayersPanel session={runtime.session} />
               </aside>
             )}
             <aside className="panel right" aria-label="Rig parameters">
@@ -539,15 +544,15 @@ export function App() {
                 readImage={readImage}
                 openLinks={false}
               onController={setTakesCtl}
-                onOpenCharacter={(d, take) => void openTakeCharacter(d, take).catch((e: Error) => useEditor.getState().say(e.message, 'error'))}
+                onOpenCharacter={(d, take) => void openTakeCharacter(runtime, d, take).catch((e: Error) => useEditor.getState().say(e.message, 'error'))}
               />
             </aside>
           </div>
         )}
       </main>
       {dragOver && <div className="drop-zone">Drop PNG layers, a layered PSD, or a character file</div>}
-      <GalleryDialog examplesUrl={EXAMPLES_URL} onExample={(n, fresh) => void openExample(n, fresh).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} />
-      <ProjectsDialog onOpen={(id) => void openProject(id).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onExample={(n) => void openExample(n).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onFiles={(f) => void openFiles(f)} />
+      <GalleryDialog examplesUrl={EXAMPLES_URL} onExample={(n, fresh) => void openExample(runtime, n, fresh).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} />
+      <ProjectsDialog onOpen={(id) => void openProject(runtime, id).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onExample={(n) => void openExample(runtime, n).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onFiles={(f) => void openFiles(runtime, f)} />
       <HelpDialog />
       <ChoiceDialog />
     </div>
@@ -555,7 +560,7 @@ export function App() {
 }
 
 /** Rig mode shows the rest pose, still, for clicking; perform mode runs live and takes the pointer. */
-function syncMode() {
+function syncMode(runtime: AppRuntime) {
   const p = runtime.session?.player;
   const mode = useEditor.getState().mode;
   if (runtime.tools) runtime.tools.tools.enabled = mode === 'rig';
@@ -565,10 +570,10 @@ function syncMode() {
     p.reset();
     p.paused = true;
   } else p.paused = useView.getState().paused;
-  syncOverlay();
+  syncOverlay(runtime);
 }
 
-function syncOverlay() {
+function syncOverlay(runtime: AppRuntime) {
   const stage = runtime.stage;
   if (!stage) return;
   const s = useEditor.getState();

@@ -7,7 +7,7 @@ import type { LoadedCharacter } from '../io/loadCharacter';
 import type { Stage } from '../render/stage';
 import type { Player } from './player';
 import type { CharacterDocument } from '../core/format/types';
-import { runtime } from './runtime';
+import { createRuntime, type AppRuntime } from './runtime';
 import { useEditor } from '../editor/store';
 import { editorWarnings, type EditorWarning } from '../editor/warnings';
 import { flushSaves } from '../io/projects';
@@ -66,7 +66,8 @@ export interface DebugRefs {
   loaded: LoadedCharacter | null;
 }
 
-export function installDebugHook(get?: () => DebugRefs): void {
+/** The render page passes `get`; the editor passes its runtime. */
+export function installDebugHook(get?: () => DebugRefs, runtime: AppRuntime = createRuntime()): void {
   const stageOf = () => (get ? get().stage : runtime.stage);
   const playerOf = () => (get ? get().player : (runtime.session?.player ?? null));
   const sim = () => playerOf()?.sim ?? null;

@@ -1,11 +1,18 @@
-/** The app's long-lived objects (one stage, one running character, one set of tools), for the panels. */
+/** The app's long-lived objects (one stage, one running character, one set of tools) and its view state. */
 import type { Stage } from '../render/stage';
 import type { Session, SessionStatus } from './session';
 import type { bindStageTools } from './stageInput';
 import { create } from 'zustand';
 import { DEFAULT_OVERLAYS, type OverlayFlags } from '../render/stage';
 
-export const runtime: { stage: Stage | null; session: Session | null; tools: ReturnType<typeof bindStageTools> | null } = { stage: null, session: null, tools: null };
+/** Made by the App (one per mounted editor) and handed to what needs it; filled in once the stage is up. */
+export interface AppRuntime {
+  stage: Stage | null;
+  session: Session | null;
+  tools: ReturnType<typeof bindStageTools> | null;
+}
+
+export const createRuntime = (): AppRuntime => ({ stage: null, session: null, tools: null });
 
 export interface ExampleEntry {
   name: string;

@@ -13,7 +13,7 @@ import type { CharacterDocument } from '../core/format/types';
 import { assembleCharacter, layerJob, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
 import { Simulation } from '../core/sim/simulation';
 import { createSecondaryMotion, RigSystem } from '../core/rigs/index';
-import type { PrepareWorkerApi } from '../worker/prepare.worker';
+import type { PrepareWorkerApi } from '../io/prepareApi';
 import { textureFromBytes } from '../io/loadCharacter';
 import { getImage } from '../io/projects';
 import type { Stage } from '../render/stage';

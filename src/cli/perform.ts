@@ -16,7 +16,7 @@ import { basename, dirname, extname, join, resolve, sep } from 'node:path';
 import type { AddressInfo } from 'node:net';
 import { chromium, type Browser } from '@playwright/test';
 import { REPO_ROOT, resolveCharacterPath, EXAMPLES_DIR } from '../node/load';
-import { exportInPage, openRenderPage, performScript } from '../../e2e/helpers/perform';
+import { exportInPage, openRenderPage, performScript } from '../automation/perform';
 import type { ExportFormat } from '../export/export';
 import type { Background } from '../export/offscreen';
 

@@ -7,7 +7,7 @@ import { Texture } from 'pixi.js';
 import { parseCharacterJson } from '../core/format/validate';
 import type { CharacterDocument } from '../core/format/types';
 import { assembleCharacter, layerJob, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
-import type { PrepareWorkerApi } from '../worker/prepare.worker';
+import type { PrepareWorkerApi } from '../io/prepareApi';
 
 let worker: Comlink.Remote<PrepareWorkerApi> | null = null;
 

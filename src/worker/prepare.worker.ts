@@ -8,14 +8,9 @@ import { decodeAlphaMask } from '../core/geometry/png';
 import { layerJobKey, type LayerGeometry, type LayerJob } from '../core/sim/prepare';
 import { runLayerJob } from '../core/sim/build';
 import { cacheGet, cachePut } from '../io/cache';
+import type { PrepareResult, PrepareWorkerApi } from '../io/prepareApi';
 
-export interface PrepareResult {
-  geometry: LayerGeometry;
-  cached: boolean;
-  key: string;
-}
-
-const api = {
+const api: PrepareWorkerApi = {
   async prepareLayer(job: LayerJob, png: Uint8Array, onProgress?: (fraction: number) => void): Promise<PrepareResult> {
     const mask = decodeAlphaMask(png);
     const key = layerJobKey(job, mask);
@@ -34,5 +29,4 @@ function transferables(g: LayerGeometry): Transferable[] {
   return [...set] as Transferable[];
 }
 
-export type PrepareWorkerApi = typeof api;
 Comlink.expose(api);

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { computeBBW } from '../../src/core/weights/bbw';
-import { farthestPointHandles, latticeMesh, SHAPES } from '../../src/core/weights/testMesh';
+import { farthestPointHandles, latticeMesh, SHAPES } from './testMesh';
 import type { TriMesh } from '../../src/core/geometry/types';
 import { loadFixtures } from './helpers';
 

@@ -4,7 +4,7 @@ import { factorTree, forwardSolveInPlace, unitForwardSolve } from '../../src/cor
 import { cotangentLaplacian, voronoiMass } from '../../src/core/weights/laplacian';
 import { nestedDissectionOrder } from '../../src/core/weights/ordering';
 import { symmetricTripleProduct } from '../../src/core/weights/sparse';
-import { farthestPointHandles, latticeMesh, seededRandom, SHAPES } from '../../src/core/weights/testMesh';
+import { farthestPointHandles, latticeMesh, seededRandom, SHAPES } from './testMesh';
 
 function problem(target: number, shape = SHAPES.ell, handleCount = 5) {
   const mesh = latticeMesh(target, shape, 5);

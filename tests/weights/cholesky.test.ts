@@ -3,7 +3,7 @@ import { choleskyOfSubmatrix, choleskySolveInPlace, NotPositiveDefiniteError } f
 import { cotangentLaplacian, voronoiMass } from '../../src/core/weights/laplacian';
 import { nestedDissectionOrder } from '../../src/core/weights/ordering';
 import { csrFromTriplets, csrMultiplyVector, symmetricTripleProduct, TripletList } from '../../src/core/weights/sparse';
-import { latticeMesh, seededRandom, SHAPES } from '../../src/core/weights/testMesh';
+import { latticeMesh, seededRandom, SHAPES } from './testMesh';
 
 describe('sparse Cholesky with nested dissection', () => {
   const mesh = latticeMesh(1200, SHAPES.hole, 7);

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { cotangentLaplacian, validTriangles, voronoiMass } from '../../src/core/weights/laplacian';
 import { csrGet, symmetricTripleProduct } from '../../src/core/weights/sparse';
-import { latticeMesh, SHAPES } from '../../src/core/weights/testMesh';
+import { latticeMesh, SHAPES } from './testMesh';
 import { loadFixtures } from './helpers';
 
 const tri = (coords: number[], tris: number[]) => ({ vertices: Float64Array.from(coords), triangles: Uint32Array.from(tris) });

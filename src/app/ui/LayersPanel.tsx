@@ -2,10 +2,11 @@
 import { treeOrder } from '../../core/sim/prepare';
 import * as C from '../../editor/commands';
 import { useEditor } from '../../editor/store';
-import { runtime, useView } from '../runtime';
+import { useView } from '../runtime';
+import type { Session } from '../session';
 import { Section } from './controls';
 
-export function LayersPanel() {
+export function LayersPanel(props: { session: Session | null }) {
   const doc = useEditor((s) => s.doc);
   const sel = useEditor((s) => s.selection);
   const apply = useEditor((s) => s.apply);
@@ -15,7 +16,7 @@ export function LayersPanel() {
   const top = C.drawOrder(doc).reverse();
   const layer = doc.layers.find((l) => l.id === sel.layer) ?? null;
   const attachment = layer ? doc.handles.find((h) => h.layer === layer.id && h.kind === 'attachment') : undefined;
-  const timings = runtime.session?.timings ?? {};
+  const timings = props.session?.timings ?? {};
   return (
     <Section title="Layers">
       <ul className="layers" role="tree" aria-label="Layer tree">

@@ -4,7 +4,7 @@
  * each cell split into two triangles. Seeded, so fully reproducible.
  * Also farthest-point handle placement. Not used by the solver itself.
  */
-import type { TriMesh } from '../geometry/types';
+import type { TriMesh } from '../../src/core/geometry/types';
 
 export type ShapePredicate = (x: number, y: number) => boolean;
 

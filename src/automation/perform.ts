@@ -11,10 +11,10 @@
  *   const file = await exportInPage(page, take, { format: 'webm', width: 640, height: 480 });
  */
 import type { CDPSession, Page } from '@playwright/test';
-import { parsePerformance, sampleTrack, scriptDuration, type PerformanceScript } from '../../src/core/sim/performance';
-import type { Take } from '../../src/core/take/types';
-import type { ExportOptions } from '../../src/export/export';
-import type { ExportedFile } from '../../src/render-page/main';
+import { parsePerformance, sampleTrack, scriptDuration, type PerformanceScript } from '../core/sim/performance';
+import type { Take } from '../core/take/types';
+import type { ExportOptions } from '../export/export';
+import type { ExportedFile } from '../render-page/main';
 
 export interface OpenOptions {
   example?: string;

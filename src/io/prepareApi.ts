@@ -1,0 +1,17 @@
+/**
+ * The prepare worker's protocol (src/worker/prepare.worker.ts implements it; the loaders call it
+ * through Comlink). Here, below the worker, so that its callers need not import the worker module.
+ */
+import type { LayerGeometry, LayerJob } from '../core/sim/prepare';
+
+export interface PrepareResult {
+  geometry: LayerGeometry;
+  /** Came from the IndexedDB cache rather than being computed. */
+  cached: boolean;
+  key: string;
+}
+
+export interface PrepareWorkerApi {
+  /** Meshes a layer's alpha mask (the PNG's bytes) and computes its weights, or reads them from the cache. */
+  prepareLayer(job: LayerJob, png: Uint8Array, onProgress?: (fraction: number) => void): Promise<PrepareResult>;
+}
