@@ -7,6 +7,7 @@
  * (warnings.ts).
  */
 import { FORMAT_ID, FORMAT_VERSION, type CharacterDocument, type EmitterDef, type ForcesDef, type HandleDef, type HandleGroupDef, type LayerDef, type ResponseTag, type RigDef, type RigParams } from '../core/format/types';
+import { rigHandleIds } from '../core/format/rigHandles';
 
 export type Doc = CharacterDocument;
 
@@ -278,8 +279,8 @@ export function deleteRig(doc: Doc, id: string, withHandles = false): Doc {
   });
   let next: Doc = { ...doc, rigs, groups };
   if (withHandles) {
-    const used = new Set(rigs.flatMap((r) => [...r.handles, ...(r.type === 'follow' ? (r.origin ? [r.origin] : []) : r.origins)]));
-    const own = [...rig.handles, ...(rig.type === 'follow' ? (rig.origin ? [rig.origin] : []) : rig.origins)];
+    const used = new Set(rigs.flatMap(rigHandleIds));
+    const own = rigHandleIds(rig);
     const kinds = new Map(doc.handles.map((h) => [h.id, h.kind]));
     next = deleteHandles(next, own.filter((h) => !used.has(h) && (kinds.get(h) === 'response' || kinds.get(h) === 'origin')));
   }

@@ -5,6 +5,7 @@
  * switches those rigs off for the simulation, so an unfinished rig never breaks the live stage.
  */
 import type { CharacterDocument, RigDef } from '../core/format/types';
+import { rigHandleIds } from '../core/format/rigHandles';
 import { rigWarnings } from '../core/rigs/index';
 
 export interface EditorWarning {
@@ -14,10 +15,6 @@ export interface EditorWarning {
   at: [number, number] | null;
   /** The rig cannot run at all until this is fixed (true for every warning today). */
   blocking: boolean;
-}
-
-function rigHandles(r: RigDef): string[] {
-  return [...r.handles, ...(r.type === 'follow' ? (r.origin ? [r.origin] : []) : r.origins)];
 }
 
 function centre(doc: CharacterDocument, ids: string[]): [number, number] | null {
@@ -30,7 +27,7 @@ export function editorWarnings(doc: CharacterDocument): EditorWarning[] {
   const out: EditorWarning[] = [];
   for (const w of rigWarnings(doc)) {
     const rig = doc.rigs.find((r) => r.id === w.rig)!;
-    out.push({ rig: w.rig, message: w.message, at: centre(doc, rigHandles(rig)), blocking: true });
+    out.push({ rig: w.rig, message: w.message, at: centre(doc, rigHandleIds(rig)), blocking: true });
   }
   return out;
 }

@@ -6,6 +6,8 @@
  */
 import type { LayerDef } from '../core/format/types';
 import { emptyDocument, type Doc } from '../editor/commands';
+import { decodeBase64, encodeBase64 } from '../core/util/base64';
+import { hashBytes } from '../core/util/hash';
 
 const PNG_SIGNATURE = [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a];
 
@@ -31,37 +33,22 @@ export function pngSize(bytes: Uint8Array, label = 'image'): [number, number] {
   return [w, h];
 }
 
-export function bytesToBase64(bytes: Uint8Array): string {
-  let s = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) s += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  return btoa(s);
-}
-
-export function base64ToBytes(b64: string): Uint8Array {
-  const s = atob(b64);
-  const out = new Uint8Array(s.length);
-  for (let i = 0; i < s.length; i++) out[i] = s.charCodeAt(i);
-  return out;
-}
-
 export function pngDataUrl(bytes: Uint8Array): string {
-  return `data:image/png;base64,${bytesToBase64(bytes)}`;
+  return `data:image/png;base64,${encodeBase64(bytes)}`;
 }
 
 export function dataUrlBytes(url: string): Uint8Array {
   const m = /^data:([^;,]*)(;base64)?,(.*)$/s.exec(url);
   if (!m) throw new ArtworkError('not a data: URL');
-  return m[2] ? base64ToBytes(m[3]) : new TextEncoder().encode(decodeURIComponent(m[3]));
+  return m[2] ? decodeBase64(m[3]) : new TextEncoder().encode(decodeURIComponent(m[3]));
 }
 
-/** A stable content hash (FNV-1a 64 as two 32-bit halves, hex), for content-addressed image storage. */
+/**
+ * A stable content hash for content-addressed image storage: the engine's 64-bit hash and the
+ * length (hex). Keys are only ever looked up as stored, so keys made by an earlier hash stay valid.
+ */
 export function contentHash(bytes: Uint8Array): string {
-  let h1 = 0x811c9dc5, h2 = 0x01000193 ^ bytes.length;
-  for (let i = 0; i < bytes.length; i++) {
-    h1 = Math.imul(h1 ^ bytes[i], 0x01000193);
-    h2 = Math.imul(h2 ^ bytes[i], 0x5bd1e995) ^ (h2 >>> 15);
-  }
-  return (h1 >>> 0).toString(16).padStart(8, '0') + (h2 >>> 0).toString(16).padStart(8, '0') + bytes.length.toString(16);
+  return hashBytes(bytes) + bytes.length.toString(16);
 }
 
 /** A layer id from a file or layer name: lower-case, dashes, unique among `taken`. */

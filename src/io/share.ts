@@ -9,6 +9,8 @@
  */
 import { Inflate, deflateSync, strFromU8, strToU8 } from 'fflate';
 import { hashString } from '../core/util/hash';
+import { Base64Error, decodeBase64, encodeBase64 } from '../core/util/base64';
+import { pngDataUrl } from './images';
 import { ValidationError } from '../core/format/check';
 import { parseTake } from '../core/take/validate';
 import type { Take } from '../core/take/types';
@@ -30,42 +32,15 @@ export class ShareLinkError extends Error {
   }
 }
 
-const B64 = 'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_';
-const B64_INDEX = new Int16Array(128).fill(-1);
-for (let i = 0; i < 64; i++) B64_INDEX[B64.charCodeAt(i)] = i;
-
-export function base64urlEncode(bytes: Uint8Array): string {
-  let out = '';
-  let i = 0;
-  for (; i + 2 < bytes.length; i += 3) {
-    const n = (bytes[i] << 16) | (bytes[i + 1] << 8) | bytes[i + 2];
-    out += B64[n >> 18] + B64[(n >> 12) & 63] + B64[(n >> 6) & 63] + B64[n & 63];
-  }
-  const rest = bytes.length - i;
-  if (rest === 1) out += B64[bytes[i] >> 2] + B64[(bytes[i] & 3) << 4];
-  else if (rest === 2) {
-    const n = (bytes[i] << 8) | bytes[i + 1];
-    out += B64[n >> 10] + B64[(n >> 4) & 63] + B64[(n & 15) << 2];
-  }
-  return out;
-}
+export const base64urlEncode = (bytes: Uint8Array): string => encodeBase64(bytes, { url: true });
 
 export function base64urlDecode(text: string): Uint8Array {
-  if (text.length % 4 === 1) throw new ShareLinkError('the link is damaged (its data has an impossible length; was it cut off?)');
-  const out = new Uint8Array(Math.floor((text.length * 3) / 4));
-  let o = 0, acc = 0, bits = 0;
-  for (let i = 0; i < text.length; i++) {
-    const c = text.charCodeAt(i);
-    const v = c < 128 ? B64_INDEX[c] : -1;
-    if (v < 0) throw new ShareLinkError(`the link is damaged (unexpected character ${JSON.stringify(text[i])} at ${i})`);
-    acc = (acc << 6) | v;
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out[o++] = (acc >> bits) & 255;
-    }
+  try {
+    return decodeBase64(text, { url: true });
+  } catch (e) {
+    if (!(e instanceof Base64Error)) throw e;
+    throw new ShareLinkError(e.index === null ? 'the link is damaged (its data has an impossible length; was it cut off?)' : `the link is damaged (${e.message})`);
   }
-  return out.subarray(0, o);
 }
 
 /** Inflates with a cap on the output size. */
@@ -175,10 +150,6 @@ export function shareUrl(base: string, fragment: string): string {
   return `${u}#${fragment}`;
 }
 
-function bytesToBase64(bytes: Uint8Array): string {
-  return base64urlEncode(bytes).replace(/-/g, '+').replace(/_/g, '/') + '='.repeat((3 - (bytes.length % 3)) % 3);
-}
-
 /**
  * A copy of a document with every image inlined as a data URL. Images are fetched relative to
  * `baseUrl` unless `read` supplies their bytes (e.g. project assets).
@@ -192,7 +163,7 @@ export async function embedImages(doc: CharacterDocument, baseUrl: string, read?
       if (!res.ok) throw new Error(`${ref}: HTTP ${res.status}`);
       bytes = new Uint8Array(await res.arrayBuffer());
     }
-    return `data:image/png;base64,${bytesToBase64(bytes)}`;
+    return pngDataUrl(bytes);
   };
   const copy = JSON.parse(JSON.stringify(doc)) as CharacterDocument;
   for (const l of copy.layers) l.image = await inline(l.image);

@@ -24,6 +24,7 @@ import { parseTake } from '../core/take/validate';
 import type { Take } from '../core/take/types';
 import type { ExportOptions, ExportResult } from '../export/export';
 import { decodeShare, embedImages, encodeShare, shareUrl } from '../io/share';
+import { decodeBase64, encodeBase64 } from '../core/util/base64';
 import type { CharacterDocument } from '../core/format/types';
 import './render-page.css';
 
@@ -56,19 +57,6 @@ declare global {
   interface Window {
     __takes?: TakesAutomation;
   }
-}
-
-function toBase64(bytes: Uint8Array): string {
-  let s = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) s += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  return btoa(s);
-}
-
-function fromBase64(b64: string): Uint8Array {
-  const s = atob(b64);
-  const out = new Uint8Array(s.length);
-  for (let i = 0; i < s.length; i++) out[i] = s.charCodeAt(i);
-  return out;
 }
 
 const params = new URLSearchParams(location.search);
@@ -134,10 +122,10 @@ function RenderPage() {
         if (!r) throw new Error(ctl!.state.message?.text ?? 'export failed');
         const bytes = new Uint8Array(await r.blob.arrayBuffer());
         const { blob: _blob, ...meta } = r;
-        return { ...meta, base64: toBase64(bytes), bytes: bytes.length };
+        return { ...meta, base64: encodeBase64(bytes), bytes: bytes.length };
       },
       probe: async (b64) => {
-        const input = new Input({ source: new BufferSource(fromBase64(b64)), formats: ALL_FORMATS });
+        const input = new Input({ source: new BufferSource(decodeBase64(b64)), formats: ALL_FORMATS });
         const track = await input.getPrimaryVideoTrack();
         if (!track) throw new Error('no video track');
         const stats = await track.computePacketStats();

@@ -10,6 +10,7 @@
 import { Application, Container, Graphics, MeshSimple, Sprite, Text, Texture, type Renderer } from 'pixi.js';
 import type { Simulation } from '../core/sim/simulation';
 import type { CharacterDocument, HandleKind } from '../core/format/types';
+import { rigHandleIds, rigOrigins } from '../core/format/rigHandles';
 
 export const HANDLE_COLOURS: Record<HandleKind, number> = {
   control: 0xe8403a,
@@ -331,7 +332,7 @@ export class Stage {
         const alpha = r.enabled === false ? 0.3 : r.id === e.currentRig ? 1 : 0.6;
         const width = (r.id === e.currentRig ? 2.5 : 1.5) * s;
         const pts = r.handles.map((id) => this.handlePosition(id)).filter((p) => !!p);
-        const origins = (r.type === 'follow' ? (r.origin ? [r.origin] : []) : r.origins).map((id) => this.handlePosition(id)).filter((p) => !!p);
+        const origins = rigOrigins(r).map((id) => this.handlePosition(id)).filter((p) => !!p);
         if (r.type === 'rest' && r.structure === 'lattice') {
           // Lattice: each response to its nearest neighbours (as the rig connects them) and to the origins.
           g.beginPath();
@@ -357,7 +358,7 @@ export class Stage {
     }
     if (doc && this.overlays.handles) {
       const current = doc.rigs.find((r) => r.id === e.currentRig);
-      const inRig = new Set(current ? [...current.handles, ...(current.type === 'follow' ? (current.origin ? [current.origin] : []) : current.origins)] : []);
+      const inRig = new Set(current ? rigHandleIds(current) : []);
       for (const h of doc.handles) {
         const p = this.handlePosition(h.id);
         if (!p) continue;

@@ -1,5 +1,5 @@
 /** The layer tree: order, visibility, parent, attachment (hinge or weld, set by a click with the tools). */
-import { treeOrder } from '../../core/sim/prepare';
+import { meshSpacing, treeOrder } from '../../core/sim/prepare';
 import * as C from '../../editor/commands';
 import { useEditor } from '../../editor/store';
 import { useView } from '../runtime';
@@ -111,7 +111,7 @@ export function LayersPanel(props: { session: Session | null }) {
               min={4}
               max={200}
               aria-label="Mesh spacing in pixels (smaller is denser)"
-              value={layer.mesh?.spacing ?? 24}
+              value={meshSpacing(doc, layer)}
               onChange={(e) => {
                 const v = Number(e.target.value);
                 if (v >= 4 && v <= 200) apply('mesh spacing', (d) => C.setLayer(d, layer.id, { mesh: { ...layer.mesh, spacing: v } }), { coalesce: `mesh-${layer.id}` });

@@ -4,8 +4,10 @@
  * rig system takes them on the next frame.
  */
 import type { RigDef, RigParams } from '../../core/format/types';
+import { rigOrigins } from '../../core/format/rigHandles';
 import { DEFAULTS } from '../../core/rigs/params';
 import { decodeAlphaMask } from '../../core/geometry/png';
+import { meshSpacing } from '../../core/sim/prepare';
 import { poissonDiskInMask } from '../../core/geometry/poisson';
 import * as C from '../../editor/commands';
 import { useEditor } from '../../editor/store';
@@ -78,7 +80,7 @@ async function autoFill(rigId: string, layerId: string, density: 'low' | 'medium
     const mask = decodeAlphaMask(await getImage(layer.image));
     const pts = poissonDiskInMask(mask, layer.x, layer.y, density, doc.simulation.seed + doc.handles.length, layer.mesh?.alphaThreshold ?? 8);
     // Keep clear of handles already on the layer (two handles on one mesh vertex are refused).
-    const clear = (layer.mesh?.spacing ?? 24) * 0.75;
+    const clear = meshSpacing(doc, layer) * 0.75;
     const others = doc.handles.filter((h) => h.layer === layerId);
     const keep = pts.filter(([x, y]) => others.every((h) => Math.hypot(h.x - x, h.y - y) > clear));
     if (keep.length === 0) return s.say(`No room for more handles on ${layer.name ?? layer.id}`, 'error');
@@ -154,7 +156,7 @@ export function RigPanel() {
           <div className="chain" aria-label="Rig handles">
             <div>
               <b>Origin{rig.type === 'follow' ? '' : 's'}:</b>{' '}
-              {(rig.type === 'follow' ? (rig.origin ? [rig.origin] : []) : rig.origins).map((id) => (
+              {rigOrigins(rig).map((id) => (
                 <span key={id} className="chip origin">
                   {name(id)}
                   <button type="button" aria-label={`Remove origin ${name(id)}`} onClick={() => apply('remove origin', (d) => C.removeFromRig(d, rig.id, id))}>

@@ -69,6 +69,14 @@ export interface LayerGeometry {
   seconds: number;
 }
 
+/**
+ * The mesh spacing a layer is prepared with: its own `mesh.spacing`, else the default for how it
+ * deforms (DEFAULT_MESH_SPACING with two or more deformers, RIGID_MESH_SPACING otherwise).
+ */
+export function meshSpacing(doc: CharacterDocument, layer: LayerDef): number {
+  return layerJob(doc, layer).spacing;
+}
+
 function handlesOn(doc: CharacterDocument, layerId: string): HandleDef[] {
   return doc.handles.filter((h) => h.layer === layerId);
 }
