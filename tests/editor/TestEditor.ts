@@ -55,7 +55,6 @@ export class TestEditor {
   private readonly offset: [number, number];
   private readonly sizes: Record<string, [number, number]>;
   private last: [number, number] = [0, 0];
-  private readonly pointerMods: Modifiers = {};
 
   constructor(doc: CharacterDocument = twoLayerDoc(), options: TestEditorOptions = {}) {
     this.scale = options.scale ?? 2;
@@ -121,7 +120,7 @@ export class TestEditor {
 
   private input(x: number | undefined, y: number | undefined, mods: Modifiers & { id?: number; button?: number; mouse?: boolean }, character: boolean): PointerInput {
     if (x !== undefined && y !== undefined) this.last = character ? this.canvasOf(x, y) : [x, y];
-    return { x: this.last[0], y: this.last[1], ...this.pointerMods, ...mods };
+    return { x: this.last[0], y: this.last[1], ...mods };
   }
 
   /** Pointer events at character-space points (converted to canvas pixels, as the app's would be). */
