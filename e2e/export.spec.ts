@@ -9,7 +9,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
-import { exportInPage, openRenderPage } from './helpers/perform';
+import { exportInPage, openRenderPage } from '../src/automation/perform';
 import { probeMedia } from './helpers/media';
 import type { Take } from '../src/core/take/types';
 

@@ -6,8 +6,10 @@
 import { useEffect, useRef, useState, useSyncExternalStore } from 'react';
 import type { TakesController } from './takes/controller';
 import { Stage, type OverlayFlags } from '../render/stage';
-import { Session } from '../editor/session';
-import { StageTools, isRigTool } from '../editor/tools';
+import { Session } from './session';
+import { isRigTool } from '../editor/tools';
+import { dispatchKey, editorActions, toolKey, type ActionHandler } from '../editor/keymap';
+import { bindStageTools } from './stageInput';
 import { useEditor, type Tool } from '../editor/store';
 import { editorWarnings } from '../editor/warnings';
 import * as C from '../editor/commands';
@@ -15,7 +17,7 @@ import { createProject, exportCharacter, flushSaves, getImage, importCharacter, 
 import { characterFromPngs, ArtworkError } from '../io/images';
 import { characterFromPsd, isPsd } from '../io/psd';
 import { installDebugHook } from './debug';
-import { runtime, useView, type ExampleEntry } from './runtime';
+import { createRuntime, useView, type AppRuntime, type ExampleEntry } from './runtime';
 import { LayersPanel } from './ui/LayersPanel';
 import { RigPanel } from './ui/RigPanel';
 import { ForcesPanel } from './ui/ForcesPanel';
@@ -37,19 +39,19 @@ import { FacePanel, faceHud } from '../face/FacePanel';
 const EXAMPLES_URL = new URL('examples/', document.baseURI).href;
 const LAST_PROJECT = 'secondary-motion:last-project';
 
-const TOOLS: { tool: Tool; label: string; key: string; title: string }[] = [
-  { tool: 'select', label: 'Select', key: 'V', title: 'Select and drag handles; drag a box to select several' },
-  { tool: 'control', label: 'Control', key: 'C', title: 'Click the artwork to add a control handle (what you drag when performing)' },
-  { tool: 'hinge', label: 'Hinge', key: 'H', title: 'Click where a child layer pivots on its parent' },
-  { tool: 'weld', label: 'Weld', key: 'J', title: 'Click where a child layer is fixed to its parent (keeps its orientation)' },
-  { tool: 'follow', label: 'Follow', key: 'F', title: 'Follow rig: shift-click the origin, then click along the part from the origin outwards' },
-  { tool: 'rest-lattice', label: 'Rest lattice', key: 'L', title: 'Rest pose rig (lattice): shift-click the origin, click handles over the part (or auto-fill)' },
-  { tool: 'rest-rope', label: 'Rest rope', key: 'O', title: 'Rest pose rig (rope): shift-click the origin, click along the part in order' },
-  { tool: 'collision-open', label: 'Collision open', key: 'K', title: 'Collision rig (open): click along the edge in order' },
-  { tool: 'collision-closed', label: 'Collision closed', key: '⇧K', title: 'Collision rig (closed): click around the outline in order' },
-  { tool: 'wind', label: 'Wind', key: 'W', title: 'Drag the direction the wind blows; longer is stronger' },
-  { tool: 'gravity', label: 'Gravity', key: 'G', title: 'Drag the direction of gravity (a click sets normal gravity, down)' },
-  { tool: 'emitter', label: 'Emitter', key: 'E', title: 'Drag the line particles spawn along' },
+const TOOLS: { tool: Tool; label: string; title: string }[] = [
+  { tool: 'select', label: 'Select', title: 'Select and drag handles; drag a box to select several' },
+  { tool: 'control', label: 'Control', title: 'Click the artwork to add a control handle (what you drag when performing)' },
+  { tool: 'hinge', label: 'Hinge', title: 'Click where a child layer pivots on its parent' },
+  { tool: 'weld', label: 'Weld', title: 'Click where a child layer is fixed to its parent (keeps its orientation)' },
+  { tool: 'follow', label: 'Follow', title: 'Follow rig: shift-click the origin, then click along the part from the origin outwards' },
+  { tool: 'rest-lattice', label: 'Rest lattice', title: 'Rest pose rig (lattice): shift-click the origin, click handles over the part (or auto-fill)' },
+  { tool: 'rest-rope', label: 'Rest rope', title: 'Rest pose rig (rope): shift-click the origin, click along the part in order' },
+  { tool: 'collision-open', label: 'Collision open', title: 'Collision rig (open): click along the edge in order' },
+  { tool: 'collision-closed', label: 'Collision closed', title: 'Collision rig (closed): click around the outline in order' },
+  { tool: 'wind', label: 'Wind', title: 'Drag the direction the wind blows; longer is stronger' },
+  { tool: 'gravity', label: 'Gravity', title: 'Drag the direction of gravity (a click sets normal gravity, down)' },
+  { tool: 'emitter', label: 'Emitter', title: 'Drag the line particles spawn along' },
 ];
 
 const OVERLAYS: { key: keyof OverlayFlags; label: string }[] = [
@@ -68,7 +70,7 @@ function setUrl(projectId: string) {
   history.replaceState(null, '', `?project=${encodeURIComponent(projectId)}${preserve ? '&preserve' : ''}`);
 }
 
-async function openProject(id: string): Promise<void> {
+async function openProject(runtime: AppRuntime, id: string): Promise<void> {
   const rec = await loadProject(id);
   if (!rec) throw new Error('That project is not in this browser any more');
   await flushSaves();
@@ -79,23 +81,23 @@ async function openProject(id: string): Promise<void> {
 }
 
 /** An example as a project: the copy made before (the newest one), unless `fresh` asks for a new copy. */
-async function openExample(name: string, fresh = true): Promise<void> {
+async function openExample(runtime: AppRuntime, name: string, fresh = true): Promise<void> {
   useView.getState().set({ notes: [] });
   if (!fresh) {
     const copy = (await listProjects()).find((p) => p.source === name);
     if (copy) {
-      await openProject(copy.id);
+      await openProject(runtime, copy.id);
       useEditor.getState().say(`Opened your copy "${copy.name}" (your edits and takes are kept); tick "Open a fresh copy" in the Gallery for a new one`);
       return;
     }
   }
   useEditor.getState().say(`Opening the ${name} example as a new project…`);
   const id = await projectFromUrl(new URL(`${name}/character.json`, EXAMPLES_URL).href, name);
-  await openProject(id);
+  await openProject(runtime, id);
 }
 
 /** Artwork or character files: PNG layers, a PSD, or an exported character (.json / .zip). Nothing changes if any file is unusable. */
-export async function openFiles(files: File[]): Promise<void> {
+export async function openFiles(runtime: AppRuntime, files: File[]): Promise<void> {
   const s = useEditor.getState();
   try {
     const read = await Promise.all(files.map(async (f) => ({ name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) })));
@@ -115,7 +117,7 @@ export async function openFiles(files: File[]): Promise<void> {
     if (!chosen) return s.say(`Did not open ${label}: nothing changed`);
     art = chosen;
     const id = await createProject(art.doc, art.images);
-    await openProject(id);
+    await openProject(runtime, id);
     useView.getState().set({ notes: art.notes });
     s.say(`Opened ${files.length === 1 ? files[0].name : `${files.length} files`} as a new project: ${art.doc.layers.length} layer${art.doc.layers.length > 1 ? 's' : ''}${art.notes.length ? ` (${art.notes.length} notes)` : ''}`);
   } catch (e) {
@@ -140,12 +142,12 @@ async function exportFile(): Promise<void> {
 }
 
 /** A `#take=…` link (or anything else after `#`): opens the take as a project, or says why not; the hash is then dropped. */
-async function openLink(atStart: boolean): Promise<boolean> {
+async function openLink(runtime: AppRuntime, atStart: boolean): Promise<boolean> {
   const s = useEditor.getState();
   const result = await openSharedTake(location.hash, s.projectId);
   if (result.kind === 'none') return false;
   if (result.kind === 'project') {
-    await openProject(result.id);
+    await openProject(runtime, result.id);
     useEditor.getState().say(result.message);
     return true;
   }
@@ -158,14 +160,14 @@ async function openLink(atStart: boolean): Promise<boolean> {
 let pendingLinkError: string | null = null;
 
 /** A take file or link for another character, carrying its character: a new project named after the take, with the take in it. */
-async function openTakeCharacter(doc: CharacterDocument, take: Take): Promise<void> {
+async function openTakeCharacter(runtime: AppRuntime, doc: CharacterDocument, take: Take): Promise<void> {
   const id = await createProject({ ...doc, name: `${doc.name}: ${take.name}` }, new Map());
   await addTake(id, take);
-  await openProject(id);
+  await openProject(runtime, id);
   useEditor.getState().say(`Opened "${take.name}" with its character as a new project "${doc.name}: ${take.name}"`);
 }
 
-function toggleOverlay(k: keyof OverlayFlags) {
+function toggleOverlay(runtime: AppRuntime, k: keyof OverlayFlags) {
   const v = useView.getState();
   const overlays = { ...v.overlays, [k]: !v.overlays[k] };
   v.set({ overlays });
@@ -176,89 +178,48 @@ function setMode(mode: 'rig' | 'perform') {
   useEditor.getState().setMode(mode);
 }
 
-function togglePause() {
+function togglePause(runtime: AppRuntime) {
   const p = runtime.session?.player;
   if (!p) return;
   p.paused = !p.paused;
   useView.getState().set({ paused: p.paused });
 }
 
-function resetToRest() {
+function resetToRest(runtime: AppRuntime) {
   runtime.session?.player?.reset();
 }
 
-function stepFrame() {
+function stepFrame(runtime: AppRuntime) {
   const p = runtime.session?.player;
   if (!p) return;
-  if (!p.paused) togglePause();
+  if (!p.paused) togglePause(runtime);
   p.stepFrame();
 }
 
-function onKey(e: KeyboardEvent) {
-  const s = useEditor.getState();
+/** The app's side of the keymap (src/editor/keymap.ts): the player, the view and the dialogs. */
+function appActions(runtime: AppRuntime): Record<string, ActionHandler> {
+  return {
+    'dismiss-question': () => dismissQuestion(),
+    'close-dialogs': () => {
+      const v = useView.getState();
+      if (!(v.help || v.projects || v.gallery)) return false;
+      // Escape closes every dialog, wherever the focus is.
+      v.set({ help: false, projects: false, gallery: false });
+    },
+    help: () => useView.getState().set({ help: !useView.getState().help }),
+    pause: () => togglePause(runtime),
+    step: () => stepFrame(runtime),
+    rest: () => resetToRest(runtime),
+    hud: () => useView.getState().set({ hud: !useView.getState().hud }),
+    ...Object.fromEntries(OVERLAYS.map((o, i) => [`overlay:${i}`, () => toggleOverlay(runtime, o.key)])),
+  };
+}
+
+function onKey(e: KeyboardEvent, keyActions: Record<string, ActionHandler>) {
   const t = e.target as HTMLElement | null;
   const typing = !!t && (t.tagName === 'INPUT' || t.tagName === 'TEXTAREA' || t.tagName === 'SELECT' || t.isContentEditable) && (t as HTMLInputElement).type !== 'range' && (t as HTMLInputElement).type !== 'checkbox';
-  const mod = e.ctrlKey || e.metaKey;
-  const k = e.key.toLowerCase();
-  if (mod && k === 'z' && !typing) {
-    e.preventDefault();
-    if (e.shiftKey) s.redo();
-    else s.undo();
-    return;
-  }
-  if (mod && k === 'y' && !typing) {
-    e.preventDefault();
-    s.redo();
-    return;
-  }
-  if (e.key === 'Escape' && dismissQuestion()) return;
-  if (e.key === 'Escape' && (useView.getState().help || useView.getState().projects || useView.getState().gallery)) {
-    // Escape closes every dialog, wherever the focus is.
-    useView.getState().set({ help: false, projects: false, gallery: false });
-    return;
-  }
-  if (typing) return;
-  if (mod && k === 'a') {
-    e.preventDefault();
-    s.select({ handles: s.doc?.handles.map((h) => h.id) ?? [] });
-    return;
-  }
-  if (mod && k === 'g') {
-    e.preventDefault();
-    if (s.selection.handles.length) {
-      const id = C.freshId(s.doc!, 'group');
-      s.apply('group handles', (d) => C.addGroup(d, s.selection.handles, `Group ${d.groups.length + 1}`, id).doc, { select: { group: id } });
-    }
-    return;
-  }
-  if (mod || e.altKey) return;
-  if (e.key === '?') return useView.getState().set({ help: !useView.getState().help });
-  if (e.key === 'Escape') {
-    s.select({ handles: [] });
-    s.setTool('select');
-    return;
-  }
-  if (e.key === ' ') {
-    e.preventDefault();
-    return togglePause();
-  }
-  if (e.key === '.') return stepFrame();
-  if (e.key === '0') return resetToRest();
-  if (k === 'm') return setMode(s.mode === 'rig' ? 'perform' : 'rig');
-  if (k === 'u') return useView.getState().set({ hud: !useView.getState().hud });
-  if ((e.key === 'Delete' || e.key === 'Backspace') && s.selection.handles.length) {
-    e.preventDefault();
-    const ids = s.selection.handles;
-    s.apply(ids.length > 1 ? `delete ${ids.length} handles` : 'delete handle', (d) => C.deleteHandles(d, ids), { select: { handles: [] } });
-    return;
-  }
-  const n = Number(e.key);
-  if (n >= 1 && n <= 6) return toggleOverlay(OVERLAYS[n - 1].key);
-  const byKey: Record<string, Tool> = { v: 'select', c: 'control', h: 'hinge', j: 'weld', f: 'follow', l: 'rest-lattice', o: 'rest-rope', k: e.shiftKey ? 'collision-closed' : 'collision-open', w: 'wind', g: 'gravity', e: 'emitter' };
-  if (byKey[k]) {
-    if (s.mode !== 'rig') s.setMode('rig');
-    s.setTool(byKey[k]);
-  }
+  const ran = dispatchKey({ key: e.key, shift: e.shiftKey, ctrl: e.ctrlKey, meta: e.metaKey, alt: e.altKey, typing }, keyActions);
+  if (ran?.preventDefault) e.preventDefault();
 }
 
 /** Phones (either orientation) and tablets in portrait: the panels fold into a sheet beside or below the stage. */
@@ -276,13 +237,13 @@ function useMedia(query: string): boolean {
 }
 
 /** Every control, named, for the header, the overlay bar and the sheet. */
-function OverlayToggles() {
+function OverlayToggles({ runtime }: { runtime: AppRuntime }) {
   const view = useView();
   return (
     <div className="overlay-bar" role="group" aria-label="Overlays">
       {OVERLAYS.map((o, i) => (
         <label key={o.key} className="toggle" title={`Toggle (${i + 1})`}>
-          <input type="checkbox" checked={!!view.overlays[o.key]} onChange={() => toggleOverlay(o.key)} aria-label={`Show ${o.label}`} /> {o.label}
+          <input type="checkbox" checked={!!view.overlays[o.key]} onChange={() => toggleOverlay(runtime, o.key)} aria-label={`Show ${o.label}`} /> {o.label}
         </label>
       ))}
       <label className="toggle" title="Frame timing (U)">
@@ -311,6 +272,8 @@ function RecordButton({ ctl }: { ctl: TakesController }) {
 
 export function App() {
   const host = useRef<HTMLDivElement>(null);
+  // The app's long-lived objects (stage, session, tools), made by the app, handed to what needs them.
+  const [runtime] = useState(createRuntime);
   const doc = useEditor((s) => s.doc);
   const mode = useEditor((s) => s.mode);
   const tool = useEditor((s) => s.tool);
@@ -339,26 +302,26 @@ export function App() {
       const session = new Session(stage);
       runtime.stage = stage;
       runtime.session = session;
-      runtime.tools = new StageTools(stage, session, useEditor);
+      runtime.tools = bindStageTools(stage, session, useEditor);
       session.onStatus = (st) => useView.getState().set({ session: st });
       session.onRebuilt = (kind) => {
-        if (kind === 'character') syncMode();
+        if (kind === 'character') syncMode(runtime);
       };
-      installDebugHook();
+      installDebugHook(undefined, runtime);
       const examples = (await (await fetch(new URL('index.json', EXAMPLES_URL))).json()) as ExampleEntry[];
       useView.getState().set({ examples });
       const project = params.get('project');
       const example = params.get('example');
-      if (await openLink(true)) {
+      if (await openLink(runtime, true)) {
         // opened the shared take
-      } else if (project && (await loadProject(project))) await openProject(project);
-      else if (example && examples.some((e) => e.name === example)) await openExample(example);
+      } else if (project && (await loadProject(project))) await openProject(runtime, project);
+      else if (example && examples.some((e) => e.name === example)) await openExample(runtime, example);
       else {
         const last = localStorage.getItem(LAST_PROJECT);
         const list = await listProjects();
         const pick = list.find((p) => p.id === last) ?? list[0];
-        if (pick) await openProject(pick.id);
-        else await openExample(examples[0].name);
+        if (pick) await openProject(runtime, pick.id);
+        else await openExample(runtime, examples[0].name);
       }
       if (pendingLinkError) useEditor.getState().say(pendingLinkError, 'error');
       pendingLinkError = null;
@@ -371,8 +334,10 @@ export function App() {
     const observer = new ResizeObserver(onResize);
     observer.observe(host.current!);
     window.addEventListener('resize', onResize);
-    window.addEventListener('keydown', onKey);
-    const onHash = () => void openLink(false).catch((e: Error) => useEditor.getState().say(`Could not open the link: ${e.message}`, 'error'));
+    const keyActions = { ...editorActions(useEditor), ...appActions(runtime) };
+    const onKeyDown = (e: KeyboardEvent) => onKey(e, keyActions);
+    window.addEventListener('keydown', onKeyDown);
+    const onHash = () => void openLink(runtime, false).catch((e: Error) => useEditor.getState().say(`Could not open the link: ${e.message}`, 'error'));
     window.addEventListener('hashchange', onHash);
     const live = new LiveSender(() => runtime.session?.player ?? null, readImage);
     registerServiceWorker().catch((e: Error) => useEditor.getState().say(`Offline use is not available: ${e.message}`, 'error'));
@@ -382,8 +347,8 @@ export function App() {
       live.destroy();
       observer.disconnect();
       window.removeEventListener('resize', onResize);
-      window.removeEventListener('keydown', onKey);
-      runtime.tools?.destroy();
+      window.removeEventListener('keydown', onKeyDown);
+      runtime.tools?.unbind();
       runtime.session?.destroy();
       runtime.stage?.destroy();
     };
@@ -403,8 +368,8 @@ export function App() {
             );
           }
         }
-        if (s.mode !== prev.mode) syncMode();
-        syncOverlay();
+        if (s.mode !== prev.mode) syncMode(runtime);
+        syncOverlay(runtime);
       }),
     [],
   );
@@ -438,7 +403,7 @@ export function App() {
         e.preventDefault();
         setDragOver(false);
         const files = [...e.dataTransfer.files];
-        if (files.length) void openFiles(files);
+        if (files.length) void openFiles(runtime, files);
       }}
     >
       <header className="bar">
@@ -478,14 +443,14 @@ export function App() {
         </div>
         {compact && mode === 'perform' && takesCtl && <RecordButton ctl={takesCtl} />}
         <div className="group transport">
-          <button type="button" onClick={togglePause} aria-label={view.paused ? 'Play' : 'Pause'} title="Pause or play (Space)" disabled={mode === 'rig'}>
+          <button type="button" onClick={() => togglePause(runtime)} aria-label={view.paused ? 'Play' : 'Pause'} title="Pause or play (Space)" disabled={mode === 'rig'}>
             {view.paused ? '▶' : '❚❚'}
             <span className="wide">{view.paused ? ' Play' : ' Pause'}</span>
           </button>
-          <button type="button" onClick={stepFrame} aria-label="Step one frame" title="Step one frame (.)" disabled={mode === 'rig'}>
+          <button type="button" onClick={() => stepFrame(runtime)} aria-label="Step one frame" title="Step one frame (.)" disabled={mode === 'rig'}>
             ⇥<span className="wide"> Step</span>
           </button>
-          <button type="button" onClick={resetToRest} aria-label="Reset to rest" title="Every handle back to its rest pose (0)">
+          <button type="button" onClick={() => resetToRest(runtime)} aria-label="Reset to rest" title="Every handle back to its rest pose (0)">
             ⟲<span className="wide"> Reset</span>
           </button>
         </div>
@@ -516,9 +481,9 @@ export function App() {
       {mode === 'rig' && (
         <div className="toolbar" role="toolbar" aria-label="Rigging tools">
           {TOOLS.map((t) => (
-            <button key={t.tool} type="button" className={`tool tool-${t.tool}`} aria-pressed={tool === t.tool} onClick={() => useEditor.getState().setTool(t.tool)} title={`${t.title} (${t.key})`} aria-label={`${t.label} tool`}>
+            <button key={t.tool} type="button" className={`tool tool-${t.tool}`} aria-pressed={tool === t.tool} onClick={() => useEditor.getState().setTool(t.tool)} title={`${t.title} (${toolKey(t.tool)})`} aria-label={`${t.label} tool`}>
               {t.label}
-              <kbd>{t.key}</kbd>
+              <kbd>{toolKey(t.tool)}</kbd>
             </button>
           ))}
         </div>
@@ -526,13 +491,13 @@ export function App() {
       <main className="main">
         {!compact && mode === 'rig' && view.panels && (
           <aside className="panel left" aria-label="Layers">
-            <LayersPanel />
+            <LayersPanel session={runtime.session} />
           </aside>
         )}
         <div className="stage-wrap">
           <div className="stage-area">
             <div className="stage" ref={host} data-testid="stage" />
-            {facePanel && <FacePanel onClose={() => setFacePanel(false)} />}
+            {facePanel && <FacePanel onClose={() => setFacePanel(false)} player={() => runtime.session?.player ?? null} />}
             {view.hud && (
               <div className="hud" aria-label="Frame timing" role="status">
                 {hud}
@@ -573,14 +538,14 @@ export function App() {
               )}
             </div>
           </div>
-          {!compact && <OverlayToggles />}
+          {!compact && <OverlayToggles runtime={runtime} />}
         </div>
         {(compact || view.panels) && (
           <div className={compact ? 'sheet' : 'side'} id="panels-sheet" role={compact ? 'region' : undefined} aria-label={compact ? 'Panels' : undefined}>
-            {compact && <OverlayToggles />}
+            {compact && <OverlayToggles runtime={runtime} />}
             {compact && mode === 'rig' && (
               <aside className="panel left" aria-label="Layers">
-                <LayersPanel />
+                <LayersPanel session={runtime.session} />
               </aside>
             )}
             <aside className="panel right" aria-label="Rig parameters">
@@ -595,15 +560,15 @@ export function App() {
                 readImage={readImage}
                 openLinks={false}
               onController={setTakesCtl}
-                onOpenCharacter={(d, take) => void openTakeCharacter(d, take).catch((e: Error) => useEditor.getState().say(e.message, 'error'))}
+                onOpenCharacter={(d, take) => void openTakeCharacter(runtime, d, take).catch((e: Error) => useEditor.getState().say(e.message, 'error'))}
               />
             </aside>
           </div>
         )}
       </main>
       {dragOver && <div className="drop-zone">Drop PNG layers, a layered PSD, or a character file</div>}
-      <GalleryDialog examplesUrl={EXAMPLES_URL} onExample={(n, fresh) => void openExample(n, fresh).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} />
-      <ProjectsDialog onOpen={(id) => void openProject(id).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onExample={(n) => void openExample(n).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onFiles={(f) => void openFiles(f)} />
+      <GalleryDialog examplesUrl={EXAMPLES_URL} onExample={(n, fresh) => void openExample(runtime, n, fresh).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} />
+      <ProjectsDialog onOpen={(id) => void openProject(runtime, id).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onExample={(n) => void openExample(runtime, n).catch((e: Error) => useEditor.getState().say(e.message, 'error'))} onFiles={(f) => void openFiles(runtime, f)} />
       <HelpDialog />
       <ChoiceDialog />
       <UpdateNotice />
@@ -612,20 +577,20 @@ export function App() {
 }
 
 /** Rig mode shows the rest pose, still, for clicking; perform mode runs live and takes the pointer. */
-function syncMode() {
+function syncMode(runtime: AppRuntime) {
   const p = runtime.session?.player;
   const mode = useEditor.getState().mode;
-  if (runtime.tools) runtime.tools.enabled = mode === 'rig';
+  if (runtime.tools) runtime.tools.tools.enabled = mode === 'rig';
   if (!p) return;
   p.inputEnabled = mode === 'perform';
   if (mode === 'rig') {
     p.reset();
     p.paused = true;
   } else p.paused = useView.getState().paused;
-  syncOverlay();
+  syncOverlay(runtime);
 }
 
-function syncOverlay() {
+function syncOverlay(runtime: AppRuntime) {
   const stage = runtime.stage;
   if (!stage) return;
   const s = useEditor.getState();

@@ -210,3 +210,8 @@ export interface RangeRequest {
 /** Thrown (by name) when this browser's workers cannot draw WebGL; the exporter then draws on the page. */
 export const NO_WORKER_WEBGL = 'ExportNoWorkerWebGL';
 
+
+/** The export worker's protocol (src/worker/export.worker.ts implements it; export.ts calls it through Comlink). */
+export interface ExportWorkerApi {
+  encodeRange(req: RangeRequest, onFrame: () => void): Promise<EncodedRange>;
+}

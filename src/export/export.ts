@@ -18,11 +18,10 @@ import type { VideoCodec } from 'mediabunny';
 import type { PreparedCharacter } from '../core/sim/prepare';
 import { TakeReplay } from '../core/take/replay';
 import type { Take } from '../core/take/types';
-import { NO_WORKER_WEBGL, captureFor, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type RangeRequest, type RangeTiming } from './encode';
+import { NO_WORKER_WEBGL, captureFor, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
 import { exportSchedule, keyFrameInterval, minRangeFrames, splitFrames, type FrameRange } from './plan';
 import { joinGif, muxVideo, rangesJoinable } from './mux';
 import { OffscreenStage, frameDrawer, type Background } from './offscreen';
-import type { ExportWorkerApi } from '../worker/export.worker';
 
 export type { ExportFormat } from './encode';
 export { exportSchedule } from './plan';

@@ -5,8 +5,7 @@
  */
 import { useEffect, useMemo, useRef } from 'react';
 import { useEditor } from '../editor/store';
-import { runtime } from '../app/runtime';
-import { FaceController, useFace, type FaceSample, type FaceState } from './controller';
+import { FaceController, useFace, type FacePlayer, type FaceSample, type FaceState } from './controller';
 import { defaultBindings, type FaceAxis, type FaceBinding } from './mapping';
 import type { FaceBackend, FaceTracker, LandmarkModel } from './tracker';
 import './face.css';
@@ -51,13 +50,14 @@ function Slider(props: { label: string; value: number; min: number; max: number;
   );
 }
 
-export function FacePanel({ onClose }: { onClose: () => void }) {
+/** `player` gives the live player (or null while none is running). */
+export function FacePanel({ onClose, player }: { onClose: () => void; player: () => FacePlayer | null }) {
   const ctl = useMemo(() => {
     // ?face-backend=auto|webgl|cpu&face-landmarks=tiny|full choose the tracker's configuration.
     const q = new URLSearchParams(location.search);
     const backend = q.get('face-backend');
     const landmarks = q.get('face-landmarks');
-    return new FaceController(() => runtime.session?.player ?? null, {
+    return new FaceController(player, {
       backend: backend === 'webgl' || backend === 'cpu' ? backend : 'auto',
       landmarks: landmarks === 'full' ? 'full' : 'tiny',
     });

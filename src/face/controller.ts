@@ -6,7 +6,16 @@
  * reserved on the player (pointers take the others). Stopping releases them and the camera.
  */
 import { create } from 'zustand';
-import type { Player } from '../app/player';
+import type { Simulation } from '../core/sim/simulation';
+
+/** What the face controller needs of the live player (src/app/player.ts's Player is one). */
+export interface FacePlayer {
+  readonly sim: Simulation;
+  /** Handles the pointer must leave alone (driven by the face). */
+  readonly reserved: Set<string>;
+  /** Handles a pointer holds now. */
+  readonly grabbed: Iterable<string>;
+}
 import { DEFAULT_ONE_EURO, OneEuroFilter, type OneEuroParams } from './oneEuro';
 import { DEFAULT_GAINS, faceTargets, headOffset, type FaceBinding, type FaceGains, type Neutral } from './mapping';
 import type { HeadPose } from './pose';
@@ -69,7 +78,7 @@ export class FaceController {
   readonly log: FaceSample[] = [];
 
   constructor(
-    private readonly currentPlayer: () => Player | null,
+    private readonly currentPlayer: () => FacePlayer | null,
     private readonly options: { backend?: FaceBackend; landmarks?: LandmarkModel } = {},
   ) {
     this.video = document.createElement('video');

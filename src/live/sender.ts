@@ -3,7 +3,17 @@
  * and every second after), every frame the player draws is posted on the channel — whatever the
  * stage shows, the live character or a take playing back.
  */
-import type { Player } from '../app/player';
+import type { Stage } from '../render/stage';
+
+/** What the sender needs of the live player (src/app/player.ts's Player is one). */
+export interface LivePlayer {
+  readonly stage: Stage;
+  /** Called after every frame the player draws. */
+  readonly frameListeners: {
+    add(listener: (p: LivePlayer) => void): unknown;
+    delete(listener: (p: LivePlayer) => void): unknown;
+  };
+}
 import type { Simulation } from '../core/sim/simulation';
 import { LIVE_CHANNEL, layerOffsets, wallNow, type LiveCharacter, type LiveLayer, type LiveMessage } from './protocol';
 
@@ -12,7 +22,7 @@ const LISTENER_TIMEOUT_MS = 4000;
 
 export class LiveSender {
   private readonly channel = new BroadcastChannel(LIVE_CHANNEL);
-  private player: Player | null = null;
+  private player: LivePlayer | null = null;
   private lastHello = -Infinity;
   private character: Simulation['character'] | null = null;
   private version = 0;
@@ -26,7 +36,7 @@ export class LiveSender {
   sent = 0;
 
   constructor(
-    private readonly currentPlayer: () => Player | null,
+    private readonly currentPlayer: () => LivePlayer | null,
     private readonly readImage: (ref: string) => Promise<Uint8Array | null>,
   ) {
     this.channel.onmessage = (e: MessageEvent<LiveMessage>) => {
@@ -52,7 +62,7 @@ export class LiveSender {
     p?.frameListeners.add(this.onFrame);
   }
 
-  private onFrame = (p: Player): void => {
+  private onFrame = (p: LivePlayer): void => {
     if (!this.listening) return;
     const sim = p.stage.simulation;
     if (!sim) return;

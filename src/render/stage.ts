@@ -13,6 +13,7 @@ import type { Simulation } from '../core/sim/simulation';
 import type { CharacterDocument, HandleKind } from '../core/format/types';
 import type { MotionDescription } from '../core/sim/description';
 import { overlaySprings } from './springOverlay';
+import { rigHandleIds } from '../core/format/rigHandles';
 
 export const HANDLE_COLOURS: Record<HandleKind, number> = {
   control: 0xe8403a,
@@ -387,7 +388,7 @@ export class Stage {
     }
     if (doc && this.overlays.handles) {
       const current = doc.rigs.find((r) => r.id === e.currentRig);
-      const inRig = new Set(current ? [...current.handles, ...(current.type === 'follow' ? (current.origin ? [current.origin] : []) : current.origins)] : []);
+      const inRig = new Set(current ? rigHandleIds(current) : []);
       for (const h of doc.handles) {
         const p = this.handlePosition(h.id);
         if (!p) continue;

@@ -8,12 +8,12 @@ import * as Comlink from 'comlink';
 import { DOMAdapter, Texture, WebWorkerAdapter } from 'pixi.js';
 import { Stage } from '../render/stage';
 import { TakeReplay } from '../core/take/replay';
-import { NO_WORKER_WEBGL, captureFor, encodeGifRange, encodeVideoRange, type EncodedRange, type RangeRequest } from '../export/encode';
+import { NO_WORKER_WEBGL, captureFor, encodeGifRange, encodeVideoRange, type EncodedRange, type ExportWorkerApi, type RangeRequest } from '../export/encode';
 import { clearedBackgroundRenderer, dressExportStage, frameDrawer, pixelReader } from '../export/offscreen';
 
 DOMAdapter.set(WebWorkerAdapter);
 
-const api = {
+const api: ExportWorkerApi = {
   async encodeRange(req: RangeRequest, onFrame: () => void): Promise<EncodedRange> {
     const t0 = performance.now();
     const range = req.job.kind === 'video' ? req.job.video.range : req.job.gif.range;
@@ -52,5 +52,4 @@ const api = {
   },
 };
 
-export type ExportWorkerApi = typeof api;
 Comlink.expose(api);

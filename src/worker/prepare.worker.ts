@@ -8,12 +8,7 @@ import { decodeAlphaMask } from '../core/geometry/png';
 import { imageBudgetProblem, layerJobKey, LayerPrepareError, PrepareCancelled, pngSize, type LayerGeometry, type LayerJob, type PrepareSignal } from '../core/sim/prepare';
 import { runLayerJob } from '../core/sim/build';
 import { cacheGet, cachePut } from '../io/cache';
-
-export interface PrepareResult {
-  geometry: LayerGeometry;
-  cached: boolean;
-  key: string;
-}
+import type { PrepareResult, PrepareWorkerApi } from '../io/prepareApi';
 
 /**
  * Cancellation: `cancel()` stops every job asked for before it. A job yields to the message
@@ -23,7 +18,7 @@ export interface PrepareResult {
  */
 let generation = 0;
 
-const api = {
+const api: PrepareWorkerApi = {
   cancel(): void {
     generation++;
   },
@@ -62,5 +57,4 @@ function transferables(g: LayerGeometry): Transferable[] {
   return [...set] as Transferable[];
 }
 
-export type PrepareWorkerApi = typeof api;
 Comlink.expose(api);

@@ -13,13 +13,13 @@ import type { CharacterDocument } from '../core/format/types';
 import { assembleCharacter, layerJob, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
 import { Simulation } from '../core/sim/simulation';
 import { createSecondaryMotion, RigSystem } from '../core/rigs/index';
-import type { PrepareWorkerApi } from '../worker/prepare.worker';
+import type { PrepareWorkerApi } from '../io/prepareApi';
 import { textureFromBytes } from '../io/loadCharacter';
 import { getImage } from '../io/projects';
 import type { Stage } from '../render/stage';
-import { Player } from '../app/player';
-import { changes, layerKey } from './changes';
-import { engineDocument } from './warnings';
+import { Player } from './player';
+import { changes, layerKey } from '../editor/changes';
+import { engineDocument } from '../editor/warnings';
 
 export interface SessionStatus {
   busy: boolean;
