@@ -4,3 +4,4 @@ export * from './identity';
 export * from './validate';
 export * from './replay';
 export * from './record';
+export * from './passes';

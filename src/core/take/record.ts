@@ -6,7 +6,8 @@ import type { CharacterDocument, PhysicsBackendName } from '../format/types';
 import type { Simulation } from '../sim/simulation';
 import { sampleTrack, type PerformanceScript } from '../sim/performance';
 import { characterRef } from './identity';
-import { POSITION_QUANTUM, TAKE_FORMAT_ID, TAKE_FORMAT_VERSION, type HeldInput, type Take } from './types';
+import { POSITION_QUANTUM, TAKE_FORMAT_ID, TAKE_FORMAT_VERSION, type HeldInput, type Take, type TakePass, type TakeTrack } from './types';
+import { applyTakeInputs } from './replay';
 
 const q = (v: number) => Math.round(v / POSITION_QUANTUM) * POSITION_QUANTUM + 0;
 
@@ -37,6 +38,11 @@ export function takeHeader(doc: CharacterDocument, name: string): Omit<Take, 'co
  * every simulation step (Player.stepListeners). While recording, positions given to the
  * simulation are rounded to the take's 1/1000 px, so the replay sees exactly what the live
  * simulation saw; let-go points are caught too.
+ *
+ * With a `base` (the combined track of a take's other passes) it records a new pass: the base
+ * plays back on the simulation frame by frame, every handle the performer touches is theirs from
+ * then on (the base no longer drives it), and only the performer's handles are recorded
+ * (`stopPass()`), so combining the pass with the base gives what was seen live.
  */
 export class TakeRecorder {
   private controls: string[] = [];
@@ -47,8 +53,13 @@ export class TakeRecorder {
   private header: Omit<Take, 'controls' | 'frames' | 'releases' | 'trim'>;
   /** Why recording stopped by itself (the simulation was reset or stepped by someone else). */
   broken: string | null = null;
+  /** Handles the performer has touched (with a base, the base no longer drives them). */
+  private claimed = new Set<string>();
+  private baseHeld = new Set<number>();
+  private baseRelease = 0;
+  private applyingBase = false;
 
-  constructor(readonly sim: Simulation, name = 'Take') {
+  constructor(readonly sim: Simulation, name = 'Take', private readonly base: TakeTrack | null = null) {
     this.header = takeHeader(sim.character.doc, name);
   }
 
@@ -64,19 +75,59 @@ export class TakeRecorder {
     const proto = Object.getPrototypeOf(sim) as Simulation;
     // Instance overrides (removed by stop()): quantised positions, and let-go points.
     sim.setControl = function (id: string, x: number, y: number) {
+      if (self.applyingBase) {
+        if (self.claimed.has(id)) return;
+      } else self.claimed.add(id);
       proto.setControl.call(sim, id, q(x), q(y));
     };
     sim.releaseControl = function (id: string) {
+      if (self.applyingBase) {
+        if (!self.claimed.has(id)) proto.releaseControl.call(sim, id);
+        return;
+      }
+      self.claimed.add(id);
       if (sim.isDriven(id)) {
         const h = sim.heldControls().find((c) => c.id === id);
         if (h) self.pending.push([id, h.x, h.y]);
       }
       proto.releaseControl.call(sim, id);
     };
+    this.claimed.clear();
     for (const h of held) sim.setControl(h.id, h.x, h.y);
+    if (this.base) this.withBase(() => {
+      this.baseHeld.clear();
+      this.baseRelease = 0;
+      for (const [ci, x, y] of this.base!.frames[0]) {
+        sim.setControl(this.base!.controls[ci], x, y);
+        this.baseHeld.add(ci);
+      }
+    });
     sim.reset(true);
     this.pending = [];
     this.frames = [this.capture()];
+    this.applyBase(1);
+  }
+
+  private withBase(fn: () => void): void {
+    this.applyingBase = true;
+    try {
+      fn();
+    } finally {
+      this.applyingBase = false;
+    }
+  }
+
+  /** Sets the base's inputs for frame `f` (before the step that makes it), like a replay. */
+  private applyBase(f: number): void {
+    const base = this.base;
+    if (!base) return;
+    this.withBase(() => {
+      if (f < base.frames.length) this.baseRelease = applyTakeInputs(this.sim, base, f, this.baseHeld, this.baseRelease);
+      else if (f === base.frames.length) {
+        for (const ci of this.baseHeld) this.sim.releaseControl(base.controls[ci]);
+        this.baseHeld.clear();
+      }
+    });
   }
 
   private ci(id: string): number {
@@ -90,7 +141,8 @@ export class TakeRecorder {
   }
 
   private capture(): HeldInput[] {
-    return this.sim.heldControls().map((h) => [this.ci(h.id), h.x, h.y] as HeldInput);
+    const held = this.sim.heldControls();
+    return (this.base ? held.filter((h) => this.claimed.has(h.id)) : held).map((h) => [this.ci(h.id), h.x, h.y] as HeldInput);
   }
 
   /** After each simulation step. */
@@ -111,11 +163,18 @@ export class TakeRecorder {
     }
     this.pending = [];
     this.frames.push(this.capture());
+    this.applyBase(f + 1);
   }
 
   private restore(): void {
     delete (this.sim as Partial<Simulation>).setControl;
     delete (this.sim as Partial<Simulation>).releaseControl;
+  }
+
+  /** The recorded pass (with a base: the performer's handles alone). */
+  stopPass(name: string): TakePass {
+    const { controls, frames, releases } = this.stop();
+    return { name, controls, frames, releases };
   }
 
   stop(): Take {

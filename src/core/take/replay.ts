@@ -13,7 +13,7 @@ import { assembleCharacter } from '../sim/prepare';
 import { Simulation, type SecondaryMotion } from '../sim/simulation';
 import { createSecondaryMotion } from '../rigs/index';
 import { hashBytes } from '../util/hash';
-import type { Take } from './types';
+import type { Take, TakeTrack } from './types';
 import { takeDocument } from './validate';
 
 /** The prepared character with a take's physics inputs (geometry is reused: it depends on layers and handles only). */
@@ -31,7 +31,7 @@ export interface ReplayOptions {
 }
 
 /** Applies the inputs of frame `f` (f >= 1) before its step; `held` is the set held at f-1 (updated). */
-export function applyTakeInputs(sim: Simulation, take: Take, f: number, held: Set<number>, releaseFrom = 0): number {
+export function applyTakeInputs(sim: Simulation, take: TakeTrack, f: number, held: Set<number>, releaseFrom = 0): number {
   const ids = take.controls;
   let r = releaseFrom;
   const rel = take.releases;

@@ -15,6 +15,8 @@ export const TAKE_FORMAT_VERSION = 1;
 /** Refusals: a take longer than this is not read (10 minutes at 60 FPS). */
 export const MAX_TAKE_FRAMES = 36_000;
 export const MAX_TAKE_CONTROLS = 64;
+/** Refusal: at most this many passes in a layered take. */
+export const MAX_TAKE_PASSES = 32;
 /** Held positions are stored to 1/1000 px (the recorder rounds what it gives the simulation, too). */
 export const POSITION_QUANTUM = 1e-3;
 
@@ -62,6 +64,27 @@ export interface Take {
   trim: [number, number];
   /** The character itself, with its images as data: URLs, when the take carries it. */
   document?: CharacterDocument;
+  /**
+   * Layered take: the passes it was built from, first recorded first (src/core/take/passes.ts).
+   * `controls`/`frames`/`releases` are then their combination. Absent: the take is one pass.
+   */
+  passes?: TakePass[];
+}
+
+/** What the performer did: the part of a take replay reads. */
+export interface TakeTrack {
+  controls: string[];
+  frames: HeldInput[][];
+  releases: [number, number, number, number][];
+}
+
+/** One pass of a layered take: its own track, recorded while the earlier passes played back. */
+export interface TakePass extends TakeTrack {
+  name: string;
+  /** Left out of the combination. */
+  muted?: boolean;
+  /** When any pass is soloed, only soloed passes are combined. */
+  solo?: boolean;
 }
 
 /** Shown frames of a take (after trimming). */

@@ -9,11 +9,12 @@ import { parseCharacter, MAX_SUBSTEPS } from '../format/validate';
 import { FORMAT_ID, FORMAT_VERSION, type CharacterDocument } from '../format/types';
 import { LIMITS, coordinateBound } from '../format/limits';
 import { documentHash as documentHashOf, shapeHash } from './identity';
-import { MAX_TAKE_CONTROLS, MAX_TAKE_FRAMES, TAKE_FORMAT_ID, TAKE_FORMAT_VERSION, type HeldInput, type Take } from './types';
+import { MAX_TAKE_CONTROLS, MAX_TAKE_FRAMES, MAX_TAKE_PASSES, TAKE_FORMAT_ID, TAKE_FORMAT_VERSION, type HeldInput, type Take, type TakePass, type TakeTrack } from './types';
+import { combinePasses } from './passes';
 
 const HASH = /^[0-9a-f]{16}$/;
 const COORD_LIMIT = 1e6;
-const TAKE_KEYS = ['format', 'version', 'name', 'created', 'fps', 'seed', 'backend', 'substeps', 'character', 'rigs', 'groups', 'forces', 'emitters', 'controls', 'frames', 'releases', 'trim', 'document'];
+const TAKE_KEYS = ['format', 'version', 'name', 'created', 'fps', 'seed', 'backend', 'substeps', 'character', 'rigs', 'groups', 'forces', 'emitters', 'controls', 'frames', 'releases', 'trim', 'document', 'passes'];
 
 export function parseTakeJson(text: string): Take {
   let json: unknown;
@@ -76,51 +77,8 @@ function checkTake(input: unknown, c: Checker): Take | undefined {
   if (c.list(groups, 'groups', LIMITS.groups, 'groups')) groups.forEach((g, i) => c.isObject(g, `groups[${i}]`));
   const physics = checkFreePhysics(input.forces, input.emitters, c);
 
-  const controls: string[] = [];
-  if (c.isArray(input.controls, 'controls')) {
-    if (input.controls.length > MAX_TAKE_CONTROLS) c.fail('controls', `expected at most ${MAX_TAKE_CONTROLS} control handles, got ${input.controls.length}`);
-    input.controls.forEach((id, i) => {
-      if (typeof id !== 'string' || id.length === 0) return c.fail(`controls[${i}]`, `expected a handle id, got ${describe(id)}`);
-      if (controls.includes(id)) return c.fail(`controls[${i}]`, `handle "${id}" is listed twice`);
-      controls.push(id);
-    });
-  }
-
-  const frames: HeldInput[][] = [];
-  if (c.isArray(input.frames, 'frames')) {
-    if (input.frames.length === 0) c.fail('frames', 'expected at least one frame');
-    if (input.frames.length > MAX_TAKE_FRAMES) c.fail('frames', `expected at most ${MAX_TAKE_FRAMES} frames (10 minutes at 60 FPS), got ${input.frames.length}`);
-    else
-      input.frames.forEach((f, i) => {
-        const p = `frames[${i}]`;
-        if (!c.isArray(f, p)) return;
-        const held: HeldInput[] = [];
-        const seen = new Set<number>();
-        f.forEach((h, j) => {
-          const v = checkInput(h, `${p}[${j}]`, controls.length, c, 3);
-          if (!v) return;
-          if (seen.has(v[0])) return c.fail(`${p}[${j}][0]`, `control ${v[0]} ("${controls[v[0]]}") is held twice in one frame`);
-          seen.add(v[0]);
-          held.push([v[0], v[1], v[2]]);
-        });
-        frames.push(held);
-      });
-  }
-
-  const releases: Take['releases'] = [];
-  if (input.releases !== undefined && c.isArray(input.releases, 'releases')) {
-    let last = 0;
-    input.releases.forEach((r, i) => {
-      const p = `releases[${i}]`;
-      if (!Array.isArray(r) || r.length !== 4) return c.fail(p, 'expected [frame, control index, x, y]');
-      const f = c.numberValue(r[0], `${p}[0]`, { integer: true, min: 1, max: Math.max(1, frames.length - 1) });
-      const v = checkInput(r.slice(1), p, controls.length, c, 3, 1);
-      if (f === undefined || !v) return;
-      if (f < last) return c.fail(`${p}[0]`, `releases must be in frame order (${f} after ${last})`);
-      last = f;
-      releases.push([f, v[0], v[1], v[2]]);
-    });
-  }
+  const { controls, frames, releases } = checkTrack(input, '', c);
+  const passes = checkPasses(input.passes, { controls, frames, releases }, c);
 
   let trim: [number, number] = [0, frames.length];
   if (input.trim !== undefined) {
@@ -165,7 +123,94 @@ function checkTake(input: unknown, c: Checker): Take | undefined {
     releases,
     trim,
     ...(document ? { document } : {}),
+    ...(passes ? { passes } : {}),
   };
+}
+
+/** A track (`controls`, `frames`, `releases`) at `at` (a JSON path prefix: '' or `passes[1].`). */
+function checkTrack(input: Record<string, unknown>, at: string, c: Checker): TakeTrack {
+  const controls: string[] = [];
+  if (c.isArray(input.controls, `${at}controls`)) {
+    if (input.controls.length > MAX_TAKE_CONTROLS) c.fail(`${at}controls`, `expected at most ${MAX_TAKE_CONTROLS} control handles, got ${input.controls.length}`);
+    input.controls.forEach((id, i) => {
+      if (typeof id !== 'string' || id.length === 0) return c.fail(`${at}controls[${i}]`, `expected a handle id, got ${describe(id)}`);
+      if (controls.includes(id)) return c.fail(`${at}controls[${i}]`, `handle "${id}" is listed twice`);
+      controls.push(id);
+    });
+  }
+
+  const frames: HeldInput[][] = [];
+  if (c.isArray(input.frames, `${at}frames`)) {
+    if (input.frames.length === 0) c.fail(`${at}frames`, 'expected at least one frame');
+    if (input.frames.length > MAX_TAKE_FRAMES) c.fail(`${at}frames`, `expected at most ${MAX_TAKE_FRAMES} frames (10 minutes at 60 FPS), got ${input.frames.length}`);
+    else
+      input.frames.forEach((f, i) => {
+        const p = `${at}frames[${i}]`;
+        if (!c.isArray(f, p)) return;
+        const held: HeldInput[] = [];
+        const seen = new Set<number>();
+        f.forEach((h, j) => {
+          const v = checkInput(h, `${p}[${j}]`, controls.length, c, 3);
+          if (!v) return;
+          if (seen.has(v[0])) return c.fail(`${p}[${j}][0]`, `control ${v[0]} ("${controls[v[0]]}") is held twice in one frame`);
+          seen.add(v[0]);
+          held.push([v[0], v[1], v[2]]);
+        });
+        frames.push(held);
+      });
+  }
+
+  const releases: Take['releases'] = [];
+  if (input.releases !== undefined && c.isArray(input.releases, `${at}releases`)) {
+    let last = 0;
+    input.releases.forEach((r, i) => {
+      const p = `${at}releases[${i}]`;
+      if (!Array.isArray(r) || r.length !== 4) return c.fail(p, 'expected [frame, control index, x, y]');
+      const f = c.numberValue(r[0], `${p}[0]`, { integer: true, min: 1, max: Math.max(1, frames.length - 1) });
+      const v = checkInput(r.slice(1), p, controls.length, c, 3, 1);
+      if (f === undefined || !v) return;
+      if (f < last) return c.fail(`${p}[0]`, `releases must be in frame order (${f} after ${last})`);
+      last = f;
+      releases.push([f, v[0], v[1], v[2]]);
+    });
+  }
+
+  return { controls, frames, releases };
+}
+
+/**
+ * Layered takes: every pass is a track like the take's own, and the take's track must be their
+ * combination (nothing edited by hand out of step).
+ */
+function checkPasses(raw: unknown, track: TakeTrack, c: Checker): TakePass[] | undefined {
+  if (raw === undefined || !c.isArray(raw, 'passes')) return undefined;
+  if (raw.length === 0) c.fail('passes', 'expected at least one pass (or no `passes` field)');
+  if (raw.length > MAX_TAKE_PASSES) {
+    c.fail('passes', `expected at most ${MAX_TAKE_PASSES} passes, got ${raw.length}`);
+    return undefined;
+  }
+  const before = c.problems.length;
+  const passes: TakePass[] = [];
+  raw.forEach((p, i) => {
+    const at = `passes[${i}]`;
+    if (!c.isObject(p, at)) return;
+    c.noUnknownKeys(p, at, ['name', 'muted', 'solo', 'controls', 'frames', 'releases']);
+    const name = c.string(p, 'name', at, { optional: true }) ?? `Pass ${i + 1}`;
+    if (name.length > 200) c.fail(`${at}.name`, `expected at most 200 characters, got ${name.length}`);
+    const flags: Pick<TakePass, 'muted' | 'solo'> = {};
+    for (const k of ['muted', 'solo'] as const) {
+      if (p[k] === undefined) continue;
+      if (typeof p[k] !== 'boolean') c.fail(`${at}.${k}`, `expected true or false, got ${describe(p[k])}`);
+      else if (p[k]) flags[k] = true;
+    }
+    passes.push({ name, ...flags, ...checkTrack(p, `${at}.`, c) });
+  });
+  if (c.problems.length > before || passes.length === 0) return undefined;
+  if (JSON.stringify(combinePasses(passes)) !== JSON.stringify(track)) {
+    c.fail('passes', 'the take\'s controls, frames and releases are not the combination of its passes (edited out of step?)');
+    return undefined;
+  }
+  return passes;
 }
 
 /** [control index, x, y] (from `at` in `raw`). */
@@ -239,6 +284,10 @@ export function takeDocument(take: Take, doc: CharacterDocument): CharacterDocum
     if (!h) problems.push({ path: `controls[${i}]`, message: `no handle "${id}" in character "${doc.name}"` });
     else if (h.kind !== 'control') problems.push({ path: `controls[${i}]`, message: `handle "${id}" is ${aKind(h.kind)} handle; a take moves control handles` });
   });
+  take.passes?.forEach((p, i) => p.controls.forEach((id, j) => {
+    const h = doc.handles.find((x) => x.id === id);
+    if (!h || h.kind !== 'control') problems.push({ path: `passes[${i}].controls[${j}]`, message: `no control handle "${id}" in character "${doc.name}"` });
+  }));
   let merged: CharacterDocument | undefined;
   try {
     merged = parseCharacter({
