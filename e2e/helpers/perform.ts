@@ -46,6 +46,8 @@ export interface PerformOptions {
   realtime?: boolean;
   /** Use touch points even for one track. */
   touch?: boolean;
+  /** Starts the recording (default: a new take, `window.__takes.record()`). */
+  record?: () => Promise<unknown>;
   /** Called after each performed frame. */
   onFrame?: (frame: number, frames: number) => void;
 }
@@ -148,7 +150,7 @@ export async function performScript(page: Page, input: PerformanceScript | unkno
   await pointers.down(await handleClients(page, script));
   await pointers.move(await scriptClients(page, script, 0));
   await settle(page, script, 0);
-  await page.evaluate(() => window.__takes!.record());
+  await (o.record ? o.record() : page.evaluate(() => window.__takes!.record()));
   if (o.realtime) {
     const t0 = Date.now();
     for (;;) {

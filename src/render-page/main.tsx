@@ -37,7 +37,8 @@ export interface TakesAutomation {
   controller(): TakesController | null;
   /** The controls the live simulation holds now (where the pointers put them). */
   held(): { id: string; x: number; y: number }[];
-  record(): void;
+  /** Starts recording: a new take, or with `pass` a pass of a stored take (docs/takes.md, "Layered takes"). */
+  record(pass?: { take: string; replacing?: number }): void;
   /** Stops recording; the stored take. */
   stop(): Promise<Take | null>;
   takeFromScript(script: unknown, frames: number): Take;
@@ -119,7 +120,7 @@ function RenderPage() {
       doc: () => state?.loaded.prepared.doc ?? null,
       controller: () => ctl,
       held: () => state?.player.sim.heldControls() ?? [],
-      record: () => ctl?.startRecording({ name: 'Performed take' }),
+      record: (pass) => ctl?.startRecording({ name: 'Performed take', ...(pass ? { pass } : {}) }),
       stop: async () => (await ctl?.stopRecording())?.take ?? null,
       takeFromScript: (script, frames) => takeFromScript(state!.loaded.prepared.doc, parsePerformance(script, state!.loaded.prepared.doc), frames),
       replayHashes: (take) => replayHashes(state!.loaded.prepared, parseTake(take)),

@@ -10,6 +10,7 @@ import type { PreparedCharacter } from '../../core/sim/prepare';
 import type { CharacterDocument } from '../../core/format/types';
 import { parseTakeJson } from '../../core/take/validate';
 import { takeDuration, type Take } from '../../core/take/types';
+import { activePasses, passesOf } from '../../core/take/passes';
 import { ValidationError } from '../../core/format/check';
 import { decodeShare, embedImages, encodeShare, shareFragment, shareUrl, EMBED_BUDGET_CHARS, MAX_LINK_CHARS } from '../../io/share';
 import type { StoredTake } from '../../io/takes';
@@ -227,8 +228,14 @@ export function TakesPanel(props: TakesPanelProps) {
           </button>
         )}
         <span role="status" aria-label="Recording status">
-          {state.recording ? `Recording… ${state.recordedFrames} frames` : ''}
+          {state.recording ? `Recording${state.pass ? ` ${state.pass.replacing === null ? 'a new pass' : `pass ${state.pass.replacing + 1} again`} over the other passes` : ''}… ${state.recordedFrames} frames` : ''}
         </span>
+        <button type="button" onClick={() => void ctl.undo().catch(() => {})} disabled={!state.undo || state.recording} aria-label="Undo pass edit" title={state.undo ? `Undo: ${state.undo}` : 'Nothing to undo (pass edits)'}>
+          ↶ Undo
+        </button>
+        <button type="button" onClick={() => void ctl.undo(true).catch(() => {})} disabled={!state.redo || state.recording} aria-label="Redo pass edit" title={state.redo ? `Redo: ${state.redo}` : 'Nothing to redo'}>
+          ↷ Redo
+        </button>
       </div>
 
       <fieldset className="takes-export">
@@ -306,6 +313,11 @@ export function TakesPanel(props: TakesPanelProps) {
             onCopyLink={() => void copyLink(t)}
             onShare={() => void webShare(t)}
             onSave={() => void saveFile(t)}
+            canRecord={canRecord && !state.recording && !state.exporting}
+            onRecordPass={(replacing) => ctl.startRecording({ pass: { take: t.id, ...(replacing !== undefined ? { replacing } : {}) } })}
+            onMutePass={(i, v) => void ctl.mutePass(t.id, i, v).catch(() => {})}
+            onSoloPass={(i, v) => void ctl.soloPass(t.id, i, v).catch(() => {})}
+            onDeletePass={(i) => void ctl.deletePass(t.id, i).catch(() => {})}
           />
         ))}
         {state.takes.length === 0 && <li className="takes-empty">No takes yet{canRecord ? ': press Record and perform' : ''}.</li>}
@@ -354,10 +366,18 @@ interface RowProps {
   onCopyLink: () => void;
   onShare: () => void;
   onSave: () => void;
+  canRecord: boolean;
+  /** Records a new pass (or pass `replacing` again) while the take's other passes play back. */
+  onRecordPass: (replacing?: number) => void;
+  onMutePass: (i: number, muted: boolean) => void;
+  onSoloPass: (i: number, solo: boolean) => void;
+  onDeletePass: (i: number) => void;
 }
 
-function TakeRow({ t, playing, playFrame, busy, canShare, ...on }: RowProps) {
+function TakeRow({ t, playing, playFrame, busy, canShare, canRecord, ...on }: RowProps) {
   const take = t.take;
+  const passes = passesOf(take);
+  const active = activePasses(passes);
   const [name, setName] = useState(take.name);
   useEffect(() => setName(take.name), [take.name]);
   const videoUrl = useMemo(() => (t.video ? URL.createObjectURL(t.video) : null), [t.video]);
@@ -401,6 +421,28 @@ function TakeRow({ t, playing, playFrame, busy, canShare, ...on }: RowProps) {
           Delete
         </button>
       </div>
+      <ol className="take-passes" aria-label="Passes">
+        {passes.map((p, i) => (
+          <li key={i} aria-label={`Pass ${i + 1}`} data-active={active[i]} className={active[i] ? '' : 'inactive'}>
+            <span className="pass-name">{p.name}</span> <span className="meta">{p.controls.join(', ') || 'nothing held'} · {p.frames.length} frames</span>
+            <button type="button" aria-label="Mute pass" aria-pressed={!!p.muted} onClick={() => on.onMutePass(i, !p.muted)} disabled={busy} title="Leave this pass out of the take">
+              M
+            </button>
+            <button type="button" aria-label="Solo pass" aria-pressed={!!p.solo} onClick={() => on.onSoloPass(i, !p.solo)} disabled={busy} title="Only soloed passes play">
+              S
+            </button>
+            <button type="button" aria-label="Re-record pass" onClick={() => on.onRecordPass(i)} disabled={!canRecord || busy} title="Record this pass again while the other passes play back">
+              ● again
+            </button>
+            <button type="button" aria-label="Delete pass" onClick={() => on.onDeletePass(i)} disabled={busy || passes.length === 1} title={passes.length === 1 ? 'A take keeps at least one pass' : 'Delete this pass'}>
+              ✕
+            </button>
+          </li>
+        ))}
+      </ol>
+      <button type="button" className="take-record-pass" aria-label="Record pass" onClick={() => on.onRecordPass()} disabled={!canRecord || busy} title="Record another pass on other handles while this take plays back; the passes combine into this take">
+        ● Record pass
+      </button>
     </li>
   );
 }

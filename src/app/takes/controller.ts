@@ -12,7 +12,8 @@ import { TakeRecorder } from '../../core/take/record';
 import { TakeReplay, replayHashes } from '../../core/take/replay';
 import { matchTake } from '../../core/take/validate';
 import type { Take } from '../../core/take/types';
-import { addTake, deleteTake, listTakes, renameTake, trimTake, type StoredTake } from '../../io/takes';
+import { addPass, basePasses, combinePasses, passesOf, removePass, setPassFlag } from '../../core/take/passes';
+import { addTake, deleteTake, getTake, listTakes, renameTake, trimTake, updateTake, type StoredTake } from '../../io/takes';
 import { exportTake, type ExportOptions, type ExportResult } from '../../export/export';
 
 export interface TakesHost {
@@ -35,7 +36,22 @@ export type TakesState = {
   exporting: { done: number; total: number; eta?: number } | null;
   takes: StoredTake[];
   message: { kind: 'error' | 'info'; text: string } | null;
+  /** While recording a pass: the take it goes into and which pass it replaces (null: a new one). */
+  pass: { take: string; replacing: number | null } | null;
+  /** What Undo and Redo would do (pass edits), or null. */
+  undo: string | null;
+  redo: string | null;
 };
+
+/** One pass edit, undone by putting the take back as it was. */
+interface PassEdit {
+  id: string;
+  label: string;
+  take: Take;
+}
+
+/** Undo depth of the pass edits. */
+const UNDO_DEPTH = 50;
 
 /** MediaRecorder's WebM type here, or null when it cannot record. */
 function recorderMime(): string | null {
@@ -45,7 +61,9 @@ function recorderMime(): string | null {
 }
 
 export class TakesController {
-  state: TakesState = { recording: false, recordedFrames: 0, playing: null, playFrame: 0, exporting: null, takes: [], message: null };
+  state: TakesState = { recording: false, recordedFrames: 0, playing: null, playFrame: 0, exporting: null, takes: [], message: null, pass: null, undo: null, redo: null };
+  private undoStack: PassEdit[] = [];
+  private redoStack: PassEdit[] = [];
   private listeners = new Set<() => void>();
   private recorder: TakeRecorder | null = null;
   private media: { rec: MediaRecorder; chunks: Blob[]; done: Promise<Blob | null> } | null = null;
@@ -81,12 +99,25 @@ export class TakesController {
 
   // ---- recording -----------------------------------------------------------------------
 
-  startRecording(options: { video?: boolean; name?: string } = {}): void {
-    const { player } = this.host();
+  /**
+   * Records a take; with `pass`, a pass of the stored take `pass.take` (in place of pass
+   * `pass.replacing`, or a new last pass) while its other passes play back on the stage.
+   */
+  startRecording(options: { video?: boolean; name?: string; pass?: { take: string; replacing?: number } } = {}): void {
+    const { player, prepared } = this.host();
     if (!player || this.recorder) return;
     this.stopPlayback();
+    let base = null;
+    if (options.pass) {
+      const stored = this.state.takes.find((t) => t.id === options.pass!.take);
+      if (!stored) return this.say('error', 'That take is no longer in the list');
+      const problem = prepared && this.checkCharacter(stored.take, prepared.doc);
+      if (problem) return this.say('error', problem);
+      base = combinePasses(basePasses(stored.take, options.pass.replacing));
+      options = { ...options, video: false };
+    }
     const name = options.name ?? `Take ${this.state.takes.length + 1}`;
-    const rec = new TakeRecorder(player.sim, name);
+    const rec = new TakeRecorder(player.sim, name, base);
     rec.start();
     this.recorder = rec;
     const mime = options.video === false ? null : recorderMime();
@@ -111,7 +142,8 @@ export class TakesController {
       else if (rec.frameCount % 6 === 0) this.set({ recordedFrames: rec.frameCount });
     };
     player.stepListeners.add(this.stepListener);
-    this.set({ recording: true, recordedFrames: 1, message: null });
+    const pass = options.pass ? { take: options.pass.take, replacing: options.pass.replacing ?? null } : null;
+    this.set({ recording: true, recordedFrames: 1, message: null, pass });
   }
 
   async stopRecording(): Promise<StoredTake | null> {
@@ -121,6 +153,21 @@ export class TakesController {
     if (player && this.stepListener) player.stepListeners.delete(this.stepListener);
     this.stepListener = null;
     this.recorder = null;
+    const pass = this.state.pass;
+    if (pass) {
+      this.set({ recording: false, pass: null });
+      if (rec.broken) this.say('error', `Recording stopped: ${rec.broken}`);
+      const recorded = rec.stopPass('');
+      if (recorded.controls.length === 0 && !rec.broken) {
+        this.say('info', 'Nothing was performed in that pass; the take is unchanged');
+        return this.state.takes.find((t) => t.id === pass.take) ?? null;
+      }
+      const replacing = pass.replacing ?? undefined;
+      const label = replacing === undefined ? 'record a pass' : `re-record pass ${replacing + 1}`;
+      const stored = await this.editPasses(pass.take, label, (t) => addPass(t, { ...recorded, name: `Pass ${passesOf(t).length + 1}` }, replacing)).catch(() => null);
+      if (stored && !rec.broken) this.say('info', `Recorded ${replacing === undefined ? `pass ${passesOf(stored.take).length}` : `pass ${replacing + 1} again`} of "${stored.take.name}": ${recorded.controls.join(', ')}`);
+      return stored;
+    }
     const take = rec.stop();
     let video: Blob | null = null;
     if (this.media) {
@@ -211,6 +258,56 @@ export class TakesController {
       if (this.state.playing === id) this.stopPlayback();
       await deleteTake(id);
       await this.refresh();
+    });
+  }
+
+  // ---- passes (layered takes), undoable ---------------------------------------------------
+
+  /** Changes a stored take's passes; the change goes on the undo stack. */
+  editPasses(id: string, label: string, change: (t: Take) => Take): Promise<StoredTake> {
+    return this.serial(async () => {
+      const before = await getTake(id);
+      if (!before) throw new Error('That take is no longer in the list');
+      if (this.state.playing === id) this.stopPlayback();
+      const after = await updateTake(id, change);
+      this.undoStack.push({ id, label, take: before.take });
+      if (this.undoStack.length > UNDO_DEPTH) this.undoStack.shift();
+      this.redoStack = [];
+      await this.refresh();
+      this.set({ undo: label, redo: null });
+      return after;
+    });
+  }
+
+  mutePass(id: string, i: number, muted: boolean): Promise<StoredTake> {
+    return this.editPasses(id, `${muted ? 'mute' : 'unmute'} pass ${i + 1}`, (t) => setPassFlag(t, i, 'muted', muted));
+  }
+
+  soloPass(id: string, i: number, solo: boolean): Promise<StoredTake> {
+    return this.editPasses(id, `${solo ? 'solo' : 'unsolo'} pass ${i + 1}`, (t) => setPassFlag(t, i, 'solo', solo));
+  }
+
+  deletePass(id: string, i: number): Promise<StoredTake> {
+    return this.editPasses(id, `delete pass ${i + 1}`, (t) => removePass(t, i));
+  }
+
+  /** Undoes (or with `redo`, redoes) the last pass edit. */
+  undo(redo = false): Promise<void> {
+    return this.serial(async () => {
+      const from = redo ? this.redoStack : this.undoStack;
+      const to = redo ? this.undoStack : this.redoStack;
+      const edit = from.pop();
+      if (!edit) return;
+      if (this.state.playing === edit.id) this.stopPlayback();
+      const now = await getTake(edit.id);
+      if (!now) {
+        this.set({ undo: this.undoStack.at(-1)?.label ?? null, redo: this.redoStack.at(-1)?.label ?? null });
+        throw new Error('That take was deleted; its pass edits cannot be undone');
+      }
+      await updateTake(edit.id, () => edit.take);
+      to.push({ ...edit, take: now.take });
+      await this.refresh();
+      this.set({ undo: this.undoStack.at(-1)?.label ?? null, redo: this.redoStack.at(-1)?.label ?? null, message: { kind: 'info', text: `${redo ? 'Redone' : 'Undone'}: ${edit.label}` } });
     });
   }
 
