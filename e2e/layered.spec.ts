@@ -65,11 +65,17 @@ test('record two passes, mute one, undo, reload: the passes are stored', async (
   expect(mutedHashes).toEqual(alone);
 
   // Undo brings pass 2 back.
-  await page.getByRole('button', { name: 'Undo pass edit' }).click();
+  await page.getByRole('button', { name: 'Revert pass edit' }).click();
   await expect(row.getByRole('listitem', { name: 'Pass 2' }).getByRole('button', { name: 'Mute pass' })).toHaveAttribute('aria-pressed', 'false');
   const undone = (await stored(page))[0];
   expect(undone.frames).toEqual(layered.frames);
   expect(undone.passes![1].muted).toBeUndefined();
+  // Redo mutes it again; undo once more.
+  await page.getByRole('button', { name: 'Reapply pass edit' }).click();
+  await expect(row.getByRole('listitem', { name: 'Pass 2' }).getByRole('button', { name: 'Mute pass' })).toHaveAttribute('aria-pressed', 'true');
+  expect((await stored(page))[0].frames).toEqual(muted.frames);
+  await page.getByRole('button', { name: 'Revert pass edit' }).click();
+  await expect(row.getByRole('listitem', { name: 'Pass 2' }).getByRole('button', { name: 'Mute pass' })).toHaveAttribute('aria-pressed', 'false');
 
   // Stored with the project: after a reload the take has both passes, unmuted.
   await page.reload();

@@ -230,11 +230,11 @@ export function TakesPanel(props: TakesPanelProps) {
         <span role="status" aria-label="Recording status">
           {state.recording ? `Recording${state.pass ? ` ${state.pass.replacing === null ? 'a new pass' : `pass ${state.pass.replacing + 1} again`} over the other passes` : ''}… ${state.recordedFrames} frames` : ''}
         </span>
-        <button type="button" onClick={() => void ctl.undo().catch(() => {})} disabled={!state.undo || state.recording} aria-label="Undo pass edit" title={state.undo ? `Undo: ${state.undo}` : 'Nothing to undo (pass edits)'}>
-          ↶ Undo
+        <button type="button" onClick={() => void ctl.undo().catch(() => {})} disabled={!state.undo || state.recording} aria-label="Revert pass edit" title={state.undo ? `Undo the last pass edit: ${state.undo}` : 'No pass edit to undo'}>
+          ↶ Revert
         </button>
-        <button type="button" onClick={() => void ctl.undo(true).catch(() => {})} disabled={!state.redo || state.recording} aria-label="Redo pass edit" title={state.redo ? `Redo: ${state.redo}` : 'Nothing to redo'}>
-          ↷ Redo
+        <button type="button" onClick={() => void ctl.undo(true).catch(() => {})} disabled={!state.redo || state.recording} aria-label="Reapply pass edit" title={state.redo ? `Redo: ${state.redo}` : 'No pass edit to redo'}>
+          ↷ Reapply
         </button>
       </div>
 
