@@ -40,9 +40,20 @@ test('record two passes, mute one, undo, reload: the passes are stored', async (
   // Pass 2 on the head, started from the take's row while pass 1 plays back on the stage.
   const row = page.getByRole('listitem', { name: 'Take Performed take' });
   await expect(row.getByRole('listitem', { name: 'Pass 1' })).toBeVisible();
+  // What the live simulation holds after each performed frame (issued in order with the steps).
+  const live: Promise<{ id: string; x: number; y: number }[]>[] = [];
   const layered = await performScript(page, HEAD, {
     record: () => row.getByRole('button', { name: 'Record pass', exact: true }).evaluate((b: HTMLButtonElement) => b.click()),
+    onFrame: () => void live.push(page.evaluate(() => window.__takes!.held())),
   });
+  // While pass 2 was recorded, pass 1 played back on the live stage: the body was where pass 1 had
+  // it (after the step of frame f the recorder has already set pass 1's inputs for frame f + 1).
+  const heldLive = await Promise.all(live);
+  const bodyLive = heldLive.map((h) => h.find((c) => c.id === 'body-control'));
+  const bodyFirst = track(first, 'body-control');
+  const n = Math.min(bodyLive.length, first.frames.length - 2);
+  expect(n).toBeGreaterThan(20);
+  for (let f = 1; f <= n; f++) expect(bodyLive[f - 1] ? [bodyLive[f - 1]!.x, bodyLive[f - 1]!.y] : null).toEqual(bodyFirst[f + 1]);
   expect(layered.passes).toHaveLength(2);
   expect(layered.passes![1].controls).toEqual(['head']);
   expect([...layered.controls].sort()).toEqual(['body-control', 'head']);
