@@ -4,7 +4,7 @@
  * combined take moves both; muting pass 2 leaves pass 1's motion alone; Undo; reload: stored.
  */
 import { expect, test } from '@playwright/test';
-import { openRenderPage, performScript } from './helpers/perform';
+import { openRenderPage, performScript } from '../src/automation/perform';
 import type { Take } from '../src/core/take/types';
 
 const BODY = { fps: 24, tracks: [{ handle: 'body-control', keys: [[0, 480, 575], [0.8, 540, 555], [1.5, 450, 590]] }] };
