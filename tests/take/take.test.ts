@@ -59,6 +59,19 @@ describe('take validation', () => {
     expect(ps.find((p) => p.path === 'frames[3][0][0]')!.message).toMatch(/no control 7/);
   });
 
+  it('a take of a scene with emitters far from the origin is valid; emitters are bounded by the real stage', () => {
+    const rain = loadCharacter('rain');
+    const script = loadPerformance(join(REPO_ROOT, 'public/examples/rain/performance.json'), rain.doc);
+    const t = takeFromScript(rain.doc, script, 12);
+    expect(t.emitters?.length).toBeGreaterThan(0);
+    expect(Math.max(...t.emitters!.flatMap((e) => [...e.a, ...e.b].map(Math.abs)))).toBeGreaterThan(16);
+    expect(parseTakeJson(JSON.stringify(t))).toEqual(t);
+    // Beyond ±16 × the stage side the real character refuses the emitter, with its path.
+    const far = JSON.parse(JSON.stringify(t));
+    far.emitters[0].b[0] = 17 * Math.max(...rain.doc.size);
+    expect(() => takeDocument(parseTakeJson(JSON.stringify(far)), rain.doc)).toThrow(/emitters\[0\]\.b\[0\]/);
+  });
+
   it('refuses non-JSON, a newer version and too many frames', () => {
     expect(problems(() => parseTakeJson('{"format": '))[0].path).toBe('(root)');
     expect(problems(() => parseTake({ ...take, version: 99 })).map((p) => p.path)).toContain('version');

@@ -5,7 +5,7 @@
  * replay simulates: the character with the take's physics inputs. Nothing half-loads.
  */
 import { Checker, ValidationError, describe, aKind, type Problem } from '../format/check';
-import { parseCharacter, MAX_SUBSTEPS } from '../format/validate';
+import { parseCharacter, MAX_STAGE_SIDE, MAX_SUBSTEPS } from '../format/validate';
 import { FORMAT_ID, FORMAT_VERSION, type CharacterDocument } from '../format/types';
 import { LIMITS, coordinateBound } from '../format/limits';
 import { documentHash as documentHashOf, shapeHash } from './identity';
@@ -234,7 +234,8 @@ function checkFreePhysics(forces: unknown, emitters: unknown, c: Checker): { for
   const standIn = {
     format: FORMAT_ID,
     version: FORMAT_VERSION,
-    size: [1, 1],
+    // The largest stage: coordinates are bounded against the real character in takeDocument.
+    size: [MAX_STAGE_SIDE, MAX_STAGE_SIDE],
     layers: [{ id: 'l', image: 'l.png', x: 0, y: 0, parent: null, order: 0 }],
     handles: [],
     ...(forces !== undefined ? { forces } : {}),
