@@ -198,17 +198,14 @@ describe('bad input', () => {
     expect(m.stats.spacingUsed).toBeGreaterThan(4);
     expectValidMesh(m.mesh);
   });
-  it('huge image falls back to a downsampled trace and finishes quickly', () => {
+  it('huge image falls back to a downsampled trace within the vertex budget (its speed: bench/mesh.ts)', () => {
     const W = 8000, H = 8000;
     const data = new Uint8Array(W * H);
     for (let y = 500; y < 7500; y++) {
       const half = Math.sqrt(Math.max(0, 3500 ** 2 - (y - 4000) ** 2));
       data.fill(255, y * W + Math.ceil(4000 - half), y * W + Math.floor(4000 + half));
     }
-    const t0 = performance.now();
     const m = buildLayerMesh({ width: W, height: H, data }, { originX: 0, originY: 0, spacing: 48 });
-    const ms = performance.now() - t0;
-    expect(ms).toBeLessThan(8000);
     expect(m.stats.downsample).toBeGreaterThan(1);
     expectValidMesh(m.mesh);
     expect(m.stats.vertices).toBeLessThanOrEqual(20000);
