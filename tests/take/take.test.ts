@@ -5,7 +5,7 @@
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCharacter, loadPerformance, REPO_ROOT, type LoadedCharacter } from '../../src/node/load';
-import { ValidationError } from '../../src/core/format/check';
+import { problems } from '../helpers/problems';
 import { Simulation } from '../../src/core/sim/simulation';
 import { createSecondaryMotion } from '../../src/core/rigs/index';
 import {
@@ -31,15 +31,6 @@ beforeAll(() => {
   take = takeFromScript(airplane.doc, script, 72);
 });
 
-function problems(fn: () => unknown): { path: string; message: string }[] {
-  try {
-    fn();
-  } catch (e) {
-    if (e instanceof ValidationError) return e.problems;
-    throw e;
-  }
-  throw new Error('expected a ValidationError');
-}
 
 describe('take validation', () => {
   it('a take round-trips through JSON unchanged', () => {

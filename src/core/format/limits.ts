@@ -19,6 +19,9 @@ export const LIMITS = {
   /** Entries in one group's `overrides`. */
   overridesPerGroup: 256,
   emitters: 32,
+  /** Alternatives in one layer's swap set, and triggers in a document. */
+  alternativesPerLayer: 64,
+  triggers: 256,
   /** Particles alive at once, over all emitters: `rate × lifetime` summed (the simulator draws at most 1,500). */
   particlesAlive: 20_000,
   /** Tracks in a performance script, keys in one track. */

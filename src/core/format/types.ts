@@ -32,6 +32,8 @@ export interface CharacterDocument {
   forces: ForcesDef;
   emitters: EmitterDef[];
   simulation: SimulationDef;
+  /** Keys and buttons that swap a layer's artwork or toggle a layer (docs/character-format.md, "Swap sets and triggers"). */
+  triggers?: TriggerDef[];
 }
 
 export interface MeshOptions {
@@ -63,6 +65,35 @@ export interface LayerDef {
   opacity?: number;
   blend?: 'normal' | 'add' | 'multiply' | 'screen';
   mesh?: MeshOptions;
+  /**
+   * A swap set: other images of the same pixel size drawn on this layer's mesh (eyes closed,
+   * mouth shapes). They share the layer's mesh, handles and weights; a trigger picks one.
+   */
+  alternatives?: AlternativeDef[];
+}
+
+export interface AlternativeDef {
+  id: string;
+  name?: string;
+  /** PNG path relative to the document (or a data: URL), the same size as the layer's image. */
+  image: string;
+}
+
+/**
+ * A trigger: a key (or an on-screen button) that, while active, shows one alternative of a
+ * layer (`swap`) or inverts a layer's visibility (`toggle`). `momentary`: active while held;
+ * `latched`: each press switches it on or off.
+ */
+export interface TriggerDef {
+  id: string;
+  name?: string;
+  /** A KeyboardEvent.key value ("e", "1", "ArrowUp"); omitted = on-screen button only. */
+  key?: string;
+  mode: 'momentary' | 'latched';
+  action: 'swap' | 'toggle';
+  layer: string;
+  /** For `swap`: the alternative's id. */
+  alternative?: string;
 }
 
 export type HandleKind = 'control' | 'attachment' | 'origin' | 'response';

@@ -17,6 +17,8 @@ import {
   type RigDef,
   type RigParams,
   type SimulationDef,
+  type AlternativeDef,
+  type TriggerDef,
 } from './types';
 
 export const RIG_PARAM_RANGES = {
@@ -62,7 +64,7 @@ export function parseCharacterJson(text: string): CharacterDocument {
 
 function checkDocument(input: unknown, c: Checker): CharacterDocument | undefined {
   if (!c.isObject(input, '')) return undefined;
-  c.noUnknownKeys(input, '', ['format', 'version', 'name', 'size', 'background', 'layers', 'handles', 'rigs', 'groups', 'forces', 'emitters', 'simulation']);
+  c.noUnknownKeys(input, '', ['format', 'version', 'name', 'size', 'background', 'layers', 'handles', 'rigs', 'groups', 'forces', 'emitters', 'simulation', 'triggers']);
   if (input.format !== FORMAT_ID) c.fail('format', `expected "${FORMAT_ID}", got ${describe(input.format)}`);
   const version = c.number(input, 'version', '', { integer: true, min: 1 });
   if (version !== undefined && version > FORMAT_VERSION) {
@@ -89,6 +91,7 @@ function checkDocument(input: unknown, c: Checker): CharacterDocument | undefine
   const forces = input.forces === undefined ? {} : checkForces(input.forces, c);
   const emitters = input.emitters === undefined ? [] : checkEmitters(input.emitters, c, bound);
   const simulation = input.simulation === undefined ? { ...DEFAULT_SIMULATION } : checkSimulation(input.simulation, c);
+  const triggers = input.triggers === undefined ? undefined : checkTriggers(input.triggers, c, layers);
   if (!size || !simulation) return undefined;
   return {
     format: FORMAT_ID,
@@ -103,6 +106,7 @@ function checkDocument(input: unknown, c: Checker): CharacterDocument | undefine
     forces,
     emitters,
     simulation,
+    ...(triggers ? { triggers } : {}),
   };
 }
 
@@ -114,7 +118,7 @@ function checkLayers(value: unknown, c: Checker, bound: number): LayerDef[] {
   value.forEach((raw, i) => {
     const p = `layers[${i}]`;
     if (!c.isObject(raw, p)) return;
-    c.noUnknownKeys(raw, p, ['id', 'name', 'image', 'x', 'y', 'parent', 'order', 'visible', 'opacity', 'blend', 'mesh']);
+    c.noUnknownKeys(raw, p, ['id', 'name', 'image', 'x', 'y', 'parent', 'order', 'visible', 'opacity', 'blend', 'mesh', 'alternatives']);
     const id = c.string(raw, 'id', p, { nonEmpty: true });
     if (id !== undefined) {
       if (seen.has(id)) c.fail(`${p}.id`, `duplicate layer id "${id}" (also layers[${seen.get(id)}])`);
@@ -141,8 +145,10 @@ function checkLayers(value: unknown, c: Checker, bound: number): LayerDef[] {
       if (dilate !== undefined) mesh.dilate = dilate;
       if (alphaThreshold !== undefined) mesh.alphaThreshold = alphaThreshold;
     }
+    const alternatives = raw.alternatives === undefined ? undefined : checkAlternatives(raw.alternatives, c, `${p}.alternatives`);
     if (id === undefined || image === undefined || x === undefined || y === undefined) return;
     const layer: LayerDef = { id, image, x, y, parent, order };
+    if (alternatives) layer.alternatives = alternatives;
     if (name !== undefined) layer.name = name;
     if (visible !== undefined) layer.visible = visible;
     if (opacity !== undefined) layer.opacity = opacity;
@@ -174,6 +180,68 @@ function checkLayers(value: unknown, c: Checker, bound: number): LayerDef[] {
       cur = byId.get(cur.parent);
     }
   }
+  return out;
+}
+
+/** A layer's swap set: ids unique within the layer, each with an image. */
+function checkAlternatives(value: unknown, c: Checker, p: string): AlternativeDef[] {
+  if (!c.list(value, p, LIMITS.alternativesPerLayer, 'alternatives')) return [];
+  const out: AlternativeDef[] = [];
+  const seen = new Map<string, number>();
+  value.forEach((raw, j) => {
+    const q = `${p}[${j}]`;
+    if (!c.isObject(raw, q)) return;
+    c.noUnknownKeys(raw, q, ['id', 'name', 'image']);
+    const id = c.string(raw, 'id', q, { nonEmpty: true });
+    if (id !== undefined) {
+      if (seen.has(id)) c.fail(`${q}.id`, `duplicate alternative id "${id}" (also ${p}[${seen.get(id)}])`);
+      seen.set(id, j);
+    }
+    const image = c.string(raw, 'image', q, { nonEmpty: true, maxChars: LIMITS.imageRefChars });
+    const name = c.string(raw, 'name', q, { optional: true });
+    if (id !== undefined && image !== undefined) out.push({ id, image, ...(name !== undefined ? { name } : {}) });
+  });
+  return out;
+}
+
+/** Triggers: unique ids and keys, a real layer, and for a swap one of its alternatives. */
+function checkTriggers(value: unknown, c: Checker, layers: LayerDef[]): TriggerDef[] {
+  if (!c.list(value, 'triggers', LIMITS.triggers, 'triggers')) return [];
+  const out: TriggerDef[] = [];
+  const ids = new Map<string, number>();
+  const keys = new Map<string, number>();
+  const layerById = new Map(layers.map((l) => [l.id, l]));
+  value.forEach((raw, i) => {
+    const p = `triggers[${i}]`;
+    if (!c.isObject(raw, p)) return;
+    c.noUnknownKeys(raw, p, ['id', 'name', 'key', 'mode', 'action', 'layer', 'alternative']);
+    const id = c.string(raw, 'id', p, { nonEmpty: true });
+    if (id !== undefined) {
+      if (ids.has(id)) c.fail(`${p}.id`, `duplicate trigger id "${id}" (also triggers[${ids.get(id)}])`);
+      ids.set(id, i);
+    }
+    const name = c.string(raw, 'name', p, { optional: true });
+    const key = c.string(raw, 'key', p, { optional: true, nonEmpty: true });
+    if (key !== undefined) {
+      if (key.length > 32) c.fail(`${p}.key`, `expected a key name (KeyboardEvent.key) of at most 32 characters, got ${key.length}`);
+      else if (keys.has(key.toLowerCase())) c.fail(`${p}.key`, `key ${quote(key)} already fires triggers[${keys.get(key.toLowerCase())}]; a key fires one trigger`);
+      keys.set(key.toLowerCase(), i);
+    }
+    const mode = c.oneOf(raw, 'mode', p, ['momentary', 'latched'] as const);
+    const action = c.oneOf(raw, 'action', p, ['swap', 'toggle'] as const);
+    const layerId = c.string(raw, 'layer', p, { nonEmpty: true });
+    const layer = layerId === undefined ? undefined : layerById.get(layerId);
+    if (layerId !== undefined && !layer) c.fail(`${p}.layer`, `no layer ${quote(layerId)}`);
+    let alternative: string | undefined;
+    if (action === 'swap') {
+      alternative = c.string(raw, 'alternative', p, { nonEmpty: true });
+      if (alternative !== undefined && layer && !layer.alternatives?.some((a) => a.id === alternative)) {
+        c.fail(`${p}.alternative`, `layer "${layer.id}" has no alternative ${quote(alternative)}${layer.alternatives?.length ? ` (it has ${layer.alternatives.slice(0, 8).map((a) => quote(a.id)).join(', ')})` : ' (it has no swap set)'}`);
+      }
+    } else if (raw.alternative !== undefined) c.fail(`${p}.alternative`, 'only swap triggers name an alternative (this one toggles the layer)');
+    if (id === undefined || !mode || !action || layerId === undefined || (action === 'swap' && alternative === undefined)) return;
+    out.push({ id, mode, action, layer: layerId, ...(alternative !== undefined ? { alternative } : {}), ...(key !== undefined ? { key } : {}), ...(name !== undefined ? { name } : {}) });
+  });
   return out;
 }
 

@@ -25,7 +25,7 @@ export function documentHash(doc: CharacterDocument): string {
  * has the same shape as the original.
  */
 export function shapeHash(doc: CharacterDocument): string {
-  const layers = doc.layers.map(({ image: _image, ...rest }) => rest);
+  const layers = doc.layers.map(({ image: _image, alternatives, ...rest }) => (alternatives ? { ...rest, alternatives: alternatives.map(({ image: _a, ...a }) => a) } : rest));
   return hashString(canonicalJson({ size: doc.size, layers, handles: doc.handles }));
 }
 

@@ -6,7 +6,8 @@ import type { CharacterDocument, PhysicsBackendName } from '../format/types';
 import type { Simulation } from '../sim/simulation';
 import { sampleTrack, type PerformanceScript } from '../sim/performance';
 import { characterRef } from './identity';
-import { POSITION_QUANTUM, TAKE_FORMAT_ID, TAKE_FORMAT_VERSION, type HeldInput, type Take } from './types';
+import { POSITION_QUANTUM, TAKE_FORMAT_ID, TAKE_FORMAT_VERSION, type HeldInput, type Take, type TriggerEvent } from './types';
+import type { SwapState, TriggerEdge } from '../sim/swaps';
 
 const q = (v: number) => Math.round(v / POSITION_QUANTUM) * POSITION_QUANTUM + 0;
 
@@ -45,6 +46,11 @@ export class TakeRecorder {
   private releases: Take['releases'] = [];
   private pending: [string, number, number][] = [];
   private header: Omit<Take, 'controls' | 'frames' | 'releases' | 'trim'>;
+  private triggers: TriggerEvent[] = [];
+  private swaps: SwapState | null = null;
+  private readonly onEdge = (id: string, edge: TriggerEdge) => {
+    if (!this.broken) this.triggers.push([this.frames.length, id, edge]);
+  };
   /** Why recording stopped by itself (the simulation was reset or stepped by someone else). */
   broken: string | null = null;
 
@@ -77,6 +83,16 @@ export class TakeRecorder {
     sim.reset(true);
     this.pending = [];
     this.frames = [this.capture()];
+  }
+
+  /**
+   * Records the triggers pressed on `swaps` (after `start()`): it is reset first (everything
+   * off, as a replay starts), and each edge is stored at the frame it first shows in.
+   */
+  recordTriggers(swaps: SwapState): void {
+    swaps.reset();
+    this.swaps = swaps;
+    swaps.listeners.add(this.onEdge);
   }
 
   private ci(id: string): number {
@@ -114,6 +130,7 @@ export class TakeRecorder {
   }
 
   private restore(): void {
+    this.swaps?.listeners.delete(this.onEdge);
     delete (this.sim as Partial<Simulation>).setControl;
     delete (this.sim as Partial<Simulation>).releaseControl;
   }
@@ -121,7 +138,7 @@ export class TakeRecorder {
   stop(): Take {
     this.restore();
     const frames = this.frames.map((f) => f.map((h) => [h[0], h[1], h[2]] as HeldInput));
-    return { ...this.header, controls: [...this.controls], frames, releases: this.releases.map((r) => [...r] as [number, number, number, number]), trim: [0, frames.length] };
+    return { ...this.header, controls: [...this.controls], frames, releases: this.releases.map((r) => [...r] as [number, number, number, number]), trim: [0, frames.length], ...(this.triggers.length ? { triggers: this.triggers.map((e) => [...e] as TriggerEvent) } : {}) };
   }
 }
 

@@ -13,6 +13,7 @@ import { assembleCharacter } from '../sim/prepare';
 import { Simulation, type SecondaryMotion } from '../sim/simulation';
 import { createSecondaryMotion } from '../rigs/index';
 import { hashBytes } from '../util/hash';
+import { SwapState } from '../sim/swaps';
 import type { Take } from './types';
 import { takeDocument } from './validate';
 
@@ -59,8 +60,13 @@ export class TakeReplay {
   frame = -1;
   private held = new Set<number>();
   private releaseIndex = 0;
+  /** Which artwork each layer shows (the take's trigger edges, applied before each frame). */
+  readonly swaps: SwapState;
+  private triggerIndex = 0;
 
-  private constructor(readonly take: Take, readonly sim: Simulation) {}
+  private constructor(readonly take: Take, readonly sim: Simulation) {
+    this.swaps = new SwapState(sim.character.doc.triggers ?? []);
+  }
 
   static async create(prepared: PreparedCharacter, take: Take, options: ReplayOptions = {}): Promise<TakeReplay> {
     const p = preparedForTake(prepared, take);
@@ -87,10 +93,14 @@ export class TakeReplay {
         this.held.add(ci);
       }
       sim.reset(true);
+      this.swaps.reset();
+      this.triggerIndex = 0;
     } else {
       this.releaseIndex = applyTakeInputs(sim, this.take, f, this.held, this.releaseIndex);
       sim.step();
     }
+    const events = this.take.triggers ?? [];
+    for (; this.triggerIndex < events.length && events[this.triggerIndex][0] <= f; this.triggerIndex++) this.swaps.edge(events[this.triggerIndex][1], events[this.triggerIndex][2]);
     this.frame = f;
     return true;
   }

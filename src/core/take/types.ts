@@ -18,6 +18,12 @@ export const MAX_TAKE_CONTROLS = 64;
 /** Held positions are stored to 1/1000 px (the recorder rounds what it gives the simulation, too). */
 export const POSITION_QUANTUM = 1e-3;
 
+/** Most trigger edges in a take. */
+export const MAX_TAKE_TRIGGER_EVENTS = 100_000;
+
+/** A trigger pressed ("down") or let go ("up") at a frame. */
+export type TriggerEvent = [number, string, 'down' | 'up'];
+
 /** One held control in one frame: [index into `controls`, x, y] (character space). */
 export type HeldInput = [number, number, number];
 
@@ -60,6 +66,11 @@ export interface Take {
   releases: [number, number, number, number][];
   /** Frames shown and exported: [start, end) (the simulation still runs from frame 0). */
   trim: [number, number];
+  /**
+   * Triggers pressed and let go, in frame order: [frame, trigger id, "down" | "up"]. An edge at
+   * frame f takes effect from frame f on (docs/takes.md). Optional; absent = none.
+   */
+  triggers?: TriggerEvent[];
   /** The character itself, with its images as data: URLs, when the take carries it. */
   document?: CharacterDocument;
 }

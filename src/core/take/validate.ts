@@ -9,11 +9,11 @@ import { parseCharacter, MAX_SUBSTEPS } from '../format/validate';
 import { FORMAT_ID, FORMAT_VERSION, type CharacterDocument } from '../format/types';
 import { LIMITS, coordinateBound } from '../format/limits';
 import { documentHash as documentHashOf, shapeHash } from './identity';
-import { MAX_TAKE_CONTROLS, MAX_TAKE_FRAMES, TAKE_FORMAT_ID, TAKE_FORMAT_VERSION, type HeldInput, type Take } from './types';
+import { MAX_TAKE_CONTROLS, MAX_TAKE_FRAMES, MAX_TAKE_TRIGGER_EVENTS, type TriggerEvent, TAKE_FORMAT_ID, TAKE_FORMAT_VERSION, type HeldInput, type Take } from './types';
 
 const HASH = /^[0-9a-f]{16}$/;
 const COORD_LIMIT = 1e6;
-const TAKE_KEYS = ['format', 'version', 'name', 'created', 'fps', 'seed', 'backend', 'substeps', 'character', 'rigs', 'groups', 'forces', 'emitters', 'controls', 'frames', 'releases', 'trim', 'document'];
+const TAKE_KEYS = ['format', 'version', 'name', 'created', 'fps', 'seed', 'backend', 'substeps', 'character', 'rigs', 'groups', 'forces', 'emitters', 'controls', 'frames', 'releases', 'trim', 'triggers', 'document'];
 
 export function parseTakeJson(text: string): Take {
   let json: unknown;
@@ -132,6 +132,8 @@ function checkTake(input: unknown, c: Checker): Take | undefined {
     }
   }
 
+  const triggers = input.triggers === undefined ? undefined : checkTriggerEvents(input.triggers, frames.length, c);
+
   let document: CharacterDocument | undefined;
   if (input.document !== undefined) {
     try {
@@ -164,8 +166,29 @@ function checkTake(input: unknown, c: Checker): Take | undefined {
     frames,
     releases,
     trim,
+    ...(triggers ? { triggers } : {}),
     ...(document ? { document } : {}),
   };
+}
+
+/** [frame, trigger id, "down" | "up"], in frame order, within the take's frames. */
+function checkTriggerEvents(value: unknown, frameCount: number, c: Checker): TriggerEvent[] {
+  if (!c.list(value, 'triggers', MAX_TAKE_TRIGGER_EVENTS, 'trigger events')) return [];
+  const out: TriggerEvent[] = [];
+  let last = 0;
+  value.forEach((r, i) => {
+    const p = `triggers[${i}]`;
+    if (!Array.isArray(r) || r.length !== 3) return c.fail(p, 'expected [frame, trigger id, "down" or "up"]');
+    const f = c.numberValue(r[0], `${p}[0]`, { integer: true, min: 0, max: Math.max(0, frameCount - 1) });
+    const id: unknown = r[1];
+    if (typeof id !== 'string' || id.length === 0 || id.length > LIMITS.idChars) c.fail(`${p}[1]`, `expected a trigger id (1 to ${LIMITS.idChars} characters), got ${describe(id)}`);
+    if (r[2] !== 'down' && r[2] !== 'up') c.fail(`${p}[2]`, `expected "down" or "up", got ${describe(r[2])}`);
+    if (f === undefined || typeof id !== 'string' || (r[2] !== 'down' && r[2] !== 'up')) return;
+    if (f < last) return c.fail(`${p}[0]`, `trigger events must be in frame order (${f} after ${last})`);
+    last = f;
+    out.push([f, id, r[2]]);
+  });
+  return out;
 }
 
 /** [control index, x, y] (from `at` in `raw`). */
@@ -238,6 +261,11 @@ export function takeDocument(take: Take, doc: CharacterDocument): CharacterDocum
     const h = doc.handles.find((x) => x.id === id);
     if (!h) problems.push({ path: `controls[${i}]`, message: `no handle "${id}" in character "${doc.name}"` });
     else if (h.kind !== 'control') problems.push({ path: `controls[${i}]`, message: `handle "${id}" is ${aKind(h.kind)} handle; a take moves control handles` });
+  });
+  const triggerIds = new Set((doc.triggers ?? []).map((t) => t.id));
+  let unknown = 0;
+  (take.triggers ?? []).forEach((e, i) => {
+    if (!triggerIds.has(e[1]) && unknown++ < 20) problems.push({ path: `triggers[${i}][1]`, message: `no trigger "${e[1]}" in character "${doc.name}"` });
   });
   let merged: CharacterDocument | undefined;
   try {
