@@ -17,6 +17,7 @@ import { characterFromPsd, isPsd } from '../io/psd';
 import { installDebugHook } from './debug';
 import { runtime, useView, type ExampleEntry } from './runtime';
 import { LayersPanel } from './ui/LayersPanel';
+import { SwapSetPanel, TriggerButtons, triggerKey } from './ui/TriggersPanel';
 import { RigPanel } from './ui/RigPanel';
 import { ForcesPanel } from './ui/ForcesPanel';
 import { HelpDialog, ProjectsDialog } from './ui/ProjectsDialog';
@@ -194,6 +195,14 @@ function stepFrame() {
   p.stepFrame();
 }
 
+/** A trigger's key let go (in any mode, so nothing stays held); leaving the window lets every trigger go. */
+function onKeyUp(e: KeyboardEvent) {
+  triggerKey(e, 'up');
+}
+function onBlur() {
+  runtime.session?.player?.releaseTriggers();
+}
+
 function onKey(e: KeyboardEvent) {
   const s = useEditor.getState();
   const t = e.target as HTMLElement | null;
@@ -232,6 +241,7 @@ function onKey(e: KeyboardEvent) {
     return;
   }
   if (mod || e.altKey) return;
+  if (s.mode === 'perform' && triggerKey(e, 'down')) return;
   if (e.key === '?') return useView.getState().set({ help: !useView.getState().help });
   if (e.key === 'Escape') {
     s.select({ handles: [] });
@@ -372,6 +382,8 @@ export function App() {
     observer.observe(host.current!);
     window.addEventListener('resize', onResize);
     window.addEventListener('keydown', onKey);
+    window.addEventListener('keyup', onKeyUp);
+    window.addEventListener('blur', onBlur);
     const onHash = () => void openLink(false).catch((e: Error) => useEditor.getState().say(`Could not open the link: ${e.message}`, 'error'));
     window.addEventListener('hashchange', onHash);
     const live = new LiveSender(() => runtime.session?.player ?? null, readImage);
@@ -383,6 +395,8 @@ export function App() {
       observer.disconnect();
       window.removeEventListener('resize', onResize);
       window.removeEventListener('keydown', onKey);
+      window.removeEventListener('keyup', onKeyUp);
+      window.removeEventListener('blur', onBlur);
       runtime.tools?.destroy();
       runtime.session?.destroy();
       runtime.stage?.destroy();
@@ -527,11 +541,13 @@ export function App() {
         {!compact && mode === 'rig' && view.panels && (
           <aside className="panel left" aria-label="Layers">
             <LayersPanel />
+            <SwapSetPanel />
           </aside>
         )}
         <div className="stage-wrap">
           <div className="stage-area">
             <div className="stage" ref={host} data-testid="stage" />
+            {mode === 'perform' && <TriggerButtons />}
             {facePanel && <FacePanel onClose={() => setFacePanel(false)} />}
             {view.hud && (
               <div className="hud" aria-label="Frame timing" role="status">
@@ -581,6 +597,7 @@ export function App() {
             {compact && mode === 'rig' && (
               <aside className="panel left" aria-label="Layers">
                 <LayersPanel />
+                <SwapSetPanel />
               </aside>
             )}
             <aside className="panel right" aria-label="Rig parameters">

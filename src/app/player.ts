@@ -6,6 +6,7 @@
  */
 import type { Simulation } from '../core/sim/simulation';
 import type { Stage } from '../render/stage';
+import { SwapState } from '../core/sim/swaps';
 
 /** How close (CSS px) a pointer must come to a control handle to grab it. */
 export const GRAB_RADIUS_PX = 28;
@@ -35,7 +36,12 @@ export class Player {
   /** Called after every drawn frame, live or paused (live output); add and remove freely. */
   readonly frameListeners = new Set<(p: Player) => void>();
 
+  /** Live trigger state (keys and on-screen buttons); drawn by the stage, recorded into takes. */
+  swaps: SwapState;
+
   constructor(public sim: Simulation, readonly stage: Stage) {
+    this.swaps = new SwapState(sim.character.doc.triggers ?? []);
+    stage.swaps = this.swaps;
     const c = stage.app.canvas;
     c.addEventListener('pointerdown', this.down);
     c.addEventListener('pointermove', this.move);
@@ -91,6 +97,8 @@ export class Player {
     this.grabs.clear();
     this.sim = sim;
     this.acc = 0;
+    this.swaps = new SwapState(sim.character.doc.triggers ?? []);
+    if (this.stage.simulation === sim) this.stage.swaps = this.swaps;
     old.destroy();
   }
 
@@ -168,6 +176,18 @@ export class Player {
     this.grabs.delete(e.pointerId);
     this.sim.releaseControl(id);
   };
+
+  /** Presses or lets go a trigger (a key, an on-screen button); redrawn at once, even while paused. */
+  trigger(id: string, edge: 'down' | 'up'): boolean {
+    const changed = this.swaps.edge(id, edge);
+    if (changed && this.paused) this.stage.render();
+    return changed;
+  }
+
+  /** Lets every held trigger go (the window lost the keyboard). */
+  releaseTriggers(): void {
+    for (const t of this.swaps.triggers) if (this.swaps.isHeld(t.id)) this.trigger(t.id, 'up');
+  }
 
   get grabbed(): string[] {
     return [...this.grabs.values()];

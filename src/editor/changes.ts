@@ -24,7 +24,7 @@ export function layerKey(doc: CharacterDocument, layer: LayerDef): string {
 }
 
 function structureKey(doc: CharacterDocument): string {
-  return JSON.stringify([doc.size, doc.simulation.fps, doc.layers.map((l) => [l.id, l.parent]), doc.handles.map((h) => [h.id, h.kind, h.layer, h.x, h.y, h.attach ?? null])]);
+  return JSON.stringify([doc.size, doc.simulation.fps, doc.layers.map((l) => [l.id, l.parent]), doc.handles.map((h) => [h.id, h.kind, h.layer, h.x, h.y, h.attach ?? null]), doc.layers.map((l) => l.alternatives ?? null), doc.triggers ?? null]);
 }
 
 function rigStructureKey(doc: CharacterDocument): string {

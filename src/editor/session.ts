@@ -14,7 +14,7 @@ import { assembleCharacter, layerJob, type LayerGeometry, type PreparedCharacter
 import { Simulation } from '../core/sim/simulation';
 import { createSecondaryMotion, RigSystem } from '../core/rigs/index';
 import type { PrepareWorkerApi } from '../worker/prepare.worker';
-import { textureFromBytes } from '../io/loadCharacter';
+import { alternativeTextures, textureFromBytes } from '../io/loadCharacter';
 import { getImage } from '../io/projects';
 import type { Stage } from '../render/stage';
 import { Player } from '../app/player';
@@ -170,6 +170,7 @@ export class Session {
     if (this.destroyed) return secondary?.destroy();
     const next = new Simulation(prepared, { secondary });
     this.textures = new Map(doc.layers.map((l) => [l.id, this.texturesByImage.get(l.image)!]));
+    for (const l of doc.layers) await alternativeTextures(l, this.textures.get(l.id)!, getImage, this.textures);
     this.stage.setCharacter(next, this.textures);
     if (!this.player) {
       this.player = new Player(next, this.stage);

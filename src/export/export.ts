@@ -215,6 +215,7 @@ async function encodeOnPage(plan: Plan, tick: () => void, yieldMs: { ms: number 
   try {
     out = await OffscreenStage.create(replay.sim, plan.textures, options.width, options.height, background);
     const stage = out;
+    stage.stage.swaps = replay.swaps;
     const drawn = frameDrawer(replay, schedule, () => stage.draw());
     const draw = async (k: number, timing: RangeTiming) => {
       const t = performance.now();

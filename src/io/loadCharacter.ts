@@ -5,7 +5,8 @@
 import * as Comlink from 'comlink';
 import { Texture } from 'pixi.js';
 import { parseCharacterJson } from '../core/format/validate';
-import type { CharacterDocument } from '../core/format/types';
+import type { CharacterDocument, LayerDef } from '../core/format/types';
+import { alternativeKey } from '../core/sim/swaps';
 import { assembleCharacter, layerJob, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
 import type { PrepareWorkerApi } from '../worker/prepare.worker';
 
@@ -62,6 +63,25 @@ export async function textureFromBytes(bytes: Uint8Array, label: string): Promis
   return Texture.from(bitmap);
 }
 
+/**
+ * The textures of a layer's swap set, keyed by `alternativeKey`, all loaded ahead (a swap is then
+ * only a texture change). Each must have the size of the layer's own image (`base`): they share
+ * its mesh.
+ */
+export async function alternativeTextures(layer: LayerDef, base: Texture, bytesOf: (ref: string) => Promise<Uint8Array>, into: Map<string, Texture>): Promise<void> {
+  for (const [j, alt] of (layer.alternatives ?? []).entries()) {
+    const where = `layer "${layer.id}" alternative "${alt.id}" (layers[…].alternatives[${j}].image)`;
+    const bytes = await bytesOf(alt.image).catch((e: Error) => {
+      throw new Error(`${where}: ${e.message}`);
+    });
+    const t = await textureFromBytes(bytes, where);
+    if (t.width !== base.width || t.height !== base.height) {
+      throw new Error(`${where}: the image is ${t.width}×${t.height} px; every image of a swap set has the size of the layer's own image (${base.width}×${base.height} px), since they share its mesh`);
+    }
+    into.set(alternativeKey(layer.id, alt.id), t);
+  }
+}
+
 /** Loads a document whose images are relative to `baseUrl`. */
 export async function loadCharacter(doc: CharacterDocument, baseUrl: string, onProgress?: (p: LoadProgress) => void): Promise<LoadedCharacter> {
   const geometries = new Map<string, LayerGeometry>();
@@ -75,6 +95,7 @@ export async function loadCharacter(doc: CharacterDocument, baseUrl: string, onP
       throw new Error(`layer "${layer.id}": ${e.message}`);
     });
     textures.set(layer.id, await textureFromBytes(bytes, `layer "${layer.id}" (${layer.image})`));
+    await alternativeTextures(layer, textures.get(layer.id)!, (ref) => fetchBytes(/^data:/.test(ref) ? ref : new URL(ref, baseUrl).href), textures);
     const i = index++;
     onProgress?.({ layer: layer.id, index: i, count: doc.layers.length, fraction: 0 });
     const t0 = performance.now();

@@ -80,13 +80,13 @@ export function newProjectId(): string {
 
 /** Every image reference in a document (layers and emitters). */
 export function imageRefs(doc: CharacterDocument): string[] {
-  return [...doc.layers.map((l) => l.image), ...doc.emitters.flatMap((e) => (e.image ? [e.image] : []))];
+  return [...doc.layers.flatMap((l) => [l.image, ...(l.alternatives ?? []).map((a) => a.image)]), ...doc.emitters.flatMap((e) => (e.image ? [e.image] : []))];
 }
 
 export function mapImages(doc: CharacterDocument, f: (ref: string) => string): CharacterDocument {
   return {
     ...doc,
-    layers: doc.layers.map((l) => ({ ...l, image: f(l.image) })),
+    layers: doc.layers.map((l) => ({ ...l, image: f(l.image), ...(l.alternatives ? { alternatives: l.alternatives.map((a) => ({ ...a, image: f(a.image) })) } : {}) })),
     emitters: doc.emitters.map((e) => (e.image ? { ...e, image: f(e.image) } : e)),
   };
 }

@@ -166,7 +166,7 @@ export function decodeShare(input: string): Take {
     throw e;
   }
   if (take.document) {
-    const bad = [...take.document.layers.map((l) => l.image), ...take.document.emitters.map((e) => e.image ?? 'data:image/png;base64,')].find((u) => !/^data:image\/png;base64,[A-Za-z0-9+/=]*$/.test(u));
+    const bad = [...take.document.layers.flatMap((l) => [l.image, ...(l.alternatives ?? []).map((a) => a.image)]), ...take.document.emitters.map((e) => e.image ?? 'data:image/png;base64,')].find((u) => !/^data:image\/png;base64,[A-Za-z0-9+/=]*$/.test(u));
     if (bad !== undefined) throw new ShareLinkError('the character in the link refers to outside images; only embedded PNG images are accepted');
   }
   return take;
@@ -198,7 +198,10 @@ export async function embedImages(doc: CharacterDocument, baseUrl: string, read?
     return `data:image/png;base64,${bytesToBase64(bytes)}`;
   };
   const copy = JSON.parse(JSON.stringify(doc)) as CharacterDocument;
-  for (const l of copy.layers) l.image = await inline(l.image);
+  for (const l of copy.layers) {
+    l.image = await inline(l.image);
+    for (const a of l.alternatives ?? []) a.image = await inline(a.image);
+  }
   for (const e of copy.emitters) if (e.image) e.image = await inline(e.image);
   return copy;
 }

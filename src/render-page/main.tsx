@@ -88,6 +88,17 @@ function RenderPage() {
     let stage: Stage | null = null;
     let player: Player | null = null;
     let cancelled = false;
+    // A trigger's key (swap sets, docs/swaps.md) fires it here too.
+    const key = (edge: 'down' | 'up') => (e: KeyboardEvent) => {
+      const t = player?.swaps.forKey(e.key);
+      if (t && player) {
+        e.preventDefault();
+        player.trigger(t.id, edge);
+      }
+    };
+    const onDown = key('down'), onUp = key('up');
+    window.addEventListener('keydown', onDown);
+    window.addEventListener('keyup', onUp);
     (async () => {
       const example = params.get('example');
       const characterUrl = params.get('character') ?? (example ? `examples/${example}/character.json` : 'examples/airplane/character.json');
@@ -107,6 +118,8 @@ function RenderPage() {
     })().catch((e: Error) => !cancelled && setError(e.message));
     return () => {
       cancelled = true;
+      window.removeEventListener('keydown', onDown);
+      window.removeEventListener('keyup', onUp);
       player?.destroy();
       stage?.destroy();
     };

@@ -12,6 +12,7 @@ import type { Simulation } from '../core/sim/simulation';
 import type { CharacterDocument, HandleKind } from '../core/format/types';
 import type { MotionDescription } from '../core/sim/description';
 import { overlaySprings } from './springOverlay';
+import { alternativeKey, type SwapState } from '../core/sim/swaps';
 
 export const HANDLE_COLOURS: Record<HandleKind, number> = {
   control: 0xe8403a,
@@ -71,6 +72,9 @@ export class Stage {
   editor: EditorOverlay = { doc: null, atRest: false, selected: new Set(), currentRig: null, warnings: [], dragging: null, marquee: null, arrow: null, showEmitters: false };
   /** Particle image per emitter index (document order); emitters without one draw dots. */
   emitterTextures: (Texture | null)[] = [];
+  /** Trigger state whose swaps and toggles are drawn (the player's live one, or a replay's). */
+  swaps: SwapState | null = null;
+  private textures = new Map<string, Texture>();
   private sprites: Sprite[] = [];
   private labelPool: Text[] = [];
   /** Character-space size being shown. */
@@ -121,6 +125,7 @@ export class Stage {
     for (const l of this.layers) l.mesh.destroy();
     this.layers = [];
     this.sim = sim;
+    this.textures = textures;
     const doc = sim.character.doc;
     const resized = this.size[0] !== doc.size[0] || this.size[1] !== doc.size[1];
     this.size = [doc.size[0], doc.size[1]];
@@ -226,11 +231,23 @@ export class Stage {
         const p = l.positions;
         for (let i = 0; i < p.length; i++) p[i] = v[i];
       }
+      if (this.swaps) this.showSwaps(this.swaps, sim.character.doc);
     }
     const o = this.overlays;
     this.described = sim && (o.springs || o.collision || o.particles) ? (sim.secondaryMotion?.describe?.() ?? null) : null;
     this.drawParticles();
     this.drawOverlay();
+  }
+
+  /** Each triggered layer's texture (its image or an alternative of its swap set, all prepared at load) and visibility. */
+  private showSwaps(swaps: SwapState, doc: CharacterDocument): void {
+    for (const l of this.layers) {
+      if (!swaps.layers.has(l.id)) continue;
+      const { alternative, toggled } = swaps.layer(l.id);
+      const texture = (alternative !== null ? this.textures.get(alternativeKey(l.id, alternative)) : undefined) ?? this.textures.get(l.id);
+      if (texture && l.mesh.texture !== texture) l.mesh.texture = texture;
+      l.mesh.visible = (doc.layers.find((d) => d.id === l.id)?.visible !== false) !== toggled;
+    }
   }
 
   /** What the engine simulates this frame (read once per sync, for the overlays). */

@@ -31,6 +31,7 @@ const api = {
     try {
       const textures = new Map(req.images.map(([id, bitmap]) => [id, Texture.from(bitmap)]));
       dressExportStage(stage, replay.sim, textures, req.width, req.height, req.background);
+      stage.swaps = replay.swaps;
       // Simulate up to the range's first frame (nothing drawn before it).
       replay.seek(req.schedule[range.from]);
       const render = clearedBackgroundRenderer(stage, canvas, replay.sim, req.width, req.height, req.background);

@@ -88,6 +88,7 @@ export class TakesController {
     const name = options.name ?? `Take ${this.state.takes.length + 1}`;
     const rec = new TakeRecorder(player.sim, name);
     rec.start();
+    rec.recordTriggers(player.swaps);
     this.recorder = rec;
     const mime = options.video === false ? null : recorderMime();
     if (mime) {
@@ -149,6 +150,7 @@ export class TakesController {
     replay.seek(take.trim[0]);
     player.paused = true;
     player.stage.setCharacter(replay.sim, textures);
+    player.stage.swaps = replay.swaps;
     const step = () => {
       if (!this.playback) return;
       if (replay.frame + 1 >= take.trim[1] || !replay.next()) return this.stopPlayback();
@@ -166,6 +168,7 @@ export class TakesController {
     const { player, textures } = this.host();
     if (player && textures) {
       player.stage.setCharacter(player.sim, textures);
+      player.stage.swaps = player.swaps;
       player.paused = false;
     }
     pb.replay.destroy();
