@@ -17,6 +17,12 @@
  * (noted); a vector mask or clipping is not drawn (noted). So a layer's mesh depends on its
  * pixels only, not on the tool that wrote the file (tests/fixtures/psd, GIMP and ImageMagick).
  * Layers are decoded one by one after a size check; one that cannot be decoded is refused by name.
+ *
+ * Swap sets (docs/swaps.md): a group named `[swap] Name` becomes ONE layer called Name whose
+ * image layers are its alternatives, all placed in the union of their bounds (so they have the
+ * same size and share one mesh): the bottom-most visible one is the layer's own image, the others
+ * are its `alternatives` (bottom first). Groups inside a swap group are skipped (noted), and
+ * pixels of an alternative outside the own image's silhouette are noted (they are not drawn).
  */
 import { decodeLayerPixels, initializeCanvas, readPsd, type Layer, type Psd } from 'ag-psd';
 import { encode } from 'fast-png';
@@ -143,10 +149,70 @@ function emit(l: Layer, parent: string | null, hidden: boolean, opacity: number,
   return id;
 }
 
+/** A group named `[swap] Name` (case and spaces around the brackets free). */
+export const SWAP_GROUP = /^\s*\[\s*swap\s*\]\s*/i;
+
+/** One layer from a `[swap]` group: its image layers padded to their union box, the bottom-most visible one as the layer's image. */
+function emitSwapSet(g: Layer, parent: string | null, hidden: boolean, opacity: number, ctx: Ctx): string | null {
+  const groupName = (g.name ?? '').replace(SWAP_GROUP, '').trim() || 'Swap set';
+  const members: { l: Layer; name: string; d: { width: number; height: number; data: Uint8Array } }[] = [];
+  for (const c of g.children ?? []) {
+    const name = c.name?.trim() || 'Layer';
+    if (c.children) {
+      ctx.notes.push(`"${name}" is a group inside the swap set "${groupName}" and was skipped (a swap set's alternatives are its image layers)`);
+      continue;
+    }
+    const d = pixelsOf(c, name, ctx);
+    if (!d || !hasAlpha(d.data)) ctx.notes.push(`"${name}" is empty and was skipped`);
+    else members.push({ l: c, name, d });
+  }
+  if (members.length === 0) {
+    ctx.notes.push(`the swap set "${groupName}" has no image layers with visible pixels and was skipped`);
+    return null;
+  }
+  const x0 = Math.min(...members.map((m) => m.l.left ?? 0)), y0 = Math.min(...members.map((m) => m.l.top ?? 0));
+  const x1 = Math.max(...members.map((m) => (m.l.left ?? 0) + m.d.width)), y1 = Math.max(...members.map((m) => (m.l.top ?? 0) + m.d.height));
+  const w = x1 - x0, h = y1 - y0;
+  const padded = (m: (typeof members)[number]) => {
+    const out = new Uint8Array(w * h * 4);
+    const dx = (m.l.left ?? 0) - x0, dy = (m.l.top ?? 0) - y0;
+    for (let y = 0; y < m.d.height; y++) out.set(m.d.data.subarray(4 * y * m.d.width, 4 * (y + 1) * m.d.width), 4 * ((y + dy) * w + dx));
+    return out;
+  };
+  const own = members.find((m) => !m.l.hidden) ?? members[0];
+  const ownPixels = padded(own);
+  const id = layerIdFrom(groupName, ctx.taken);
+  const png = (data: Uint8Array) => encode({ width: w, height: h, data, channels: 4, depth: 8 });
+  ctx.images.set(`${id}.png`, png(ownPixels));
+  const def: LayerDef = { id, name: groupName, image: `${id}.png`, x: x0, y: y0, parent, order: 0 };
+  if (hidden || g.hidden) def.visible = false;
+  const alpha = Math.round(opacity * (g.opacity ?? 1) * 100) / 100;
+  if (alpha < 1) def.opacity = Math.max(0, alpha);
+  const taken = new Set<string>();
+  def.alternatives = members
+    .filter((m) => m !== own)
+    .map((m) => {
+      const altId = layerIdFrom(m.name, taken);
+      const data = padded(m);
+      let outside = 0;
+      for (let i = 3; i < data.length; i += 4) if (data[i] > 0 && ownPixels[i] === 0) outside++;
+      if (outside > 0) ctx.notes.push(`"${m.name}" in the swap set "${groupName}" has ${outside} px outside the silhouette of "${own.name}", which are not drawn (the alternatives share its mesh: make "${own.name}" cover them all)`);
+      const image = `${id}--${altId}.png`;
+      ctx.images.set(image, png(data));
+      return { id: altId, name: m.name, image };
+    });
+  if (def.alternatives.length === 0) delete def.alternatives;
+  ctx.layers.push(def);
+  ctx.source.set(g, def);
+  return id;
+}
+
 /** Children bottom first (ag-psd's order). */
 function visit(children: readonly Layer[], parent: string | null, hidden: boolean, opacity: number, ctx: Ctx): void {
   for (const l of children) {
-    if (l.children) {
+    if (l.children && SWAP_GROUP.test(l.name ?? '')) {
+      emitSwapSet(l, parent, hidden, opacity, ctx);
+    } else if (l.children) {
       const groupHidden = hidden || !!l.hidden;
       const groupOpacity = opacity * (l.opacity ?? 1);
       const base = l.children.find((c) => !c.children && hasPixels(c, ctx));
