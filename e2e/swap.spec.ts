@@ -118,3 +118,62 @@ test('a key swaps the eyes and toggles the sweat drop; a recorded take replays t
   expect(exported.map((e) => e.sweat === 'blue')).toEqual(live.map((l) => l.sweat === 'blue'));
   expect(errors).toEqual([]);
 });
+
+test('the editor: Rig mode lists the swap set and adds a latched trigger with its key; Perform mode fires it by key and by button', async ({ page }) => {
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  const ready = async () => {
+    await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
+    await page.evaluate(() => window.__sm!.settled());
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  };
+  await page.goto('./?example=blink&preserve');
+  await ready();
+  await page.getByRole('radio', { name: 'Rig' }).click();
+  await page.getByRole('button', { name: 'Select layer Muzzle' }).click();
+  const panel = page.getByRole('region', { name: 'Swap set and triggers' });
+  await expect(panel.getByLabel('Alternatives of Muzzle')).toContainText('Mouth open');
+  await expect(panel.getByLabel('Triggers of this layer')).toContainText('shows Mouth open (momentary)');
+  await panel.getByLabel('Trigger action').selectOption('swap:open');
+  await panel.getByLabel('Trigger key').click();
+  await page.keyboard.press('k');
+  await panel.getByLabel('Trigger mode').selectOption('latched');
+  await panel.getByRole('button', { name: 'Add trigger' }).click();
+  await expect(panel.getByLabel('Triggers of this layer')).toContainText('K shows Mouth open (latched)');
+  // The same key again is refused with a message.
+  await panel.getByLabel('Trigger key').click();
+  await page.keyboard.press('K');
+  await panel.getByRole('button', { name: 'Add trigger' }).click();
+  await expect(page.getByText(/the key "K" already fires the trigger "Mouth open"/)).toBeVisible();
+  expect((await page.evaluate(() => window.__sm!.doc()))!.triggers!.map((t) => `${t.key}:${t.mode}`)).toEqual(['b:momentary', 'o:momentary', 's:latched', 'k:latched']);
+
+  await page.getByRole('radio', { name: 'Perform' }).click();
+  await ready();
+  await page.evaluate(() => window.__sm!.pause(true));
+  const look = async (layer: string, rest: Box, p: [number, number]) => {
+    const now = (await page.evaluate((id) => window.__sm!.layerBounds(id), layer)) as Box;
+    const q = follow(rest, now, p);
+    const c = await page.evaluate(([x, y]) => window.__sm!.characterToClient(x, y), q);
+    return kind((await page.evaluate(([x, y]) => window.__sm!.pixelAt(x, y), c!))!);
+  };
+  const muzzleRest = (await page.evaluate(() => window.__sm!.layerBounds('muzzle'))) as Box;
+  const eyesRest = (await page.evaluate(() => window.__sm!.layerBounds('eyes'))) as Box;
+  const MOUTH: [number, number] = [480, 350];
+  expect(await look('muzzle', muzzleRest, MOUTH)).toBe('light');
+  await page.locator('[data-testid="stage"]').click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press('k');
+  expect(await look('muzzle', muzzleRest, MOUTH)).toBe('dark');
+  await page.keyboard.press('k');
+  expect(await look('muzzle', muzzleRest, MOUTH)).toBe('light');
+  // The on-screen button: held, the eyes close; let go, they open.
+  const blink = page.getByRole('group', { name: 'Triggers' }).getByRole('button', { name: /Blink/ });
+  await blink.hover();
+  await page.mouse.down();
+  await expect(blink).toHaveAttribute('aria-pressed', 'true');
+  expect(await look('eyes', eyesRest, EYE)).toBe('light');
+  await page.mouse.up();
+  await expect(blink).toHaveAttribute('aria-pressed', 'false');
+  expect(await look('eyes', eyesRest, EYE)).toBe('dark');
+  expect(errors).toEqual([]);
+});
