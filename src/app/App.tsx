@@ -19,6 +19,7 @@ import { characterFromPsd, isPsd } from '../io/psd';
 import { installDebugHook } from './debug';
 import { createRuntime, useView, type AppRuntime, type ExampleEntry } from './runtime';
 import { LayersPanel } from './ui/LayersPanel';
+import { SwapSetPanel, TriggerButtons, triggerKey } from './ui/TriggersPanel';
 import { RigPanel } from './ui/RigPanel';
 import { ForcesPanel } from './ui/ForcesPanel';
 import { HelpDialog, ProjectsDialog } from './ui/ProjectsDialog';
@@ -215,9 +216,11 @@ function appActions(runtime: AppRuntime): Record<string, ActionHandler> {
   };
 }
 
-function onKey(e: KeyboardEvent, keyActions: Record<string, ActionHandler>) {
+function onKey(e: KeyboardEvent, keyActions: Record<string, ActionHandler>, runtime: AppRuntime) {
   const t = e.target as HTMLElement | null;
   const typing = !!t && (t.tagName === 'INPUT' || t.tagName === 'TEXTAREA' || t.tagName === 'SELECT' || t.isContentEditable) && (t as HTMLInputElement).type !== 'range' && (t as HTMLInputElement).type !== 'checkbox';
+  // Perform mode: a trigger's key (no modifiers) fires it before the editor's one-letter shortcuts.
+  if (!typing && !e.ctrlKey && !e.metaKey && !e.altKey && useEditor.getState().mode === 'perform' && triggerKey(runtime.session?.player, e, 'down')) return;
   const ran = dispatchKey({ key: e.key, shift: e.shiftKey, ctrl: e.ctrlKey, meta: e.metaKey, alt: e.altKey, typing }, keyActions);
   if (ran?.preventDefault) e.preventDefault();
 }
@@ -335,8 +338,13 @@ export function App() {
     observer.observe(host.current!);
     window.addEventListener('resize', onResize);
     const keyActions = { ...editorActions(useEditor), ...appActions(runtime) };
-    const onKeyDown = (e: KeyboardEvent) => onKey(e, keyActions);
+    const onKeyDown = (e: KeyboardEvent) => onKey(e, keyActions, runtime);
     window.addEventListener('keydown', onKeyDown);
+    // A trigger's key let go (in any mode, so nothing stays held); leaving the window lets every trigger go.
+    const onKeyUp = (e: KeyboardEvent) => void triggerKey(runtime.session?.player, e, 'up');
+    const onBlur = () => runtime.session?.player?.releaseTriggers();
+    window.addEventListener('keyup', onKeyUp);
+    window.addEventListener('blur', onBlur);
     const onHash = () => void openLink(runtime, false).catch((e: Error) => useEditor.getState().say(`Could not open the link: ${e.message}`, 'error'));
     window.addEventListener('hashchange', onHash);
     const live = new LiveSender(() => runtime.session?.player ?? null, readImage);
@@ -348,6 +356,8 @@ export function App() {
       observer.disconnect();
       window.removeEventListener('resize', onResize);
       window.removeEventListener('keydown', onKeyDown);
+      window.removeEventListener('keyup', onKeyUp);
+      window.removeEventListener('blur', onBlur);
       runtime.tools?.unbind();
       runtime.session?.destroy();
       runtime.stage?.destroy();
@@ -492,11 +502,13 @@ export function App() {
         {!compact && mode === 'rig' && view.panels && (
           <aside className="panel left" aria-label="Layers">
             <LayersPanel session={runtime.session} />
+            <SwapSetPanel />
           </aside>
         )}
         <div className="stage-wrap">
           <div className="stage-area">
             <div className="stage" ref={host} data-testid="stage" />
+            {mode === 'perform' && <TriggerButtons player={runtime.session?.player ?? null} />}
             {facePanel && <FacePanel onClose={() => setFacePanel(false)} player={() => runtime.session?.player ?? null} />}
             {view.hud && (
               <div className="hud" aria-label="Frame timing" role="status">
@@ -546,6 +558,7 @@ export function App() {
             {compact && mode === 'rig' && (
               <aside className="panel left" aria-label="Layers">
                 <LayersPanel session={runtime.session} />
+            <SwapSetPanel />
               </aside>
             )}
             <aside className="panel right" aria-label="Rig parameters">
