@@ -27,7 +27,7 @@ function cross(a: P, b: P, c: P, d: P): boolean {
 }
 
 for (const { name, figure } of index) {
-  test(`scene ${name} (Fig. ${figure}) plays with secondary motion, finite, without interpenetration`, async ({ page }) => {
+  test(`scene ${name} (${figure ? `Fig. ${figure}` : "made for this app"}) plays with secondary motion, finite, without interpenetration`, async ({ page }) => {
     const errors: string[] = [];
     page.on('pageerror', (e) => errors.push(e.message));
     const t0 = Date.now();

@@ -293,6 +293,15 @@ export function App() {
   const sheetOpen = sheet[mode];
   const [takesCtl, setTakesCtl] = useState<TakesController | null>(null);
   const [facePanel, setFacePanel] = useState(false);
+  // Live output and face performance: in the header on wide screens, in the sheet on phones (the header stays one row).
+  const performTools = (
+    <div className="group perform-tools">
+      <LiveButton />
+      <button type="button" onClick={() => setFacePanel(!facePanel)} aria-pressed={facePanel} aria-label="Face performance" title="Perform with your face through the webcam (stays on this machine)">
+        ☺<span className="wide"> Face</span>
+      </button>
+    </div>
+  );
 
   // Stage, session, tools, examples and the first project, once.
   useEffect(() => {
@@ -477,12 +486,7 @@ export function App() {
             ?
           </button>
         </div>
-        <div className="group">
-          <LiveButton />
-          <button type="button" onClick={() => setFacePanel(!facePanel)} aria-pressed={facePanel} aria-label="Face performance" title="Perform with your face through the webcam (stays on this machine)">
-            ☺<span className="wide"> Face</span>
-          </button>
-        </div>
+        {!compact && performTools}
         <span className="status" role="status" aria-label="Preparation status">
           {view.session.busy && view.session.progress !== null && <progress max={1} value={view.session.progress} aria-label="Preparing meshes and weights" />}
           {view.session.text}
@@ -555,6 +559,7 @@ export function App() {
         {(compact || view.panels) && (
           <div className={compact ? 'sheet' : 'side'} id="panels-sheet" role={compact ? 'region' : undefined} aria-label={compact ? 'Panels' : undefined}>
             {compact && <OverlayToggles runtime={runtime} />}
+            {compact && performTools}
             {compact && mode === 'rig' && (
               <aside className="panel left" aria-label="Layers">
                 <LayersPanel session={runtime.session} />

@@ -138,14 +138,27 @@ interface Plan {
   choice: CodecChoice | null;
 }
 
-/** Counts frames done over all ranges; reports progress with an estimate of the time left. */
-function progressCounter(total: number, t0: number, report?: ExportOptions['onProgress']): () => void {
+/**
+ * Counts frames done over all ranges; reports progress with an estimate of the time left. The
+ * workers' per-frame calls come over their own message ports, so some may arrive after a range's
+ * result: `finish()` reports the whole count once the ranges are in, and later calls are ignored.
+ */
+function progressCounter(total: number, t0: number, report?: ExportOptions['onProgress']): (() => void) & { finish(): void } {
   let done = 0;
-  return () => {
+  let finished = false;
+  const tick = () => {
+    if (finished || done >= total) return;
     done++;
     const elapsed = (performance.now() - t0) / 1000;
-    report?.(done, total, done > 0 ? (elapsed / done) * (total - done) : undefined);
+    report?.(done, total, (elapsed / done) * (total - done));
   };
+  return Object.assign(tick, {
+    finish() {
+      if (finished) return;
+      finished = true;
+      if (done < total) report?.(total, total, 0);
+    },
+  });
 }
 
 function sumTiming(ranges: EncodedRange[], yieldMs: number, wallSetupMs: number): ExportResult['timing'] {
@@ -254,19 +267,26 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
   if (renderer === 'worker') {
     let parts = splitFrames(schedule.length, workersWanted(options), minRangeFrames(fps));
     try {
-      ranges = await encodeInWorkers(plan, parts, progressCounter(schedule.length, t0, options.onProgress));
+      const progress = progressCounter(schedule.length, t0, options.onProgress);
+      ranges = await encodeInWorkers(plan, parts, progress);
       // Parallel H.264 encoders may choose different parameter sets: then one range, one encoder.
       if (choice && !rangesJoinable(ranges) && parts.length > 1) {
         parts = [{ from: 0, to: schedule.length }];
-        ranges = await encodeInWorkers(plan, parts, progressCounter(schedule.length, performance.now(), options.onProgress));
-      }
+        const again = progressCounter(schedule.length, performance.now(), options.onProgress);
+        ranges = await encodeInWorkers(plan, parts, again);
+        again.finish();
+      } else progress.finish();
       workers = parts.length;
     } catch (e) {
       if ((e as Error).name !== NO_WORKER_WEBGL) throw e;
       renderer = 'page';
     }
   }
-  if (renderer === 'page') ranges = await encodeOnPage(plan, progressCounter(schedule.length, t0, options.onProgress), yieldMs);
+  if (renderer === 'page') {
+    const progress = progressCounter(schedule.length, t0, options.onProgress);
+    ranges = await encodeOnPage(plan, progress, yieldMs);
+    progress.finish();
+  }
   if (options.signal?.aborted) throw new ExportCancelled();
   const setupMs = Math.max(...ranges.map((r) => r.timing.setupMs));
   const timing = sumTiming(ranges, yieldMs.ms, setupMs);
