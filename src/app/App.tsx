@@ -515,7 +515,7 @@ export function App() {
                 </div>
               )}
               {view.session.error && (
-                <div className="message error" role="alert" aria-label="Preparation error">
+                <div className="message error" role="alert" aria-label="Preparation error" style={{ whiteSpace: 'pre-line' }}>
                   {view.session.error}
                 </div>
               )}

@@ -7,13 +7,12 @@
  * previous geometry stays on stage. Only one rebuild runs at a time; a newer document replaces a
  * waiting one, and finished layer geometry is kept by content so undo is instant.
  */
-import * as Comlink from 'comlink';
 import type { Texture } from 'pixi.js';
 import type { CharacterDocument } from '../core/format/types';
-import { assembleCharacter, layerJob, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
+import { assembleCharacter, layerJob, LayerPrepareError, PrepareCancelled, pngSize, prepareRefusal, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
 import { Simulation } from '../core/sim/simulation';
 import { createSecondaryMotion, RigSystem } from '../core/rigs/index';
-import type { PrepareWorkerApi } from '../io/prepareApi';
+import { browserPrepareWorker, PrepareClient } from '../io/prepareClient';
 import { textureFromBytes } from '../io/loadCharacter';
 import { getImage } from '../io/projects';
 import type { Stage } from '../render/stage';
@@ -31,12 +30,7 @@ export interface SessionStatus {
   version: number;
 }
 
-let worker: Comlink.Remote<PrepareWorkerApi> | null = null;
-
-function prepareWorker(): Comlink.Remote<PrepareWorkerApi> {
-  if (!worker) worker = Comlink.wrap<PrepareWorkerApi>(new Worker(new URL('../worker/prepare.worker.ts', import.meta.url), { type: 'module', name: 'editor-prepare' }));
-  return worker;
-}
+const prepareClient = new PrepareClient(browserPrepareWorker('editor-prepare'));
 
 const GEOMETRY_CACHE = 96;
 
@@ -59,6 +53,8 @@ export class Session {
   private readonly texturesByImage = new Map<string, Texture>();
   private emitterTex = new Map<string, Texture | null>();
   private destroyed = false;
+  /** The layer key the worker is preparing now, or null. */
+  private preparing: string | null = null;
 
   constructor(readonly stage: Stage) {}
 
@@ -79,6 +75,11 @@ export class Session {
   /** Follow a new document (call on every store change). */
   update(doc: CharacterDocument): Promise<void> {
     this.wanted = doc;
+    // A preparation the newest document no longer needs is stopped: the newest document wins.
+    if (this.preparing !== null) {
+      const next = engineDocument(doc);
+      if (!next.layers.some((l) => layerKey(next, l) === this.preparing)) prepareClient.cancel();
+    }
     if (!this.running) {
       this.running = this.loop().finally(() => {
         this.running = null;
@@ -90,6 +91,7 @@ export class Session {
 
   /** Forget the running character (another project is opening). */
   reset(): void {
+    if (this.preparing !== null) prepareClient.cancel();
     this.applied = null;
     this.attempted = null;
     this.wanted = null;
@@ -108,7 +110,10 @@ export class Session {
         await this.apply(doc);
         if (this.status.error) this.setStatus({ error: null });
       } catch (e) {
-        this.setStatus({ busy: false, progress: null, error: (e as Error).message, text: 'The stage still shows the last working version' });
+        // Stopped because a newer document (or another project) came: the loop goes on with it.
+        if (e instanceof PrepareCancelled) continue;
+        const message = e instanceof LayerPrepareError ? prepareRefusal(doc, [e]).message : (e as Error).message;
+        this.setStatus({ busy: false, progress: null, error: message, text: 'The stage still shows the last working version' });
       }
     }
   }
@@ -144,21 +149,34 @@ export class Session {
     const todo = doc.layers.filter((l) => !this.geometry.has(layerKey(doc, l)));
     let done = 0;
     if (todo.length) this.setStatus({ busy: true, progress: 0, text: `Preparing ${todo.map((l) => l.name ?? l.id).join(', ')}…` });
+    // Images first: every layer whose image is missing, not a PNG or does not decode is named.
+    const problems: LayerPrepareError[] = [];
+    const bytesOf = new Map<string, Uint8Array>();
     for (const layer of doc.layers) {
-      const bytes = await getImage(layer.image).catch((e: Error) => {
-        throw new Error(`layer "${layer.id}": ${e.message}`);
-      });
-      if (!this.texturesByImage.has(layer.image)) this.texturesByImage.set(layer.image, await textureFromBytes(bytes, `layer "${layer.id}"`));
+      try {
+        const bytes = await getImage(layer.image);
+        pngSize(bytes);
+        if (!this.texturesByImage.has(layer.image)) this.texturesByImage.set(layer.image, await textureFromBytes(bytes, '').catch(() => Promise.reject(new Error('the image could not be decoded (a corrupt or truncated PNG)'))));
+        bytesOf.set(layer.id, bytes);
+      } catch (e) {
+        problems.push(new LayerPrepareError(layer.id, (e as Error).message, { field: 'image' }));
+      }
+    }
+    if (problems.length) throw prepareRefusal(raw, problems);
+    for (const layer of doc.layers) {
+      const bytes = bytesOf.get(layer.id)!;
       const key = layerKey(doc, layer);
       if (this.geometry.has(key)) continue;
       const i = done++;
       const t0 = performance.now();
-      const onProgress = Comlink.proxy((f: number) => this.status.busy && this.setStatus({ progress: (i + f) / todo.length, text: `Preparing ${layer.name ?? layer.id} (${i + 1}/${todo.length}): mesh and weights` }));
-      const result = await prepareWorker()
-        .prepareLayer(layerJob(doc, layer), bytes, onProgress)
-        .catch((e: Error) => {
-          throw new Error(e.message.startsWith('layer "') ? e.message : `layer "${layer.id}": ${e.message}`);
-        });
+      const onProgress = (f: number) => this.status.busy && this.setStatus({ progress: (i + f) / todo.length, text: `Preparing ${layer.name ?? layer.id} (${i + 1}/${todo.length}): mesh and weights` });
+      this.preparing = key;
+      let result;
+      try {
+        result = await prepareClient.prepareLayer(layerJob(doc, layer), bytes, onProgress);
+      } finally {
+        this.preparing = null;
+      }
       this.remember(key, result.geometry);
       this.timings[layer.id] = { seconds: result.cached ? 0 : (performance.now() - t0) / 1000, cached: result.cached, vertices: result.geometry.mesh.vertices.length / 2, minAngleDeg: result.geometry.stats.minAngleDeg };
       // A newer edit arrived: stop here, the loop starts over with it (finished layers are kept).

@@ -2,22 +2,13 @@
  * Browser-side loading: a character document and its layer images from URLs; meshes and weights
  * come from the prepare worker (cached), textures from the same image bytes.
  */
-import * as Comlink from 'comlink';
 import { Texture } from 'pixi.js';
 import { parseCharacterJson } from '../core/format/validate';
 import type { CharacterDocument } from '../core/format/types';
-import { assembleCharacter, layerJob, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
-import type { PrepareWorkerApi } from '../io/prepareApi';
+import { assembleCharacter, layerJob, LayerPrepareError, prepareRefusal, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
+import { browserPrepareWorker, PrepareClient } from './prepareClient';
 
-let worker: Comlink.Remote<PrepareWorkerApi> | null = null;
-
-function prepareWorker(): Comlink.Remote<PrepareWorkerApi> {
-  if (!worker) {
-    const w = new Worker(new URL('../worker/prepare.worker.ts', import.meta.url), { type: 'module', name: 'prepare' });
-    worker = Comlink.wrap<PrepareWorkerApi>(w);
-  }
-  return worker;
-}
+const client = new PrepareClient(browserPrepareWorker('prepare'));
 
 export interface LoadProgress {
   layer: string;
@@ -67,7 +58,6 @@ export async function loadCharacter(doc: CharacterDocument, baseUrl: string, onP
   const geometries = new Map<string, LayerGeometry>();
   const textures = new Map<string, Texture>();
   const timings: LoadedCharacter['timings'] = {};
-  const api = prepareWorker();
   let index = 0;
   for (const layer of doc.layers) {
     const url = /^data:/.test(layer.image) ? layer.image : new URL(layer.image, baseUrl).href;
@@ -78,11 +68,9 @@ export async function loadCharacter(doc: CharacterDocument, baseUrl: string, onP
     const i = index++;
     onProgress?.({ layer: layer.id, index: i, count: doc.layers.length, fraction: 0 });
     const t0 = performance.now();
-    const result = await api
-      .prepareLayer(layerJob(doc, layer), bytes, Comlink.proxy((fraction: number) => onProgress?.({ layer: layer.id, index: i, count: doc.layers.length, fraction })))
-      .catch((e: Error) => {
-        throw new Error(e.message.startsWith('layer "') ? e.message : `layer "${layer.id}": ${e.message}`);
-      });
+    const result = await client.prepareLayer(layerJob(doc, layer), bytes, (fraction) => onProgress?.({ layer: layer.id, index: i, count: doc.layers.length, fraction })).catch((e: Error) => {
+      throw e instanceof LayerPrepareError ? prepareRefusal(doc, [e]) : new Error(`layer "${layer.id}": ${e.message}`);
+    });
     geometries.set(layer.id, result.geometry);
     timings[layer.id] = { seconds: result.cached ? 0 : (performance.now() - t0) / 1000, cached: result.cached, vertices: result.geometry.mesh.vertices.length / 2, minAngleDeg: result.geometry.stats.minAngleDeg };
     onProgress?.({ layer: layer.id, index: i, count: doc.layers.length, fraction: 1, cached: result.cached });

@@ -8,7 +8,7 @@ import { decodeAlphaMask } from '../core/geometry/png';
 import { imageBudgetProblem, layerJobKey, LayerPrepareError, PrepareCancelled, pngSize, type LayerGeometry, type LayerJob, type PrepareSignal } from '../core/sim/prepare';
 import { runLayerJob } from '../core/sim/build';
 import { cacheGet, cachePut } from '../io/cache';
-import type { PrepareResult, PrepareWorkerApi } from '../io/prepareApi';
+import type { PrepareRefused, PrepareResult, PrepareWorkerApi } from '../io/prepareApi';
 
 /**
  * Cancellation: `cancel()` stops every job asked for before it. A job yields to the message
@@ -22,33 +22,48 @@ const api: PrepareWorkerApi = {
   cancel(): void {
     generation++;
   },
-  async prepareLayer(job: LayerJob, png: Uint8Array, onProgress?: (fraction: number) => void): Promise<PrepareResult> {
-    const mine = generation;
-    const signal: PrepareSignal = {
-      get aborted() {
-        return generation !== mine;
-      },
-    };
-    await new Promise((resolve) => setTimeout(resolve, 0)); // let a queued cancel() through
-    if (signal.aborted) throw new PrepareCancelled();
-    // Budgets before work: a PNG whose header asks for too many pixels is not decoded.
-    let size;
+  async prepareLayer(job: LayerJob, png: Uint8Array, onProgress?: (fraction: number) => void): Promise<PrepareResult | PrepareRefused> {
     try {
-      size = pngSize(png);
+      return await prepare(job, png, onProgress);
     } catch (e) {
-      throw new LayerPrepareError(job.layerId, (e as Error).message, { field: 'image' });
+      if (e instanceof LayerPrepareError) return { refused: { detail: e.detail, where: e.where } };
+      throw e;
     }
-    const tooBig = imageBudgetProblem(size.width, size.height);
-    if (tooBig) throw new LayerPrepareError(job.layerId, tooBig, { field: 'image' });
-    const mask = decodeAlphaMask(png);
-    const key = layerJobKey(job, mask);
-    const hit = await cacheGet<LayerGeometry>(key);
-    if (hit) return Comlink.transfer({ geometry: hit, cached: true, key }, transferables(hit));
-    const geometry = runLayerJob(mask, job, onProgress ? (f) => void onProgress(f) : undefined, signal);
-    await cachePut(key, geometry);
-    return Comlink.transfer({ geometry, cached: false, key }, transferables(geometry));
   },
 };
+
+async function prepare(job: LayerJob, png: Uint8Array, onProgress?: (fraction: number) => void): Promise<PrepareResult> {
+  const mine = generation;
+  const signal: PrepareSignal = {
+    get aborted() {
+      return generation !== mine;
+    },
+  };
+  await new Promise((resolve) => setTimeout(resolve, 0)); // let a queued cancel() through
+  if (signal.aborted) throw new PrepareCancelled();
+  void onProgress?.(0); // started: from here only terminating the worker stops it
+  // Budgets before work: a PNG whose header asks for too many pixels is not decoded.
+  let size;
+  try {
+    size = pngSize(png);
+  } catch (e) {
+    throw new LayerPrepareError(job.layerId, (e as Error).message, { field: 'image' });
+  }
+  const tooBig = imageBudgetProblem(size.width, size.height);
+  if (tooBig) throw new LayerPrepareError(job.layerId, tooBig, { field: 'image' });
+  let mask;
+  try {
+    mask = decodeAlphaMask(png);
+  } catch (e) {
+    throw new LayerPrepareError(job.layerId, (e as Error).message, { field: 'image' });
+  }
+  const key = layerJobKey(job, mask);
+  const hit = await cacheGet<LayerGeometry>(key);
+  if (hit) return Comlink.transfer({ geometry: hit, cached: true, key }, transferables(hit));
+  const geometry = runLayerJob(mask, job, onProgress ? (f) => void onProgress(f) : undefined, signal);
+  await cachePut(key, geometry);
+  return Comlink.transfer({ geometry, cached: false, key }, transferables(geometry));
+}
 
 function transferables(g: LayerGeometry): Transferable[] {
   const set = new Set<ArrayBufferLike>([g.mesh.vertices.buffer, g.mesh.triangles.buffer, g.uv.buffer, g.pointVertex.buffer, g.deformerRest.buffer]);
