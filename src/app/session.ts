@@ -174,6 +174,9 @@ export class Session {
       let result;
       try {
         result = await prepareClient.prepareLayer(layerJob(doc, layer), bytes, onProgress);
+      } catch (e) {
+        // Anything else the worker throws is still about this layer: say which.
+        throw e instanceof LayerPrepareError || e instanceof PrepareCancelled ? e : new LayerPrepareError(layer.id, (e as Error).message);
       } finally {
         this.preparing = null;
       }
