@@ -3,14 +3,14 @@
  * are on screen, what the simulation is doing, and what the editor holds, without reaching into
  * React. Read-only except for pause/step (transport) — edits go through the real UI.
  */
-import type { LoadedCharacter } from '../io/loadCharacter';
+import type { LoadedCharacter } from '../host/loadCharacter';
 import type { Stage } from '../render/stage';
 import type { Player } from './player';
 import type { CharacterDocument } from '../core/format/types';
 import { createRuntime, type AppRuntime } from './runtime';
 import { useEditor } from '../editor/store';
 import { editorWarnings, type EditorWarning } from '../editor/warnings';
-import { flushSaves } from '../io/projects';
+import { flushSaves } from '../host/projects';
 
 export interface DebugHook {
   /** A character is running and reflects the newest document. */

@@ -12,8 +12,8 @@
  *   with a message that says why; the editor keeps what it has open.
  */
 import { decodeShare, shareFragment } from '../io/share';
-import { createProject, listProjects, loadProject } from '../io/projects';
-import { addTake, listTakes } from '../io/takes';
+import { createProject, listProjects, loadProject } from '../host/projects';
+import { addTake, listTakes } from '../host/takes';
 import { matchTake } from '../core/take/validate';
 import type { Take } from '../core/take/types';
 

@@ -8,7 +8,7 @@
 import { Texture } from 'pixi.js';
 import { Stage } from '../render/stage';
 import type { Simulation } from '../core/sim/simulation';
-import { textureFromBytes } from '../io/loadCharacter';
+import { textureFromBytes } from '../host/loadCharacter';
 import { LIVE_CHANNEL, layerOffsets, parseLiveOptions, wallNow, type LiveCharacter, type LiveFrame, type LiveMessage } from './protocol';
 import { LatencyStats } from './latency';
 

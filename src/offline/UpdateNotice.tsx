@@ -1,5 +1,5 @@
 /** The visible notices of the offline app: a new version waiting, a new version running. */
-import { flushSaves } from '../io/projects';
+import { flushSaves } from '../host/projects';
 import { restartIntoUpdate, useOffline } from './register';
 
 export function UpdateNotice() {

@@ -12,7 +12,7 @@ import { Stage } from '../render/stage';
 import { Simulation } from '../core/sim/simulation';
 import { createSecondaryMotion } from '../core/rigs/index';
 import { parsePerformance } from '../core/sim/performance';
-import { fetchDocument, loadCharacter, type LoadedCharacter } from '../io/loadCharacter';
+import { fetchDocument, loadCharacter, type LoadedCharacter } from '../host/loadCharacter';
 import { Player } from '../app/player';
 import { installDebugHook } from '../app/debug';
 import { TakesPanel } from '../app/takes/TakesPanel';

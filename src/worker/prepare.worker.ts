@@ -7,8 +7,8 @@ import * as Comlink from 'comlink';
 import { decodeAlphaMask } from '../core/geometry/png';
 import { imageBudgetProblem, layerJobKey, LayerPrepareError, PrepareCancelled, pngSize, type LayerGeometry, type LayerJob, type PrepareSignal } from '../core/sim/prepare';
 import { runLayerJob } from '../core/sim/build';
-import { cacheGet, cachePut } from '../io/cache';
-import type { PrepareRefused, PrepareResult, PrepareWorkerApi } from '../io/prepareApi';
+import { cacheGet, cachePut } from '../host/cache';
+import type { PrepareRefused, PrepareResult, PrepareWorkerApi } from '../host/prepareApi';
 
 /**
  * Cancellation: `cancel()` stops every job asked for before it. A job yields to the message

@@ -5,22 +5,22 @@
  *   layer        may import                         what it is
  *   core         (nothing outside core)             the engine: formats, geometry, weights, rigs, physics, simulation
  *   editor       core                               the headless editor: document store, commands, tools, keymap, warnings
- *   io           core, editor                       the browser's services: IndexedDB (projects, takes, cache), file
- *                                                   import (PNG, PSD, character files), share links, the prepare
- *                                                   worker's client and protocol. Above the editor: importing artwork
- *                                                   makes a document with the editor's commands.
+ *   io           core, editor                       file formats, pure code: PNG and PSD import, share links. Above
+ *                                                   the editor: importing artwork makes a document with its commands.
+ *   host         core, editor, io                   the browser's services: IndexedDB (projects, takes, cache), the
+ *                                                   prepare worker's client and protocol, loading a character file
  *   render       core                               the Pixi stage and its overlays (reads a simulation and a document)
  *   export       core, render                       frame-exact export of takes (draws with the stage)
  *   node         core, editor, io                   Node-side loading of characters (CLI, benchmarks, tests) and the
  *                                                   fuzz suite (which builds share links with io/share, pure code)
- *   worker       core, io, render, export           the workers' entries (prepare; export draws with the stage and
+ *   worker       core, host, render, export         the workers' entries (prepare; export draws with the stage and
  *                                                   encodes with export's encoders; started by URL, not imported)
  *   face         core, editor                       the webcam face tracker and its panel (drives a player it is given)
- *   live         core, io, render                   live output: the editor's sender and live.html's page
- *   offline      core, io                           the service worker's registration and update notice
- *   app          core, editor, io, render, export,  the React editor and its composition root (session.ts, stageInput.ts)
- *                face, live, offline
- *   render-page  core, editor, io, render, export, app   the render page (render.html): stage, player, takes panel
+ *   live         core, host, render                 live output: the editor's sender and live.html's page
+ *   offline      core, host                         the service worker's registration and update notice
+ *   app          core, editor, io, host, render,    the React editor and its composition root (session.ts, stageInput.ts)
+ *                export, face, live, offline
+ *   render-page  core, editor, io, host, render, export, app   the render page (render.html): stage, player, takes panel
  *   automation   core, export, render-page (types)  driving the render page from Node (Playwright): shared by the CLI,
  *                                                   the benchmarks and the browser tests
  *   cli          core, node, export, automation     the command-line tools
@@ -41,15 +41,16 @@ const LAYERS: Record<string, readonly string[]> = {
   core: [],
   editor: ['core'],
   io: ['core', 'editor'],
+  host: ['core', 'editor', 'io'],
   render: ['core'],
   export: ['core', 'render'],
   node: ['core', 'editor', 'io'],
-  worker: ['core', 'io', 'render', 'export'],
+  worker: ['core', 'host', 'render', 'export'],
   face: ['core', 'editor'],
-  live: ['core', 'io', 'render'],
-  offline: ['core', 'io'],
-  app: ['core', 'editor', 'io', 'render', 'export', 'face', 'live', 'offline'],
-  'render-page': ['core', 'editor', 'io', 'render', 'export', 'app'],
+  live: ['core', 'host', 'render'],
+  offline: ['core', 'host'],
+  app: ['core', 'editor', 'io', 'host', 'render', 'export', 'face', 'live', 'offline'],
+  'render-page': ['core', 'editor', 'io', 'host', 'render', 'export', 'app'],
   automation: ['core', 'export', 'render-page'],
   cli: ['core', 'node', 'export', 'automation'],
   '': ['app'],

@@ -13,7 +13,7 @@ import { takeDuration, type Take } from '../../core/take/types';
 import { activePasses, passesOf } from '../../core/take/passes';
 import { ValidationError } from '../../core/format/check';
 import { decodeShare, embedImages, encodeShare, shareFragment, shareUrl, EMBED_BUDGET_CHARS, MAX_LINK_CHARS } from '../../io/share';
-import type { StoredTake } from '../../io/takes';
+import type { StoredTake } from '../../host/takes';
 import type { ExportFormat, ExportResult } from '../../export/export';
 import type { Background } from '../../export/offscreen';
 import { TakesController, type TakesHost } from './controller';

@@ -13,7 +13,7 @@ import { TakeReplay, replayHashes } from '../../core/take/replay';
 import { matchTake } from '../../core/take/validate';
 import type { Take } from '../../core/take/types';
 import { addPass, basePasses, combinePasses, passesOf, removePass, setPassFlag } from '../../core/take/passes';
-import { addTake, deleteTake, getTake, listTakes, renameTake, trimTake, updateTake, type StoredTake } from '../../io/takes';
+import { addTake, deleteTake, getTake, listTakes, renameTake, trimTake, updateTake, type StoredTake } from '../../host/takes';
 import { exportTake, type ExportOptions, type ExportResult } from '../../export/export';
 
 export interface TakesHost {

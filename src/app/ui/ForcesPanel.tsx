@@ -1,7 +1,7 @@
 /** Forces (gravity, wind) and particle emitters, with what each setting does. */
 import * as C from '../../editor/commands';
 import { useEditor } from '../../editor/store';
-import { putImage } from '../../io/projects';
+import { putImage } from '../../host/projects';
 import { isPng } from '../../io/images';
 import { ParamSlider, Section, deg, rad } from './controls';
 

@@ -1,6 +1,6 @@
 /** The project list: open, duplicate, rename, delete; new from an example (a copy) or from artwork; import a character file. */
 import { useEffect, useState } from 'react';
-import { deleteProject, duplicateProject, listProjects, renameProject, type ProjectSummary } from '../../io/projects';
+import { deleteProject, duplicateProject, listProjects, renameProject, type ProjectSummary } from '../../host/projects';
 import { useEditor } from '../../editor/store';
 import { useView } from '../runtime';
 import { shortcutRows } from '../../editor/keymap';

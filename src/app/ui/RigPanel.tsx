@@ -12,7 +12,7 @@ import { poissonDiskInMask } from '../../core/geometry/poisson';
 import * as C from '../../editor/commands';
 import { useEditor } from '../../editor/store';
 import { editorWarnings, rigLabel } from '../../editor/warnings';
-import { getImage } from '../../io/projects';
+import { getImage } from '../../host/projects';
 import { ParamSlider, Section } from './controls';
 
 type Key = keyof RigParams;

@@ -7,8 +7,8 @@
 import * as Comlink from 'comlink';
 import { afterEach, describe, expect, it } from 'vitest';
 import { LayerPrepareError, PrepareCancelled, type LayerJob } from '../../src/core/sim/prepare';
-import type { PrepareRefused, PrepareResult, PrepareWorkerApi } from '../../src/io/prepareApi';
-import { PrepareClient, type PrepareEndpoint } from '../../src/io/prepareClient';
+import type { PrepareRefused, PrepareResult, PrepareWorkerApi } from '../../src/host/prepareApi';
+import { PrepareClient, type PrepareEndpoint } from '../../src/host/prepareClient';
 
 const job = (layerId: string) => ({ layerId }) as unknown as LayerJob;
 

@@ -16,7 +16,7 @@
 import { unzipSync } from 'fflate';
 import { parseCharacterJson } from '../core/format/validate';
 import type { CharacterDocument } from '../core/format/types';
-import { contentHash, dataUrlBytes, isPng, pngDataUrl } from './images';
+import { contentHash, dataUrlBytes, isPng, pngDataUrl } from '../io/images';
 import { artworkKey } from '../core/sim/prepare';
 import { decodeAlphaMask } from '../core/geometry/png';
 import { cacheDeletePrefixes } from './cache';

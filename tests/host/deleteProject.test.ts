@@ -7,9 +7,9 @@
 import 'fake-indexeddb/auto';
 import { describe, expect, it } from 'vitest';
 import { encode } from 'fast-png';
-import { createProject, deleteProject, listProjects, loadProject } from '../../src/io/projects';
-import { addTake, listTakes } from '../../src/io/takes';
-import { cacheGet, cachePut } from '../../src/io/cache';
+import { createProject, deleteProject, listProjects, loadProject } from '../../src/host/projects';
+import { addTake, listTakes } from '../../src/host/takes';
+import { cacheGet, cachePut } from '../../src/host/cache';
 import { emptyDocument } from '../../src/editor/commands';
 import { decodeAlphaMask } from '../../src/core/geometry/png';
 import { layerJob, layerJobKey } from '../../src/core/sim/prepare';
