@@ -80,6 +80,8 @@ test('a drag in the editor moves the character in the live output page', async (
   // Latency while the editor runs on its own (no screenshots stalling either page).
   await live.evaluate(() => window.__live!.resetLatency());
   await page.waitForTimeout(3000);
+  // A loaded machine draws fewer frames in those 3 s: wait (bounded) until enough were measured.
+  await live.waitForFunction(() => window.__live!.latency().n > 10, undefined, { timeout: 30_000 });
   const lat = await live.evaluate(() => window.__live!.latency());
   console.log(`live output latency (editor drew → output drew): median ${lat.median.toFixed(2)} ms, p95 ${lat.p95.toFixed(2)} ms, max ${lat.max.toFixed(2)} ms over ${lat.n} frames (one frame at 60 Hz: 16.67 ms)`);
   expect(lat.n).toBeGreaterThan(10);
