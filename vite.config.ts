@@ -1,7 +1,7 @@
 import { defineConfig } from 'vite';
 import react from '@vitejs/plugin-react';
-import { offlinePlugin } from './scripts/vite-plugin-offline';
-import { faceModelsPlugin } from './scripts/vite-plugin-face-models';
+import { offlinePlugin } from './scripts/vite-plugin-offline.ts';
+import { faceModelsPlugin } from './scripts/vite-plugin-face-models.ts';
 
 // Cross-origin isolation gives the page precise performance.now() (the HUD's timings).
 const isolation = {
