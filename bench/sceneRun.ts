@@ -38,6 +38,7 @@ function timed(inner: SecondaryMotion, out: number[], cpuOut: number[], cpu?: ()
     references: () => inner.references(),
     particles: () => inner.particles(),
     particleIds: () => inner.particleIds?.() ?? [],
+    setParameters: (rigs, groups) => inner.setParameters(rigs, groups),
     resets: () => inner.resets?.() ?? [],
     destroy: () => inner.destroy(),
   };

@@ -378,7 +378,7 @@ export function App() {
     () =>
       useEditor.subscribe((s, prev) => {
         if (s.doc && s.doc !== prev.doc) {
-          void runtime.session?.update(s.doc);
+          void runtime.session?.update(s.doc, s.lastEdit);
           if (s.projectId && s.projectId === prev.projectId) {
             useView.getState().set({ saved: 'saving' });
             saveProject(s.projectId, s.doc).then(

@@ -1,7 +1,8 @@
 /**
  * The running character behind the editor: it follows the document in the store and keeps the
- * stage live while it catches up. Per edit it does the least work the edit needs (changes.ts):
- * parameters go to the running rig system on the next frame (`RigSystem.updateRigs`); rig,
+ * stage live while it catches up. Per edit it does the least work the edit needs (changes.ts), as
+ * the command said (the store's `lastEdit`; compared documents only where nobody said):
+ * parameters go to the running rigs on the next frame (`Simulation.setParameters`); rig,
  * group, force and emitter edits rebuild the rig system only; handle and layer edits recompute
  * only the affected layers' meshes and weights, in the prepare worker, with progress, while the
  * previous geometry stays on stage. Only one rebuild runs at a time; a newer document replaces a
@@ -11,13 +12,13 @@ import type { Texture } from 'pixi.js';
 import type { CharacterDocument } from '../core/format/types';
 import { assembleCharacter, layerJob, LayerPrepareError, PrepareCancelled, pngSize, prepareRefusal, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
 import { Simulation } from '../core/sim/simulation';
-import { createSecondaryMotion, RigSystem } from '../core/rigs/index';
+import { createSecondaryMotion } from '../core/rigs/index';
 import { browserPrepareWorker, PrepareClient } from '../host/prepareClient';
 import { alternativeTextures, textureFromBytes } from '../host/loadCharacter';
 import { getImage } from '../host/projects';
 import type { Stage } from '../render/stage';
 import { Player } from './player';
-import { changes, layerKey } from '../editor/changes';
+import { ALL_RIGS, changes, EditLog, layerKey, type Edit } from '../editor/changes';
 import { engineDocument } from '../editor/warnings';
 
 export interface SessionStatus {
@@ -46,6 +47,9 @@ export class Session {
   readonly timings: Record<string, { seconds: number; cached: boolean; vertices: number; minAngleDeg: number }> = {};
 
   private applied: CharacterDocument | null = null;
+  /** The store's document `applied` was made from, and the edits reported since. */
+  private appliedRaw: CharacterDocument | null = null;
+  private readonly edits = new EditLog();
   private wanted: CharacterDocument | null = null;
   private attempted: CharacterDocument | null = null;
   private running: Promise<void> | null = null;
@@ -72,8 +76,12 @@ export class Session {
     this.onStatus?.(this.status);
   }
 
-  /** Follow a new document (call on every store change). */
-  update(doc: CharacterDocument): Promise<void> {
+  /**
+   * Follow a new document (call on every store change), with the edit that made it where known
+   * (the store's `lastEdit`: the document it replaced and what it changed).
+   */
+  update(doc: CharacterDocument, edit?: Edit | null): Promise<void> {
+    this.edits.record(doc, edit);
     this.wanted = doc;
     // A preparation the newest document no longer needs is stopped: the newest document wins.
     if (this.preparing !== null) {
@@ -93,6 +101,8 @@ export class Session {
   reset(): void {
     if (this.preparing !== null) prepareClient.cancel();
     this.applied = null;
+    this.appliedRaw = null;
+    this.edits.clear();
     this.attempted = null;
     this.wanted = null;
   }
@@ -118,18 +128,26 @@ export class Session {
     }
   }
 
+  /** The running character now reflects `raw` (as `doc`): edits up to it are used up. */
+  private reached(raw: CharacterDocument, doc: CharacterDocument, used: number): void {
+    this.applied = doc;
+    this.appliedRaw = raw;
+    this.edits.consume(used);
+  }
+
   private async apply(raw: CharacterDocument): Promise<void> {
     const doc = engineDocument(raw);
-    const ch = changes(this.applied, doc);
+    // What the commands said changed since the applied document; compared only where nobody said.
+    const known = this.edits.between(this.appliedRaw, raw);
+    const ch = known?.change ?? changes(this.applied, doc);
+    const used = known?.used ?? 0;
     const sim = this.player?.sim ?? null;
-    if (sim && !ch.structure && !ch.rigs) {
-      if (ch.params) {
-        const sys = sim.secondaryMotion;
-        if (sys instanceof RigSystem) sys.updateRigs(doc.rigs, doc.groups);
-      }
+    // The slider's way to physics: a parameters-only edit goes straight to the running rigs.
+    const inPlace = sim && !ch.structure && !ch.rigs && (ch.params.length === 0 || this.setParameters(sim, doc, ch.params));
+    if (inPlace) {
       if (ch.display) this.stage.applyDisplay(doc);
-      this.applied = doc;
-      this.bump(ch.params ? 'params' : 'display');
+      this.reached(raw, doc, used);
+      this.bump(ch.params.length ? 'params' : 'display');
       return;
     }
     if (sim && this.prepared && !ch.structure) {
@@ -141,7 +159,7 @@ export class Session {
       sim.setSecondary(secondary);
       this.prepared = prepared;
       this.stage.applyDisplay(doc);
-      this.applied = doc;
+      this.reached(raw, doc, used);
       this.bump('rigs');
       return;
     }
@@ -198,13 +216,20 @@ export class Session {
       this.player.start();
     } else this.player.setSimulation(next);
     this.prepared = prepared;
-    this.applied = doc;
+    this.reached(raw, doc, used);
     for (const l of doc.layers) this.timings[l.id] ??= { seconds: 0, cached: true, vertices: this.geometry.get(layerKey(doc, l))!.mesh.vertices.length / 2, minAngleDeg: 0 };
     // Also when every layer came from a cache (the status never goes blank after preparing).
     const cached = todo.filter((l) => this.timings[l.id]?.cached).length;
     const n = todo.length || doc.layers.length;
     this.setStatus({ busy: false, progress: null, text: `Prepared ${n} layer${n > 1 ? 's' : ''}${cached ? ` (${cached === todo.length ? 'all' : cached} from the cache)` : todo.length ? '' : ' (already in memory)'}` });
     this.bump('character');
+  }
+
+  /** New parameters for these rigs in place; false when some rig needs the rig system rebuilt. */
+  private setParameters(sim: Simulation, doc: CharacterDocument, rigs: string[]): boolean {
+    const ids = new Set(rigs);
+    const defs = rigs.includes(ALL_RIGS) ? doc.rigs : doc.rigs.filter((r) => ids.has(r.id));
+    return sim.setParameters(defs, doc.groups).rebuild.length === 0;
   }
 
   private bump(kind: 'params' | 'display' | 'rigs' | 'character'): void {

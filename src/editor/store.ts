@@ -5,10 +5,17 @@
  *
  * Continuous gestures (a slider drag, typing a number) pass a `coalesce` key: consecutive edits
  * with the same key merge into one undo step.
+ *
+ * An edit carries its kind (changes.ts: `change`, e.g. EDIT.params([rig])) from the command to
+ * the running character: `lastEdit` says, for the newest document, which document it replaced
+ * and what that invalidates. Undo and redo carry the kind of the step they undo or redo (the
+ * inverse of an edit touches what the edit touched); a coalesced step carries every kind merged
+ * into it. Unknown (null): a document opened whole, or an edit applied without a kind.
  */
 import { create } from 'zustand';
 import type { CharacterDocument } from '../core/format/types';
 import type { RigKind } from './commands';
+import { mergeChanges, type ChangeSet, type Edit } from './changes';
 
 export type Tool =
   | 'select'
@@ -25,6 +32,18 @@ export type Mode = 'rig' | 'perform';
 export interface HistoryEntry {
   doc: CharacterDocument;
   label: string;
+  /** What the step between this document and its neighbour (the next one in `past`, the previous in `future`) changes; null: unknown. */
+  change: ChangeSet | null;
+}
+
+/** The newest document change: from which document, to which, and what it invalidates (null: unknown). */
+export type LastEdit = Edit;
+
+export interface ApplyOptions {
+  coalesce?: string;
+  select?: Partial<Selection>;
+  /** What the command changes (changes.ts, EDIT); without it the session compares documents. */
+  change?: ChangeSet;
 }
 
 export interface Selection {
@@ -52,11 +71,13 @@ export interface EditorState {
   message: { text: string; kind: 'error' | 'info' } | null;
   /** Bumped on every document change (edits, undo, redo, open). */
   revision: number;
+  /** The newest document change and its kind (null when no document is open). */
+  lastEdit: LastEdit | null;
 
   open(projectId: string, doc: CharacterDocument): void;
   close(): void;
   /** Applies a command. A command that throws changes nothing and reports its message. Returns whether the document changed. */
-  apply(label: string, command: (doc: CharacterDocument) => CharacterDocument, options?: { coalesce?: string; select?: Partial<Selection> }): boolean;
+  apply(label: string, command: (doc: CharacterDocument) => CharacterDocument, options?: ApplyOptions): boolean;
   /** Ends a coalescing gesture (pointer up), so the next edit is a new undo step. */
   endGesture(): void;
   undo(): boolean;
@@ -94,15 +115,16 @@ export const createEditorStore = () =>
     mode: 'rig',
     message: null,
     revision: 0,
+    lastEdit: null,
 
     open(projectId, doc) {
       // A character that can already be performed opens live; fresh artwork opens for rigging.
       const mode: Mode = doc.handles.some((h) => h.kind === 'control') ? 'perform' : 'rig';
-      set((s) => ({ projectId, doc, past: [], future: [], coalesceKey: null, selection: { ...EMPTY_SELECTION, layer: doc.layers[0]?.id ?? null }, mode, tool: 'select', message: null, revision: s.revision + 1 }));
+      set((s) => ({ projectId, doc, past: [], future: [], coalesceKey: null, selection: { ...EMPTY_SELECTION, layer: doc.layers[0]?.id ?? null }, mode, tool: 'select', message: null, revision: s.revision + 1, lastEdit: { from: null, to: doc, change: null } }));
     },
 
     close() {
-      set((s) => ({ projectId: null, doc: null, past: [], future: [], coalesceKey: null, selection: EMPTY_SELECTION, revision: s.revision + 1 }));
+      set((s) => ({ projectId: null, doc: null, past: [], future: [], coalesceKey: null, selection: EMPTY_SELECTION, revision: s.revision + 1, lastEdit: null }));
     },
 
     apply(label, command, options = {}) {
@@ -119,10 +141,12 @@ export const createEditorStore = () =>
         if (options.select) set({ selection: sanitizeSelection({ ...s.selection, ...options.select }, s.doc) });
         return false;
       }
+      const change = options.change ?? null;
       const merge = options.coalesce !== undefined && options.coalesce === s.coalesceKey && s.past.length > 0;
-      const past = merge ? s.past : [...s.past, { doc: s.doc, label }].slice(-HISTORY_LIMIT);
+      const top = s.past[s.past.length - 1];
+      const past = merge ? [...s.past.slice(0, -1), { ...top, change: top.change && change && mergeChanges(top.change, change) }] : [...s.past, { doc: s.doc, label, change }].slice(-HISTORY_LIMIT);
       const selection = sanitizeSelection(options.select ? { ...s.selection, ...options.select } : s.selection, next);
-      set({ doc: next, past, future: [], coalesceKey: options.coalesce ?? null, selection, message: null, revision: s.revision + 1 });
+      set({ doc: next, past, future: [], coalesceKey: options.coalesce ?? null, selection, message: null, revision: s.revision + 1, lastEdit: { from: s.doc, to: next, change } });
       return true;
     },
 
@@ -137,11 +161,12 @@ export const createEditorStore = () =>
       set({
         doc: last.doc,
         past: s.past.slice(0, -1),
-        future: [{ doc: s.doc, label: last.label }, ...s.future],
+        future: [{ doc: s.doc, label: last.label, change: last.change }, ...s.future],
         coalesceKey: null,
         selection: sanitizeSelection(s.selection, last.doc),
         message: { text: `Undid ${last.label}`, kind: 'info' },
         revision: s.revision + 1,
+        lastEdit: { from: s.doc, to: last.doc, change: last.change },
       });
       return true;
     },
@@ -152,12 +177,13 @@ export const createEditorStore = () =>
       if (!next || !s.doc) return false;
       set({
         doc: next.doc,
-        past: [...s.past, { doc: s.doc, label: next.label }],
+        past: [...s.past, { doc: s.doc, label: next.label, change: next.change }],
         future: s.future.slice(1),
         coalesceKey: null,
         selection: sanitizeSelection(s.selection, next.doc),
         message: { text: `Redid ${next.label}`, kind: 'info' },
         revision: s.revision + 1,
+        lastEdit: { from: s.doc, to: next.doc, change: next.change },
       });
       return true;
     },

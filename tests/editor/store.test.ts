@@ -217,13 +217,13 @@ describe('what an edit invalidates', () => {
   it('a parameter is live; a tag or group rebuilds rigs; a handle rebuilds its layer only; visibility is display only', () => {
     const d0 = airplane();
     const p = changes(d0, C.setRigParams(d0, 'banner-follow', { followStrength: 99 }));
-    expect(p).toEqual({ display: false, params: true, rigs: false, layers: [], structure: false });
+    expect(p).toEqual({ display: false, params: ['banner-follow'], rigs: false, layers: [], structure: false });
     const g = changes(d0, C.addGroup(d0, ['banner-trail-01']).doc);
     expect(g).toMatchObject({ rigs: true, layers: [], structure: false });
     const m = changes(d0, C.moveHandle(d0, 'banner-trail-03', 316, 295));
     expect(m).toMatchObject({ layers: ['banner'], structure: true, rigs: true });
     const v = changes(d0, C.setLayer(d0, 'pilot', { visible: false }));
-    expect(v).toEqual({ display: true, params: false, rigs: false, layers: [], structure: false });
+    expect(v).toEqual({ display: true, params: [], rigs: false, layers: [], structure: false });
     expect(changes(null, d0).layers).toHaveLength(4);
   });
 });

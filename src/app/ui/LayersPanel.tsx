@@ -1,6 +1,7 @@
 /** The layer tree: order, visibility, parent, attachment (hinge or weld, set by a click with the tools). */
 import { meshSpacing, treeOrder } from '../../core/sim/prepare';
 import * as C from '../../editor/commands';
+import { EDIT } from '../../editor/changes';
 import { useEditor } from '../../editor/store';
 import { useView } from '../runtime';
 import type { Session } from '../session';
@@ -25,7 +26,7 @@ export function LayersPanel(props: { session: Session | null }) {
           const name = l.name ?? l.id;
           return (
             <li key={l.id} role="treeitem" aria-selected={sel.layer === l.id} aria-level={depth + 1} className={sel.layer === l.id ? 'selected' : ''} style={{ paddingLeft: 4 + depth * 14 }}>
-              <input type="checkbox" checked={l.visible !== false} onChange={(e) => apply(e.target.checked ? 'show layer' : 'hide layer', (d) => C.setLayer(d, l.id, { visible: e.target.checked }))} aria-label={`Show layer ${name}`} title="Visible" />
+              <input type="checkbox" checked={l.visible !== false} onChange={(e) => apply(e.target.checked ? 'show layer' : 'hide layer', (d) => C.setLayer(d, l.id, { visible: e.target.checked }), { change: EDIT.display() })} aria-label={`Show layer ${name}`} title="Visible" />
               <button type="button" className="layer-name" onClick={() => useEditor.getState().select({ layer: l.id })} aria-label={`Select layer ${name}`}>
                 {depth > 0 ? '└ ' : ''}
                 {name}
@@ -41,16 +42,16 @@ export function LayersPanel(props: { session: Session | null }) {
       {layer && (
         <div className="layer-detail" aria-label={`Layer ${layer.name ?? layer.id}`}>
           <div className="row">
-            <button type="button" onClick={() => apply('raise layer', (d) => C.moveLayer(d, layer.id, 'up'))} disabled={top[0]?.id === layer.id} aria-label="Move layer up (draw on top)" title="Draw above the layer over it">
+            <button type="button" onClick={() => apply('raise layer', (d) => C.moveLayer(d, layer.id, 'up'), { change: EDIT.display() })} disabled={top[0]?.id === layer.id} aria-label="Move layer up (draw on top)" title="Draw above the layer over it">
               ▲ Up
             </button>
-            <button type="button" onClick={() => apply('lower layer', (d) => C.moveLayer(d, layer.id, 'down'))} disabled={top[top.length - 1]?.id === layer.id} aria-label="Move layer down" title="Draw below the layer under it">
+            <button type="button" onClick={() => apply('lower layer', (d) => C.moveLayer(d, layer.id, 'down'), { change: EDIT.display() })} disabled={top[top.length - 1]?.id === layer.id} aria-label="Move layer down" title="Draw below the layer under it">
               ▼ Down
             </button>
           </div>
           <label className="field">
             Name
-            <input aria-label="Layer name" value={layer.name ?? ''} placeholder={layer.id} onChange={(e) => apply('rename layer', (d) => C.setLayer(d, layer.id, { name: e.target.value }), { coalesce: `lname-${layer.id}` })} onBlur={() => useEditor.getState().endGesture()} />
+            <input aria-label="Layer name" value={layer.name ?? ''} placeholder={layer.id} onChange={(e) => apply('rename layer', (d) => C.setLayer(d, layer.id, { name: e.target.value }), { coalesce: `lname-${layer.id}`, change: EDIT.display() })} onBlur={() => useEditor.getState().endGesture()} />
           </label>
           <label className="field">
             Parent
@@ -81,10 +82,10 @@ export function LayersPanel(props: { session: Session | null }) {
               {attachment ? (
                 <span className="row">
                   <label>
-                    <input type="radio" name="attach" checked={attachment.attach === 'hinge'} onChange={() => apply('hinge', (d) => C.setAttachType(d, attachment.id, 'hinge'))} aria-label="Hinge: the layer swivels at the point" /> hinge
+                    <input type="radio" name="attach" checked={attachment.attach === 'hinge'} onChange={() => apply('hinge', (d) => C.setAttachType(d, attachment.id, 'hinge'), { change: EDIT.structure() })} aria-label="Hinge: the layer swivels at the point" /> hinge
                   </label>
                   <label>
-                    <input type="radio" name="attach" checked={attachment.attach === 'weld'} onChange={() => apply('weld', (d) => C.setAttachType(d, attachment.id, 'weld'))} aria-label="Weld: the layer keeps the parent's orientation" /> weld
+                    <input type="radio" name="attach" checked={attachment.attach === 'weld'} onChange={() => apply('weld', (d) => C.setAttachType(d, attachment.id, 'weld'), { change: EDIT.structure() })} aria-label="Weld: the layer keeps the parent's orientation" /> weld
                   </label>
                 </span>
               ) : (
@@ -94,11 +95,11 @@ export function LayersPanel(props: { session: Session | null }) {
           )}
           <label className="field">
             Opacity
-            <input type="range" min={0} max={1} step={0.01} value={layer.opacity ?? 1} aria-label="Layer opacity" onChange={(e) => apply('opacity', (d) => C.setLayer(d, layer.id, { opacity: Number(e.target.value) }), { coalesce: `op-${layer.id}` })} onPointerUp={() => useEditor.getState().endGesture()} />
+            <input type="range" min={0} max={1} step={0.01} value={layer.opacity ?? 1} aria-label="Layer opacity" onChange={(e) => apply('opacity', (d) => C.setLayer(d, layer.id, { opacity: Number(e.target.value) }), { coalesce: `op-${layer.id}`, change: EDIT.display() })} onPointerUp={() => useEditor.getState().endGesture()} />
           </label>
           <label className="field">
             Blend
-            <select aria-label="Blend mode" value={layer.blend ?? 'normal'} onChange={(e) => apply('blend', (d) => C.setLayer(d, layer.id, { blend: e.target.value as 'normal' }))}>
+            <select aria-label="Blend mode" value={layer.blend ?? 'normal'} onChange={(e) => apply('blend', (d) => C.setLayer(d, layer.id, { blend: e.target.value as 'normal' }), { change: EDIT.display() })}>
               {['normal', 'add', 'multiply', 'screen'].map((b) => (
                 <option key={b}>{b}</option>
               ))}
@@ -114,7 +115,7 @@ export function LayersPanel(props: { session: Session | null }) {
               value={meshSpacing(doc, layer)}
               onChange={(e) => {
                 const v = Number(e.target.value);
-                if (v >= 4 && v <= 200) apply('mesh spacing', (d) => C.setLayer(d, layer.id, { mesh: { ...layer.mesh, spacing: v } }), { coalesce: `mesh-${layer.id}` });
+                if (v >= 4 && v <= 200) apply('mesh spacing', (d) => C.setLayer(d, layer.id, { mesh: { ...layer.mesh, spacing: v } }), { coalesce: `mesh-${layer.id}`, change: EDIT.layers([layer.id]) });
               }}
             />
           </label>

@@ -10,6 +10,7 @@ import { decodeAlphaMask } from '../../core/geometry/png';
 import { meshSpacing } from '../../core/sim/prepare';
 import { poissonDiskInMask } from '../../core/geometry/poisson';
 import * as C from '../../editor/commands';
+import { ALL_RIGS, EDIT } from '../../editor/changes';
 import { useEditor } from '../../editor/store';
 import { editorWarnings, rigLabel } from '../../editor/warnings';
 import { getImage } from '../../host/projects';
@@ -138,7 +139,7 @@ export function RigPanel() {
         >
           <label className="field">
             Name
-            <input aria-label="Rig name" value={rig.name ?? ''} placeholder={rig.id} onChange={(e) => apply('rename rig', (d) => C.renameRig(d, rig.id, e.target.value), { coalesce: `rname-${rig.id}` })} onBlur={() => useEditor.getState().endGesture()} />
+            <input aria-label="Rig name" value={rig.name ?? ''} placeholder={rig.id} onChange={(e) => apply('rename rig', (d) => C.renameRig(d, rig.id, e.target.value), { coalesce: `rname-${rig.id}`, change: EDIT.rigs() })} onBlur={() => useEditor.getState().endGesture()} />
           </label>
           {rig.type !== 'follow' && (
             <label className="field">
@@ -161,7 +162,7 @@ export function RigPanel() {
               </select>
             </label>
           )}
-          <ParamControls rig={rig} params={rig.params} prefix={rig.id} onSet={(k, v) => apply(PARAMS[k].label, (d) => C.setRigParams(d, rig.id, { [k]: v }), { coalesce: `${rig.id}.${k}` })} />
+          <ParamControls rig={rig} params={rig.params} prefix={rig.id} onSet={(k, v) => apply(PARAMS[k].label, (d) => C.setRigParams(d, rig.id, { [k]: v }), { coalesce: `${rig.id}.${k}`, change: EDIT.params([rig.id]) })} />
           <div className="chain" aria-label="Rig handles">
             <div>
               <b>Origin{rig.type === 'follow' ? '' : 's'}:</b>{' '}
@@ -264,7 +265,7 @@ function GroupsPanel() {
             return (
               <details key={key} open={key in group.overrides}>
                 <summary>{key === '*' ? 'Every rig' : `Rig ${rigLabel(r)}`} {key in group.overrides ? '(overridden)' : ''}</summary>
-                <ParamControls rig={r} params={group.overrides[key] ?? {}} override prefix={`${group.id}.${key}`} onSet={(k, v) => apply(`group ${PARAMS[k].label}`, (d) => C.setGroupOverride(d, group.id, key, { [k]: v }), { coalesce: `${group.id}.${key}.${k}` })} />
+                <ParamControls rig={r} params={group.overrides[key] ?? {}} override prefix={`${group.id}.${key}`} onSet={(k, v) => apply(`group ${PARAMS[k].label}`, (d) => C.setGroupOverride(d, group.id, key, { [k]: v }), { coalesce: `${group.id}.${key}.${k}`, change: EDIT.params([key === '*' ? ALL_RIGS : key]) })} />
               </details>
             );
           })}

@@ -15,7 +15,7 @@ import { createPhysicsWorld } from '../physics/index';
 import type { BackendName, BodyId, PhysicsWorld, WorldOptions } from '../physics/types';
 import { recommendedSubsteps } from '../physics/common';
 import type { PreparedCharacter } from '../sim/prepare';
-import type { PrimaryFrame, SecondaryMotion } from '../sim/simulation';
+import type { ParameterChange, PrimaryFrame, SecondaryMotion } from '../sim/simulation';
 import { CollisionRig } from './collision';
 import { RigContext, type RigRuntime, type RigWarning } from './context';
 import { FollowRig } from './follow';
@@ -470,6 +470,19 @@ export class RigSystem implements SecondaryMotion {
       if (d && d.type === r.def.type) r.updateParams(d as never);
     }
     this.updatePretension();
+  }
+
+  /** The port's parameter change (SecondaryMotion.setParameters): updateRigs, and which rigs it reached. */
+  setParameters(defs: readonly RigDef[], groups?: readonly HandleGroupDef[]): ParameterChange {
+    const running = new Map(this.rigs.map((r) => [r.def.id, r.def.type]));
+    const left = new Set(this.warnings.map((w) => w.rig));
+    const out: ParameterChange = { applied: [], rebuild: [] };
+    for (const d of defs) {
+      if (running.get(d.id) === d.type) out.applied.push(d.id);
+      else if (d.enabled !== false && !left.has(d.id)) out.rebuild.push(d.id);
+    }
+    this.updateRigs([...defs], groups ? [...groups] : undefined);
+    return out;
   }
 
   describe(): MotionDescription {

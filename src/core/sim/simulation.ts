@@ -13,6 +13,7 @@
  * secondary motion, each child is moved afterwards by the rigid difference between where the
  * parent's final and primary deformations put its attachment, so children stay attached.
  */
+import type { HandleGroupDef, RigDef } from '../format/types';
 import type { PreparedCharacter, PreparedLayer } from './prepare';
 import type { MotionDescription } from './description';
 import { aKind } from '../format/check';
@@ -32,6 +33,17 @@ export interface PrimaryFrame {
   primary: Float64Array;
 }
 
+/**
+ * What a parameter change could do to the running rigs: `applied` rigs take the new parameters
+ * on the next frame; `rebuild` rigs do not run as those definitions say (new, or of another
+ * type), so the secondary motion must be built again for them. A rig that is switched off, or
+ * left out for a warning, is in neither: its parameters change nothing until it runs.
+ */
+export interface ParameterChange {
+  applied: string[];
+  rebuild: string[];
+}
+
 /** The rigs (issue: secondary-motion rigs) plug in here. */
 export interface SecondaryMotion {
   /** Advances one animation frame; writes the pose of each response handle it drives into `out`. */
@@ -43,6 +55,11 @@ export interface SecondaryMotion {
   particles(): [number, number][];
   /** What it simulates, read-only (springs, references, collision geometry, emitters, particles, guard). */
   describe?(): MotionDescription;
+  /**
+   * New parameters for the given rigs (and, when given, every handle group with its overrides),
+   * in place from the next frame; says which rigs it could not change without a rebuild.
+   */
+  setParameters(rigs: readonly RigDef[], groups?: readonly HandleGroupDef[]): ParameterChange;
   /** Each particle's id, parallel to particles(), stable for the particle's life. */
   particleIds?(): number[];
   /** Ids of the rigs the guard put back at rest in the last step (empty on most frames). */
@@ -171,6 +188,15 @@ export class Simulation {
   /** The secondary motion in use (the rig system), if any. */
   get secondaryMotion(): SecondaryMotion | null {
     return this.secondary;
+  }
+
+  /**
+   * A parameters-only edit (SecondaryMotion.setParameters). With no secondary motion running,
+   * every rig that would run needs one built.
+   */
+  setParameters(rigs: readonly RigDef[], groups?: readonly HandleGroupDef[]): ParameterChange {
+    if (this.secondary) return this.secondary.setParameters(rigs, groups);
+    return { applied: [], rebuild: rigs.filter((r) => r.enabled !== false).map((r) => r.id) };
   }
 
   isDriven(id: string): boolean {
