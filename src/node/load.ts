@@ -10,8 +10,9 @@ import { ValidationError } from '../core/format/check';
 import type { CharacterDocument } from '../core/format/types';
 import type { AlphaMask } from '../core/geometry/types';
 import { decodeAlphaMask } from '../core/geometry/png';
-import { LayerPrepareError, checkPrepareBudget, pngSize, prepareRefusal, type PrepareSignal, type PreparedCharacter } from '../core/sim/prepare';
-import { prepareCharacter } from '../core/sim/build';
+import { pngSize, type LayerGeometry, type PrepareSignal, type PreparedCharacter } from '../core/sim/prepare';
+import { inlineGeometry } from '../core/sim/build';
+import { checkImages, prepareDocument, runSync, type LayerSource, type PreparedDocument } from '../core/sim/load';
 import { parsePerformance, type PerformanceScript } from '../core/sim/performance';
 
 export const REPO_ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
@@ -42,36 +43,32 @@ export function readImageBytes(image: string, baseDir: string): Uint8Array {
 }
 
 /**
+ * The files' side of the one loader (src/core/sim/load.ts): images read from disk (relative to
+ * `baseDir`, or data: URLs), decoded into alpha masks by `decode` (a caller may memoise it),
+ * geometry computed inline (`cache`, `signal`: inlineGeometry).
+ */
+export function fileSource(baseDir: string, decode: (png: Uint8Array) => AlphaMask = decodeAlphaMask, signal?: PrepareSignal, cache?: Map<string, LayerGeometry>): LayerSource<Uint8Array, AlphaMask> {
+  return {
+    read: (layer) => readImageBytes(layer.image, baseDir),
+    size: pngSize,
+    decode: (_layer, png) => decode(png),
+    geometry: inlineGeometry(signal, cache),
+  };
+}
+
+/**
  * Every layer's image, checked before any work: found and a file, a PNG whose header is within
  * the image budget, the layers' vertex budget (checkPrepareBudget), then decoded. Problems refuse
  * the document with the JSON path of the layer's image (all of them, not just the first).
- * `decode` turns PNG bytes into a mask (a caller may memoise it).
  */
 export function loadMasks(doc: CharacterDocument, baseDir: string, decode: (png: Uint8Array) => AlphaMask = decodeAlphaMask): Map<string, AlphaMask> {
-  const problems: LayerPrepareError[] = [];
-  const bytes = new Map<string, Uint8Array>();
-  const sizes = new Map<string, { width: number; height: number }>();
-  for (const l of doc.layers) {
-    try {
-      const b = readImageBytes(l.image, baseDir);
-      sizes.set(l.id, pngSize(b));
-      bytes.set(l.id, b);
-    } catch (e) {
-      problems.push(new LayerPrepareError(l.id, (e as Error).message, { field: 'image' }));
-    }
-  }
-  problems.push(...checkPrepareBudget(doc, sizes));
-  if (problems.length > 0) throw prepareRefusal(doc, problems);
-  const masks = new Map<string, AlphaMask>();
-  for (const l of doc.layers) {
-    try {
-      masks.set(l.id, decode(bytes.get(l.id)!));
-    } catch (e) {
-      problems.push(new LayerPrepareError(l.id, (e as Error).message, { field: 'image' }));
-    }
-  }
-  if (problems.length > 0) throw prepareRefusal(doc, problems);
-  return masks;
+  const checked = runSync(checkImages(doc, fileSource(baseDir, decode)));
+  return new Map([...checked].map(([id, c]) => [id, c.decoded]));
+}
+
+/** A document whose images are relative to `baseDir`, prepared (load.ts, steps 1–5). */
+export function prepareFromDisk(doc: CharacterDocument, baseDir: string, options: { decode?: (png: Uint8Array) => AlphaMask; signal?: PrepareSignal; cache?: Map<string, LayerGeometry> } = {}): PreparedDocument {
+  return runSync(prepareDocument(doc, fileSource(baseDir, options.decode, options.signal, options.cache)));
 }
 
 export interface LoadedCharacter {
@@ -85,7 +82,7 @@ export function loadCharacter(arg: string, signal?: PrepareSignal): LoadedCharac
   const path = resolveCharacterPath(arg);
   try {
     const doc = parseCharacterJson(readFileSync(path, 'utf8'));
-    const prepared = prepareCharacter(doc, loadMasks(doc, dirname(path)), signal);
+    const { prepared } = prepareFromDisk(doc, dirname(path), { signal });
     return { path, doc, prepared };
   } catch (e) {
     if (e instanceof ValidationError) throw new Error(`${path}: ${e.message}`, { cause: e });

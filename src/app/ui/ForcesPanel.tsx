@@ -1,5 +1,6 @@
 /** Forces (gravity, wind) and particle emitters, with what each setting does. */
 import * as C from '../../editor/commands';
+import { EDIT } from '../../editor/changes';
 import { useEditor } from '../../editor/store';
 import { putImage } from '../../host/projects';
 import { isPng } from '../../io/images';
@@ -8,7 +9,9 @@ import { ParamSlider, Section, deg, rad } from './controls';
 export function ForcesPanel() {
   const doc = useEditor((s) => s.doc);
   const sel = useEditor((s) => s.selection);
-  const apply = useEditor((s) => s.apply);
+  const store = useEditor((s) => s.apply);
+  // Every edit here is to forces or emitters: the rig system is rebuilt (changes.ts).
+  const apply: typeof store = (label, command, options) => store(label, command, { ...options, change: EDIT.rigs() });
   if (!doc) return null;
   const end = () => useEditor.getState().endGesture();
   const g = doc.forces.gravity;

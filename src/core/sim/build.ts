@@ -7,7 +7,8 @@ import type { AlphaMask, TriMesh } from '../geometry/types';
 import type { WeightMatrix } from '../weights/types';
 import { buildLayerMesh } from '../geometry/layerMesh';
 import { computeBBW } from '../weights/bbw';
-import { assembleCharacter, layerJob, layerJobKey, LayerPrepareError, PrepareCancelled, prepareRefusal, throwIfAborted, type LayerGeometry, type LayerJob, type PrepareSignal, type PreparedCharacter } from './prepare';
+import { layerJobKey, LayerPrepareError, PrepareCancelled, throwIfAborted, type LayerGeometry, type LayerJob, type PrepareSignal, type PreparedCharacter } from './prepare';
+import { prepareLayers, runSync, type CheckedImage, type GeometrySource } from './load';
 
 function nearestVertex(mesh: TriMesh, x: number, y: number): number {
   let best = 0, bd = Infinity;
@@ -105,29 +106,33 @@ export function runLayerJob(mask: AlphaMask, job: LayerJob, onProgress?: (fracti
 }
 
 /**
- * Convenience for Node and tests: prepares every layer inline. A layer that cannot be prepared
- * refuses the document with a ValidationError naming its JSON path (prepareRefusal). `cache`
- * (keyed by layerJobKey) reuses geometry of layers whose artwork and job did not change.
+ * A layer's geometry computed here and now (Node and tests; the browser's comes from the prepare
+ * worker): `cache` (keyed by layerJobKey) reuses geometry of layers whose artwork and job did not
+ * change; `signal` stops it, which refuses the document naming the layer it stopped at.
+ */
+export function inlineGeometry(signal?: PrepareSignal, cache?: Map<string, LayerGeometry>): GeometrySource<unknown, AlphaMask> {
+  return (layer, job, _image, mask) => {
+    const key = cache ? layerJobKey(job, mask) : '';
+    const hit = cache?.get(key);
+    if (hit) return { geometry: hit, cached: true };
+    let geometry;
+    try {
+      geometry = runLayerJob(mask, job, undefined, signal);
+    } catch (e) {
+      // Stopped (a time budget, a cancel): say at which layer.
+      if (e instanceof PrepareCancelled) throw new LayerPrepareError(layer.id, `${e.message} while preparing this layer`);
+      throw e;
+    }
+    cache?.set(key, geometry);
+    return { geometry, cached: false };
+  };
+}
+
+/**
+ * Every layer prepared inline from its decoded mask (load.ts, steps 4–5). A layer that cannot be
+ * prepared refuses the document with a ValidationError naming its JSON path (prepareRefusal).
  */
 export function prepareCharacter(doc: CharacterDocument, masks: Map<string, AlphaMask>, signal?: PrepareSignal, cache?: Map<string, LayerGeometry>): PreparedCharacter {
-  const geometries = new Map<string, LayerGeometry>();
-  let current = doc.layers[0]?.id ?? '';
-  try {
-    for (const layer of doc.layers) {
-      current = layer.id;
-      const mask = masks.get(layer.id);
-      if (!mask) throw new LayerPrepareError(layer.id, `no image was loaded for ${JSON.stringify(layer.image.slice(0, 60))}`, { field: 'image' });
-      const job = layerJob(doc, layer);
-      const key = cache ? layerJobKey(job, mask) : '';
-      const geometry = cache?.get(key) ?? runLayerJob(mask, job, undefined, signal);
-      cache?.set(key, geometry);
-      geometries.set(layer.id, geometry);
-    }
-    return assembleCharacter(doc, geometries);
-  } catch (e) {
-    if (e instanceof LayerPrepareError) throw prepareRefusal(doc, [e]);
-    // Stopped (a time budget, a cancel): say at which layer.
-    if (e instanceof PrepareCancelled) throw prepareRefusal(doc, [new LayerPrepareError(current, `${e.message} while preparing this layer`)]);
-    throw e;
-  }
+  const images = new Map<string, CheckedImage<unknown, AlphaMask>>([...masks].map(([id, mask]) => [id, { image: mask, decoded: mask }]));
+  return runSync(prepareLayers(doc, images, inlineGeometry(signal, cache))).prepared;
 }

@@ -11,16 +11,15 @@ import { join } from 'node:path';
 import { ValidationError } from '../../core/format/check';
 import { parseCharacterJson } from '../../core/format/validate';
 import type { LayerGeometry, PreparedCharacter } from '../../core/sim/prepare';
-import { prepareCharacter } from '../../core/sim/build';
 import { parsePerformance } from '../../core/sim/performance';
 import { Simulation } from '../../core/sim/simulation';
 import { applyScript } from '../../core/sim/trace';
-import { createSecondaryMotion } from '../../core/rigs/index';
+import { startCharacter } from '../../core/sim/start';
 import { parseTakeJson } from '../../core/take/validate';
 import { TakeReplay } from '../../core/take/replay';
 import type { Take } from '../../core/take/types';
 import { decodeShare, ShareLinkError } from '../../io/share';
-import { deadlineSignal, loadMasks } from '../load';
+import { deadlineSignal, prepareFromDisk } from '../load';
 
 const STOPPED = 'the fuzz time budget';
 import { hashBytes } from '../../core/util/hash';
@@ -138,7 +137,7 @@ function prepareFromFiles(c: MutatedCase, characterText: string, opts: RunOption
       opts.masks.set(key, mask);
       return mask;
     };
-    return prepareCharacter(doc, loadMasks(doc, dir, decode), deadlineSignal(opts.prepareSeconds, STOPPED), opts.cache);
+    return prepareFromDisk(doc, dir, { decode, signal: deadlineSignal(opts.prepareSeconds, STOPPED), cache: opts.cache }).prepared;
   } finally {
     rmSync(dir, { recursive: true, force: true });
   }
@@ -146,7 +145,7 @@ function prepareFromFiles(c: MutatedCase, characterText: string, opts: RunOption
 
 async function runScript(prepared: PreparedCharacter, scriptJson: unknown, frames: number): Promise<CaseResult> {
   const script = parsePerformance(scriptJson, prepared.doc);
-  const sim = new Simulation(prepared, { secondary: await createSecondaryMotion(prepared) });
+  const sim = await startCharacter(prepared);
   try {
     sim.reset();
     for (let f = 0; f < frames; f++) {
