@@ -10,11 +10,13 @@
  */
 import type { Texture } from 'pixi.js';
 import type { CharacterDocument } from '../core/format/types';
-import { assembleCharacter, layerJob, LayerPrepareError, PrepareCancelled, pngSize, prepareRefusal, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
-import { Simulation } from '../core/sim/simulation';
+import { assembleCharacter, LayerPrepareError, PrepareCancelled, prepareRefusal, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
+import type { GeometrySource } from '../core/sim/load';
+import type { Simulation } from '../core/sim/simulation';
+import { startCharacter } from '../core/sim/start';
 import { createSecondaryMotion } from '../core/rigs/index';
 import { browserPrepareWorker, PrepareClient } from '../host/prepareClient';
-import { alternativeTextures, textureFromBytes } from '../host/loadCharacter';
+import { browserSource, loadWithSource, textureFromBytes } from '../host/loadCharacter';
 import { getImage } from '../host/projects';
 import type { Stage } from '../render/stage';
 import { Player } from './player';
@@ -163,35 +165,24 @@ export class Session {
       this.bump('rigs');
       return;
     }
-    // Geometry: prepare the layers that changed, in the worker; the stage stays live meanwhile.
+    // Geometry: the one loader (src/core/sim/load.ts) with this session's geometry in memory,
+    // else the prepare worker for the layers that changed; the stage stays live meanwhile.
     const todo = doc.layers.filter((l) => !this.geometry.has(layerKey(doc, l)));
     let done = 0;
     if (todo.length) this.setStatus({ busy: true, progress: 0, text: `Preparing ${todo.map((l) => l.name ?? l.id).join(', ')}…` });
-    // Images first: every layer whose image is missing, not a PNG or does not decode is named.
-    const problems: LayerPrepareError[] = [];
-    const bytesOf = new Map<string, Uint8Array>();
-    for (const layer of doc.layers) {
-      try {
-        const bytes = await getImage(layer.image);
-        pngSize(bytes);
-        if (!this.texturesByImage.has(layer.image)) this.texturesByImage.set(layer.image, await textureFromBytes(bytes, '').catch(() => Promise.reject(new Error('the image could not be decoded (a corrupt or truncated PNG)'))));
-        bytesOf.set(layer.id, bytes);
-      } catch (e) {
-        problems.push(new LayerPrepareError(layer.id, (e as Error).message, { field: 'image' }));
-      }
-    }
-    if (problems.length) throw prepareRefusal(raw, problems);
-    for (const layer of doc.layers) {
-      const bytes = bytesOf.get(layer.id)!;
+    const geometry: GeometrySource<Uint8Array, Texture> = async (layer, job, png) => {
       const key = layerKey(doc, layer);
-      if (this.geometry.has(key)) continue;
+      const kept = this.geometry.get(key);
+      if (kept) return { geometry: kept, cached: true };
+      // A newer edit arrived: stop here, the loop starts over with it (finished layers are kept).
+      if (done > 0 && this.wanted !== raw) throw new PrepareCancelled();
       const i = done++;
       const t0 = performance.now();
       const onProgress = (f: number) => this.status.busy && this.setStatus({ progress: (i + f) / todo.length, text: `Preparing ${layer.name ?? layer.id} (${i + 1}/${todo.length}): mesh and weights` });
       this.preparing = key;
       let result;
       try {
-        result = await prepareClient.prepareLayer(layerJob(doc, layer), bytes, onProgress);
+        result = await prepareClient.prepareLayer(job, png, onProgress);
       } catch (e) {
         // Anything else the worker throws is still about this layer: say which.
         throw e instanceof LayerPrepareError || e instanceof PrepareCancelled ? e : new LayerPrepareError(layer.id, (e as Error).message);
@@ -200,16 +191,14 @@ export class Session {
       }
       this.remember(key, result.geometry);
       this.timings[layer.id] = { seconds: result.cached ? 0 : (performance.now() - t0) / 1000, cached: result.cached, vertices: result.geometry.mesh.vertices.length / 2, minAngleDeg: result.geometry.stats.minAngleDeg };
-      // A newer edit arrived: stop here, the loop starts over with it (finished layers are kept).
-      if (this.wanted !== raw) return;
-    }
+      return result;
+    };
+    const loaded = await loadWithSource(doc, browserSource(getImage, geometry, this.texturesByImage), getImage);
     await this.loadEmitterImages(doc);
-    const prepared = assembleCharacter(doc, this.geometryFor(doc));
-    const secondary = await createSecondaryMotion(prepared);
-    if (this.destroyed) return secondary?.destroy();
-    const next = new Simulation(prepared, { secondary });
-    this.textures = new Map(doc.layers.map((l) => [l.id, this.texturesByImage.get(l.image)!]));
-    for (const l of doc.layers) await alternativeTextures(l, this.textures.get(l.id)!, getImage, this.textures);
+    const prepared = loaded.prepared;
+    const next = await startCharacter(prepared);
+    if (this.destroyed) return next.destroy();
+    this.textures = loaded.textures;
     this.stage.setCharacter(next, this.textures);
     if (!this.player) {
       this.player = new Player(next, this.stage);

@@ -1,30 +1,25 @@
 /**
- * Browser-side loading: a character document and its layer images from URLs; meshes and weights
- * come from the prepare worker (cached), textures from the same image bytes.
+ * The browser's side of the one loader (src/core/sim/load.ts): image bytes from URLs or IndexedDB,
+ * meshes and weights from the prepare worker (cached in IndexedDB), textures from the same bytes.
+ * The render page loads through `loadCharacter`; the editor's session through `browserSource`
+ * with its own geometry in memory.
  */
 import { Texture } from 'pixi.js';
 import { parseCharacterJson } from '../core/format/validate';
 import type { CharacterDocument, LayerDef } from '../core/format/types';
 import { alternativeKey } from '../core/sim/swaps';
-import { assembleCharacter, layerJob, LayerPrepareError, prepareRefusal, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
+import { pngSize, type PreparedCharacter } from '../core/sim/prepare';
+import { prepareDocument, runAsync, type GeometrySource, type LayerSource, type LayerTimings } from '../core/sim/load';
 import { browserPrepareWorker, PrepareClient } from './prepareClient';
 
 const client = new PrepareClient(browserPrepareWorker('prepare'));
-
-export interface LoadProgress {
-  layer: string;
-  index: number;
-  count: number;
-  fraction: number;
-  cached?: boolean;
-}
 
 export interface LoadedCharacter {
   doc: CharacterDocument;
   prepared: PreparedCharacter;
   textures: Map<string, Texture>;
   /** Seconds spent preparing each layer (0 when it came from the cache). */
-  timings: Record<string, { seconds: number; cached: boolean; vertices: number; minAngleDeg: number }>;
+  timings: LayerTimings;
 }
 
 async function fetchBytes(url: string): Promise<Uint8Array> {
@@ -73,28 +68,51 @@ export async function alternativeTextures(layer: LayerDef, base: Texture, bytesO
   }
 }
 
-/** Loads a document whose images are relative to `baseUrl`. */
-export async function loadCharacter(doc: CharacterDocument, baseUrl: string, onProgress?: (p: LoadProgress) => void): Promise<LoadedCharacter> {
-  const geometries = new Map<string, LayerGeometry>();
-  const textures = new Map<string, Texture>();
-  const timings: LoadedCharacter['timings'] = {};
-  let index = 0;
-  for (const layer of doc.layers) {
-    const url = /^data:/.test(layer.image) ? layer.image : new URL(layer.image, baseUrl).href;
-    const bytes = await fetchBytes(url).catch((e: Error) => {
-      throw new Error(`layer "${layer.id}": ${e.message}`);
-    });
-    textures.set(layer.id, await textureFromBytes(bytes, `layer "${layer.id}" (${layer.image})`));
-    await alternativeTextures(layer, textures.get(layer.id)!, (ref) => fetchBytes(/^data:/.test(ref) ? ref : new URL(ref, baseUrl).href), textures);
-    const i = index++;
-    onProgress?.({ layer: layer.id, index: i, count: doc.layers.length, fraction: 0 });
-    const t0 = performance.now();
-    const result = await client.prepareLayer(layerJob(doc, layer), bytes, (fraction) => onProgress?.({ layer: layer.id, index: i, count: doc.layers.length, fraction })).catch((e: Error) => {
-      throw e instanceof LayerPrepareError ? prepareRefusal(doc, [e]) : new Error(`layer "${layer.id}": ${e.message}`);
-    });
-    geometries.set(layer.id, result.geometry);
-    timings[layer.id] = { seconds: result.cached ? 0 : (performance.now() - t0) / 1000, cached: result.cached, vertices: result.geometry.mesh.vertices.length / 2, minAngleDeg: result.geometry.stats.minAngleDeg };
-    onProgress?.({ layer: layer.id, index: i, count: doc.layers.length, fraction: 1, cached: result.cached });
-  }
-  return { doc, prepared: assembleCharacter(doc, geometries), textures, timings };
+/** A layer's geometry from the prepare worker (computed there, or read from its IndexedDB cache). */
+export function workerGeometry(client: PrepareClient, onProgress?: (layer: LayerDef, fraction: number) => void): GeometrySource<Uint8Array, Texture> {
+  return async (layer, job, png) => {
+    const r = await client.prepareLayer(job, png, onProgress && ((f) => onProgress(layer, f)));
+    return { geometry: r.geometry, cached: r.cached };
+  };
+}
+
+/**
+ * Images by reference (`bytes`: a URL's, a stored image's), each decoded into a texture once
+ * (`textures`, by image reference, kept by the caller across loads), geometry as given.
+ */
+export function browserSource(bytes: (ref: string) => Promise<Uint8Array>, geometry: GeometrySource<Uint8Array, Texture>, textures = new Map<string, Texture>()): LayerSource<Uint8Array, Texture> {
+  return {
+    read: (layer) => bytes(layer.image),
+    size: pngSize,
+    async decode(layer, png) {
+      const known = textures.get(layer.image);
+      if (known) return known;
+      let t: Texture;
+      try {
+        t = await textureFromBytes(png, '');
+      } catch {
+        throw new Error('the image could not be decoded (a corrupt or truncated PNG)');
+      }
+      textures.set(layer.image, t);
+      return t;
+    },
+    geometry,
+  };
+}
+
+/**
+ * Prepares a document through a browser source: the prepared character, each layer's texture
+ * (by layer id) and its swap sets' textures (by alternativeKey), and the layers' timings.
+ */
+export async function loadWithSource(doc: CharacterDocument, source: LayerSource<Uint8Array, Texture>, bytes: (ref: string) => Promise<Uint8Array>): Promise<LoadedCharacter> {
+  const { prepared, timings, images } = await runAsync(prepareDocument(doc, source));
+  const textures = new Map(doc.layers.map((l) => [l.id, images.get(l.id)!.decoded]));
+  for (const l of doc.layers) await alternativeTextures(l, textures.get(l.id)!, bytes, textures);
+  return { doc, prepared, textures, timings };
+}
+
+/** Loads a document whose images are relative to `baseUrl` (the render page). */
+export function loadCharacter(doc: CharacterDocument, baseUrl: string, onProgress?: (layer: LayerDef, fraction: number) => void): Promise<LoadedCharacter> {
+  const bytes = (ref: string) => fetchBytes(/^data:/.test(ref) ? ref : new URL(ref, baseUrl).href);
+  return loadWithSource(doc, browserSource(bytes, workerGeometry(client, onProgress)), bytes);
 }

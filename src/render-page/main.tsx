@@ -9,8 +9,7 @@ import { createRoot } from 'react-dom/client';
 import { useEffect, useState } from 'react';
 import { Input, ALL_FORMATS, BufferSource } from 'mediabunny';
 import { Stage } from '../render/stage';
-import { Simulation } from '../core/sim/simulation';
-import { createSecondaryMotion } from '../core/rigs/index';
+import { startCharacter } from '../core/sim/start';
 import { parsePerformance } from '../core/sim/performance';
 import { fetchDocument, loadCharacter, type LoadedCharacter } from '../host/loadCharacter';
 import { Player } from '../app/player';
@@ -97,7 +96,7 @@ function RenderPage() {
       const loaded = await loadCharacter(doc, baseUrl);
       if (cancelled) return;
       stage = await Stage.create(host, { preserveDrawingBuffer: true });
-      const sim = new Simulation(loaded.prepared, { secondary: await createSecondaryMotion(loaded.prepared) });
+      const sim = await startCharacter(loaded.prepared);
       stage.setCharacter(sim, loaded.textures);
       player = new Player(sim, stage);
       installDebugHook(() => ({ stage, player, loaded }));
