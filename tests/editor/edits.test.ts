@@ -35,6 +35,8 @@ describe('a command says what it changes, and the diff agrees', () => {
     ['mesh spacing', (x) => C.setLayer(x, 'tail', { mesh: { spacing: 20 } }), EDIT.layers(['tail'])],
     ['attachment type', (x) => C.setAttachType(x, 'att', 'weld'), EDIT.structure()],
     ['rig name', (x) => C.renameRig(x, 'f', 'Tail sway'), EDIT.rigs()],
+    ['gravity', (x) => C.setGravity(x, { magnitude: 500, direction: 1.2 }), EDIT.rigs()],
+    ['emitter', (x) => C.addEmitter(x, { a: [0, 0], b: [10, 0], direction: 0, speed: 10, rate: 1, lifetime: 1, radius: 2 }).doc, EDIT.rigs()],
   ];
   it.each(cases)('%s', (_, command, declared) => {
     const found = changes(d, command(d));
