@@ -120,7 +120,7 @@ export function installDebugHook(get?: () => DebugRefs, runtime: AppRuntime = cr
       const canvas = s.app.canvas;
       const r = canvas.getBoundingClientRect();
       const res = s.renderer.resolution;
-      const gl = (s.renderer as unknown as { gl?: WebGL2RenderingContext }).gl;
+      const gl = 'gl' in s.renderer ? s.renderer.gl : null;
       if (!gl) return null;
       const px = Math.round((clientX - r.left) * res);
       const py = Math.round(canvas.height - (clientY - r.top) * res - 1);

@@ -362,9 +362,9 @@ export function updateEmitter(doc: Doc, id: string, patch: Partial<Omit<EmitterD
     ...doc,
     emitters: doc.emitters.map((e) => {
       if (e.id !== id) return e;
-      const out: Record<string, unknown> = { ...e, ...patch };
-      for (const [k, v] of Object.entries(patch)) if (v === undefined) delete out[k];
-      return out as unknown as EmitterDef;
+      const out: Partial<EmitterDef> = { ...e, ...patch };
+      for (const k of Object.keys(patch) as (keyof typeof patch)[]) if (patch[k] === undefined) delete out[k];
+      return { ...out, id: e.id } as EmitterDef;
     }),
   };
 }
