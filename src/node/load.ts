@@ -1,6 +1,7 @@
 /**
- * Node-side loading (the CLIs, benchmarks and tests): a character document from a file or an
- * example name, its layer images from disk, prepared inline.
+ * Node-side loading (the CLIs, benchmarks, tests and the fuzz suite): a character document from a
+ * file or an example name, its layer images from disk, prepared inline, through the one loader
+ * (src/core/sim/load.ts, run synchronously) that the browser runs with its own source.
  */
 import { existsSync, readFileSync, statSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
