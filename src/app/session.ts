@@ -1,7 +1,8 @@
 /**
  * The running character behind the editor: it follows the document in the store and keeps the
- * stage live while it catches up. Per edit it does the least work the edit needs (changes.ts):
- * parameters go to the running rig system on the next frame (`RigSystem.updateRigs`); rig,
+ * stage live while it catches up. Per edit it does the least work the edit needs (changes.ts), as
+ * the command said (the store's `lastEdit`; compared documents only where nobody said):
+ * parameters go to the running rigs on the next frame (`Simulation.setParameters`); rig,
  * group, force and emitter edits rebuild the rig system only; handle and layer edits recompute
  * only the affected layers' meshes and weights, in the prepare worker, with progress, while the
  * previous geometry stays on stage. Only one rebuild runs at a time; a newer document replaces a
@@ -9,15 +10,17 @@
  */
 import type { Texture } from 'pixi.js';
 import type { CharacterDocument } from '../core/format/types';
-import { assembleCharacter, layerJob, LayerPrepareError, PrepareCancelled, pngSize, prepareRefusal, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
-import { Simulation } from '../core/sim/simulation';
-import { createSecondaryMotion, RigSystem } from '../core/rigs/index';
+import { assembleCharacter, LayerPrepareError, PrepareCancelled, prepareRefusal, type LayerGeometry, type PreparedCharacter } from '../core/sim/prepare';
+import type { GeometrySource } from '../core/sim/load';
+import type { Simulation } from '../core/sim/simulation';
+import { startCharacter } from '../core/sim/start';
+import { createSecondaryMotion } from '../core/rigs/index';
 import { browserPrepareWorker, PrepareClient } from '../host/prepareClient';
-import { alternativeTextures, textureFromBytes } from '../host/loadCharacter';
+import { browserSource, loadWithSource, textureFromBytes } from '../host/loadCharacter';
 import { getImage } from '../host/projects';
 import type { Stage } from '../render/stage';
 import { Player } from './player';
-import { changes, layerKey } from '../editor/changes';
+import { ALL_RIGS, changes, EditLog, layerKey, type Edit } from '../editor/changes';
 import { engineDocument } from '../editor/warnings';
 
 export interface SessionStatus {
@@ -46,6 +49,9 @@ export class Session {
   readonly timings: Record<string, { seconds: number; cached: boolean; vertices: number; minAngleDeg: number }> = {};
 
   private applied: CharacterDocument | null = null;
+  /** The store's document `applied` was made from, and the edits reported since. */
+  private appliedRaw: CharacterDocument | null = null;
+  private readonly edits = new EditLog();
   private wanted: CharacterDocument | null = null;
   private attempted: CharacterDocument | null = null;
   private running: Promise<void> | null = null;
@@ -72,8 +78,12 @@ export class Session {
     this.onStatus?.(this.status);
   }
 
-  /** Follow a new document (call on every store change). */
-  update(doc: CharacterDocument): Promise<void> {
+  /**
+   * Follow a new document (call on every store change), with the edit that made it where known
+   * (the store's `lastEdit`: the document it replaced and what it changed).
+   */
+  update(doc: CharacterDocument, edit?: Edit | null): Promise<void> {
+    this.edits.record(doc, edit);
     this.wanted = doc;
     // A preparation the newest document no longer needs is stopped: the newest document wins.
     if (this.preparing !== null) {
@@ -93,6 +103,8 @@ export class Session {
   reset(): void {
     if (this.preparing !== null) prepareClient.cancel();
     this.applied = null;
+    this.appliedRaw = null;
+    this.edits.clear();
     this.attempted = null;
     this.wanted = null;
   }
@@ -118,18 +130,26 @@ export class Session {
     }
   }
 
+  /** The running character now reflects `raw` (as `doc`): edits up to it are used up. */
+  private reached(raw: CharacterDocument, doc: CharacterDocument, used: number): void {
+    this.applied = doc;
+    this.appliedRaw = raw;
+    this.edits.consume(used);
+  }
+
   private async apply(raw: CharacterDocument): Promise<void> {
     const doc = engineDocument(raw);
-    const ch = changes(this.applied, doc);
+    // What the commands said changed since the applied document; compared only where nobody said.
+    const known = this.edits.between(this.appliedRaw, raw);
+    const ch = known?.change ?? changes(this.applied, doc);
+    const used = known?.used ?? 0;
     const sim = this.player?.sim ?? null;
-    if (sim && !ch.structure && !ch.rigs) {
-      if (ch.params) {
-        const sys = sim.secondaryMotion;
-        if (sys instanceof RigSystem) sys.updateRigs(doc.rigs, doc.groups);
-      }
+    // The slider's way to physics: a parameters-only edit goes straight to the running rigs.
+    const inPlace = sim && !ch.structure && !ch.rigs && (ch.params.length === 0 || this.setParameters(sim, doc, ch.params));
+    if (inPlace) {
       if (ch.display) this.stage.applyDisplay(doc);
-      this.applied = doc;
-      this.bump(ch.params ? 'params' : 'display');
+      this.reached(raw, doc, used);
+      this.bump(ch.params.length ? 'params' : 'display');
       return;
     }
     if (sim && this.prepared && !ch.structure) {
@@ -141,39 +161,28 @@ export class Session {
       sim.setSecondary(secondary);
       this.prepared = prepared;
       this.stage.applyDisplay(doc);
-      this.applied = doc;
+      this.reached(raw, doc, used);
       this.bump('rigs');
       return;
     }
-    // Geometry: prepare the layers that changed, in the worker; the stage stays live meanwhile.
+    // Geometry: the one loader (src/core/sim/load.ts) with this session's geometry in memory,
+    // else the prepare worker for the layers that changed; the stage stays live meanwhile.
     const todo = doc.layers.filter((l) => !this.geometry.has(layerKey(doc, l)));
     let done = 0;
     if (todo.length) this.setStatus({ busy: true, progress: 0, text: `Preparing ${todo.map((l) => l.name ?? l.id).join(', ')}…` });
-    // Images first: every layer whose image is missing, not a PNG or does not decode is named.
-    const problems: LayerPrepareError[] = [];
-    const bytesOf = new Map<string, Uint8Array>();
-    for (const layer of doc.layers) {
-      try {
-        const bytes = await getImage(layer.image);
-        pngSize(bytes);
-        if (!this.texturesByImage.has(layer.image)) this.texturesByImage.set(layer.image, await textureFromBytes(bytes, '').catch(() => Promise.reject(new Error('the image could not be decoded (a corrupt or truncated PNG)'))));
-        bytesOf.set(layer.id, bytes);
-      } catch (e) {
-        problems.push(new LayerPrepareError(layer.id, (e as Error).message, { field: 'image' }));
-      }
-    }
-    if (problems.length) throw prepareRefusal(raw, problems);
-    for (const layer of doc.layers) {
-      const bytes = bytesOf.get(layer.id)!;
+    const geometry: GeometrySource<Uint8Array, Texture> = async (layer, job, png) => {
       const key = layerKey(doc, layer);
-      if (this.geometry.has(key)) continue;
+      const kept = this.geometry.get(key);
+      if (kept) return { geometry: kept, cached: true };
+      // A newer edit arrived: stop here, the loop starts over with it (finished layers are kept).
+      if (done > 0 && this.wanted !== raw) throw new PrepareCancelled();
       const i = done++;
       const t0 = performance.now();
       const onProgress = (f: number) => this.status.busy && this.setStatus({ progress: (i + f) / todo.length, text: `Preparing ${layer.name ?? layer.id} (${i + 1}/${todo.length}): mesh and weights` });
       this.preparing = key;
       let result;
       try {
-        result = await prepareClient.prepareLayer(layerJob(doc, layer), bytes, onProgress);
+        result = await prepareClient.prepareLayer(job, png, onProgress);
       } catch (e) {
         // Anything else the worker throws is still about this layer: say which.
         throw e instanceof LayerPrepareError || e instanceof PrepareCancelled ? e : new LayerPrepareError(layer.id, (e as Error).message);
@@ -182,29 +191,34 @@ export class Session {
       }
       this.remember(key, result.geometry);
       this.timings[layer.id] = { seconds: result.cached ? 0 : (performance.now() - t0) / 1000, cached: result.cached, vertices: result.geometry.mesh.vertices.length / 2, minAngleDeg: result.geometry.stats.minAngleDeg };
-      // A newer edit arrived: stop here, the loop starts over with it (finished layers are kept).
-      if (this.wanted !== raw) return;
-    }
+      return result;
+    };
+    const loaded = await loadWithSource(doc, browserSource(getImage, geometry, this.texturesByImage), getImage);
     await this.loadEmitterImages(doc);
-    const prepared = assembleCharacter(doc, this.geometryFor(doc));
-    const secondary = await createSecondaryMotion(prepared);
-    if (this.destroyed) return secondary?.destroy();
-    const next = new Simulation(prepared, { secondary });
-    this.textures = new Map(doc.layers.map((l) => [l.id, this.texturesByImage.get(l.image)!]));
-    for (const l of doc.layers) await alternativeTextures(l, this.textures.get(l.id)!, getImage, this.textures);
+    const prepared = loaded.prepared;
+    const next = await startCharacter(prepared);
+    if (this.destroyed) return next.destroy();
+    this.textures = loaded.textures;
     this.stage.setCharacter(next, this.textures);
     if (!this.player) {
       this.player = new Player(next, this.stage);
       this.player.start();
     } else this.player.setSimulation(next);
     this.prepared = prepared;
-    this.applied = doc;
+    this.reached(raw, doc, used);
     for (const l of doc.layers) this.timings[l.id] ??= { seconds: 0, cached: true, vertices: this.geometry.get(layerKey(doc, l))!.mesh.vertices.length / 2, minAngleDeg: 0 };
     // Also when every layer came from a cache (the status never goes blank after preparing).
     const cached = todo.filter((l) => this.timings[l.id]?.cached).length;
     const n = todo.length || doc.layers.length;
     this.setStatus({ busy: false, progress: null, text: `Prepared ${n} layer${n > 1 ? 's' : ''}${cached ? ` (${cached === todo.length ? 'all' : cached} from the cache)` : todo.length ? '' : ' (already in memory)'}` });
     this.bump('character');
+  }
+
+  /** New parameters for these rigs in place; false when some rig needs the rig system rebuilt. */
+  private setParameters(sim: Simulation, doc: CharacterDocument, rigs: string[]): boolean {
+    const ids = new Set(rigs);
+    const defs = rigs.includes(ALL_RIGS) ? doc.rigs : doc.rigs.filter((r) => ids.has(r.id));
+    return sim.setParameters(defs, doc.groups).rebuild.length === 0;
   }
 
   private bump(kind: 'params' | 'display' | 'rigs' | 'character'): void {
