@@ -13,6 +13,7 @@ import { bindStageTools } from './stageInput';
 import { useEditor, type Tool } from '../editor/store';
 import { editorWarnings } from '../editor/warnings';
 import * as C from '../editor/commands';
+import { EDIT } from '../editor/changes';
 import { createProject, exportCharacter, flushSaves, getImage, importCharacter, loadProject, projectFromUrl, saveProject, listProjects } from '../host/projects';
 import { characterFromPngs, ArtworkError } from '../io/images';
 import { characterFromPsd, isPsd } from '../io/psd';
@@ -439,7 +440,7 @@ export function App() {
           Gallery
         </button>
         {doc && (
-          <input className="doc-name" aria-label="Character name" value={doc.name} onChange={(e) => useEditor.getState().apply('rename', (d) => C.setName(d, e.target.value), { coalesce: 'name' })} onBlur={() => useEditor.getState().endGesture()} />
+          <input className="doc-name" aria-label="Character name" value={doc.name} onChange={(e) => useEditor.getState().apply('rename', (d) => C.setName(d, e.target.value), { coalesce: 'name', change: EDIT.none() })} onBlur={() => useEditor.getState().endGesture()} />
         )}
         <span className={`saved ${view.saved}`} role="status" aria-label="Save status" title={view.saveError ?? 'Every edit is saved in this browser'}>
           {view.saved === 'saved' ? 'Saved' : view.saved === 'saving' ? 'Saving…' : 'Not saved!'}

@@ -44,6 +44,16 @@ export const EDIT = {
   display: (): ChangeSet => ({ ...NOTHING, display: true }),
   /** Nothing the running character or the stage depends on. */
   none: (): ChangeSet => ({ ...NOTHING }),
+  /**
+   * Handles added, moved or deleted: the layers they are on (as in `doc` before the edit for a
+   * deletion or a move), and `layers` besides (for an addition). A layer's geometry depends on its
+   * own handles only (an attachment is a vertex of the child's mesh, not of its parent's).
+   */
+  handles: (doc: CharacterDocument, ids: readonly string[], layers: readonly string[] = []): ChangeSet => {
+    const on = new Set(layers);
+    for (const h of doc.handles) if (ids.includes(h.id)) on.add(h.layer);
+    return EDIT.layers([...on]);
+  },
 };
 
 function union(a: readonly string[], b: readonly string[]): string[] {

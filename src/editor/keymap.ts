@@ -10,6 +10,7 @@
  * or Alt held.
  */
 import * as C from './commands';
+import { EDIT } from './changes';
 import type { EditorState, Tool } from './store';
 import { commandKey, type KeyInput } from './input';
 
@@ -140,12 +141,12 @@ export function editorActions(store: Store): Record<string, ActionHandler> {
       const st = s();
       if (!st.doc || !st.selection.handles.length) return;
       const id = C.freshId(st.doc, 'group');
-      st.apply('group handles', (d) => C.addGroup(d, st.selection.handles, `Group ${d.groups.length + 1}`, id).doc, { select: { group: id } });
+      st.apply('group handles', (d) => C.addGroup(d, st.selection.handles, `Group ${d.groups.length + 1}`, id).doc, { select: { group: id }, change: EDIT.rigs() });
     },
     delete: () => {
       const ids = s().selection.handles;
       if (!ids.length) return false;
-      s().apply(ids.length > 1 ? `delete ${ids.length} handles` : 'delete handle', (d) => C.deleteHandles(d, ids), { select: { handles: [] } });
+      s().apply(ids.length > 1 ? `delete ${ids.length} handles` : 'delete handle', (d) => C.deleteHandles(d, ids), { select: { handles: [] }, change: EDIT.handles(s().doc!, ids) });
     },
     cancel: () => {
       s().select({ handles: [] });

@@ -20,6 +20,7 @@
  */
 import type { CharacterDocument, LayerDef } from '../core/format/types';
 import * as C from './commands';
+import { EDIT } from './changes';
 import type { EditorState, Tool } from './store';
 import type { PointerInput } from './input';
 import { commandKey } from './input';
@@ -247,7 +248,7 @@ export class Tools {
       this.clearPreview();
       if (g.moved && drag) {
         const x = Math.round(drag.x * 10) / 10, y = Math.round(drag.y * 10) / 10;
-        s.apply('move handle', (d) => C.moveHandle(d, g.id, x, y));
+        s.apply('move handle', (d) => C.moveHandle(d, g.id, x, y), { change: EDIT.handles(s.doc!, [g.id]) });
       }
       return;
     }
@@ -283,18 +284,18 @@ export class Tools {
     const dir = Math.round(Math.atan2(dy, dx) * 1000) / 1000;
     if (tool === 'wind') {
       const wind = dragged ? { speed: Math.round(len * 2), direction: dir, randomness: this.s.doc!.forces.wind?.randomness ?? 0.3 } : (this.s.doc!.forces.wind ?? { speed: 120, direction: 0, randomness: 0.3 });
-      s.apply('set wind', (d) => C.setWind(d, wind));
+      s.apply('set wind', (d) => C.setWind(d, wind), { change: EDIT.rigs() });
       s.say(`Wind ${wind.speed} px/s towards ${Math.round((wind.direction * 180) / Math.PI)}°; fine-tune it under Forces`);
     } else if (tool === 'gravity') {
       const gravity = dragged ? { magnitude: Math.round(len * 4), direction: dir } : { magnitude: 980, direction: Math.PI / 2 };
-      s.apply('set gravity', (d) => C.setGravity(d, gravity));
+      s.apply('set gravity', (d) => C.setGravity(d, gravity), { change: EDIT.rigs() });
       s.say(`Gravity ${gravity.magnitude} px/s² towards ${Math.round((gravity.direction * 180) / Math.PI)}°`);
     } else {
       const a: [number, number] = [Math.round(from[0]), Math.round(from[1])];
       const b: [number, number] = dragged ? [Math.round(to[0]), Math.round(to[1])] : [a[0] + 80, a[1]];
       const direction = Math.round((Math.atan2(b[1] - a[1], b[0] - a[0]) + Math.PI / 2) * 1000) / 1000;
       const id = C.freshId(this.s.doc!, 'emitter');
-      s.apply('add emitter', (d) => C.addEmitter(d, { id, a, b, direction, speed: 60, rate: 12, lifetime: 4, radius: 4, bounce: 0.3, friction: 0.2 }).doc, { select: { emitter: id } });
+      s.apply('add emitter', (d) => C.addEmitter(d, { id, a, b, direction, speed: 60, rate: 12, lifetime: 4, radius: 4, bounce: 0.3, friction: 0.2 }).doc, { select: { emitter: id }, change: EDIT.rigs() });
       s.say('Emitter added: particles spawn along the segment; set rate, speed, bounce and friction under Emitters');
     }
   }
@@ -305,7 +306,7 @@ export class Tools {
     const cur = s.doc!.rigs.find((r) => r.id === s.selection.rig);
     if (cur && C.rigKindOf(cur) === kind) return cur.id;
     const rig = C.newRig(s.doc!, kind);
-    s.apply(`new ${kind} rig`, (d) => C.addRig(d, rig), { select: { rig: rig.id } });
+    s.apply(`new ${kind} rig`, (d) => C.addRig(d, rig), { select: { rig: rig.id }, change: EDIT.rigs() });
     return rig.id;
   }
 
@@ -320,10 +321,10 @@ export class Tools {
         const layer = existing ? null : this.layerFor(x, y);
         if (!existing && !layer) return s.say('Shift-click on the artwork (or on a control or attachment handle) to place the origin', 'error');
         const rigId = this.rigFor(tool);
-        if (existing) s.apply('set origin', (d) => C.addToRig(d, rigId, existing, true), { select: { handles: [existing] } });
+        if (existing) s.apply('set origin', (d) => C.addToRig(d, rigId, existing, true), { select: { handles: [existing] }, change: EDIT.rigs() });
         else {
           const id = C.freshId(this.s.doc!, `${rigId}-origin`);
-          s.apply('add origin', (d) => C.addRigHandle(d, rigId, layer!.id, x, y, true, id).doc, { select: { handles: [id], layer: layer!.id } });
+          s.apply('add origin', (d) => C.addRigHandle(d, rigId, layer!.id, x, y, true, id).doc, { select: { handles: [id], layer: layer!.id }, change: EDIT.layers([layer!.id]) });
         }
         return;
       }
@@ -332,21 +333,21 @@ export class Tools {
       const rigId = this.rigFor(tool);
       const rig = this.s.doc!.rigs.find((r) => r.id === rigId)!;
       const id = C.freshId(this.s.doc!, `${rigId}-${C.RIG_TAG[rig.type]}`);
-      s.apply('add response handle', (d) => C.addRigHandle(d, rigId, layer.id, x, y, false, id).doc, { select: { handles: [id], layer: layer.id } });
+      s.apply('add response handle', (d) => C.addRigHandle(d, rigId, layer.id, x, y, false, id).doc, { select: { handles: [id], layer: layer.id }, change: EDIT.layers([layer.id]) });
       return;
     }
     if (tool === 'control') {
       const layer = this.layerFor(x, y);
       if (!layer) return s.say('Click on the artwork to add a control handle', 'error');
       const id = C.freshId(doc, `${layer.id}-control`);
-      s.apply('add control handle', (d) => C.addHandle(d, { id, kind: 'control', layer: layer.id, x, y }), { select: { handles: [id], layer: layer.id } });
+      s.apply('add control handle', (d) => C.addHandle(d, { id, kind: 'control', layer: layer.id, x, y }), { select: { handles: [id], layer: layer.id }, change: EDIT.layers([layer.id]) });
       return;
     }
     if (tool === 'hinge' || tool === 'weld') {
       const selected = doc.layers.find((l) => l.id === s.selection.layer && l.parent !== null);
       const layer = selected ?? this.layerFor(x, y, (l) => l.parent !== null);
       if (!layer) return s.say(`Select a child layer (one with a parent) in the layer panel, then click where it ${tool === 'hinge' ? 'pivots on' : 'is fixed to'} its parent`, 'error');
-      s.apply(`set ${tool}`, (d) => C.setAttachment(d, layer.id, x, y, tool));
+      s.apply(`set ${tool}`, (d) => C.setAttachment(d, layer.id, x, y, tool), { change: EDIT.handles(doc, [], [layer.id]) });
       const att = this.s.doc!.handles.find((h) => h.layer === layer.id && h.kind === 'attachment');
       if (att) s.select({ handles: [att.id], layer: layer.id });
       return;

@@ -10,7 +10,8 @@
  * App actions (pause, overlays, dialogs) are recorded in `appActions`; `dialogOpen` makes
  * close-dialogs apply, as the app's does when one is open.
  */
-import { expect } from 'vitest';
+import { afterEach, expect } from 'vitest';
+import { changes, covers } from '../../src/editor/changes';
 import type { CharacterDocument, LayerDef } from '../../src/core/format/types';
 import * as C from '../../src/editor/commands';
 import { createEditorStore, type Tool } from '../../src/editor/store';
@@ -38,6 +39,13 @@ export function twoLayerDoc(): CharacterDocument {
 }
 
 export const TWO_LAYER_SIZES: Record<string, [number, number]> = { body: [200, 100], tail: [60, 60] };
+
+/** Every TestEditor of the running test; after each test, their edits' declared kinds are checked. */
+const live: TestEditor[] = [];
+afterEach(() => {
+  const editors = live.splice(0);
+  for (const e of editors) e.expectKindsDeclaredRight();
+});
 
 export class TestEditor {
   readonly store = createEditorStore();
@@ -79,6 +87,24 @@ export class TestEditor {
     };
     this.tools = new Tools(view, this.store);
     this.store.getState().open('test', doc);
+    live.push(this);
+    // Every edit that says what it changes must cover what really changed (changes.ts compares
+    // the documents): a tool or shortcut that under-declares fails the test that drives it.
+    this.store.subscribe((st, prev) => {
+      const e = st.lastEdit;
+      if (!e || e === prev.lastEdit || !e.from || !e.change) return;
+      const found = changes(e.from, e.to);
+      if (!covers(e.change, found)) {
+        this.kindErrors.push(`"${st.past[st.past.length - 1]?.label ?? '?'}" declared ${JSON.stringify(e.change)} but changed ${JSON.stringify(found)}`);
+      }
+    });
+  }
+
+  /** Edits whose declared kind did not cover the real change (see the constructor); checked by `expectKindsDeclaredRight`. */
+  readonly kindErrors: string[] = [];
+  expectKindsDeclaredRight(): this {
+    expect(this.kindErrors).toEqual([]);
+    return this;
   }
 
   get state() {

@@ -37,6 +37,12 @@ describe('a command says what it changes, and the diff agrees', () => {
     ['rig name', (x) => C.renameRig(x, 'f', 'Tail sway'), EDIT.rigs()],
     ['gravity', (x) => C.setGravity(x, { magnitude: 500, direction: 1.2 }), EDIT.rigs()],
     ['emitter', (x) => C.addEmitter(x, { a: [0, 0], b: [10, 0], direction: 0, speed: 10, rate: 1, lifetime: 1, radius: 2 }).doc, EDIT.rigs()],
+    ['move a response handle', (x) => C.moveHandle(x, 'r1', 185, 45), EDIT.handles(d, ['r1'])],
+    ['move the attachment', (x) => C.moveHandle(x, 'att', 150, 42), EDIT.handles(d, ['att'])],
+    ['set the attachment anew', (x) => C.setAttachment(x, 'tail', 152, 44, 'weld'), EDIT.handles(d, [], ['tail'])],
+    ['delete a handle', (x) => C.deleteHandles(x, ['r1']), EDIT.handles(d, ['r1'])],
+    ['delete the rig with its handles', (x) => C.deleteRig(x, 'f', true), EDIT.handles(d, ['att', 'r1'])],
+    ['character name', (x) => C.setName(x, 'Renamed'), EDIT.none()],
   ];
   it.each(cases)('%s', (_, command, declared) => {
     const found = changes(d, command(d));

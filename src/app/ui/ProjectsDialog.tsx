@@ -2,6 +2,7 @@
 import { useEffect, useState } from 'react';
 import { deleteProject, duplicateProject, listProjects, renameProject, type ProjectSummary } from '../../host/projects';
 import { useEditor } from '../../editor/store';
+import { EDIT } from '../../editor/changes';
 import { useView } from '../runtime';
 import { shortcutRows } from '../../editor/keymap';
 
@@ -67,7 +68,7 @@ export function ProjectsDialog(props: { onOpen: (id: string) => void; onExample:
                   onSubmit={async (e) => {
                     e.preventDefault();
                     await renameProject(p.id, name.trim() || p.name);
-                    if (p.id === current) useEditor.getState().apply('rename project', (d) => ({ ...d, name: name.trim() || p.name }));
+                    if (p.id === current) useEditor.getState().apply('rename project', (d) => ({ ...d, name: name.trim() || p.name }), { change: EDIT.none() });
                     setRenaming(null);
                     void refresh();
                   }}

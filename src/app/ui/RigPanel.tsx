@@ -4,7 +4,7 @@
  * rig system takes them on the next frame.
  */
 import type { RigDef, RigParams } from '../../core/format/types';
-import { rigOrigins } from '../../core/format/rigHandles';
+import { rigHandleIds, rigOrigins } from '../../core/format/rigHandles';
 import { DEFAULTS } from '../../core/rigs/params';
 import { decodeAlphaMask } from '../../core/geometry/png';
 import { meshSpacing } from '../../core/sim/prepare';
@@ -85,7 +85,7 @@ async function autoFill(rigId: string, layerId: string, density: 'low' | 'medium
     const others = doc.handles.filter((h) => h.layer === layerId);
     const keep = pts.filter(([x, y]) => others.every((h) => Math.hypot(h.x - x, h.y - y) > clear));
     if (keep.length === 0) return s.say(`No room for more handles on ${layer.name ?? layer.id}`, 'error');
-    s.apply(`auto-fill ${density}`, (d) => C.fillRig(d, rigId, layerId, keep));
+    s.apply(`auto-fill ${density}`, (d) => C.fillRig(d, rigId, layerId, keep), { change: EDIT.layers([layerId]) });
     s.say(`Placed ${keep.length} response handles on ${layer.name ?? layer.id} (${density} density)`);
   } catch (e) {
     s.say(`Auto-fill failed: ${(e as Error).message}`, 'error');
@@ -115,7 +115,7 @@ export function RigPanel() {
                 <button type="button" className="rig-name" onClick={() => useEditor.getState().select({ rig: r.id, handles: [] })} aria-label={`Select rig ${rigLabel(r)}`} aria-pressed={r.id === sel.rig}>
                   <span className={`swatch ${r.type}`} /> {rigLabel(r)} <span className="meta">{KIND_LABEL[C.rigKindOf(r)]} · {r.handles.length}</span>
                 </button>
-                <input type="checkbox" checked={r.enabled !== false} aria-label={`Enable rig ${rigLabel(r)}`} title="Enabled" onChange={(e) => apply(e.target.checked ? 'enable rig' : 'disable rig', (d) => C.setRigEnabled(d, r.id, e.target.checked))} />
+                <input type="checkbox" checked={r.enabled !== false} aria-label={`Enable rig ${rigLabel(r)}`} title="Enabled" onChange={(e) => apply(e.target.checked ? 'enable rig' : 'disable rig', (d) => C.setRigEnabled(d, r.id, e.target.checked), { change: EDIT.rigs() })} />
                 {ws.map((w, i) => (
                   <p key={i} className="warning" role="alert">
                     ⚠ {rigLabel(r)} {w.message}
@@ -131,7 +131,7 @@ export function RigPanel() {
           title={`Rig: ${rigLabel(rig)}`}
           actions={
             <span className="row">
-              <button type="button" onClick={() => apply('delete rig', (d) => C.deleteRig(d, rig.id, true))} aria-label="Delete rig and its handles" title="Delete the rig and the response and origin handles only it uses">
+              <button type="button" onClick={() => apply('delete rig', (d) => C.deleteRig(d, rig.id, true), { change: EDIT.handles(doc!, rigHandleIds(rig)) })} aria-label="Delete rig and its handles" title="Delete the rig and the response and origin handles only it uses">
                 Delete
               </button>
             </span>
@@ -144,7 +144,7 @@ export function RigPanel() {
           {rig.type !== 'follow' && (
             <label className="field">
               Structure
-              <select aria-label="Rig structure" value={C.rigKindOf(rig)} onChange={(e) => apply('rig structure', (d) => C.setRigKind(d, rig.id, e.target.value as C.RigKind))}>
+              <select aria-label="Rig structure" value={C.rigKindOf(rig)} onChange={(e) => apply('rig structure', (d) => C.setRigKind(d, rig.id, e.target.value as C.RigKind), { change: EDIT.rigs() })}>
                 {(rig.type === 'rest' ? (['rest-lattice', 'rest-rope'] as const) : (['collision-open', 'collision-closed'] as const)).map((k) => (
                   <option key={k} value={k}>
                     {KIND_LABEL[k]}
@@ -156,7 +156,7 @@ export function RigPanel() {
           {rig.type !== 'follow' && (
             <label className="field" title="As drawn: the drawn pose is how the part hangs under gravity. Sags: the part is drawn weightless and gravity pulls it down (a rope drawn straight droops).">
               Gravity
-              <select aria-label="Rig gravity" value={rig.gravity ?? 'drawn'} onChange={(e) => apply('rig gravity', (d) => ({ ...d, rigs: d.rigs.map((r) => (r.id !== rig.id ? r : withGravity(r, e.target.value === 'sag'))) }))}>
+              <select aria-label="Rig gravity" value={rig.gravity ?? 'drawn'} onChange={(e) => apply('rig gravity', (d) => ({ ...d, rigs: d.rigs.map((r) => (r.id !== rig.id ? r : withGravity(r, e.target.value === 'sag'))) }), { change: EDIT.rigs() })}>
                 <option value="drawn">Drawn as it hangs</option>
                 <option value="sag">Sags (drawn weightless)</option>
               </select>
@@ -169,7 +169,7 @@ export function RigPanel() {
               {rigOrigins(rig).map((id) => (
                 <span key={id} className="chip origin">
                   {name(id)}
-                  <button type="button" aria-label={`Remove origin ${name(id)}`} onClick={() => apply('remove origin', (d) => C.removeFromRig(d, rig.id, id))}>
+                  <button type="button" aria-label={`Remove origin ${name(id)}`} onClick={() => apply('remove origin', (d) => C.removeFromRig(d, rig.id, id), { change: EDIT.rigs() })}>
                     ×
                   </button>
                 </span>
@@ -182,7 +182,7 @@ export function RigPanel() {
                 <span key={id} className="chip">
                   {rig.type !== 'rest' || rig.structure === 'rope' ? `${i + 1}. ` : ''}
                   {name(id)}
-                  <button type="button" aria-label={`Remove ${name(id)} from the rig`} onClick={() => apply('remove from rig', (d) => C.removeFromRig(d, rig.id, id))}>
+                  <button type="button" aria-label={`Remove ${name(id)} from the rig`} onClick={() => apply('remove from rig', (d) => C.removeFromRig(d, rig.id, id), { change: EDIT.rigs() })}>
                     ×
                   </button>
                 </span>
@@ -191,12 +191,12 @@ export function RigPanel() {
           </div>
           <div className="row wrap">
             {selectedResponses.length > 0 && (
-              <button type="button" onClick={() => apply('add to rig', (d) => selectedResponses.reduce((x, id) => C.addToRig(x, rig.id, id, false), d))}>
+              <button type="button" onClick={() => apply('add to rig', (d) => selectedResponses.reduce((x, id) => C.addToRig(x, rig.id, id, false), d), { change: EDIT.rigs() })}>
                 Add {selectedResponses.length} selected to rig
               </button>
             )}
             {selectedOrigins.length === 1 && (
-              <button type="button" onClick={() => apply('set origin', (d) => C.addToRig(d, rig.id, selectedOrigins[0], true))}>
+              <button type="button" onClick={() => apply('set origin', (d) => C.addToRig(d, rig.id, selectedOrigins[0], true), { change: EDIT.rigs() })}>
                 Use selected as origin
               </button>
             )}
@@ -230,7 +230,7 @@ function GroupsPanel() {
       actions={
         <button type="button" disabled={sel.handles.length === 0} aria-label="Group selected handles" title="Make a group of the selected handles (Ctrl+G) to give them their own parameters" onClick={() => {
           const id = C.freshId(doc, 'group');
-          apply('group handles', (d) => C.addGroup(d, sel.handles, `Group ${d.groups.length + 1}`, id).doc, { select: { group: id } });
+          apply('group handles', (d) => C.addGroup(d, sel.handles, `Group ${d.groups.length + 1}`, id).doc, { select: { group: id }, change: EDIT.rigs() });
         }}>
           Group {sel.handles.length || ''}
         </button>
@@ -250,13 +250,13 @@ function GroupsPanel() {
         <div className="group-detail">
           <label className="field">
             Name
-            <input aria-label="Group name" value={group.name ?? ''} placeholder={group.id} onChange={(e) => apply('rename group', (d) => C.renameGroup(d, group.id, e.target.value), { coalesce: `gname-${group.id}` })} />
+            <input aria-label="Group name" value={group.name ?? ''} placeholder={group.id} onChange={(e) => apply('rename group', (d) => C.renameGroup(d, group.id, e.target.value), { coalesce: `gname-${group.id}`, change: EDIT.rigs() })} />
           </label>
           <div className="row wrap">
-            <button type="button" disabled={sel.handles.length === 0} onClick={() => apply('set group handles', (d) => C.setGroupHandles(d, group.id, sel.handles))}>
+            <button type="button" disabled={sel.handles.length === 0} onClick={() => apply('set group handles', (d) => C.setGroupHandles(d, group.id, sel.handles), { change: EDIT.rigs() })}>
               Use selection
             </button>
-            <button type="button" onClick={() => apply('delete group', (d) => C.deleteGroup(d, group.id))} aria-label="Delete group">
+            <button type="button" onClick={() => apply('delete group', (d) => C.deleteGroup(d, group.id), { change: EDIT.rigs() })} aria-label="Delete group">
               Delete group
             </button>
           </div>

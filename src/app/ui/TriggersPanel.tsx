@@ -6,6 +6,7 @@
  */
 import { useEffect, useReducer, useState } from 'react';
 import { useEditor } from '../../editor/store';
+import { EDIT } from '../../editor/changes';
 import { addTrigger, removeTrigger } from '../../editor/triggers';
 import type { TriggerDef } from '../../core/format/types';
 import { useView } from '../runtime';
@@ -28,7 +29,7 @@ export function SwapSetPanel() {
   const chosen = target || (alternatives[0] ? `swap:${alternatives[0].id}` : 'toggle');
   const add = () => {
     const t = chosen === 'toggle' ? ({ action: 'toggle' } as const) : ({ action: 'swap', alternative: chosen.slice(5) } as const);
-    if (apply('add trigger', (d) => addTrigger(d, layer.id, t, mode, key || null))) setKey('');
+    if (apply('add trigger', (d) => addTrigger(d, layer.id, t, mode, key || null), { change: EDIT.structure() })) setKey('');
   };
   return (
     <Section title="Swap set and triggers">
@@ -49,7 +50,7 @@ export function SwapSetPanel() {
           {triggers.map((t) => (
             <li key={t.id}>
               <kbd>{describeKey(t)}</kbd> {t.action === 'swap' ? `shows ${alternatives.find((a) => a.id === t.alternative)?.name ?? t.alternative}` : 'toggles the layer'} ({t.mode})
-              <button type="button" onClick={() => apply('delete trigger', (d) => removeTrigger(d, t.id))} aria-label={`Delete trigger ${t.name ?? t.id}`}>
+              <button type="button" onClick={() => apply('delete trigger', (d) => removeTrigger(d, t.id), { change: EDIT.structure() })} aria-label={`Delete trigger ${t.name ?? t.id}`}>
                 ✕
               </button>
             </li>
