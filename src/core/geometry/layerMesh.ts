@@ -151,21 +151,66 @@ interface GridOptions {
   notes: string[];
 }
 
+/** One build on the work grid: the mask, the grid, the options and the handle points in grid units. */
+interface GridBuild {
+  mask: AlphaMask;
+  g: WorkGrid;
+  o: GridOptions;
+  /** `o.points` in grid units. */
+  gp: [number, number][];
+  /** Target spacing in grid units. */
+  sG: number;
+}
+
+/** A triangulation on the work grid, ready for `finish`. */
+interface GridMesh {
+  vertices: number[];
+  triangles: number[];
+  /** Indices of the points that became exact vertices. */
+  exact: number[];
+  islandsMerged: number;
+  holes: number;
+  /** Dilation radius used, px. */
+  dilateUsed: number;
+}
+
 function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
+  const b: GridBuild = {
+    mask, g, o,
+    gp: o.points.map(([x, y]) => [(x - o.originX - g.x0) / g.f, (y - o.originY - g.y0) / g.f]),
+    sG: o.spacing / g.f,
+  };
+  const fallback = (why: string): LayerMesh => {
+    o.notes.push(why);
+    return quadFallback(b);
+  };
+  const [bx0, by0, bx1, by1] = g.bbox;
+  if (bx1 - bx0 <= 2 && by1 - by0 <= 2) return fallback(`tiny layer (${bx1 - bx0}×${by1 - by0} px opaque): quad fallback`);
+
+  const d2 = squaredDistanceTransform(g.w, g.h, g.bin);
+  const joinedR = joinIslands(b, d2);
+  const opaqueIslands = labelComponents(g.w, g.h, g.bin, true).count;
+  const { outline, rG } = traceSimplestOutline(b, d2, joinedR);
+  if (!outline) return fallback('outline under 1 px²: quad fallback');
+
+  const { exact, insertions } = placeHandlePoints(b, outline.simple);
+  const rings = insertBoundaryPoints(outline.simple, insertions);
+  const outers = rings.slice(0, outline.outerCount);
+  const holes = rings.slice(outline.outerCount).filter((r) => r.length >= 6);
+  const steiner = steinerPoints(b, exact, rings, outers);
+  const { vertices, triangles } = triangulateOutlines(outers, holes, steiner, o.notes);
+  if (triangles.length === 0) return fallback('triangulation failed: quad fallback');
+  return finish(b, { vertices, triangles, exact, islandsMerged: Math.max(0, opaqueIslands - outline.outerCount), holes: holes.length, dilateUsed: rG * g.f });
+}
+
+/**
+ * Joins the opaque islands: by dilating further when a radius within max(r, spacing/4) merges
+ * them, else by bridges drawn into `d2` along their spanning tree. Returns the radius (grid units).
+ */
+function joinIslands({ g, o, sG }: GridBuild, d2: Float32Array): number {
   const { w, h, f } = g;
   const notes = o.notes;
-  const sG = o.spacing / f;
-  // points in grid units
-  const gp = o.points.map(([x, y]) => [(x - o.originX - g.x0) / f, (y - o.originY - g.y0) / f] as [number, number]);
-
-  const [bx0, by0, bx1, by1] = g.bbox;
-  if (bx1 - bx0 <= 2 && by1 - by0 <= 2) {
-    notes.push(`tiny layer (${bx1 - bx0}×${by1 - by0} px opaque): quad fallback`);
-    return quadFallback(mask, g, o, gp);
-  }
-
   let rG = Math.max(o.dilate / f, f > 1 ? 1.5 : 0);
-  const d2 = squaredDistanceTransform(w, h, g.bin);
   const insideAt = (t: number): Uint8Array => {
     const t2 = t * t;
     const m = new Uint8Array(w * h);
@@ -174,48 +219,64 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
   };
   let comps = labelComponents(w, h, insideAt(rG + 0.5));
   const islands = comps.count;
-  const opaqueIslands = labelComponents(w, h, g.bin, true).count;
-  if (comps.count > 1) {
-    const feature = new Int32Array(w * h);
-    squaredDistanceTransform(w, h, g.bin, feature);
-    const tree = islandSpanningTree(w, h, comps, feature);
-    const need = tree.reduce((m, e) => Math.max(m, e.length / 2 + 0.5), 0);
-    const mergeMax = Math.max(rG, sG / 4);
-    if (need <= mergeMax) {
-      rG = need;
-      comps = labelComponents(w, h, insideAt(rG + 0.5));
-      notes.push(`${islands} islands merged by dilating to ${(rG * f).toFixed(2)} px`);
-    }
-    if (comps.count > 1) {
-      const t = rG + 0.5;
-      const radius = Math.max(t, 1.5, sG / 6);
-      for (const e of tree) drawBridge(w, h, d2, e.a, e.b, radius, t);
-      notes.push(`${islands} islands joined by ${tree.length} bridges of width ${(2 * radius * f).toFixed(1)} px`);
-    }
+  if (comps.count <= 1) return rG;
+  const feature = new Int32Array(w * h);
+  squaredDistanceTransform(w, h, g.bin, feature);
+  const tree = islandSpanningTree(w, h, comps, feature);
+  const need = tree.reduce((m, e) => Math.max(m, e.length / 2 + 0.5), 0);
+  const mergeMax = Math.max(rG, sG / 4);
+  if (need <= mergeMax) {
+    rG = need;
+    comps = labelComponents(w, h, insideAt(rG + 0.5));
+    notes.push(`${islands} islands merged by dilating to ${(rG * f).toFixed(2)} px`);
   }
-  // outline at radius rG; an over-complex outline (many more vertices than the
-  // spacing calls for) is retried with a larger dilation, as in the paper
+  if (comps.count > 1) {
+    const t = rG + 0.5;
+    const radius = Math.max(t, 1.5, sG / 6);
+    for (const e of tree) drawBridge(w, h, d2, e.a, e.b, radius, t);
+    notes.push(`${islands} islands joined by ${tree.length} bridges of width ${(2 * radius * f).toFixed(1)} px`);
+  }
+  return rG;
+}
+
+/**
+ * The outline at radius rG; an over-complex outline (many more vertices than the spacing calls
+ * for) is retried with a larger dilation, as in the paper. Returns the outline and its radius.
+ */
+function traceSimplestOutline({ g, o, sG }: GridBuild, d2: Float32Array, r0: number): { outline: Outline | null; rG: number } {
+  let rG = r0;
   const rComplexMax = Math.max(rG, sG / 3);
-  let outline = traceOutline(g, d2, rG, sG, notes);
+  let outline = traceOutline(g, d2, rG, sG, o.notes);
   for (let k = 0; k < 3 && outline && outline.complexity > 1.6 && rG < rComplexMax; k++) {
     const r2 = Math.min(rComplexMax, Math.max(rG * 2, rG + 1));
     const next = traceOutline(g, d2, r2, sG, []);
     if (!next) break;
-    notes.push(`over-complex outline (${outline.complexity.toFixed(2)}× the expected vertices): dilating to ${(r2 * f).toFixed(2)} px`);
+    o.notes.push(`over-complex outline (${outline.complexity.toFixed(2)}× the expected vertices): dilating to ${(r2 * g.f).toFixed(2)} px`);
     rG = r2;
     outline = next;
   }
-  if (!outline) {
-    notes.push('outline under 1 px²: quad fallback');
-    return quadFallback(mask, g, o, gp);
-  }
-  const { simple, outerCount } = outline;
+  return { outline, rG };
+}
 
-  // handle points
+/** A handle point's projection onto outline segment `index` of `ring`, at fraction t along it. */
+interface BoundaryInsertion {
+  ring: number;
+  index: number;
+  t: number;
+  x: number;
+  y: number;
+}
+
+/**
+ * Which handle points become exact vertices (inside, clear of the boundary) and which are
+ * projected onto the outline as new boundary vertices (near it, not too near another vertex).
+ */
+function placeHandlePoints({ g, gp, sG }: GridBuild, simple: Float64Array[]): { exact: number[]; insertions: BoundaryInsertion[] } {
   const all = SegmentGrid.forRings(simple, Math.max(1, sG / 2));
-  const clearance = Math.max(1 / f, sG / 4);
-  const exact: number[] = []; // indices of points that become exact vertices
-  const insertions: { ring: number; index: number; t: number; x: number; y: number }[] = [];
+  const clearance = Math.max(1 / g.f, sG / 4);
+  const minGap = Math.max(0.3 * sG, 0.5);
+  const exact: number[] = [];
+  const insertions: BoundaryInsertion[] = [];
   for (let i = 0; i < gp.length; i++) {
     const [x, y] = gp[i];
     const inPoly = all.contains(x, y);
@@ -224,13 +285,17 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
     if (!near) continue;
     const sid = near.seg;
     const ax = all.ax[sid], ay = all.ay[sid], bx = all.bx[sid], by = all.by[sid];
-    const minGap = Math.max(0.3 * sG, 0.5);
     if (Math.hypot(near.x - ax, near.y - ay) < minGap || Math.hypot(near.x - bx, near.y - by) < minGap) continue;
     if (insertions.some((q) => Math.hypot(q.x - near.x, q.y - near.y) < minGap)) continue;
     const len = Math.hypot(bx - ax, by - ay);
     insertions.push({ ring: all.ring[sid], index: all.index[sid], t: Math.hypot(near.x - ax, near.y - ay) / len, x: near.x, y: near.y });
   }
-  const ringsWithHandles = simple.map((r, ri) => {
+  return { exact, insertions };
+}
+
+/** The rings with the insertions spliced in after their segments' start vertices. */
+function insertBoundaryPoints(simple: Float64Array[], insertions: BoundaryInsertion[]): Float64Array[] {
+  return simple.map((r, ri) => {
     const ins = insertions.filter((q) => q.ring === ri).sort((a, b) => a.index - b.index || a.t - b.t);
     if (!ins.length) return r;
     const out: number[] = [];
@@ -242,10 +307,13 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
     }
     return Float64Array.from(out);
   });
-  const outerFinal = ringsWithHandles.slice(0, outerCount);
-  const holeFinal = ringsWithHandles.slice(outerCount).filter((r) => r.length >= 6);
+}
 
-  // Steiner points: exact handles first, then the hexagonal lattice
+/**
+ * Steiner points: the exact handle points first (each distinct position once), then a hexagonal
+ * lattice over the outers' box.
+ */
+function steinerPoints({ gp, sG }: GridBuild, exact: number[], rings: Float64Array[], outers: Float64Array[]): number[] {
   const steiner: number[] = [];
   const seen = new Set<string>();
   for (const i of exact) {
@@ -254,14 +322,20 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
     seen.add(key);
     steiner.push(gp[i][0], gp[i][1]);
   }
+  appendLattice(steiner, sG, rings, outers);
+  return steiner;
+}
+
+/** Hexagonal lattice rows (serpentine) inside the rings, clear of them and of the points already in `steiner`. */
+function appendLattice(steiner: number[], sG: number, rings: Float64Array[], outers: Float64Array[]): void {
   const handleCount = steiner.length >> 1;
   const latticeClear = 0.6 * sG;
   const rowH = (sG * Math.sqrt(3)) / 2;
   let minX = Infinity, minY = Infinity, maxX = -Infinity, maxY = -Infinity;
-  for (const r of outerFinal) for (let i = 0; i < r.length; i += 2) {
+  for (const r of outers) for (let i = 0; i < r.length; i += 2) {
     minX = Math.min(minX, r[i]); maxX = Math.max(maxX, r[i]); minY = Math.min(minY, r[i + 1]); maxY = Math.max(maxY, r[i + 1]);
   }
-  const finalGrid = SegmentGrid.forRings(ringsWithHandles, Math.max(1, sG / 2));
+  const finalGrid = SegmentGrid.forRings(rings, Math.max(1, sG / 2));
   // serpentine row order keeps the incremental insertion walks short
   for (let row = 0; minY + (row + 0.5) * rowH < maxY; row++) {
     const y = minY + (row + 0.5) * rowH;
@@ -284,24 +358,27 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
     if (row % 2) for (let i = rowPts.length - 2; i >= 0; i -= 2) steiner.push(rowPts[i], rowPts[i + 1]);
     else for (const c of rowPts) steiner.push(c);
   }
+}
 
-  // triangulate each outline with its holes and Steiner points
-  const polys: { poly: Polygon; steiner: number[] }[] = outerFinal.map((outer) => ({ poly: { outer, holes: [] }, steiner: [] }));
-  const ringContains = (ring: Float64Array, x: number, y: number): boolean => {
-    let c = false;
-    const n = ring.length >> 1;
-    for (let i = 0, j = n - 1; i < n; j = i++) {
-      const yi = ring[2 * i + 1], yj = ring[2 * j + 1];
-      if ((yi > y) !== (yj > y) && x < ring[2 * j] + ((y - yj) / (yi - yj)) * (ring[2 * i] - ring[2 * j])) c = !c;
-    }
-    return c;
-  };
+function ringContains(ring: Float64Array, x: number, y: number): boolean {
+  let c = false;
+  const n = ring.length >> 1;
+  for (let i = 0, j = n - 1; i < n; j = i++) {
+    const yi = ring[2 * i + 1], yj = ring[2 * j + 1];
+    if ((yi > y) !== (yj > y) && x < ring[2 * j] + ((y - yj) / (yi - yj)) * (ring[2 * i] - ring[2 * j])) c = !c;
+  }
+  return c;
+}
+
+/** Triangulates each outer with the holes and Steiner points inside it; one vertex/triangle list. */
+function triangulateOutlines(outers: Float64Array[], holes: Float64Array[], steiner: number[], notes: string[]): { vertices: number[]; triangles: number[] } {
+  const polys: { poly: Polygon; steiner: number[] }[] = outers.map((outer) => ({ poly: { outer, holes: [] }, steiner: [] }));
   const owner = (x: number, y: number): number => {
     if (polys.length === 1) return 0;
     for (let k = 0; k < polys.length; k++) if (ringContains(polys[k].poly.outer, x, y)) return k;
     return -1;
   };
-  for (const hr of holeFinal) {
+  for (const hr of holes) {
     const k = owner(hr[0], hr[1]);
     if (k >= 0) polys[k].poly.holes.push(hr);
   }
@@ -309,24 +386,20 @@ function buildOnGrid(mask: AlphaMask, g: WorkGrid, o: GridOptions): LayerMesh {
     const k = owner(steiner[i], steiner[i + 1]);
     if (k >= 0) polys[k].steiner.push(steiner[i], steiner[i + 1]);
   }
-  const V: number[] = [];
-  const Tr: number[] = [];
+  const vertices: number[] = [];
+  const triangles: number[] = [];
   let reinserted = 0;
   for (const { poly, steiner: st } of polys) {
     const tri = triangulatePolygon(poly, st);
-    const off = V.length >> 1;
-    for (const x of tri.vertices) V.push(x);
-    for (const t of tri.triangles) Tr.push(t + off);
+    const off = vertices.length >> 1;
+    for (const x of tri.vertices) vertices.push(x);
+    for (const t of tri.triangles) triangles.push(t + off);
     reinserted += tri.reinserted;
     if (tri.triangles.length / 3 !== tri.expectedTriangles)
       notes.push(`warning: triangulation has ${tri.triangles.length / 3} triangles, expected ${tri.expectedTriangles}`);
   }
   if (reinserted) notes.push(`${reinserted} vertices re-inserted after earcut`);
-  if (Tr.length === 0) {
-    notes.push('triangulation failed: quad fallback');
-    return quadFallback(mask, g, o, gp);
-  }
-  return finish(mask, g, o, gp, V, Tr, exact, Math.max(0, opaqueIslands - outerCount), holeFinal.length, rG * f, notes);
+  return { vertices, triangles };
 }
 
 interface Outline {
@@ -414,7 +487,8 @@ function selfIntersecting(rings: Float64Array[]): boolean {
 }
 
 /** Quad around the opaque pixels grown by the dilation radius, clamped to the image. */
-function quadFallback(mask: AlphaMask, g: WorkGrid, o: GridOptions, gp: [number, number][]): LayerMesh {
+function quadFallback(b: GridBuild): LayerMesh {
+  const { mask, g, o, gp } = b;
   const f = g.f;
   const [bx0, by0, bx1, by1] = g.bbox;
   const r = Math.max(o.dilate, 0.5);
@@ -432,17 +506,26 @@ function quadFallback(mask: AlphaMask, g: WorkGrid, o: GridOptions, gp: [number,
     }
   });
   const tri = triangulatePolygon({ outer, holes: [] }, steiner);
-  return finish(mask, g, o, gp, tri.vertices, tri.triangles, exact, 0, 0, o.dilate, o.notes);
+  return finish(b, { vertices: tri.vertices, triangles: tri.triangles, exact, islandsMerged: 0, holes: 0, dilateUsed: o.dilate });
 }
 
-function finish(
-  mask: AlphaMask, g: WorkGrid, o: GridOptions, gp: [number, number][],
-  V: number[], Tr: number[], exact: number[], islandsMerged: number, holes: number, dilateUsed: number, notes: string[],
-): LayerMesh {
-  const nv = V.length >> 1;
-  const verts = Float64Array.from(V);
-  const tris = Uint32Array.from(Tr);
-  // exact handle vertices are fixed
+/** Relaxes the grid mesh, moves it to character space and assembles the result. */
+function finish(b: GridBuild, m: GridMesh): LayerMesh {
+  const verts = Float64Array.from(m.vertices);
+  const tris = Uint32Array.from(m.triangles);
+  const { isBoundary, exactVertex } = relax(b, verts, tris, m.exact);
+  const { out, uv } = toCharacterSpace(b, verts);
+  const pointVertex = assignPointVertices(b, out, exactVertex);
+  checkDistinctPointVertices(b.o.points, pointVertex);
+  return { mesh: { vertices: out, triangles: tris }, pointVertex, uv, stats: meshStats(b, m, out, tris, isBoundary) };
+}
+
+/**
+ * Lawson flips, Laplacian smoothing of the interior (boundary and exact handle vertices fixed),
+ * flips again. Returns the boundary flags and the vertex of each exact handle point.
+ */
+function relax({ gp }: GridBuild, verts: Float64Array, tris: Uint32Array, exact: number[]): { isBoundary: Uint8Array; exactVertex: Map<number, number> } {
+  const nv = verts.length >> 1;
   const fixed = boundaryVertices(tris, nv);
   const isBoundary = fixed.slice();
   const exactVertex = new Map<number, number>();
@@ -454,18 +537,26 @@ function finish(
   delaunayFlips(verts, tris);
   smoothInterior(verts, tris, fixed, 3);
   delaunayFlips(verts, tris, buildOpposites(tris, nv));
+  return { isBoundary, exactVertex };
+}
 
-  // to character space
+/** Grid vertices to character space, and their texture coordinates across the image. */
+function toCharacterSpace({ mask, g, o }: GridBuild, verts: Float64Array): { out: Float64Array; uv: Float32Array } {
   const f = g.f;
   const out = new Float64Array(verts.length);
   const uv = new Float32Array(verts.length);
-  for (let i = 0; i < nv; i++) {
+  for (let i = 0; i < verts.length >> 1; i++) {
     const ix = g.x0 + verts[2 * i] * f, iy = g.y0 + verts[2 * i + 1] * f;
     out[2 * i] = o.originX + ix;
     out[2 * i + 1] = o.originY + iy;
     uv[2 * i] = ix / mask.width;
     uv[2 * i + 1] = iy / mask.height;
   }
+  return { out, uv };
+}
+
+/** Each point's vertex: its exact vertex (moved exactly onto the point) or the nearest one. */
+function assignPointVertices({ o, gp }: GridBuild, out: Float64Array, exactVertex: Map<number, number>): Int32Array {
   const pointVertex = new Int32Array(gp.length);
   for (let i = 0; i < gp.length; i++) {
     const ev = exactVertex.get(i);
@@ -477,36 +568,40 @@ function finish(
       pointVertex[i] = nearestVertex(out, o.points[i][0], o.points[i][1]);
     }
   }
+  return pointVertex;
+}
+
+/** Two different points on one vertex throw MeshError naming both. */
+function checkDistinctPointVertices(points: [number, number][], pointVertex: Int32Array): void {
   const byVertex = new Map<number, number>();
-  for (let i = 0; i < gp.length; i++) {
+  for (let i = 0; i < points.length; i++) {
     const prev = byVertex.get(pointVertex[i]);
     if (prev === undefined) { byVertex.set(pointVertex[i], i); continue; }
-    const a = o.points[prev], b = o.points[i];
+    const a = points[prev], b = points[i];
     if (a[0] !== b[0] || a[1] !== b[1])
       throw new MeshError(`points[${prev}] (${a[0]}, ${a[1]}) and points[${i}] (${b[0]}, ${b[1]}) map to the same mesh vertex ${pointVertex[i]}; move them apart or use a smaller spacing`);
   }
+}
+
+function meshStats({ g, o }: GridBuild, m: GridMesh, out: Float64Array, tris: Uint32Array, isBoundary: Uint8Array): LayerMeshStats {
+  const nv = out.length >> 1;
   const st = angleStats(out, tris, isBoundary);
   let nb = 0;
   for (let i = 0; i < nv; i++) nb += isBoundary[i];
-  if (st.minArea <= 0) notes.push(`warning: degenerate triangle (area ${st.minArea})`);
+  if (st.minArea <= 0) o.notes.push(`warning: degenerate triangle (area ${st.minArea})`);
   return {
-    mesh: { vertices: out, triangles: tris },
-    pointVertex,
-    uv,
-    stats: {
-      vertices: nv,
-      triangles: tris.length / 3,
-      minAngleDeg: st.minAngleDeg,
-      meanMinAngleDeg: st.meanMinAngleDeg,
-      boundaryVertices: nb,
-      islandsMerged,
-      holes,
-      notes,
-      interiorMinAngleDeg: st.interiorMinAngleDeg,
-      spacingUsed: o.spacing,
-      dilateUsed,
-      downsample: f,
-    },
+    vertices: nv,
+    triangles: tris.length / 3,
+    minAngleDeg: st.minAngleDeg,
+    meanMinAngleDeg: st.meanMinAngleDeg,
+    boundaryVertices: nb,
+    islandsMerged: m.islandsMerged,
+    holes: m.holes,
+    notes: o.notes,
+    interiorMinAngleDeg: st.interiorMinAngleDeg,
+    spacingUsed: o.spacing,
+    dilateUsed: m.dilateUsed,
+    downsample: g.f,
   };
 }
 
