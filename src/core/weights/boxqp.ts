@@ -338,54 +338,112 @@ export class SchurSystem {
  * (length Q.rows, all -1) for the fallback path.
  */
 export function solveBoxQp(sf: SharedFactor, x: Float64Array, pinv: Int32Array, opt: BoxQpOptions): BoxQpResult {
-  const { Q, order, pos, factor, diag } = sf;
-  const { lower, upper, tolerance: tol, neighbours } = opt;
-  const m = order.length;
+  return new ActiveSetSolve(sf, x, pinv, opt).run();
+}
 
-  // Right-hand side b = −Q_FK x_K and the unconstrained optimum.
-  const b = new Float64Array(m);
-  restrictedRhs(Q, order, x, pos, b);
-  const z = b.slice();
-  forwardSolveInPlace(factor, z);
-  const xf = z.slice();
-  backSolveInPlace(factor, xf);
-  for (let k = 0; k < m; k++) x[order[k]] = xf[k];
+/** One handle's primal-dual active-set solve (see the file comment), step by step. */
+class ActiveSetSolve {
+  private readonly m: number;
+  private readonly lower: number;
+  private readonly upper: number;
+  private readonly tol: number;
+  /** z = L⁻¹ b for the right-hand side b = −Q_FK x_K. */
+  private readonly z: Float64Array;
+  /** The unconstrained optimum on the free set (Yᵀz for the Schur system). */
+  private readonly xf: Float64Array;
+  /** Per-vertex state; vertices outside the free set never move and are ignored by the extreme test. */
+  private readonly state: Uint8Array;
+  /** Variables fixed by the last decision, ~v for the upper bound. */
+  private readonly picked: Int32Array;
+  private readonly schur: SchurSystem;
+  /** Factorise Q_II every round instead of using the Schur complement. */
+  private direct: boolean;
+  private mu = new Float64Array(0);
+  private readonly work: Float64Array;
+  private readonly keep: Uint8Array;
 
-  // Per-vertex state; vertices outside the free set never move and are ignored by the extreme test.
-  const state = new Uint8Array(Q.rows).fill(NOT_VAR);
-  for (let k = 0; k < m; k++) state[order[k]] = FREE;
-  const picked = new Int32Array(m);
-  const schur = (sf.schur ??= new SchurSystem(sf));
-  schur.clear();
-  let direct = opt.schur === false;
-  let mu = new Float64Array(0);
-  const work = new Float64Array(m);
+  constructor(
+    private readonly sf: SharedFactor,
+    private readonly x: Float64Array,
+    private readonly pinv: Int32Array,
+    private readonly opt: BoxQpOptions,
+  ) {
+    const { Q, order, pos, factor } = sf;
+    const m = (this.m = order.length);
+    this.lower = opt.lower;
+    this.upper = opt.upper;
+    this.tol = opt.tolerance;
+    const b = new Float64Array(m);
+    restrictedRhs(Q, order, x, pos, b);
+    this.z = b.slice();
+    forwardSolveInPlace(factor, this.z);
+    this.xf = this.z.slice();
+    backSolveInPlace(factor, this.xf);
+    for (let k = 0; k < m; k++) x[order[k]] = this.xf[k];
+    this.state = new Uint8Array(Q.rows).fill(NOT_VAR);
+    for (let k = 0; k < m; k++) this.state[order[k]] = FREE;
+    this.picked = new Int32Array(m);
+    this.schur = sf.schur ??= new SchurSystem(sf);
+    this.schur.clear();
+    this.direct = opt.schur === false;
+    this.work = new Float64Array(m);
+    this.keep = new Uint8Array(m);
+  }
+
+  run(): BoxQpResult {
+    let iterations = 0;
+    const first = this.fixExtremeViolators();
+    this.syncSchur(first);
+    let converged = first === 0;
+    while (!converged && iterations < this.opt.maxIterations) {
+      iterations++;
+      this.solveCurrent();
+      let changed = this.updateActiveSet();
+      if (changed.fixed + changed.freed === 0 && !this.direct) {
+        // Apparently converged: polish x and test again.
+        this.refine();
+        changed = this.updateActiveSet();
+      }
+      this.syncSchur(changed.fixed);
+      converged = changed.fixed + changed.freed === 0;
+    }
+    this.clampToBox();
+    return { iterations, converged };
+  }
 
   /** x on the free set for the current active set (active entries set exactly). */
-  const solveCurrent = (): void => {
-    if (!direct) {
-      if (mu.length < schur.size) mu = new Float64Array(Math.max(2 * mu.length, schur.size));
-      work.set(z);
-      schur.solveWith(work, false, mu, xf);
+  private solveCurrent(): void {
+    const { x, state, work, m } = this;
+    const { order } = this.sf;
+    if (!this.direct) {
+      if (this.mu.length < this.schur.size) this.mu = new Float64Array(Math.max(2 * this.mu.length, this.schur.size));
+      work.set(this.z);
+      this.schur.solveWith(work, false, this.mu, this.xf);
       for (let k = 0; k < m; k++) x[order[k]] = work[k];
     }
     for (let k = 0; k < m; k++) {
       const v = order[k];
-      if (state[v] === AT_LOWER) x[v] = lower;
-      else if (state[v] === AT_UPPER) x[v] = upper;
+      if (state[v] === AT_LOWER) x[v] = this.lower;
+      else if (state[v] === AT_UPPER) x[v] = this.upper;
     }
-    if (direct) {
-      let nFree = 0;
-      for (let k = 0; k < m; k++) if (state[order[k]] === FREE) nFree++;
-      const freeOrder = new Int32Array(nFree);
-      for (let k = 0, q = 0; k < m; k++) if (state[order[k]] === FREE) freeOrder[q++] = order[k];
-      if (nFree > 0) solveRestricted(Q, freeOrder, x, pinv);
-    }
-  };
+    if (this.direct) this.solveFreeDirectly();
+  }
+
+  /** The fallback path: a fresh factorisation of Q_II on the free variables. */
+  private solveFreeDirectly(): void {
+    const { order, Q } = this.sf;
+    let nFree = 0;
+    for (let k = 0; k < this.m; k++) if (this.state[order[k]] === FREE) nFree++;
+    const freeOrder = new Int32Array(nFree);
+    for (let k = 0, q = 0; k < this.m; k++) if (this.state[order[k]] === FREE) freeOrder[q++] = order[k];
+    if (nFree > 0) solveRestricted(Q, freeOrder, this.x, this.pinv);
+  }
 
   /** Iterative refinement of x against the exact residual of the restricted system. */
-  const refine = (): void => {
-    if (direct) return;
+  private refine(): void {
+    if (this.direct) return;
+    const { x, state, work, m } = this;
+    const { Q, order, factor } = this.sf;
     for (let it = 0; it < MAX_REFINE; it++) {
       for (let k = 0; k < m; k++) {
         const v = order[k];
@@ -398,7 +456,7 @@ export function solveBoxQp(sf: SharedFactor, x: Float64Array, pinv: Int32Array, 
         work[k] = -s;
       }
       forwardSolveInPlace(factor, work);
-      schur.solveWith(work, true, mu, null);
+      this.schur.solveWith(work, true, this.mu, null);
       let big = 0;
       for (let k = 0; k < m; k++) {
         const v = order[k];
@@ -410,12 +468,13 @@ export function solveBoxQp(sf: SharedFactor, x: Float64Array, pinv: Int32Array, 
       }
       if (!(big > REFINE_TOL)) break;
     }
-  };
+  }
 
   /** Brings the Schur system in line with `state`; switches to the direct path when it fails. */
-  const keep = new Uint8Array(m);
-  const syncSchur = (added: number): void => {
-    if (direct) return;
+  private syncSchur(added: number): void {
+    if (this.direct) return;
+    const { schur, keep, state, picked } = this;
+    const { order, pos } = this.sf;
     let removed = false;
     for (let i = 0; i < schur.size; i++) {
       keep[i] = state[order[schur.act[i]]] === FREE ? 0 : 1;
@@ -426,112 +485,84 @@ export function solveBoxQp(sf: SharedFactor, x: Float64Array, pinv: Int32Array, 
     for (let c = 0; ok && c < added; c++) {
       const e = picked[c];
       const v = e >= 0 ? e : ~e;
-      ok = schur.append(pos[v], e >= 0 ? lower : upper);
+      ok = schur.append(pos[v], e >= 0 ? this.lower : this.upper);
     }
-    if (!ok) direct = true;
-  };
-
-  let iterations = 0;
-  const first = fixExtremeViolators(order, state, x, lower, upper, tol, neighbours, picked);
-  syncSchur(first);
-  let converged = first === 0;
-  while (!converged && iterations < opt.maxIterations) {
-    iterations++;
-    solveCurrent();
-    let changed = updateActiveSet(Q, order, diag, state, x, lower, upper, tol, neighbours, picked);
-    if (changed.fixed + changed.freed === 0 && !direct) {
-      // Apparently converged: polish x and test again.
-      refine();
-      changed = updateActiveSet(Q, order, diag, state, x, lower, upper, tol, neighbours, picked);
-    }
-    syncSchur(changed.fixed);
-    converged = changed.fixed + changed.freed === 0;
+    if (!ok) this.direct = true;
   }
-  // Round-off inside the tolerance band: clamp onto the box.
-  for (let k = 0; k < m; k++) {
-    const v = order[k];
-    if (x[v] < lower) x[v] = lower;
-    else if (x[v] > upper) x[v] = upper;
-  }
-  return { iterations, converged };
-}
 
-/**
- * One PDAS decision: frees the bound variables whose multipliers have the
- * wrong sign, then fixes the free local-extreme violators (listed in
- * `picked`, ~v for the upper bound).
- */
-function updateActiveSet(
-  Q: CsrMatrix,
-  order: Int32Array,
-  diag: Float64Array,
-  state: Uint8Array,
-  x: Float64Array,
-  lower: number,
-  upper: number,
-  tol: number,
-  neighbours: CsrMatrix,
-  picked: Int32Array,
-): { fixed: number; freed: number } {
-  let freed = 0;
-  for (let k = 0; k < order.length; k++) {
-    const v = order[k];
-    const s = state[v];
-    if (s === FREE) continue;
-    // Gradient g = (Qx)_v; at a lower bound optimality needs g ≥ 0, at an upper bound g ≤ 0.
-    let g = 0;
-    for (let p = Q.rowPtr[v]; p < Q.rowPtr[v + 1]; p++) g += Q.values[p] * x[Q.colIdx[p]];
-    const scaled = g / diag[k];
-    if ((s === AT_LOWER && scaled < -tol) || (s === AT_UPPER && scaled > tol)) {
-      state[v] = FREE;
-      freed++;
-    }
-  }
-  const fixed = fixExtremeViolators(order, state, x, lower, upper, tol, neighbours, picked);
-  return { fixed, freed };
-}
-
-/**
- * Fixes at its bound every free variable that violates it by more than tol
- * and is a local extreme of x among its free neighbours (ties count as
- * extremes); returns how many. Decisions use the state before this call.
- */
-function fixExtremeViolators(
-  vars: Int32Array,
-  state: Uint8Array,
-  x: Float64Array,
-  lower: number,
-  upper: number,
-  tol: number,
-  nb: CsrMatrix,
-  picked: Int32Array,
-): number {
-  let count = 0;
-  for (let a = 0; a < vars.length; a++) {
-    const v = vars[a];
-    if (state[v] !== FREE) continue;
-    const xv = x[v];
-    let below: boolean;
-    if (xv < lower - tol) below = true;
-    else if (xv > upper + tol) below = false;
-    else continue;
-    let extreme = true;
-    for (let p = nb.rowPtr[v]; p < nb.rowPtr[v + 1]; p++) {
-      const u = nb.colIdx[p];
-      if (state[u] !== FREE) continue;
-      if (below ? x[u] < xv : x[u] > xv) {
-        extreme = false;
-        break;
+  /**
+   * One PDAS decision: frees the bound variables whose multipliers have the
+   * wrong sign, then fixes the free local-extreme violators (listed in
+   * `picked`, ~v for the upper bound).
+   */
+  private updateActiveSet(): { fixed: number; freed: number } {
+    const { x, state, tol } = this;
+    const { Q, order, diag } = this.sf;
+    let freed = 0;
+    for (let k = 0; k < order.length; k++) {
+      const v = order[k];
+      const s = state[v];
+      if (s === FREE) continue;
+      // Gradient g = (Qx)_v; at a lower bound optimality needs g ≥ 0, at an upper bound g ≤ 0.
+      let g = 0;
+      for (let p = Q.rowPtr[v]; p < Q.rowPtr[v + 1]; p++) g += Q.values[p] * x[Q.colIdx[p]];
+      const scaled = g / diag[k];
+      if ((s === AT_LOWER && scaled < -tol) || (s === AT_UPPER && scaled > tol)) {
+        state[v] = FREE;
+        freed++;
       }
     }
-    if (extreme) picked[count++] = below ? v : ~v;
+    const fixed = this.fixExtremeViolators();
+    return { fixed, freed };
   }
-  for (let c = 0; c < count; c++) {
-    const e = picked[c];
-    if (e >= 0) state[e] = AT_LOWER;
-    else state[~e] = AT_UPPER;
+
+  /**
+   * Fixes at its bound every free variable that violates it by more than tol
+   * and is a local extreme of x among its free neighbours (ties count as
+   * extremes); returns how many. Decisions use the state before this call.
+   */
+  private fixExtremeViolators(): number {
+    const { x, state, picked, lower, upper, tol } = this;
+    const vars = this.sf.order;
+    const nb = this.opt.neighbours;
+    let count = 0;
+    for (let a = 0; a < vars.length; a++) {
+      const v = vars[a];
+      if (state[v] !== FREE) continue;
+      const xv = x[v];
+      let below: boolean;
+      if (xv < lower - tol) below = true;
+      else if (xv > upper + tol) below = false;
+      else continue;
+      let extreme = true;
+      for (let p = nb.rowPtr[v]; p < nb.rowPtr[v + 1]; p++) {
+        const u = nb.colIdx[p];
+        if (state[u] !== FREE) continue;
+        if (below ? x[u] < xv : x[u] > xv) {
+          extreme = false;
+          break;
+        }
+      }
+      if (extreme) picked[count++] = below ? v : ~v;
+    }
+    for (let c = 0; c < count; c++) {
+      const e = picked[c];
+      if (e >= 0) state[e] = AT_LOWER;
+      else state[~e] = AT_UPPER;
+    }
+    return count;
   }
-  return count;
+
+  /** Round-off inside the tolerance band: clamp onto the box. */
+  private clampToBox(): void {
+    const { x, lower, upper } = this;
+    const { order } = this.sf;
+    for (let k = 0; k < this.m; k++) {
+      const v = order[k];
+      if (x[v] < lower) x[v] = lower;
+      else if (x[v] > upper) x[v] = upper;
+    }
+  }
 }
 
 /** Solves Q_II x_I = −Q_IK x_K for I = `order`, K = everything else. */
