@@ -13,6 +13,7 @@ import type { Simulation } from '../core/sim/simulation';
 import type { CharacterDocument, HandleKind } from '../core/format/types';
 import type { MotionDescription } from '../core/sim/description';
 import { overlaySprings } from './springOverlay';
+import { DescriptionCache } from './describeCache';
 import { rigHandleIds } from '../core/format/rigHandles';
 import { alternativeKey, type SwapState } from '../core/sim/swaps';
 
@@ -131,6 +132,7 @@ export class Stage {
     for (const l of this.layers) l.mesh.destroy();
     this.layers = [];
     this.sim = sim;
+    this.descriptions.clear();
     this.textures = textures;
     const doc = sim.character.doc;
     const resized = this.size[0] !== doc.size[0] || this.size[1] !== doc.size[1];
@@ -256,7 +258,7 @@ export class Stage {
       if (this.swaps) this.showSwaps(this.swaps, sim.character.doc);
     }
     const o = this.overlays;
-    this.described = sim && (o.springs || o.collision || o.particles) ? (sim.secondaryMotion?.describe?.() ?? null) : null;
+    this.described = sim && (o.springs || o.collision || o.particles) ? this.descriptions.get(sim) : null;
     this.drawParticles();
     this.drawOverlay();
   }
@@ -272,8 +274,10 @@ export class Stage {
     }
   }
 
-  /** What the engine simulates this frame (read once per sync, for the overlays). */
+  /** What the engine simulates this frame (for the overlays), from `descriptions`. */
   private described: MotionDescription | null = null;
+  /** One description per simulation step (describe() builds fresh arrays; frames outnumber steps). */
+  private readonly descriptions = new DescriptionCache();
 
   render(): void {
     this.sync();
@@ -294,8 +298,6 @@ export class Stage {
     const from = this.described?.particles.map((p) => p.emitter) ?? [];
     const aligned = from.length === ps.length;
     let n = 0;
-    const dots = this.overlay;
-    const s = 1 / this.world.scale.x;
     const emitters = this.editor.doc?.emitters ?? sim?.character.doc.emitters ?? [];
     for (let i = 0; i < ps.length; i++) {
       const e = aligned ? from[i] : -1;
@@ -320,13 +322,15 @@ export class Stage {
       const e = aligned ? from[i] : -1;
       return !(e >= 0 && this.emitterTextures[e]);
     });
-    void dots;
-    void s;
   }
 
   private pendingDots: [number, number][] = [];
 
-  private label(i: number, text: string, x: number, y: number, colour: number): void {
+  /** Labels drawn so far this frame (the rest of the pool is hidden). */
+  private labelsUsed = 0;
+
+  private label(text: string, x: number, y: number, colour: number): void {
+    const i = this.labelsUsed++;
     let t = this.labelPool[i];
     if (!t) {
       t = new Text({ text: '', style: { fontFamily: 'system-ui, sans-serif', fontSize: 13, fill: 0xffffff, fontWeight: '600' } });
@@ -341,108 +345,135 @@ export class Stage {
     t.style.fill = colour;
   }
 
+  /** The overlays, bottom to top; `s` is one CSS pixel in character units. */
   private drawOverlay(): void {
     const g = this.overlay;
     g.clear();
+    this.labelsUsed = 0;
     const sim = this.sim;
     const e = this.editor;
     const doc = e.doc ?? sim?.character.doc ?? null;
     const s = 1 / this.world.scale.x;
-    let labels = 0;
-    if (sim && this.overlays.mesh) {
+    if (sim && this.overlays.mesh) this.drawMeshWire(g, sim, s);
+    if (sim && this.overlays.collision) this.drawCollision(g, s);
+    if (sim && this.overlays.references) this.drawReferences(g, sim, s);
+    this.drawDots(g, s);
+    if (doc && (e.showEmitters || e.atRest)) this.drawEmitters(g, doc, s);
+    if (doc && this.overlays.springs) this.drawSprings(g, doc, s);
+    if (doc && this.overlays.handles) this.drawHandles(g, doc, s);
+    this.drawWarnings(g, s);
+    this.drawToolPreviews(g, s);
+    for (let k = this.labelsUsed; k < this.labelPool.length; k++) this.labelPool[k].visible = false;
+  }
+
+  private drawMeshWire(g: Graphics, sim: Simulation, s: number): void {
+    g.beginPath();
+    for (const l of sim.character.layers) {
+      const v = sim.layerVertices(l.def.id);
+      const T = l.geometry.mesh.triangles;
+      for (let t = 0; t < T.length; t += 3) {
+        g.moveTo(v[2 * T[t]], v[2 * T[t] + 1]).lineTo(v[2 * T[t + 1]], v[2 * T[t + 1] + 1]).lineTo(v[2 * T[t + 2]], v[2 * T[t + 2] + 1]).closePath();
+      }
+    }
+    g.stroke({ width: 0.75 * s, color: 0x000000, alpha: 0.25 });
+  }
+
+  private drawCollision(g: Graphics, s: number): void {
+    const quads = this.described?.collision ?? [];
+    if (!quads.length) return;
+    g.beginPath();
+    for (const q of quads) g.poly(Array.from(q), true);
+    g.fill({ color: RIG_COLOURS.collision, alpha: 0.35 }).stroke({ width: 1 * s, color: RIG_COLOURS.collision, alpha: 0.9 });
+  }
+
+  private drawReferences(g: Graphics, sim: Simulation, s: number): void {
+    const refs = Object.values(sim.references());
+    if (refs.length === 0) return;
+    g.beginPath();
+    for (const [x, y] of refs) g.circle(x, y, 3.5 * s);
+    g.fill({ color: 0x888888, alpha: 0.8 }).stroke({ width: 1 * s, color: 0xffffff, alpha: 0.8 });
+  }
+
+  /** Particles without an image. */
+  private drawDots(g: Graphics, s: number): void {
+    if (this.pendingDots.length === 0) return;
+    g.beginPath();
+    for (const [x, y] of this.pendingDots) g.circle(x, y, 2.5 * s);
+    g.fill({ color: 0x2266cc, alpha: 0.65 });
+  }
+
+  private drawEmitters(g: Graphics, doc: CharacterDocument, s: number): void {
+    for (const em of doc.emitters) {
+      g.moveTo(em.a[0], em.a[1]).lineTo(em.b[0], em.b[1]).stroke({ width: 3 * s, color: 0x1f6fb2, alpha: em.enabled === false ? 0.3 : 0.9 });
+      const mx = (em.a[0] + em.b[0]) / 2, my = (em.a[1] + em.b[1]) / 2;
+      this.arrowTo(g, mx, my, mx + Math.cos(em.direction) * 30 * s, my + Math.sin(em.direction) * 30 * s, 0x1f6fb2, s);
+    }
+  }
+
+  /** Exactly the engine's springs (SecondaryMotion.describe), drawn where their handles are drawn. */
+  private drawSprings(g: Graphics, doc: CharacterDocument, s: number): void {
+    const current = this.editor.currentRig;
+    const byRig = new Map<string, [number, number][][]>();
+    for (const sp of overlaySprings(this.described)) {
+      const a = this.handlePosition(sp.a), b = this.handlePosition(sp.b);
+      if (a && b) byRig.set(sp.rig, [...(byRig.get(sp.rig) ?? []), [a, b]]);
+    }
+    for (const [id, segments] of byRig) {
+      const r = doc.rigs.find((x) => x.id === id);
+      if (!r) continue;
       g.beginPath();
-      for (const l of sim.character.layers) {
-        const v = sim.layerVertices(l.def.id);
-        const T = l.geometry.mesh.triangles;
-        for (let t = 0; t < T.length; t += 3) {
-          g.moveTo(v[2 * T[t]], v[2 * T[t] + 1]).lineTo(v[2 * T[t + 1]], v[2 * T[t + 1] + 1]).lineTo(v[2 * T[t + 2]], v[2 * T[t + 2] + 1]).closePath();
-        }
-      }
-      g.stroke({ width: 0.75 * s, color: 0x000000, alpha: 0.25 });
+      for (const [a, b] of segments) g.moveTo(a[0], a[1]).lineTo(b[0], b[1]);
+      g.stroke({ width: (r.id === current ? 2.5 : 1.5) * s, color: RIG_COLOURS[r.type], alpha: r.enabled === false ? 0.3 : r.id === current ? 1 : 0.6 });
     }
-    if (sim && this.overlays.collision) {
-      const quads = this.described?.collision ?? [];
-      if (quads.length) {
-        g.beginPath();
-        for (const q of quads) g.poly(Array.from(q), true);
-        g.fill({ color: RIG_COLOURS.collision, alpha: 0.35 }).stroke({ width: 1 * s, color: RIG_COLOURS.collision, alpha: 0.9 });
-      }
+  }
+
+  /** Handles by kind (the current rig's outlined dark, the selection ringed), and the current rig's chain order at rest. */
+  private drawHandles(g: Graphics, doc: CharacterDocument, s: number): void {
+    const e = this.editor;
+    const current = doc.rigs.find((r) => r.id === e.currentRig);
+    const inRig = new Set(current ? rigHandleIds(current) : []);
+    for (const h of doc.handles) {
+      const p = this.handlePosition(h.id);
+      if (!p) continue;
+      const r = (h.kind === 'control' ? 9 : 6) * s;
+      if (h.kind === 'attachment' && h.attach === 'weld') g.rect(p[0] - r, p[1] - r, 2 * r, 2 * r);
+      else if (h.kind === 'origin') g.poly([p[0], p[1] - r * 1.25, p[0] + r * 1.25, p[1], p[0], p[1] + r * 1.25, p[0] - r * 1.25, p[1]]);
+      else g.circle(p[0], p[1], r);
+      g.fill({ color: HANDLE_COLOURS[h.kind], alpha: 0.9 }).stroke({ width: (inRig.has(h.id) ? 2.5 : 1.5) * s, color: inRig.has(h.id) ? 0x111111 : 0xffffff });
+      if (e.selected.has(h.id)) g.circle(p[0], p[1], r + 4 * s).stroke({ width: 2 * s, color: 0x00d0ff });
     }
-    if (sim && this.overlays.references) {
-      const refs = Object.values(sim.references());
-      if (refs.length > 0) {
-        g.beginPath();
-        for (const [x, y] of refs) g.circle(x, y, 3.5 * s);
-        g.fill({ color: 0x888888, alpha: 0.8 }).stroke({ width: 1 * s, color: 0xffffff, alpha: 0.8 });
-      }
+    // Chain order of the current rig: small numbers next to its responses.
+    if (current && e.atRest && (current.type !== 'rest' || current.structure === 'rope')) {
+      current.handles.forEach((id, k) => {
+        const p = this.handlePosition(id);
+        if (p) this.label(String(k + 1), p[0] + 6 * s, p[1] - 18 * s, 0x111111);
+      });
     }
-    if (this.pendingDots.length > 0) {
-      g.beginPath();
-      for (const [x, y] of this.pendingDots) g.circle(x, y, 2.5 * s);
-      g.fill({ color: 0x2266cc, alpha: 0.65 });
-    }
-    if (doc && (e.showEmitters || e.atRest)) {
-      for (const em of doc.emitters) {
-        g.moveTo(em.a[0], em.a[1]).lineTo(em.b[0], em.b[1]).stroke({ width: 3 * s, color: 0x1f6fb2, alpha: em.enabled === false ? 0.3 : 0.9 });
-        const mx = (em.a[0] + em.b[0]) / 2, my = (em.a[1] + em.b[1]) / 2;
-        this.arrowTo(g, mx, my, mx + Math.cos(em.direction) * 30 * s, my + Math.sin(em.direction) * 30 * s, 0x1f6fb2, s);
-      }
-    }
-    if (doc && this.overlays.springs) {
-      // Exactly the engine's springs (SecondaryMotion.describe), drawn where their handles are drawn.
-      const byRig = new Map<string, [number, number][][]>();
-      for (const sp of overlaySprings(this.described)) {
-        const a = this.handlePosition(sp.a), b = this.handlePosition(sp.b);
-        if (a && b) byRig.set(sp.rig, [...(byRig.get(sp.rig) ?? []), [a, b]]);
-      }
-      for (const [id, segments] of byRig) {
-        const r = doc.rigs.find((x) => x.id === id);
-        if (!r) continue;
-        g.beginPath();
-        for (const [a, b] of segments) g.moveTo(a[0], a[1]).lineTo(b[0], b[1]);
-        g.stroke({ width: (r.id === e.currentRig ? 2.5 : 1.5) * s, color: RIG_COLOURS[r.type], alpha: r.enabled === false ? 0.3 : r.id === e.currentRig ? 1 : 0.6 });
-      }
-    }
-    if (doc && this.overlays.handles) {
-      const current = doc.rigs.find((r) => r.id === e.currentRig);
-      const inRig = new Set(current ? rigHandleIds(current) : []);
-      for (const h of doc.handles) {
-        const p = this.handlePosition(h.id);
-        if (!p) continue;
-        const r = (h.kind === 'control' ? 9 : 6) * s;
-        const sel = e.selected.has(h.id);
-        if (h.kind === 'attachment' && h.attach === 'weld') g.rect(p[0] - r, p[1] - r, 2 * r, 2 * r);
-        else if (h.kind === 'origin') g.poly([p[0], p[1] - r * 1.25, p[0] + r * 1.25, p[1], p[0], p[1] + r * 1.25, p[0] - r * 1.25, p[1]]);
-        else g.circle(p[0], p[1], r);
-        g.fill({ color: HANDLE_COLOURS[h.kind], alpha: 0.9 }).stroke({ width: (inRig.has(h.id) ? 2.5 : 1.5) * s, color: inRig.has(h.id) ? 0x111111 : 0xffffff });
-        if (sel) g.circle(p[0], p[1], r + 4 * s).stroke({ width: 2 * s, color: 0x00d0ff });
-      }
-      // Chain order of the current rig: small numbers next to its responses.
-      if (current && e.atRest && (current.type !== 'rest' || current.structure === 'rope')) {
-        current.handles.forEach((id, k) => {
-          const p = this.handlePosition(id);
-          if (p) this.label(labels++, String(k + 1), p[0] + 6 * s, p[1] - 18 * s, 0x111111);
-        });
-      }
-    }
-    // Rigs that cannot run: a marker where they are, and what to do.
-    for (const w of e.warnings) {
+  }
+
+  /** Rigs that cannot run: a marker where they are, and what to do. */
+  private drawWarnings(g: Graphics, s: number): void {
+    for (const w of this.editor.warnings) {
       const at = w.at ?? [this.size[0] / 2, 24 * s];
       g.circle(at[0], at[1], 16 * s).stroke({ width: 3 * s, color: 0xd92b2b });
       g.moveTo(at[0], at[1] - 8 * s).lineTo(at[0], at[1] + 2 * s).stroke({ width: 3 * s, color: 0xd92b2b });
       g.circle(at[0], at[1] + 7 * s, 1.8 * s).fill({ color: 0xd92b2b });
-      this.label(labels++, `${w.rig}: ${w.message.split(':')[0]}`, at[0] + 20 * s, at[1] - 9 * s, 0xb01010);
+      this.label(`${w.rig}: ${w.message.split(':')[0]}`, at[0] + 20 * s, at[1] - 9 * s, 0xb01010);
     }
-    if (e.marquee) {
-      const [x0, y0, x1, y1] = e.marquee;
+  }
+
+  /** The selection marquee and a tool's drag arrow. */
+  private drawToolPreviews(g: Graphics, s: number): void {
+    const { marquee, arrow } = this.editor;
+    if (marquee) {
+      const [x0, y0, x1, y1] = marquee;
       g.rect(Math.min(x0, x1), Math.min(y0, y1), Math.abs(x1 - x0), Math.abs(y1 - y0)).fill({ color: 0x00d0ff, alpha: 0.1 }).stroke({ width: 1 * s, color: 0x00a0d0 });
     }
-    if (e.arrow) {
-      const colour = e.arrow.kind === 'wind' ? 0x2e9e5b : e.arrow.kind === 'gravity' ? 0x6b3fa0 : 0x1f6fb2;
-      if (e.arrow.kind === 'emitter') g.moveTo(...e.arrow.from).lineTo(...e.arrow.to).stroke({ width: 3 * s, color: colour });
-      else this.arrowTo(g, ...e.arrow.from, ...e.arrow.to, colour, s);
+    if (arrow) {
+      const colour = arrow.kind === 'wind' ? 0x2e9e5b : arrow.kind === 'gravity' ? 0x6b3fa0 : 0x1f6fb2;
+      if (arrow.kind === 'emitter') g.moveTo(...arrow.from).lineTo(...arrow.to).stroke({ width: 3 * s, color: colour });
+      else this.arrowTo(g, ...arrow.from, ...arrow.to, colour, s);
     }
-    for (let k = labels; k < this.labelPool.length; k++) this.labelPool[k].visible = false;
   }
 
   private arrowTo(g: Graphics, x0: number, y0: number, x1: number, y1: number, colour: number, s: number): void {

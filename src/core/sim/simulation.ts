@@ -86,6 +86,8 @@ export class Simulation {
   private readonly controlLocal: Float64Array;
   private secondary: SecondaryMotion | null;
   private readonly tmp: [number, number] = [0, 0];
+  /** Counts steps, resets and changes of the secondary motion (see `revision`). */
+  private rev = 0;
   /** The last step fell back to the primary pose (a non-finite response). */
   private guardReset = false;
   /** Wall time of the last step, ms: secondary motion (rigs and physics) and deformation (the rest). */
@@ -131,7 +133,16 @@ export class Simulation {
     this.computeFinal(false);
   }
 
+  /**
+   * Changes with every step, reset and setSecondary: anything derived from the state (such as
+   * the stage's cached description) at another revision is stale.
+   */
+  get revision(): number {
+    return this.rev;
+  }
+
   setSecondary(secondary: SecondaryMotion | null): void {
+    this.rev++;
     this.secondary?.destroy();
     this.secondary = secondary;
     this.secondary?.reset(this.primaryFrame());
@@ -190,6 +201,7 @@ export class Simulation {
    * positions and the rigs come to rest around that primary pose (how a take starts).
    */
   reset(keepInputs = false): void {
+    this.rev++;
     this.frame = 0;
     if (!keepInputs) {
       this.driven.fill(0);
@@ -206,6 +218,7 @@ export class Simulation {
   /** Advances one animation frame. */
   step(): void {
     const t0 = now();
+    this.rev++;
     this.frame++;
     this.computePrimary();
     this.computeFinal(true);

@@ -1,0 +1,35 @@
+/**
+ * The stage's overlays read the engine's description (SecondaryMotion.describe()) every drawn
+ * frame, but it only changes when the simulation does: this keeps one per simulation revision
+ * (a step, a reset or a new secondary motion makes a new one) and per simulation (a new
+ * character). Pure, so it is tested in Node.
+ */
+import type { SecondaryMotion, Simulation } from '../core/sim/simulation';
+import type { MotionDescription } from '../core/sim/description';
+
+export class DescriptionCache {
+  private sim: Simulation | null = null;
+  private secondary: SecondaryMotion | null = null;
+  private revision = -1;
+  private value: MotionDescription | null = null;
+
+  /** What `sim` simulates now; describe() runs at most once per simulation revision. */
+  get(sim: Simulation): MotionDescription | null {
+    const secondary = sim.secondaryMotion;
+    if (sim !== this.sim || secondary !== this.secondary || sim.revision !== this.revision) {
+      this.sim = sim;
+      this.secondary = secondary;
+      this.revision = sim.revision;
+      this.value = secondary?.describe?.() ?? null;
+    }
+    return this.value;
+  }
+
+  /** Forget the cached description (and the simulation it came from). */
+  clear(): void {
+    this.sim = null;
+    this.secondary = null;
+    this.revision = -1;
+    this.value = null;
+  }
+}
