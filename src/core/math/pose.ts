@@ -10,13 +10,17 @@ export interface Pose {
   angle: number;
 }
 
-/** Wraps an angle to (-PI, PI]. */
+/**
+ * The one angle wrap of the engine: to (−π, π], the range of the principal argument with −π
+ * itself mapped to π, so every direction has exactly one representative. An angle already in
+ * range is returned unchanged (bit for bit); NaN and ±Infinity give NaN.
+ */
 export function wrapAngle(a: number): number {
   if (a > -Math.PI && a <= Math.PI) return a;
-  const t = a % (2 * Math.PI);
-  if (t > Math.PI) return t - 2 * Math.PI;
+  const t = a - 2 * Math.PI * Math.floor((a + Math.PI) / (2 * Math.PI));
+  // t lies in [−π, π) up to rounding.
   if (t <= -Math.PI) return t + 2 * Math.PI;
-  return t;
+  return t > Math.PI ? t - 2 * Math.PI : t;
 }
 
 /**
@@ -27,21 +31,41 @@ export function polarAngle(a: number, b: number, c: number, d: number): number {
   return Math.atan2(c - b, a + d);
 }
 
+/** How `fitRotation` measures: weights, fixed centres instead of the centroids, the undefined case. */
+export interface RotationFitOptions {
+  /** Per-point weights (default all 1). */
+  weights?: ArrayLike<number>;
+  /** Rotate about these points (rest, then current) instead of the (weighted) centroids. */
+  about?: { rest: readonly [number, number]; cur: readonly [number, number] };
+  /** Returned when the rotation is undefined (default 0). */
+  fallback?: number;
+}
+
 /**
- * Best-fit rotation (2D Procrustes / Kabsch) taking the rest points to the current points, each
- * about its own centroid, optionally weighted. Returns 0 when it is undefined (fewer than two
- * distinct points).
+ * Best-fit rotation (2D Procrustes / Kabsch) taking the rest points to the current points (x, y
+ * interleaved), each about its own centroid or about `options.about`, optionally weighted:
+ * atan2(Σ w a×b, Σ w a·b) over the centred pairs (a, b). Returns `options.fallback` (0) when it
+ * is undefined: no weight, or |Σ a·b| + |Σ a×b| ≤ 1e-9 (coincident points, or a cancelling
+ * configuration).
  */
-export function fitRotation(rest: ArrayLike<number>, cur: ArrayLike<number>, count: number, weights?: ArrayLike<number>): number {
-  let sw = 0, rx = 0, ry = 0, cx = 0, cy = 0;
-  for (let i = 0; i < count; i++) {
-    const w = weights ? weights[i] : 1;
-    sw += w;
-    rx += w * rest[2 * i]; ry += w * rest[2 * i + 1];
-    cx += w * cur[2 * i]; cy += w * cur[2 * i + 1];
+export function fitRotation(rest: ArrayLike<number>, cur: ArrayLike<number>, count: number, options: RotationFitOptions = {}): number {
+  const { weights, about, fallback = 0 } = options;
+  let rx: number, ry: number, cx: number, cy: number;
+  if (about) {
+    [rx, ry] = about.rest;
+    [cx, cy] = about.cur;
+  } else {
+    let sw = 0;
+    rx = ry = cx = cy = 0;
+    for (let i = 0; i < count; i++) {
+      const w = weights ? weights[i] : 1;
+      sw += w;
+      rx += w * rest[2 * i]; ry += w * rest[2 * i + 1];
+      cx += w * cur[2 * i]; cy += w * cur[2 * i + 1];
+    }
+    if (!(sw > 0)) return fallback;
+    rx /= sw; ry /= sw; cx /= sw; cy /= sw;
   }
-  if (!(sw > 0)) return 0;
-  rx /= sw; ry /= sw; cx /= sw; cy /= sw;
   let dot = 0, cross = 0;
   for (let i = 0; i < count; i++) {
     const w = weights ? weights[i] : 1;
@@ -50,8 +74,7 @@ export function fitRotation(rest: ArrayLike<number>, cur: ArrayLike<number>, cou
     dot += w * (ax * bx + ay * by);
     cross += w * (ax * by - ay * bx);
   }
-  if (Math.abs(dot) + Math.abs(cross) < 1e-12) return 0;
-  return Math.atan2(cross, dot);
+  return Math.abs(dot) + Math.abs(cross) > 1e-9 ? Math.atan2(cross, dot) : fallback;
 }
 
 /**

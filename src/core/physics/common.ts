@@ -190,12 +190,8 @@ export function makeSoft(hz: number, zeta: number, h: number): Softness {
   return { biasRate: omega / a1, massScale: a2 * a3, impulseScale: a3 };
 }
 
-/** Wrap to [-π, π]. */
-export function wrapAngle(a: number): number {
-  if (a >= -Math.PI && a <= Math.PI) return a;
-  const t = a - 2 * Math.PI * Math.floor((a + Math.PI) / (2 * Math.PI));
-  return t > Math.PI ? t - 2 * Math.PI : t;
-}
+/** The engine's one angle wrap, to (−π, π] (src/core/math/pose.ts). */
+export { wrapAngle } from '../math/pose';
 
 /** Substeps so that ω·h stays below `maxOmegaH` for the stiffest spring (see the docs). */
 export function recommendedSubsteps(dt: number, maxSpringHz: number, maxOmegaH = 0.5): number {

@@ -18,7 +18,7 @@ import type { MotionDescription } from './description';
 import { aKind } from '../format/check';
 import { Skinner } from '../deform/lbs';
 import { boundAngle, boundPosition } from '../deform/binding';
-import { applyRigid, invertRigidApply, type Rigid } from '../math/pose';
+import { applyRigid, fitRotation, invertRigidApply, type Rigid } from '../math/pose';
 
 const now = (): number => (typeof performance !== 'undefined' ? performance.now() : Date.now());
 
@@ -62,6 +62,11 @@ interface LayerState {
   delta: Rigid;
   /** Document indices of the layer's control handles. */
   controls: number[];
+  /** Scratch for the controls' rest and primary positions (x, y interleaved), for fitRotation. */
+  controlRest: Float64Array;
+  controlCur: Float64Array;
+  /** fitRotation's options for a hinged layer, the pivot updated in place each frame. */
+  hingeFit: { about: { rest: [number, number]; cur: [number, number] } };
   /** Primary angle given to the layer's primary deformers this frame. */
   angle: number;
 }
@@ -113,6 +118,7 @@ export class Simulation {
       const n = g.mesh.vertices.length / 2;
       const P = g.primaryCount;
       const D = prep.deformerHandles.length;
+      const controls = Array.from(prep.handleIndices).filter((hi) => character.doc.handles[hi].kind === 'control');
       return {
         prep,
         primarySkinner: g.primary ? new Skinner(g.primary) : null,
@@ -123,7 +129,10 @@ export class Simulation {
         finalVerts: new Float64Array(2 * n),
         carrier: { fromX: 0, fromY: 0, toX: 0, toY: 0, angle: 0 },
         delta: { fromX: 0, fromY: 0, toX: 0, toY: 0, angle: 0 },
-        controls: Array.from(prep.handleIndices).filter((hi) => character.doc.handles[hi].kind === 'control'),
+        controls,
+        controlRest: new Float64Array(2 * controls.length),
+        controlCur: new Float64Array(2 * controls.length),
+        hingeFit: { about: { rest: [0, 0], cur: [0, 0] } },
         angle: 0,
       };
     });
@@ -300,33 +309,21 @@ export class Simulation {
     const prep = L.prep;
     if (prep.attachType === 'weld') return L.carrier.angle;
     const hs = this.character.doc.handles;
+    const { controls, controlRest: rest, controlCur: cur, carrier, hingeFit } = L;
+    for (let k = 0; k < controls.length; k++) {
+      const c = controls[k];
+      rest[2 * k] = hs[c].x; rest[2 * k + 1] = hs[c].y;
+      cur[2 * k] = this.primary[3 * c]; cur[2 * k + 1] = this.primary[3 * c + 1];
+    }
     if (prep.attachType === 'hinge') {
       // Swivel about the hinge towards the controls (best-fit rotation about the pivot).
-      let dot = 0, cross = 0;
-      for (const c of L.controls) {
-        const ax = hs[c].x - L.carrier.fromX, ay = hs[c].y - L.carrier.fromY;
-        const bx = this.primary[3 * c] - L.carrier.toX, by = this.primary[3 * c + 1] - L.carrier.toY;
-        dot += ax * bx + ay * by;
-        cross += ax * by - ay * bx;
-      }
-      return Math.abs(dot) + Math.abs(cross) > 1e-9 ? Math.atan2(cross, dot) : 0;
+      const { rest: from, cur: to } = hingeFit.about;
+      from[0] = carrier.fromX; from[1] = carrier.fromY;
+      to[0] = carrier.toX; to[1] = carrier.toY;
+      return fitRotation(rest, cur, controls.length, hingeFit);
     }
     // Root: two or more controls turn it by their best-fit rotation.
-    if (L.controls.length < 2) return 0;
-    let rx = 0, ry = 0, cx = 0, cy = 0;
-    for (const c of L.controls) {
-      rx += hs[c].x; ry += hs[c].y; cx += this.primary[3 * c]; cy += this.primary[3 * c + 1];
-    }
-    const n = L.controls.length;
-    rx /= n; ry /= n; cx /= n; cy /= n;
-    let dot = 0, cross = 0;
-    for (const c of L.controls) {
-      const ax = hs[c].x - rx, ay = hs[c].y - ry;
-      const bx = this.primary[3 * c] - cx, by = this.primary[3 * c + 1] - cy;
-      dot += ax * bx + ay * by;
-      cross += ax * by - ay * bx;
-    }
-    return Math.abs(dot) + Math.abs(cross) > 1e-9 ? Math.atan2(cross, dot) : 0;
+    return controls.length < 2 ? 0 : fitRotation(rest, cur, controls.length);
   }
 
   private computeFinal(advanceSecondary: boolean): void {
