@@ -1,66 +1,36 @@
 /**
- * A small IndexedDB cache of prepared layer geometry (meshes and weights). Failures are never
- * fatal: without IndexedDB (private mode, tests) everything is simply recomputed.
+ * A small IndexedDB cache of prepared layer geometry (meshes and weights). It holds only what
+ * can be recomputed, so under db.ts's policy it degrades to "no cache": without IndexedDB
+ * (private mode, tests), with the storage full or the database blocked, a read is a miss and a
+ * write is dropped, with one warning in the console.
  */
-const DB_NAME = 'secondary-motion-cache';
+import { Database } from './db';
+
 const STORE = 'layers';
-const VERSION = 1;
 
-let dbPromise: Promise<IDBDatabase | null> | null = null;
-
-function open(): Promise<IDBDatabase | null> {
-  if (dbPromise) return dbPromise;
-  dbPromise = new Promise((resolve) => {
-    if (typeof indexedDB === 'undefined') return resolve(null);
-    const req = indexedDB.open(DB_NAME, VERSION);
-    req.onupgradeneeded = () => req.result.createObjectStore(STORE);
-    req.onsuccess = () => resolve(req.result);
-    req.onerror = () => resolve(null);
-  });
-  return dbPromise;
-}
+const cache = new Database({
+  name: 'secondary-motion-cache',
+  version: 1,
+  label: 'the mesh cache',
+  policy: 'cache',
+  upgrade: (db) => {
+    if (!db.objectStoreNames.contains(STORE)) db.createObjectStore(STORE);
+  },
+});
 
 export async function cacheGet<T>(key: string): Promise<T | null> {
-  const db = await open();
-  if (!db) return null;
-  return new Promise((resolve) => {
-    try {
-      const req = db.transaction(STORE, 'readonly').objectStore(STORE).get(key);
-      req.onsuccess = () => resolve((req.result as T) ?? null);
-      req.onerror = () => resolve(null);
-    } catch {
-      resolve(null);
-    }
-  });
+  return cache.store(`reading "${key}"`, STORE, 'readonly', async (s) => ((await s.get(key)) as T | undefined) ?? null, null);
 }
 
 export async function cachePut(key: string, value: unknown): Promise<void> {
-  const db = await open();
-  if (!db) return;
-  await new Promise<void>((resolve) => {
-    try {
-      const tx = db.transaction(STORE, 'readwrite');
-      tx.objectStore(STORE).put(value, key);
-      tx.oncomplete = () => resolve();
-      tx.onerror = () => resolve();
-      tx.onabort = () => resolve();
-    } catch {
-      resolve();
-    }
-  });
+  await cache.store(`storing "${key}"`, STORE, 'readwrite', (s) => s.put(value, key), undefined);
 }
 
 /** Deletes every entry whose key starts with `<prefix>/` for one of `prefixes` (an artwork's geometry, all its versions). */
 export async function cacheDeletePrefixes(prefixes: string[]): Promise<void> {
-  const db = await open();
-  if (!db || prefixes.length === 0) return;
-  await new Promise<void>((resolve) => {
-    try {
-      const tx = db.transaction(STORE, 'readwrite');
-      for (const p of prefixes) tx.objectStore(STORE).delete(IDBKeyRange.bound(`${p}/`, `${p}/\uffff`));
-      tx.oncomplete = tx.onerror = tx.onabort = () => resolve();
-    } catch {
-      resolve();
-    }
-  });
+  if (prefixes.length === 0) return;
+  await cache.store('deleting cached geometry', STORE, 'readwrite', (s) => Promise.all(prefixes.map((p) => s.delete(IDBKeyRange.bound(`${p}/`, `${p}/\uffff`)))), undefined);
 }
+
+/** The cache's database (tests close it to simulate another tab or a lost connection). */
+export const cacheDatabase = cache;

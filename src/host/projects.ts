@@ -21,9 +21,8 @@ import { artworkKey } from '../core/sim/prepare';
 import { decodeAlphaMask } from '../core/geometry/png';
 import { cacheDeletePrefixes } from './cache';
 import { deleteProjectTakes } from './takes';
+import { Database, type Store } from './db';
 
-const DB_NAME = 'secondary-motion-projects';
-const VERSION = 1;
 const PROJECTS = 'projects';
 const IMAGES = 'images';
 export const ASSET_PREFIX = 'asset:';
@@ -40,39 +39,19 @@ export interface ProjectRecord {
 
 export type ProjectSummary = Omit<ProjectRecord, 'doc'> & { layers: number; rigs: number };
 
-let dbPromise: Promise<IDBDatabase> | null = null;
+/** Durable under db.ts's policy: a failure rejects saying what and where, and changes nothing. */
+export const projectsDatabase = new Database({
+  name: 'secondary-motion-projects',
+  version: 1,
+  label: 'projects',
+  policy: 'durable',
+  upgrade: (d) => {
+    if (!d.objectStoreNames.contains(PROJECTS)) d.createObjectStore(PROJECTS, { keyPath: 'id' });
+    if (!d.objectStoreNames.contains(IMAGES)) d.createObjectStore(IMAGES);
+  },
+});
 
-function db(): Promise<IDBDatabase> {
-  if (dbPromise) return dbPromise;
-  dbPromise = new Promise((resolve, reject) => {
-    if (typeof indexedDB === 'undefined') return reject(new Error('this browser has no IndexedDB: projects cannot be saved'));
-    const req = indexedDB.open(DB_NAME, VERSION);
-    req.onupgradeneeded = () => {
-      const d = req.result;
-      if (!d.objectStoreNames.contains(PROJECTS)) d.createObjectStore(PROJECTS, { keyPath: 'id' });
-      if (!d.objectStoreNames.contains(IMAGES)) d.createObjectStore(IMAGES);
-    };
-    req.onsuccess = () => resolve(req.result);
-    req.onerror = () => reject(new Error(`projects could not be opened: ${req.error?.message ?? 'IndexedDB error'}`));
-  });
-  dbPromise.catch(() => (dbPromise = null));
-  return dbPromise;
-}
-
-function request<T>(store: string, mode: IDBTransactionMode, f: (s: IDBObjectStore) => IDBRequest<T> | void): Promise<T> {
-  return db().then(
-    (d) =>
-      new Promise<T>((resolve, reject) => {
-        const tx = d.transaction(store, mode);
-        let result: T;
-        const r = f(tx.objectStore(store));
-        if (r) r.onsuccess = () => (result = r.result);
-        tx.oncomplete = () => resolve(result);
-        tx.onerror = () => reject(new Error(tx.error?.message ?? 'IndexedDB error'));
-        tx.onabort = () => reject(new Error(tx.error?.message ?? 'the save was aborted (is the disk full?)'));
-      }),
-  );
-}
+const request = <T>(what: string, store: string, mode: IDBTransactionMode, body: (s: Store) => Promise<T>): Promise<T> => projectsDatabase.store(what, store, mode, body);
 
 export function newProjectId(): string {
   return `p${Date.now().toString(36)}${Math.random().toString(36).slice(2, 8)}`;
@@ -93,7 +72,7 @@ export function mapImages(doc: CharacterDocument, f: (ref: string) => string): C
 
 export async function putImage(bytes: Uint8Array): Promise<string> {
   const key = contentHash(bytes);
-  await request(IMAGES, 'readwrite', (s) => s.put(bytes, key));
+  await request(`storing image ${key}`, IMAGES, 'readwrite', (s) => s.put(bytes, key));
   return ASSET_PREFIX + key;
 }
 
@@ -105,7 +84,7 @@ export async function getImage(ref: string): Promise<Uint8Array> {
   if (hit) return hit;
   let bytes: Uint8Array;
   if (ref.startsWith(ASSET_PREFIX)) {
-    const v = await request<Uint8Array | undefined>(IMAGES, 'readonly', (s) => s.get(ref.slice(ASSET_PREFIX.length)));
+    const v = await request(`reading image ${ref}`, IMAGES, 'readonly', (s) => s.get(ref.slice(ASSET_PREFIX.length)) as Promise<Uint8Array | undefined>);
     if (!v) throw new Error(`image ${ref} is missing from this browser's storage`);
     bytes = v;
   } else if (ref.startsWith('data:')) bytes = dataUrlBytes(ref);
@@ -119,14 +98,14 @@ export async function getImage(ref: string): Promise<Uint8Array> {
 }
 
 export async function listProjects(): Promise<ProjectSummary[]> {
-  const all = await request<ProjectRecord[]>(PROJECTS, 'readonly', (s) => s.getAll());
+  const all = await request('listing the projects', PROJECTS, 'readonly', (s) => s.getAll() as Promise<ProjectRecord[]>);
   return all
     .map(({ doc, ...rest }) => ({ ...rest, layers: doc.layers.length, rigs: doc.rigs.length }))
     .sort((a, b) => b.updated - a.updated);
 }
 
 export async function loadProject(id: string): Promise<ProjectRecord | null> {
-  return (await request<ProjectRecord | undefined>(PROJECTS, 'readonly', (s) => s.get(id))) ?? null;
+  return (await request(`opening project ${id}`, PROJECTS, 'readonly', (s) => s.get(id) as Promise<ProjectRecord | undefined>)) ?? null;
 }
 
 const pending = new Map<string, { doc: CharacterDocument; name?: string }>();
@@ -139,10 +118,12 @@ export function saveProject(id: string, doc: CharacterDocument): Promise<void> {
     while (pending.has(id)) {
       const { doc: d } = pending.get(id)!;
       pending.delete(id);
-      const old = await loadProject(id);
-      const now = Date.now();
-      const rec: ProjectRecord = { ...(old ?? { id, created: now }), id, name: d.name, updated: now, doc: d } as ProjectRecord;
-      await request(PROJECTS, 'readwrite', (s) => s.put(rec));
+      await request(`saving project ${id} ("${d.name}")`, PROJECTS, 'readwrite', async (s) => {
+        const old = (await s.get(id)) as ProjectRecord | undefined;
+        const now = Date.now();
+        const rec: ProjectRecord = { ...(old ?? { id, created: now }), id, name: d.name, updated: now, doc: d } as ProjectRecord;
+        await s.put(rec);
+      });
     }
   };
   const prev = writing.get(id) ?? Promise.resolve();
@@ -173,7 +154,7 @@ export async function createProject(doc: CharacterDocument, images: Map<string, 
   const stored = mapImages(doc, (r) => refs.get(r) ?? r);
   const id = newProjectId();
   const now = Date.now();
-  await request(PROJECTS, 'readwrite', (s) => s.put({ id, name: stored.name, created: now, updated: now, ...(source ? { source } : {}), doc: stored } satisfies ProjectRecord));
+  await request(`creating project "${stored.name}"`, PROJECTS, 'readwrite', (s) => s.put({ id, name: stored.name, created: now, updated: now, ...(source ? { source } : {}), doc: stored } satisfies ProjectRecord));
   return id;
 }
 
@@ -187,26 +168,37 @@ export async function duplicateProject(id: string): Promise<string> {
 
 export async function renameProject(id: string, name: string): Promise<void> {
   await flushSaves();
-  const rec = await loadProject(id);
-  if (!rec) return;
-  await request(PROJECTS, 'readwrite', (s) => s.put({ ...rec, name, doc: { ...rec.doc, name }, updated: Date.now() }));
+  await request(`renaming project ${id}`, PROJECTS, 'readwrite', async (s) => {
+    const rec = (await s.get(id)) as ProjectRecord | undefined;
+    if (rec) await s.put({ ...rec, name, doc: { ...rec.doc, name }, updated: Date.now() });
+  });
 }
 
 /**
  * Deletes a project and everything it owns: its takes (with their live videos), every stored
- * image no other project uses, and the cached meshes and weights of those images.
+ * image no other project uses, and the cached meshes and weights of those images. The project
+ * record goes last, with its images in one transaction, so a failure part way (a StorageError)
+ * leaves the project listed and the delete can be repeated.
  */
 export async function deleteProject(id: string): Promise<void> {
   await flushSaves();
-  await request(PROJECTS, 'readwrite', (s) => s.delete(id));
-  const all = await request<ProjectRecord[]>(PROJECTS, 'readonly', (s) => s.getAll());
-  const used = new Set(all.flatMap((p) => imageRefs(p.doc)).filter((r) => r.startsWith(ASSET_PREFIX)).map((r) => r.slice(ASSET_PREFIX.length)));
-  const keys = await request<IDBValidKey[]>(IMAGES, 'readonly', (s) => s.getAllKeys());
-  const unused = keys.filter((k) => !used.has(String(k)));
-  await cacheDeletePrefixes(await artworkKeys(unused.map((k) => ASSET_PREFIX + String(k))));
-  if (unused.length) await request(IMAGES, 'readwrite', (s) => void unused.forEach((k) => s.delete(k)));
-  for (const k of unused) imageCache.delete(ASSET_PREFIX + String(k));
+  const unusedImages = (projects: ProjectRecord[], keys: IDBValidKey[]): IDBValidKey[] => {
+    const used = new Set(projects.filter((p) => p.id !== id).flatMap((p) => imageRefs(p.doc)).filter((r) => r.startsWith(ASSET_PREFIX)).map((r) => r.slice(ASSET_PREFIX.length)));
+    return keys.filter((k) => !used.has(String(k)));
+  };
+  const what = `deleting project ${id}`;
+  const unused = await projectsDatabase.run(what, [PROJECTS, IMAGES], 'readonly', async (tx) => unusedImages(await tx.objectStore(PROJECTS).getAll(), await tx.objectStore(IMAGES).getAllKeys()));
+  const artwork = await artworkKeys(unused.map((k) => ASSET_PREFIX + String(k)));
   await deleteProjectTakes(id);
+  await cacheDeletePrefixes(artwork);
+  // Checked again inside the deleting transaction: another tab may have made a project with these images since.
+  const deleted = await projectsDatabase.run(what, [PROJECTS, IMAGES], 'readwrite', async (tx) => {
+    const images = tx.objectStore(IMAGES);
+    const still = unusedImages(await tx.objectStore(PROJECTS).getAll(), await images.getAllKeys());
+    await Promise.all([tx.objectStore(PROJECTS).delete(id), ...still.map((k) => images.delete(k))]);
+    return still;
+  });
+  for (const k of deleted) imageCache.delete(ASSET_PREFIX + String(k));
 }
 
 /** The geometry cache's artwork keys of stored images (those that are not PNGs have none). */

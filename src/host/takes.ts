@@ -5,9 +5,8 @@
  * MediaRecorder made of the canvas at the same time.
  */
 import type { Take } from '../core/take/types';
+import { Database, StorageError, type Store } from './db';
 
-const DB_NAME = 'secondary-motion-takes';
-const DB_VERSION = 1;
 const STORE = 'takes';
 
 export interface StoredTake {
@@ -20,40 +19,19 @@ export interface StoredTake {
   video?: Blob;
 }
 
-let dbPromise: Promise<IDBDatabase> | null = null;
+/** Durable under db.ts's policy: a failure rejects saying what and where, and changes nothing. */
+export const takesDatabase = new Database({
+  name: 'secondary-motion-takes',
+  version: 1,
+  label: 'takes',
+  policy: 'durable',
+  upgrade: (db) => {
+    if (!db.objectStoreNames.contains(STORE)) db.createObjectStore(STORE, { keyPath: 'id' }).createIndex('project', 'project');
+  },
+});
 
-function open(): Promise<IDBDatabase> {
-  if (!dbPromise) {
-    dbPromise = new Promise((resolve, reject) => {
-      const req = indexedDB.open(DB_NAME, DB_VERSION);
-      req.onupgradeneeded = () => {
-        const db = req.result;
-        if (!db.objectStoreNames.contains(STORE)) {
-          const s = db.createObjectStore(STORE, { keyPath: 'id' });
-          s.createIndex('project', 'project');
-        }
-      };
-      req.onsuccess = () => resolve(req.result);
-      req.onerror = () => {
-        dbPromise = null;
-        reject(new Error(`IndexedDB: ${req.error?.message ?? 'could not open the takes database'}`));
-      };
-    });
-  }
-  return dbPromise;
-}
-
-function run<T>(mode: IDBTransactionMode, fn: (s: IDBObjectStore) => IDBRequest<T>): Promise<T> {
-  return open().then(
-    (db) =>
-      new Promise<T>((resolve, reject) => {
-        const tx = db.transaction(STORE, mode);
-        const req = fn(tx.objectStore(STORE));
-        tx.oncomplete = () => resolve(req.result);
-        tx.onerror = () => reject(new Error(`IndexedDB: ${tx.error?.message ?? 'transaction failed'}`));
-        tx.onabort = () => reject(new Error(`IndexedDB: ${tx.error?.message ?? 'transaction aborted'}`));
-      }),
-  );
+function run<T>(what: string, mode: IDBTransactionMode, body: (s: Store) => Promise<T>): Promise<T> {
+  return takesDatabase.store(what, STORE, mode, body);
 }
 
 function newId(): string {
@@ -61,26 +39,29 @@ function newId(): string {
 }
 
 export async function listTakes(project: string): Promise<StoredTake[]> {
-  const all = await run<StoredTake[]>('readonly', (s) => s.index('project').getAll(IDBKeyRange.only(project)));
+  const all = await run(`listing the takes of project ${project}`, 'readonly', (s) => s.index('project').getAll(IDBKeyRange.only(project)) as Promise<StoredTake[]>);
   return all.sort((a, b) => a.savedAt - b.savedAt);
 }
 
 export async function getTake(id: string): Promise<StoredTake | undefined> {
-  return run<StoredTake | undefined>('readonly', (s) => s.get(id));
+  return run(`reading take ${id}`, 'readonly', (s) => s.get(id) as Promise<StoredTake | undefined>);
 }
 
 export async function addTake(project: string, take: Take, video?: Blob): Promise<StoredTake> {
   const rec: StoredTake = { id: newId(), project, savedAt: Date.now(), take, ...(video ? { video } : {}) };
-  await run('readwrite', (s) => s.put(rec));
+  await run(`saving take "${take.name}" of project ${project}`, 'readwrite', (s) => s.put(rec));
   return rec;
 }
 
+/** Changes a stored take in one transaction (read and write together, so no other change is lost). */
 export async function updateTake(id: string, change: (t: Take) => Take): Promise<StoredTake> {
-  const rec = await getTake(id);
-  if (!rec) throw new Error(`no stored take ${id}`);
-  const next = { ...rec, take: change(rec.take) };
-  await run('readwrite', (s) => s.put(next));
-  return next;
+  return run(`changing take ${id}`, 'readwrite', async (s) => {
+    const rec = (await s.get(id)) as StoredTake | undefined;
+    if (!rec) throw new StorageError(`takes: there is no stored take ${id} (deleted in another tab?)`);
+    const next = { ...rec, take: change(rec.take) };
+    await s.put(next);
+    return next;
+  });
 }
 
 export function renameTake(id: string, name: string): Promise<StoredTake> {
@@ -102,16 +83,14 @@ export function trimTake(id: string, trim: { start?: number; end?: number }): Pr
 }
 
 export async function deleteTake(id: string): Promise<void> {
-  await run('readwrite', (s) => s.delete(id));
+  await run(`deleting take ${id}`, 'readwrite', (s) => s.delete(id));
 }
 
 /** Deletes every take of a project (and with them their live videos); how many there were. */
 export async function deleteProjectTakes(project: string): Promise<number> {
-  const keys = await run<IDBValidKey[]>('readonly', (s) => s.index('project').getAllKeys(IDBKeyRange.only(project)));
-  if (keys.length)
-    await run('readwrite', (s) => {
-      for (const k of keys.slice(1)) s.delete(k);
-      return s.delete(keys[0]);
-    });
-  return keys.length;
+  return run(`deleting the takes of project ${project}`, 'readwrite', async (s) => {
+    const keys = await s.index('project').getAllKeys(IDBKeyRange.only(project));
+    await Promise.all(keys.map((k) => s.delete(k)));
+    return keys.length;
+  });
 }
