@@ -13,9 +13,7 @@ const cache = new Database({
   version: 1,
   label: 'the mesh cache',
   policy: 'cache',
-  upgrade: (db) => {
-    if (!db.objectStoreNames.contains(STORE)) db.createObjectStore(STORE);
-  },
+  stores: { [STORE]: {} },
 });
 
 export async function cacheGet<T>(key: string): Promise<T | null> {

@@ -27,8 +27,10 @@ export interface DatabaseSpec {
   version: number;
   /** What it holds, for messages ("projects", "takes", "the mesh cache"). */
   label: string;
-  /** Creates the stores from `oldVersion` up to `version`. */
-  upgrade(db: IDBPDatabase, oldVersion: number): void;
+  /** The object stores, created when missing: an in-line key path (else keys are given) and indexes on fields. */
+  stores: Record<string, { keyPath?: string; indexes?: string[] }>;
+  /** Migrations beyond creating missing stores, from `oldVersion` up to `version`. */
+  upgrade?(db: IDBPDatabase, oldVersion: number): void;
   /** 'durable': failures reject (projects, takes); 'cache': failures warn and read as a miss. */
   policy: 'durable' | 'cache';
 }
@@ -69,7 +71,14 @@ export class Database {
         if (this.connection === opening) this.connection = null;
       };
       openDB(name, version, {
-        upgrade: (db, oldVersion) => this.spec.upgrade(db, oldVersion),
+        upgrade: (db, oldVersion) => {
+          for (const [store, { keyPath, indexes = [] }] of Object.entries(this.spec.stores)) {
+            if (db.objectStoreNames.contains(store)) continue;
+            const created = db.createObjectStore(store, keyPath ? { keyPath } : undefined);
+            for (const field of indexes) created.createIndex(field, field);
+          }
+          this.spec.upgrade?.(db, oldVersion);
+        },
         blocked: () => {
           abandoned = true;
           reject(new StorageError(`${label}: another tab of this app still has an older version of ${where} open; close the other tabs and try again`));

@@ -45,10 +45,7 @@ export const projectsDatabase = new Database({
   version: 1,
   label: 'projects',
   policy: 'durable',
-  upgrade: (d) => {
-    if (!d.objectStoreNames.contains(PROJECTS)) d.createObjectStore(PROJECTS, { keyPath: 'id' });
-    if (!d.objectStoreNames.contains(IMAGES)) d.createObjectStore(IMAGES);
-  },
+  stores: { [PROJECTS]: { keyPath: 'id' }, [IMAGES]: {} },
 });
 
 const request = <T>(what: string, store: string, mode: IDBTransactionMode, body: (s: Store) => Promise<T>): Promise<T> => projectsDatabase.store(what, store, mode, body);

@@ -25,9 +25,7 @@ export const takesDatabase = new Database({
   version: 1,
   label: 'takes',
   policy: 'durable',
-  upgrade: (db) => {
-    if (!db.objectStoreNames.contains(STORE)) db.createObjectStore(STORE, { keyPath: 'id' }).createIndex('project', 'project');
-  },
+  stores: { [STORE]: { keyPath: 'id', indexes: ['project'] } },
 });
 
 function run<T>(what: string, mode: IDBTransactionMode, body: (s: Store) => Promise<T>): Promise<T> {

@@ -22,9 +22,7 @@ const spec = (policy: DatabaseSpec['policy'], version = 1, name = `test-${++seri
   version,
   label: policy === 'cache' ? 'the test cache' : 'test records',
   policy,
-  upgrade: (db) => {
-    if (!db.objectStoreNames.contains('s')) db.createObjectStore('s');
-  },
+  stores: { s: {} },
 });
 const put = (db: Database, key: string, value: unknown, fallback?: unknown) => db.store(`storing ${key}`, 's', 'readwrite', (s) => s.put(value, key), fallback as IDBValidKey);
 const get = (db: Database, key: string) => db.store(`reading ${key}`, 's', 'readonly', (s) => s.get(key), 'miss');

@@ -78,6 +78,8 @@ export class Skinner {
     }
     const n = this.vertexCount;
     const D = this.dense;
+    // Two copies of the blend on purpose: this is every frame's inner loop (bench: deform), and
+    // the dense row (index j) and the sparse one (index col[k]) are each kept as one flat loop.
     if (D) {
       for (let v = 0, row = 0; v < n; v++, row += h) {
         let a = 0, b = 0, x0 = 0, y0 = 0;
