@@ -5,16 +5,12 @@
  * characters from a PSD and from PNGs, a corrupt PSD, and two fingers on two control handles.
  */
 import { expect, test, type Page } from '@playwright/test';
+import { editorReady } from './helpers/app';
 import { writePsdUint8Array, type Layer } from 'ag-psd';
 import { encode } from 'fast-png';
 
-async function ready(page: Page) {
-  await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
-  await page.evaluate(() => window.__sm!.settled());
-  await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
-  // Layout changes (mode, panels) refit the stage on the next frames.
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-}
+// Layout changes (mode, panels) refit the stage on the next frames.
+const ready = (page: Page) => editorReady(page, { again: true, frames: true });
 
 async function openExample(page: Page, name = 'airplane') {
   const errors: string[] = [];

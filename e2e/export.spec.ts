@@ -8,6 +8,7 @@ import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
+import { watchErrors } from './helpers/app';
 import { readFileSync } from 'node:fs';
 import { exportInPage, openRenderPage } from '../src/automation/perform';
 import { probeMedia } from './helpers/media';
@@ -35,9 +36,7 @@ async function scriptedTake(page: Page, frames: number): Promise<Take> {
 }
 
 test('workers and the page export the same pixels; parallel ranges join frame-exactly', async ({ page }) => {
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  const errors = watchErrors(page);
   const take = await scriptedTake(page, 48);
   const cores = await page.evaluate(() => navigator.hardwareConcurrency);
   const dir = mkdtempSync(join(tmpdir(), 'export-'));

@@ -13,6 +13,7 @@ import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium, expect, test, type Page } from '@playwright/test';
+import { editorReady, watchErrors } from './helpers/app';
 import type { FaceSample } from '../src/face/controller';
 import type { Take } from '../src/core/take/types';
 
@@ -52,10 +53,7 @@ function correlation(a: number[], b: number[]): number {
   return sab / Math.sqrt(saa * sbb);
 }
 
-async function ready(page: Page) {
-  await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
-  await page.evaluate(() => window.__sm!.settled());
-}
+const ready = (page: Page) => editorReady(page);
 
 test('the head follows a real face on the fake camera, with secondary motion, recorded as ordinary tracks', async ({}, testInfo) => {
   test.setTimeout(600_000);
@@ -66,9 +64,7 @@ test('the head follows a real face on the fake camera, with secondary motion, re
     const context = await browser.newContext({ baseURL: testInfo.project.use.baseURL, viewport: { width: 1280, height: 860 }, acceptDownloads: true });
     await context.grantPermissions(['camera']);
     const page = await context.newPage();
-    const errors: string[] = [];
-    page.on('pageerror', (e) => errors.push(e.message));
-    page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+    const errors = watchErrors(page);
     page.on('console', (m) => m.type() === 'warning' && console.log(`[page warning] ${m.text()}`));
     // Every model file comes from the app itself.
     const modelRequests: string[] = [];

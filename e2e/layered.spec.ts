@@ -4,6 +4,7 @@
  * combined take moves both; muting pass 2 leaves pass 1's motion alone; Undo; reload: stored.
  */
 import { expect, test } from '@playwright/test';
+import { watchErrors } from './helpers/app';
 import { openRenderPage, performScript } from '../src/automation/perform';
 import type { Take } from '../src/core/take/types';
 
@@ -28,9 +29,7 @@ const spread = (ps: ([number, number] | null)[]) => {
 
 test('record two passes, mute one, undo, reload: the passes are stored', async ({ page }) => {
   test.setTimeout(240_000);
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  const errors = watchErrors(page);
   await openRenderPage(page, { example: 'bunny' });
 
   const first = await performScript(page, BODY);

@@ -6,6 +6,7 @@
 import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
+import { editorReady } from './helpers/app';
 
 const DIST = join(new URL('..', import.meta.url).pathname, process.env.E2E_DIST || 'dist');
 
@@ -16,10 +17,7 @@ function watchErrors(page: Page): string[] {
   return errors;
 }
 
-async function ready(page: Page) {
-  await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
-  await page.evaluate(() => window.__sm!.settled());
-}
+const ready = (page: Page) => editorReady(page);
 
 /** First visit: the app loads and its service worker has precached everything. */
 async function firstVisit(page: Page) {

@@ -6,15 +6,12 @@
  */
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
+import { editorReady, watchErrors } from './helpers/app';
 import { encode } from 'fast-png';
 
 const fixture = (f: string) => readFileSync(new URL(`../tests/fixtures/psd/${f}`, import.meta.url));
 
-async function ready(page: Page) {
-  await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
-  await page.evaluate(() => window.__sm!.settled());
-  await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
-}
+const ready = (page: Page) => editorReady(page, { again: true });
 
 /** Drops files on the editor as a user would (a DataTransfer with File objects). */
 async function drop(page: Page, files: { name: string; type: string; data: Buffer }[]) {
@@ -27,12 +24,7 @@ async function drop(page: Page, files: { name: string; type: string; data: Buffe
   }, files.map((f) => ({ name: f.name, type: f.type, b64: f.data.toString('base64') })));
 }
 
-function watch(page: Page): string[] {
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
-  return errors;
-}
+const watch = watchErrors;
 
 test('GIMP and ImageMagick 16-bit PSDs open with their tree, and the tail meshes as from the PNG', async ({ page }) => {
   const errors = watch(page);

@@ -4,18 +4,14 @@
  * what is wrong, no page or console error is raised, and the project open before is unchanged.
  */
 import { expect, test, type Page } from '@playwright/test';
+import { editorReady, watchErrors } from './helpers/app';
 
-async function ready(page: Page) {
-  await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
-  await page.evaluate(() => window.__sm!.settled());
-}
+const ready = (page: Page) => editorReady(page);
 
 const docJson = (page: Page) => page.evaluate(() => JSON.stringify(window.__sm!.doc()));
 
 test('a character file with a corrupt layer image is refused with the layer image path; the open project is unchanged', async ({ page }) => {
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  const errors = watchErrors(page);
   await page.goto('./?example=airplane&preserve');
   await ready(page);
   await page.waitForURL(/project=/);

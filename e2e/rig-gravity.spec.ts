@@ -4,12 +4,9 @@
  * "Drawn as it hangs" the field is gone and the part returns to its drawn pose.
  */
 import { expect, test, type Page } from '@playwright/test';
+import { editorReady, watchErrors } from './helpers/app';
 
-async function ready(page: Page) {
-  await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
-  await page.evaluate(() => window.__sm!.settled());
-  await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
-}
+const ready = (page: Page) => editorReady(page, { again: true });
 
 /** Mean vertical offset (px, down positive) of the rig's responses from their drawn positions after `frames` frames. */
 async function sag(page: Page, frames: number): Promise<number> {
@@ -29,9 +26,7 @@ async function sag(page: Page, frames: number): Promise<number> {
 }
 
 test('a rest rig set to sag hangs under gravity; set back to drawn it keeps its drawn pose', async ({ page }) => {
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  const errors = watchErrors(page);
   await page.goto('./?example=rain&preserve');
   await ready(page);
   await page.getByRole('radio', { name: 'Rig' }).click();

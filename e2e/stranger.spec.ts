@@ -6,6 +6,7 @@
  */
 import { readFileSync } from 'node:fs';
 import { expect, test, type Browser, type Page } from '@playwright/test';
+import { editorReady } from './helpers/app';
 
 /** Page errors and console errors, collected for the whole test. */
 function watch(page: Page): string[] {
@@ -15,12 +16,7 @@ function watch(page: Page): string[] {
   return errors;
 }
 
-async function ready(page: Page) {
-  await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
-  await page.evaluate(() => window.__sm!.settled());
-  await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-}
+const ready = (page: Page) => editorReady(page, { again: true, frames: true });
 
 /** Records a short take by dragging the plane's control handle with the mouse (real pointer events). */
 async function recordTake(page: Page): Promise<void> {

@@ -9,6 +9,7 @@ import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
+import { watchErrors } from './helpers/app';
 import { exportInPage, openRenderPage } from '../src/automation/perform';
 
 /** A point on the left eye's pupil (open) that the closed eye leaves face-coloured, and one inside the sweat drop. */
@@ -41,9 +42,7 @@ async function pixel(page: Page, at: [number, number], layer?: { id: string; res
 }
 
 test('a key swaps the eyes and toggles the sweat drop; a recorded take replays them at the same frames, in the export too', async ({ page }) => {
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  const errors = watchErrors(page);
   await openRenderPage(page, { example: 'blink' });
   expect(await page.evaluate(() => window.__takes!.error())).toBeNull();
   await page.evaluate(() => window.__sm!.pause(true));
@@ -120,9 +119,7 @@ test('a key swaps the eyes and toggles the sweat drop; a recorded take replays t
 });
 
 test('the editor: Rig mode lists the swap set and adds a latched trigger with its key; Perform mode fires it by key and by button', async ({ page }) => {
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  const errors = watchErrors(page);
   const ready = async () => {
     await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
     await page.evaluate(() => window.__sm!.settled());

@@ -5,6 +5,7 @@
  * targets are at least 44 px, and Rig mode keeps its layers and parameters on a tablet.
  */
 import { expect, test, type Page } from '@playwright/test';
+import { editorReady, watchErrors } from './helpers/app';
 
 const VIEWPORTS: [string, number, number][] = [
   ['phone portrait', 390, 844],
@@ -12,11 +13,7 @@ const VIEWPORTS: [string, number, number][] = [
   ['tablet portrait', 820, 1180],
 ];
 
-async function ready(page: Page) {
-  await page.waitForFunction(() => window.__sm?.ready() === true, undefined, { timeout: 90_000 });
-  await page.evaluate(() => window.__sm!.settled());
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-}
+const ready = (page: Page) => editorReady(page, { frames: true });
 
 /** Share of the viewport the stage's canvas box takes. */
 function stageShare(page: Page): Promise<number> {
@@ -76,9 +73,7 @@ for (const [label, width, height] of VIEWPORTS) {
   test(`${label} ${width}×${height}: the stage takes most of the screen in Perform mode, no control is covered, targets ≥ 44 px`, async ({ browser }) => {
     const context = await browser.newContext({ viewport: { width, height }, hasTouch: true, isMobile: true });
     const page = await context.newPage();
-    const errors: string[] = [];
-    page.on('pageerror', (e) => errors.push(e.message));
-    page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+    const errors = watchErrors(page);
     await page.goto('./?example=airplane');
     await ready(page);
     await page.getByRole('radio', { name: 'Perform' }).tap();
