@@ -1,8 +1,9 @@
 /**
  * The stage's overlays read the engine's description (SecondaryMotion.describe()) every drawn
  * frame, but it only changes when the simulation does: this keeps one per simulation revision
- * (a step, a reset or a new secondary motion makes a new one) and per simulation (a new
- * character). Pure, so it is tested in Node.
+ * (a step, a reset or a new secondary motion makes a new one), per simulation (a new character)
+ * and per edited document (a parameter change reaches the running rigs, synchronously, without
+ * a step, e.g. a collision thickness changed while rigging at rest). Pure, so tested in Node.
  */
 import type { SecondaryMotion, Simulation } from '../core/sim/simulation';
 import type { MotionDescription } from '../core/sim/description';
@@ -11,15 +12,17 @@ export class DescriptionCache {
   private sim: Simulation | null = null;
   private secondary: SecondaryMotion | null = null;
   private revision = -1;
+  private doc: unknown = null;
   private value: MotionDescription | null = null;
 
-  /** What `sim` simulates now; describe() runs at most once per simulation revision. */
-  get(sim: Simulation): MotionDescription | null {
+  /** What `sim` simulates now; describe() runs at most once per simulation revision and `doc` (the editor's document, by identity). */
+  get(sim: Simulation, doc: unknown = null): MotionDescription | null {
     const secondary = sim.secondaryMotion;
-    if (sim !== this.sim || secondary !== this.secondary || sim.revision !== this.revision) {
+    if (sim !== this.sim || secondary !== this.secondary || sim.revision !== this.revision || doc !== this.doc) {
       this.sim = sim;
       this.secondary = secondary;
       this.revision = sim.revision;
+      this.doc = doc;
       this.value = secondary?.describe?.() ?? null;
     }
     return this.value;
@@ -30,6 +33,7 @@ export class DescriptionCache {
     this.sim = null;
     this.secondary = null;
     this.revision = -1;
+    this.doc = null;
     this.value = null;
   }
 }

@@ -258,7 +258,7 @@ export class Stage {
       if (this.swaps) this.showSwaps(this.swaps, sim.character.doc);
     }
     const o = this.overlays;
-    this.described = sim && (o.springs || o.collision || o.particles) ? this.descriptions.get(sim) : null;
+    this.described = sim && (o.springs || o.collision || o.particles) ? this.descriptions.get(sim, this.editor.doc) : null;
     this.drawParticles();
     this.drawOverlay();
   }
@@ -276,7 +276,7 @@ export class Stage {
 
   /** What the engine simulates this frame (for the overlays), from `descriptions`. */
   private described: MotionDescription | null = null;
-  /** One description per simulation step (describe() builds fresh arrays; frames outnumber steps). */
+  /** One description per simulation step and edit (describe() builds fresh arrays; frames outnumber steps). */
   private readonly descriptions = new DescriptionCache();
 
   render(): void {

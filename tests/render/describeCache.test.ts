@@ -47,7 +47,7 @@ describe('DescriptionCache', () => {
     expect(motion.calls).toBe(4);
   });
 
-  it('refreshes for a new secondary motion or a new simulation (character), and after clear()', () => {
+  it('refreshes for a new secondary motion, an edited document or a new simulation (character), and after clear()', () => {
     const a = countingMotion();
     const sim = new Simulation(preparePuppet(), { secondary: a });
     const cache = new DescriptionCache();
@@ -57,6 +57,13 @@ describe('DescriptionCache', () => {
     cache.get(sim);
     cache.get(sim);
     expect([a.calls, b.calls]).toEqual([1, 1]);
+
+    // An edited document (parameters reach the rigs without a step): described again, once.
+    const docA = { name: 'a' }, docB = { name: 'b' };
+    cache.get(sim, docA);
+    cache.get(sim, docA);
+    cache.get(sim, docB);
+    expect(b.calls).toBe(3);
 
     const c = countingMotion();
     const other = new Simulation(preparePuppet(), { secondary: c });
