@@ -66,8 +66,7 @@ export class Database {
         return;
       }
       let abandoned = false;
-      const drop = (db: IDBPDatabase): void => {
-        db.close();
+      const forget = (): void => {
         if (this.connection === opening) this.connection = null;
       };
       openDB(name, version, {
@@ -83,9 +82,12 @@ export class Database {
           abandoned = true;
           reject(new StorageError(`${label}: another tab of this app still has an older version of ${where} open; close the other tabs and try again`));
         },
-        // Another tab wants a newer version: step aside, reopen on the next use.
-        blocking: () => void opening.then(drop, () => {}),
-        terminated: () => void opening.then(drop, () => {}),
+        // Another tab wants a newer version: step aside at once (so it is not blocked), reopen on the next use.
+        blocking: (_current, _wanted, event) => {
+          (event.target as IDBDatabase).close();
+          forget();
+        },
+        terminated: forget,
       }).then(
         (db) => {
           if (abandoned) db.close();
