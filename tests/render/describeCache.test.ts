@@ -15,6 +15,7 @@ function countingMotion(): SecondaryMotion & { calls: number } {
     references: () => ({}),
     particles: () => [],
     destroy: () => {},
+    setParameters: () => ({ applied: [], rebuild: [] }),
     describe: (): MotionDescription => {
       m.calls++;
       return { rigs: [], warnings: [], springs: [], references: [], collision: [], emitters: [], particles: [], guard: { recoveries: m.calls, last: null } };
