@@ -7,7 +7,7 @@
  */
 import { Texture } from 'pixi.js';
 import { Stage } from '../render/stage';
-import type { Simulation } from '../core/sim/simulation';
+import type { StageSource } from '../render/stage';
 import { textureFromBytes } from '../host/loadCharacter';
 import { LIVE_CHANNEL, layerOffsets, parseLiveOptions, wallNow, type LiveCharacter, type LiveFrame, type LiveMessage } from './protocol';
 import { LatencyStats } from './latency';
@@ -41,21 +41,22 @@ let error: string | null = null;
 let hud = false;
 
 /**
- * What the stage reads from a Simulation, filled from the editor's messages instead of physics:
- * the layers' meshes, their vertices and the particles. No handles or rigs (overlays are off).
+ * What the stage reads from a Simulation (StageSource), filled from the editor's messages instead
+ * of physics: the layers' meshes, their vertices and the particles. No handles or rigs (overlays
+ * are off), so no secondary motion and no final poses.
  */
-class Mirror {
-  readonly vertices: Float32Array;
+class Mirror implements StageSource {
+  readonly vertices: Float64Array;
   private readonly offsets: number[];
   private readonly index = new Map<string, number>();
   particleList: [number, number][] = [];
   frame = 0;
-  readonly character: Simulation['character'];
+  readonly character: StageSource['character'];
 
   constructor(msg: LiveCharacter) {
     const { offsets, total } = layerOffsets(msg.layers);
     this.offsets = offsets;
-    this.vertices = new Float32Array(total);
+    this.vertices = new Float64Array(total);
     msg.layers.forEach((l, i) => {
       this.vertices.set(l.rest, offsets[i]);
       this.index.set(l.id, i);
@@ -65,13 +66,12 @@ class Mirror {
     const doc = { ...msg.doc, background: undefined };
     this.character = {
       doc,
-      layers: msg.layers.map((l) => ({ def: defs.get(l.id)!, geometry: { mesh: { vertices: l.rest, triangles: l.triangles }, uv: l.uv } })),
+      layers: msg.layers.map((l) => ({ def: defs.get(l.id)!, geometry: { mesh: { vertices: Float64Array.from(l.rest), triangles: l.triangles }, uv: l.uv } })),
       handleIndex: new Map(),
-      layerIndex: new Map(msg.layers.map((l, i) => [l.id, i])),
-    } as unknown as Simulation['character'];
+    };
   }
 
-  layerVertices(id: string): Float32Array {
+  layerVertices(id: string): Float64Array {
     const i = this.index.get(id)!;
     return this.vertices.subarray(this.offsets[i], this.offsets[i + 1] ?? this.vertices.length);
   }
@@ -80,8 +80,17 @@ class Mirror {
     return this.particleList;
   }
 
+  /** Ids parallel to particles(): the editor sends positions only, so each frame's are new. */
+  particleIds(): number[] {
+    return this.particleList.map((_, i) => i);
+  }
+
   references(): Record<string, [number, number]> {
     return {};
+  }
+
+  get revision(): number {
+    return this.frame;
   }
 
   readonly final = new Float64Array(0);
@@ -106,7 +115,7 @@ async function onCharacter(msg: LiveCharacter): Promise<void> {
   const textures = new Map<string, Texture>();
   for (const l of msg.layers) textures.set(l.id, l.image ? await textureFromBytes(l.image, `layer "${l.id}"`) : Texture.WHITE);
   const mirror = new Mirror(msg);
-  stage.setCharacter(mirror as unknown as Simulation, textures);
+  stage.setCharacter(mirror, textures);
   stage.fit();
   character = { version: msg.version, mirror };
   stage.render();

@@ -14,7 +14,7 @@ export interface LivePlayer {
     delete(listener: (p: LivePlayer) => void): unknown;
   };
 }
-import type { Simulation } from '../core/sim/simulation';
+import type { StageSource } from '../render/stage';
 import { LIVE_CHANNEL, layerOffsets, wallNow, type LiveCharacter, type LiveLayer, type LiveMessage } from './protocol';
 
 /** An output page that has said nothing for this long is taken to be closed. */
@@ -24,7 +24,7 @@ export class LiveSender {
   private readonly channel = new BroadcastChannel(LIVE_CHANNEL);
   private player: LivePlayer | null = null;
   private lastHello = -Infinity;
-  private character: Simulation['character'] | null = null;
+  private character: StageSource['character'] | null = null;
   private version = 0;
   /** The character message being prepared (image bytes are read asynchronously). */
   private pending: Promise<void> | null = null;
@@ -88,7 +88,7 @@ export class LiveSender {
     this.sent++;
   };
 
-  private async sendCharacter(sim: Simulation, version: number): Promise<void> {
+  private async sendCharacter(sim: StageSource, version: number): Promise<void> {
     const ch = sim.character;
     const layers: LiveLayer[] = await Promise.all(
       ch.layers.map(async (l) => ({

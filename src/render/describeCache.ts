@@ -5,18 +5,24 @@
  * and per edited document (a parameter change reaches the running rigs, synchronously, without
  * a step, e.g. a collision thickness changed while rigging at rest). Pure, so tested in Node.
  */
-import type { SecondaryMotion, Simulation } from '../core/sim/simulation';
+import type { SecondaryMotion } from '../core/sim/simulation';
+
+/** What the cache reads of a simulation. */
+export interface DescribedSource {
+  readonly secondaryMotion: SecondaryMotion | null;
+  readonly revision: number;
+}
 import type { MotionDescription } from '../core/sim/description';
 
 export class DescriptionCache {
-  private sim: Simulation | null = null;
+  private sim: DescribedSource | null = null;
   private secondary: SecondaryMotion | null = null;
   private revision = -1;
   private doc: unknown = null;
   private value: MotionDescription | null = null;
 
   /** What `sim` simulates now; describe() runs at most once per simulation revision and `doc` (the editor's document, by identity). */
-  get(sim: Simulation, doc: unknown = null): MotionDescription | null {
+  get(sim: DescribedSource, doc: unknown = null): MotionDescription | null {
     const secondary = sim.secondaryMotion;
     if (sim !== this.sim || secondary !== this.secondary || sim.revision !== this.revision || doc !== this.doc) {
       this.sim = sim;

@@ -8,9 +8,10 @@
  * them; it owns no state of the character.
  */
 import { Application, Container, Graphics, MeshSimple, Sprite, Text, Texture, type Renderer } from 'pixi.js';
-import { PoseInterpolator } from './interpolate';
-import type { Simulation } from '../core/sim/simulation';
-import type { CharacterDocument, HandleKind } from '../core/format/types';
+import { PoseInterpolator, type FrameSource } from './interpolate';
+import type { SecondaryMotion } from '../core/sim/simulation';
+import type { TriMesh } from '../core/geometry/types';
+import type { CharacterDocument, HandleKind, LayerDef } from '../core/format/types';
 import type { MotionDescription } from '../core/sim/description';
 import { overlaySprings } from './springOverlay';
 import { DescriptionCache } from './describeCache';
@@ -61,6 +62,24 @@ export interface StageLayer {
   positions: Float32Array;
 }
 
+/**
+ * What the stage reads of a running character: a Simulation satisfies it, and so does the live
+ * output page's mirror of one (src/live/main.ts), which is fed poses instead of simulating.
+ */
+export interface StageSource extends FrameSource {
+  readonly character: {
+    readonly doc: CharacterDocument;
+    readonly layers: readonly { readonly def: LayerDef; readonly geometry: { readonly mesh: TriMesh; readonly uv: Float32Array } }[];
+    readonly handleIndex: ReadonlyMap<string, number>;
+  };
+  /** Final handle poses, x, y, angle per handle in `character.handleIndex` order. */
+  readonly final: Float64Array;
+  readonly secondaryMotion: SecondaryMotion | null;
+  /** Bumped on every step, reset and secondary-motion change (the overlays' description cache). */
+  readonly revision: number;
+  references(): Record<string, [number, number]>;
+}
+
 export class Stage {
   readonly app: Application;
   readonly world = new Container();
@@ -70,7 +89,7 @@ export class Stage {
   private readonly overlay = new Graphics();
   private readonly labels = new Container();
   private layers: StageLayer[] = [];
-  private sim: Simulation | null = null;
+  private sim: StageSource | null = null;
   overlays: OverlayFlags = { ...DEFAULT_OVERLAYS };
   editor: EditorOverlay = { doc: null, atRest: false, selected: new Set(), currentRig: null, warnings: [], dragging: null, marquee: null, arrow: null, showEmitters: false };
   /** Particle image per emitter index (document order); emitters without one draw dots. */
@@ -123,12 +142,12 @@ export class Stage {
     return this.app.renderer;
   }
 
-  get simulation(): Simulation | null {
+  get simulation(): StageSource | null {
     return this.sim;
   }
 
   /** Builds the meshes for a prepared character; textures are given per layer id. */
-  setCharacter(sim: Simulation, textures: Map<string, Texture>): void {
+  setCharacter(sim: StageSource, textures: Map<string, Texture>): void {
     for (const l of this.layers) l.mesh.destroy();
     this.layers = [];
     this.sim = sim;
@@ -366,7 +385,7 @@ export class Stage {
     for (let k = this.labelsUsed; k < this.labelPool.length; k++) this.labelPool[k].visible = false;
   }
 
-  private drawMeshWire(g: Graphics, sim: Simulation, s: number): void {
+  private drawMeshWire(g: Graphics, sim: StageSource, s: number): void {
     g.beginPath();
     for (const l of sim.character.layers) {
       const v = sim.layerVertices(l.def.id);
@@ -386,7 +405,7 @@ export class Stage {
     g.fill({ color: RIG_COLOURS.collision, alpha: 0.35 }).stroke({ width: 1 * s, color: RIG_COLOURS.collision, alpha: 0.9 });
   }
 
-  private drawReferences(g: Graphics, sim: Simulation, s: number): void {
+  private drawReferences(g: Graphics, sim: StageSource, s: number): void {
     const refs = Object.values(sim.references());
     if (refs.length === 0) return;
     g.beginPath();
