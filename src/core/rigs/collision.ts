@@ -117,9 +117,20 @@ export class CollisionRig implements RigRuntime {
     this.refs.write(out);
   }
 
-  /** Adjacent handle pairs (document indices) joined by a segment. */
-  pairs(): [number, number][] {
-    return this.segments.map((s) => [s.a, s.b]);
+  /**
+   * Adjacent handle pairs (document indices) joined by a segment, each with the sign of the
+   * signed distance (cross(b - a, p - a)) of points outside a closed boundary (its rest
+   * orientation), 0 for an open one.
+   */
+  pairs(): [number, number, number][] {
+    let area = 0;
+    if (this.def.closed)
+      for (let i = 0; i < this.responses.length; i++) {
+        const [ax, ay] = this.ctx.rest(this.responses[i]), [bx, by] = this.ctx.rest(this.responses[(i + 1) % this.responses.length]);
+        area += ax * by - bx * ay;
+      }
+    const outside = area > 0 ? -1 : area < 0 ? 1 : 0;
+    return this.segments.map((s) => [s.a, s.b, outside]);
   }
 
   /** The collision geometry now: each rectangle as four corners (x, y interleaved), for overlays and tests. */

@@ -217,6 +217,31 @@ export class LatticeRestRig implements RigRuntime {
 const LINK_MASS = 0.5;
 /** A link's own rotational inertia, as a fraction of the rest inertia of the rope beyond it. */
 const LINK_INERTIA_FRACTION = 0.2;
+/**
+ * Fastest a rope's origin is followed (px/s). A cut in the performance (a teleport) moves the
+ * origin farther in one frame than any rope can follow: its joints would drag the rope across at
+ * tens of thousands of px/s, tear Box2D v3's soft joints apart and leave the rope tumbling for
+ * seconds. The part of an origin's step beyond this speed carries the whole rope along (links and
+ * nodes moved, velocities kept), so the rope feels a yank at this speed, the same at every frame
+ * rate. Performed motion (the issue's fastest is 1000 px/s) is far below it.
+ */
+const ROPE_FOLLOW_SPEED = 3000;
+
+/**
+ * The damper between each rope node and a kinematic reference at its primary pose: the damping a
+ * lattice handle's rest spring of the same strength gives (c = 2 zeta omega per unit mass), with
+ * almost no stiffness (ratio ROPE_DAMPER_RATIO, so omega_d = c / (2 ROPE_DAMPER_RATIO), a pull
+ * of < 2 % of gravity at 150 px for Rest strength 55). The bends damp only the rope's sway,
+ * relative to its slowest mode, and nothing damped a bounce along the rope: a R55 rope yanked
+ * by a teleport was still 30 px off 3 s later. A joint, so it acts in every substep and the
+ * motion stays the same at every frame rate.
+ */
+const ROPE_DAMPER_RATIO = 8;
+function ropeDamper(restStrength: number): { frequencyHz: number; dampingRatio: number } {
+  const s = restSpring(restStrength);
+  const c = 2 * s.dampingRatio * 2 * Math.PI * s.frequencyHz;
+  return { frequencyHz: c / (2 * ROPE_DAMPER_RATIO) / (2 * Math.PI), dampingRatio: ROPE_DAMPER_RATIO };
+}
 
 /**
  * Stiffness of each rope joint for a rest-strength frequency `omega`, and the frequency of the
@@ -265,6 +290,11 @@ export class RopeRestRig implements RigRuntime {
   private readonly refPos: Float64Array;
   /** Frequency of the rope's slowest sway (ropeJointStiffness), Hz. */
   private slowestHz = 1;
+  /** The origin's primary position at the end of the last frame (ROPE_FOLLOW_SPEED). */
+  private readonly lastOrigin: [number, number] = [0, 0];
+  private readonly shifted: [number, number] = [0, 0];
+  /** Dampers of the nodes towards their references' motion (ropeDamper). */
+  private readonly dampers: RestReferences;
 
   softestHz(): number {
     return this.slowestHz;
@@ -280,6 +310,7 @@ export class RopeRestRig implements RigRuntime {
     this.responses = def.handles.map((id) => ctx.index(id));
     this.nodes = [this.origin, ...this.responses];
     this.refPos = new Float64Array(2 * this.responses.length);
+    this.dampers = new RestReferences(ctx, this.responses, frame, ropeDamper);
     const w = ctx.world;
     const originBody = ctx.origin(this.origin, frame);
     const n = this.responses.length;
@@ -330,6 +361,7 @@ export class RopeRestRig implements RigRuntime {
 
   updateParams(def: RestRigDef): void {
     this.def = def;
+    this.dampers.setParams(def);
     // Stretch: like the follow rig, Stretchiness sets the whole rope's slowest stretch mode.
     const n = this.links.length;
     const mean = this.spacing.reduce((a, b) => a + b, 0) / n;
@@ -402,10 +434,43 @@ export class RopeRestRig implements RigRuntime {
       this.ctx.world.setAngularVelocity(this.links[k], 0);
     }
     this.place(frame);
+    this.dampers.place(frame, true);
+    const o = this.ctx.pose(frame, this.origin);
+    this.lastOrigin[0] = o[0];
+    this.lastOrigin[1] = o[1];
   }
 
   beforeStep(frame: PrimaryFrame): void {
+    this.carry(frame);
     this.place(frame);
+    this.dampers.place(frame, false);
+  }
+
+
+  /** Carries the rope along the part of its origin's step beyond ROPE_FOLLOW_SPEED (a teleport). */
+  private carry(frame: PrimaryFrame): void {
+    const o = this.ctx.pose(frame, this.origin), last = this.lastOrigin;
+    const dx = o[0] - last[0], dy = o[1] - last[1], d = Math.hypot(dx, dy);
+    last[0] = o[0];
+    last[1] = o[1];
+    const limit = ROPE_FOLLOW_SPEED * frame.dt;
+    if (!(d > limit)) return;
+    const f = 1 - limit / d, sx = dx * f, sy = dy * f;
+    const w = this.ctx.world, at = this.shifted;
+    const move = (body: BodyId) => {
+      const q = w.getPosition(body);
+      at[0] = q[0] + sx;
+      at[1] = q[1] + sy;
+      w.setTransform(body, at);
+    };
+    // The kinematic origin jumps now to where it starts its (limited) move to its target (unless
+    // another rope on the same origin has moved it already).
+    const origin = this.ctx.originBodies.get(this.origin)!;
+    const q = w.getPosition(origin);
+    if (Math.hypot(q[0] - (o[0] - dx), q[1] - (o[1] - dy)) < 0.5 * limit) move(origin);
+    for (const l of this.links) move(l);
+    for (const r of this.responses) move(this.ctx.responseBodies.get(r)!);
+    this.dampers.shift(sx, sy);
   }
 
   references(out: Record<string, [number, number]>): void {

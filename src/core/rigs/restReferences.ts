@@ -9,6 +9,9 @@ import type { PrimaryFrame } from '../sim/simulation';
 import type { RigContext } from './context';
 import { restSpring } from './params';
 
+/** Spring parameters for a handle of this Rest strength. */
+export type ReferenceSpring = (restStrength: number) => { frequencyHz: number; dampingRatio: number };
+
 export class RestReferences {
   private readonly bodies: BodyId[] = [];
   private readonly springs: JointId[] = [];
@@ -18,6 +21,8 @@ export class RestReferences {
     private readonly ctx: RigContext,
     private readonly responses: readonly number[],
     frame: PrimaryFrame,
+    /** The springs' parameters per Rest strength (default: the rest spring itself). */
+    private readonly spring: ReferenceSpring = restSpring,
   ) {
     this.pos = new Float64Array(2 * responses.length);
     for (const r of responses) {
@@ -32,7 +37,18 @@ export class RestReferences {
 
   /** Rest strength per handle (group overrides included). */
   setParams(def: RigDef): void {
-    this.responses.forEach((r, i) => this.ctx.world.setSpringParams(this.springs[i], restSpring(this.ctx.params(def, [r]).restStrength)));
+    this.responses.forEach((r, i) => this.ctx.world.setSpringParams(this.springs[i], this.spring(this.ctx.params(def, [r]).restStrength)));
+  }
+
+  /** Moves the references by (dx, dy) now (a rope carried along a teleport), keeping their targets. */
+  shift(dx: number, dy: number): void {
+    const at = this.at;
+    for (const b of this.bodies) {
+      const q = this.ctx.world.getPosition(b);
+      at[0] = q[0] + dx;
+      at[1] = q[1] + dy;
+      this.ctx.world.setTransform(b, at);
+    }
   }
 
   /** The references to this frame's primary pose (teleported at a reset). */

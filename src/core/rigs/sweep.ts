@@ -17,6 +17,13 @@ export interface SweepSegment {
   /** Indices into the handle position arrays (x, y interleaved). */
   a: number;
   b: number;
+  /**
+   * For a closed boundary, the sign of the signed distance of points outside it (0: open). A
+   * particle that starts within the boundary's thickness is put back outside, whichever side of
+   * the centre line it was on (otherwise, at a corner, two segments can each push it to the
+   * other's wrong side and it ends inside).
+   */
+  outside?: number;
 }
 
 export interface SweepParticle {
@@ -86,19 +93,38 @@ export class ParticleSweep {
           const d0 = (ex0 * (y0 - ay0) - ey0 * (x0 - ax0)) / l0;
           const d1 = (ex1 * (y1 - ay1) - ey1 * (x1 - ax1)) / l1;
           if ((d0 >= 0) === (d1 >= 0) || d0 === 0) continue;
-          // When the line passed the particle, and where along the segment it was.
-          const t = d0 / (d0 - d1);
-          const ax = ax0 + (ax1 - ax0) * t, ay = ay0 + (ay1 - ay0) * t;
-          const ex = ex0 + (ex1 - ex0) * t, ey = ey0 + (ey1 - ey0) * t;
-          const px = x0 + (x1 - x0) * t, py = y0 + (y1 - y0) * t;
-          const len2 = ex * ex + ey * ey;
-          if (len2 < 1e-12) continue;
-          const u = ((px - ax) * ex + (py - ay) * ey) / len2;
-          const margin = P.radius / Math.sqrt(len2);
-          if (u < -margin || u > 1 + margin) continue;
+          // When the line passed the particle: the segment and the particle both move linearly,
+          // so cross(b - a, p - a) is quadratic in t; its first root in [0, 1] where the particle
+          // is over the segment (a short segment moving far, its end sweeping past a particle,
+          // can cross it mid-frame although the particle is beyond its end before and after).
+          const dex = ex1 - ex0, dey = ey1 - ey0;
+          const qx = x0 - ax0, qy = y0 - ay0, dqx = x1 - ax1 - qx, dqy = y1 - ay1 - qy;
+          const c0 = ex0 * qy - ey0 * qx, c1 = ex0 * dqy - ey0 * dqx + dex * qy - dey * qx, c2 = dex * dqy - dey * dqx;
+          let t = -1, u = 0;
+          for (let r = 0; r < 2; r++) {
+            let tr: number;
+            if (Math.abs(c2) <= 1e-9 * (Math.abs(c1) + Math.abs(c0))) tr = r === 0 && c1 !== 0 ? -c0 / c1 : NaN;
+            else {
+              const disc = c1 * c1 - 4 * c2 * c0;
+              if (disc < 0) break;
+              const sq = Math.sqrt(disc), lo = (-c1 - sq) / (2 * c2), hi = (-c1 + sq) / (2 * c2);
+              tr = r === 0 ? Math.min(lo, hi) : Math.max(lo, hi);
+            }
+            if (!(tr >= 0 && tr <= 1)) continue;
+            const ex = ex0 + dex * tr, ey = ey0 + dey * tr;
+            const len2 = ex * ex + ey * ey;
+            if (len2 < 1e-12) continue;
+            const ur = ((qx + dqx * tr) * ex + (qy + dqy * tr) * ey) / len2;
+            const margin = P.radius / Math.sqrt(len2);
+            if (ur < -margin || ur > 1 + margin) continue;
+            t = tr;
+            u = ur;
+            break;
+          }
+          if (t < 0) continue;
           // Crossed: back to the side it came from, just clear of the boundary as it is now.
           const uc = Math.min(1, Math.max(0, u));
-          const side = d0 > 0 ? 1 : -1;
+          const side = S.outside && Math.abs(d0) < clear ? S.outside : d0 > 0 ? 1 : -1;
           const nx = (-ey1 / l1) * side, ny = (ex1 / l1) * side;
           const cx = ax1 + ex1 * uc, cy = ay1 + ey1 * uc;
           // Boundary velocity at that point over this frame.

@@ -154,7 +154,7 @@ export class RigSystem implements SecondaryMotion {
     this.positions = new Float64Array(2 * this.responseList.length);
     this.lastPositions = new Float64Array(2 * this.responseList.length);
     const slot = (this.slots = new Map(this.responseList.map((h, i) => [h, i] as const)));
-    for (const r of this.rigs) if (r instanceof CollisionRig) for (const [a, b] of r.pairs()) this.sweepSegments.push({ a: slot.get(a)!, b: slot.get(b)! });
+    for (const r of this.rigs) if (r instanceof CollisionRig) for (const [a, b, outside] of r.pairs()) this.sweepSegments.push({ a: slot.get(a)!, b: slot.get(b)!, outside });
     this.updatePretension();
     this.velocities = new Float64Array(2 * this.responseList.length);
     this.limit = 3 * Math.hypot(doc.size[0], doc.size[1]);
@@ -191,7 +191,11 @@ export class RigSystem implements SecondaryMotion {
     // Box2D v3's joints are soft springs (about 60 Hz) and drift under load at few substeps; its
     // steps are cheap, so it gets twice as many.
     const backendFactor = this.world.backend === 'box2d3' ? 2 : 1;
-    return Math.min(64, Math.max(wanted * backendFactor, recommendedSubsteps(dt, maxSpringHz(this.character.doc.rigs))));
+    const n = Math.max(wanted * backendFactor, recommendedSubsteps(dt, maxSpringHz(this.character.doc.rigs)));
+    // Substeps per second rounded up to a multiple of 120, so 24, 30, 60 and 120 FPS all step
+    // the physics with the same substep length (box2d3 stepped 8 per 1/24 s at 24 FPS but 10 at
+    // 120 FPS, and a rope's motion differed by 13 %).
+    return Math.min(64, Math.max(1, Math.round(Math.ceil(n / dt / 120 - 1e-9) * 120 * dt)));
   }
 
   /** Which rest-held handles get the gravity pre-tension: those of a rig with gravity "drawn". */

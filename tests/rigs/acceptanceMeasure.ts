@@ -1,0 +1,209 @@
+/**
+ * Geometric measurements on traces (the `npm run simulate` output) for the issue-10 acceptance
+ * suite. Everything is measured from the trace's frame-end positions, independently of how the
+ * simulation keeps particles out (sweep.ts):
+ *
+ * - through (swept): a particle's straight path over a frame, relative to each boundary segment
+ *   moving linearly between its frame-end positions, meets the segment (exact: the collinearity
+ *   quadratic, the meeting point within the segment) and ends more than 0.5 px on the other side
+ *   of it than it started.
+ * - entered (state): for a closed boundary, a particle inside the polygon (more than 1 px from
+ *   its edges) on a frame when it was outside on the previous one; for an open canopy, a particle
+ *   in the region under it (between the canopy and its chord moved 60 px away from the convex
+ *   side) having been above it (over the chord, on the convex side, outside that region) on the
+ *   previous frame.
+ * - resets, settle time after each teleport, the largest per-frame jump beyond the
+ *   2 x primary + 60 px rule outside the second after a teleport, and sag depth.
+ */
+import type { Trace, TraceFrame } from '../../src/core/sim/trace';
+import type { Scene } from './acceptanceScenes';
+
+type P = [number, number];
+
+export interface Measured {
+  particleFrames: number;
+  nearBoundary: number;
+  through: number;
+  entered: number;
+  resets: number;
+  /** Per teleport, seconds until every response handle stays within SETTLE_PX of its reference and slower than SETTLE_SPEED. */
+  settle: number[];
+  /** Largest (response jump - (2 x primary jump + 60)) from the first teleport on, outside the second after each (<= 0 passes). */
+  jumpExcess: number;
+  /** Largest per-frame response jump (px). */
+  maxJump: number;
+  /** Tip below origin at the end (px), for sag scenes. */
+  sagDepth: number | null;
+  /** Particle ids: count of frames where ids were not parallel/unique, reused after dying, or a particle jumped impossibly far. */
+  idProblems: number;
+}
+
+export const SETTLE_PX = 3;
+export const SETTLE_SPEED = 30;
+/** Depth (px) of the region under an open canopy counted as "under" it. */
+const UNDER_DEPTH = 60;
+
+/** Signed distance-ish cross product of (b - a) x (p - a). */
+const cross = (ax: number, ay: number, bx: number, by: number, px: number, py: number) => (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+
+/**
+ * Does a point moving linearly from p0 to p1 meet the segment moving linearly from (a0, b0) to
+ * (a1, b1) during the frame, within the segment, ending on the other side by more than `tol`?
+ */
+export function sweptThrough(p0: P, p1: P, a0: P, b0: P, a1: P, b1: P, tol = 0.5): boolean {
+  const l0 = Math.hypot(b0[0] - a0[0], b0[1] - a0[1]), l1 = Math.hypot(b1[0] - a1[0], b1[1] - a1[1]);
+  if (l0 < 1e-9 || l1 < 1e-9) return false;
+  const d0 = cross(a0[0], a0[1], b0[0], b0[1], p0[0], p0[1]) / l0;
+  const d1 = cross(a1[0], a1[1], b1[0], b1[1], p1[0], p1[1]) / l1;
+  if (!(Math.abs(d0) > tol && Math.abs(d1) > tol && Math.sign(d0) !== Math.sign(d1))) return false;
+  // c(t) = cross(b(t) - a(t), p(t) - a(t)) is quadratic in t: c0 + c1 t + c2 t^2.
+  const e0x = b0[0] - a0[0], e0y = b0[1] - a0[1], dex = b1[0] - a1[0] - e0x, dey = b1[1] - a1[1] - e0y;
+  const q0x = p0[0] - a0[0], q0y = p0[1] - a0[1], dqx = p1[0] - a1[0] - q0x, dqy = p1[1] - a1[1] - q0y;
+  const c0 = e0x * q0y - e0y * q0x;
+  const c1 = e0x * dqy - e0y * dqx + dex * q0y - dey * q0x;
+  const c2 = dex * dqy - dey * dqx;
+  const roots: number[] = [];
+  if (Math.abs(c2) < 1e-12 * (Math.abs(c1) + Math.abs(c0) + 1)) {
+    if (Math.abs(c1) > 0) roots.push(-c0 / c1);
+  } else {
+    const disc = c1 * c1 - 4 * c2 * c0;
+    if (disc >= 0) {
+      const s = Math.sqrt(disc);
+      roots.push((-c1 - s) / (2 * c2), (-c1 + s) / (2 * c2));
+    }
+  }
+  for (const t of roots) {
+    if (!(t >= 0 && t <= 1)) continue;
+    const ex = e0x + dex * t, ey = e0y + dey * t, qx = q0x + dqx * t, qy = q0y + dqy * t;
+    const u = (qx * ex + qy * ey) / (ex * ex + ey * ey);
+    if (u >= 0 && u <= 1) return true;
+  }
+  return false;
+}
+
+/** Even-odd point in polygon. */
+export function inPolygon(poly: P[], x: number, y: number): boolean {
+  let c = false;
+  for (let i = 0, j = poly.length - 1; i < poly.length; j = i++) {
+    const [xi, yi] = poly[i], [xj, yj] = poly[j];
+    if (yi > y !== yj > y && x < ((xj - xi) * (y - yi)) / (yj - yi) + xi) c = !c;
+  }
+  return c;
+}
+
+/** Distance from a point to a polyline (closed or open). */
+function edgeDistance(poly: P[], closed: boolean, x: number, y: number): number {
+  let best = Infinity;
+  const n = closed ? poly.length : poly.length - 1;
+  for (let i = 0; i < n; i++) {
+    const [ax, ay] = poly[i], [bx, by] = poly[(i + 1) % poly.length];
+    const ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
+    const u = l2 > 0 ? Math.max(0, Math.min(1, ((x - ax) * ex + (y - ay) * ey) / l2)) : 0;
+    best = Math.min(best, Math.hypot(x - ax - ex * u, y - ay - ey * u));
+  }
+  return best;
+}
+
+type Where = 'inside' | 'above' | 'other';
+
+/** Where a particle is relative to one boundary on one frame. */
+function where(frame: TraceFrame, b: Scene['boundaries'][number], p: P): Where {
+  const poly = b.ids.map((id) => [frame.handles[id][0], frame.handles[id][1]] as P);
+  if (b.closed) return inPolygon(poly, p[0], p[1]) && edgeDistance(poly, true, p[0], p[1]) > 1 ? 'inside' : 'other';
+  // Open canopy: chord from the first to the last handle; "up" is the side the canopy bulges to
+  // (away from its mean, which lies on the chord's other side for a canopy of either bend).
+  const a = poly[0], z = poly[poly.length - 1];
+  const L = Math.hypot(z[0] - a[0], z[1] - a[1]);
+  const tx = (z[0] - a[0]) / L, ty = (z[1] - a[1]) / L;
+  let nx = -ty, ny = tx;
+  let bulge = 0;
+  for (const q of poly) bulge += (q[0] - a[0]) * nx + (q[1] - a[1]) * ny;
+  if (bulge < 0) (nx = -nx), (ny = -ny);
+  const region: P[] = [...poly, [z[0] - nx * UNDER_DEPTH, z[1] - ny * UNDER_DEPTH], [a[0] - nx * UNDER_DEPTH, a[1] - ny * UNDER_DEPTH]];
+  if (inPolygon(region, p[0], p[1])) return edgeDistance(poly, false, p[0], p[1]) > 1 ? 'inside' : 'other';
+  const s = (p[0] - a[0]) * tx + (p[1] - a[1]) * ty, n = (p[0] - a[0]) * nx + (p[1] - a[1]) * ny;
+  return s >= 0 && s <= L && n > -UNDER_DEPTH / 2 ? 'above' : 'other';
+}
+
+export function measure(scene: Scene, trace: Trace): Measured {
+  const F = trace.frames, dt = 1 / trace.fps;
+  const responses = Object.keys(F[0].references);
+  const primaries = Object.keys(F[0].handles).filter((id) => !(id in F[0].references));
+  const m: Measured = { particleFrames: 0, nearBoundary: 0, through: 0, entered: 0, resets: 0, settle: [], jumpExcess: -Infinity, maxJump: 0, sagDepth: null, idProblems: 0 };
+  const teleportFrames = scene.teleports.map((t) => Math.ceil(t * trace.fps - 1e-9));
+  const lastUnsettled = teleportFrames.map(() => -1);
+  const dead = new Set<number>();
+  let maxId = -1;
+  // Particles: id -> position on the previous frame, and where it was per boundary.
+  let prev = new Map<number, { p: P; where: Where[] }>();
+  for (let f = 0; f < F.length; f++) {
+    const fr = F[f];
+    if (fr.resets) m.resets += fr.resets.length;
+    // Particles.
+    const ids = fr.particleIds ?? [];
+    if (fr.particles.length > 0 && (ids.length !== fr.particles.length || new Set(ids).size !== ids.length)) m.idProblems++;
+    const now = new Map<number, { p: P; where: Where[] }>();
+    fr.particles.forEach((p, i) => {
+      const id = ids[i];
+      if (dead.has(id)) m.idProblems++;
+      if (!prev.has(id) && id <= maxId && f > 0) m.idProblems++; // a new particle gets a new, larger id
+      maxId = Math.max(maxId, id);
+      m.particleFrames++;
+      const wh = scene.boundaries.map((b) => where(fr, b, p));
+      const before = prev.get(id);
+      if (before) {
+        // The same particle: it moves no faster than rain, gravity and a bounce off a fast
+        // boundary allow (a boundary thrown by a teleport may fling drops faster: skipped then).
+        const flung = teleportFrames.some((tf) => f >= tf && (f - tf) * dt < 1);
+        if (!flung && Math.hypot(p[0] - before.p[0], p[1] - before.p[1]) > 6000 * dt + 5) m.idProblems++;
+        const last = F[f - 1];
+        scene.boundaries.forEach((b, k) => {
+          if (wh[k] === 'inside' && (b.closed ? before.where[k] !== 'inside' : before.where[k] === 'above')) m.entered++;
+          const n = b.closed ? b.ids.length : b.ids.length - 1;
+          for (let s = 0; s < n; s++) {
+            const ia = b.ids[s], ib = b.ids[(s + 1) % b.ids.length];
+            const a0 = last.handles[ia], b0 = last.handles[ib], a1 = fr.handles[ia], b1 = fr.handles[ib];
+            if (sweptThrough(before.p, p, [a0[0], a0[1]], [b0[0], b0[1]], [a1[0], a1[1]], [b1[0], b1[1]])) {
+              m.through++;
+              break;
+            }
+          }
+        });
+      }
+      for (const b of scene.boundaries) {
+        const poly = b.ids.map((id) => [fr.handles[id][0], fr.handles[id][1]] as P);
+        if (edgeDistance(poly, b.closed, p[0], p[1]) < 10) m.nearBoundary++;
+      }
+      now.set(id, { p, where: wh });
+    });
+    for (const id of prev.keys()) if (!now.has(id)) dead.add(id);
+    prev = now;
+    if (f === 0) continue;
+    // Jumps.
+    const last = F[f - 1];
+    let rj = 0, pj = 0;
+    for (const id of responses) rj = Math.max(rj, Math.hypot(fr.handles[id][0] - last.handles[id][0], fr.handles[id][1] - last.handles[id][1]));
+    for (const id of primaries) pj = Math.max(pj, Math.hypot(fr.handles[id][0] - last.handles[id][0], fr.handles[id][1] - last.handles[id][1]));
+    m.maxJump = Math.max(m.maxJump, rj);
+    const nearTeleport = teleportFrames.some((tf) => f >= tf && (f - tf) * dt < 1);
+    // Judged from the first teleport on (a scene without one: every frame, reported only).
+    if (!nearTeleport && (teleportFrames.length === 0 || f >= teleportFrames[0])) m.jumpExcess = Math.max(m.jumpExcess, rj - (2 * pj + 60));
+    // Settling after each teleport (until the next one).
+    teleportFrames.forEach((tf, k) => {
+      const end = k + 1 < teleportFrames.length ? teleportFrames[k + 1] : F.length;
+      if (f < tf || f >= end) return;
+      let unsettled = false;
+      for (const id of responses) {
+        const h = fr.handles[id], r = fr.references[id], l = last.handles[id];
+        if (Math.hypot(h[0] - r[0], h[1] - r[1]) > SETTLE_PX || Math.hypot(h[0] - l[0], h[1] - l[1]) / dt > SETTLE_SPEED) unsettled = true;
+      }
+      if (unsettled) lastUnsettled[k] = f;
+    });
+  }
+  m.settle = teleportFrames.map((tf, k) => (lastUnsettled[k] < 0 ? 0 : (lastUnsettled[k] + 1 - tf) * dt));
+  if (scene.sag) {
+    const end = F[F.length - 1];
+    m.sagDepth = end.handles[scene.sag.tip][1] - end.handles[scene.sag.origin][1];
+  }
+  return m;
+}
