@@ -51,6 +51,11 @@ function layerAround(id: string, pts: [number, number][], margin = 12) {
 
 const pts = (hs: H[]) => hs.map((h) => [h.x as number, h.y as number] as [number, number]);
 
+/** A scene of one layer around its handles, with gravity and optional emitters. */
+function oneLayer(layer: string, all: H[], rigs: Record<string, unknown>[], fps: number, seed: number, emitters: H[] = []): PreparedCharacter {
+  return buildScene({ size: STAGE, layers: [layerAround(layer, pts(all))], handles: all, rigs, forces: GRAVITY, emitters, simulation: { fps, seed } });
+}
+
 function rain(x0: number, x1: number, speed: number, rate: number, direction = Math.PI / 2, radius = 2.5): H {
   return { id: 'rain', a: [x0, -30], b: [x1, -30], direction, speed, rate, lifetime: 1.4, radius, bounce: 0.3, friction: 0.1 };
 }
@@ -80,15 +85,7 @@ const domeCanopy: Scene = {
   build: (fps) => {
     const hs = canopyHandles('dome', 700, 520, 230, 8, 1.05);
     const all = [control('stick', 'dome', 700, 760), ...hs];
-    return buildScene({
-      size: STAGE,
-      layers: [layerAround('dome', pts(all))],
-      handles: all,
-      rigs: [{ id: 'dome', type: 'collision', closed: false, origins: ['stick'], handles: hs.map((h) => h.id), params: { restStrength: 55, stretchiness: 30 } }],
-      forces: GRAVITY,
-      emitters: [rain(350, 1750, 2000, 260)],
-      simulation: { fps, seed: 11 },
-    });
+    return oneLayer('dome', all, [{ id: 'dome', type: 'collision', closed: false, origins: ['stick'], handles: hs.map((h) => h.id), params: { restStrength: 55, stretchiness: 30 } }], fps, 11, [rain(350, 1750, 2000, 260)]);
   },
   script: script({ stick: [[0, 700, 760], [0.5, 700, 760], [1.1, 1300, 760], [1.5, 1300, 360], [2.2, 1300, 360]] }),
   seconds: 2.2,
@@ -103,15 +100,7 @@ const zigzagUmbrella: Scene = {
   build: (fps) => {
     const hs = canopyHandles('umb', 1000, 600, 420, 13, 0.36);
     const all = [control('grip', 'umb', 1000, 800), ...hs];
-    return buildScene({
-      size: STAGE,
-      layers: [layerAround('umb', pts(all))],
-      handles: all,
-      rigs: [{ id: 'umbrella', type: 'collision', closed: false, origins: ['grip'], handles: hs.map((h) => h.id), params: { restStrength: 50, stretchiness: 60 } }],
-      forces: GRAVITY,
-      emitters: [rain(500, 1700, 1600, 220, Math.PI / 2 - 0.25)],
-      simulation: { fps, seed: 23 },
-    });
+    return oneLayer('umb', all, [{ id: 'umbrella', type: 'collision', closed: false, origins: ['grip'], handles: hs.map((h) => h.id), params: { restStrength: 50, stretchiness: 60 } }], fps, 23, [rain(500, 1700, 1600, 220, Math.PI / 2 - 0.25)]);
   },
   // Legs of ~250 px at 1000 px/s (0.25 s each), diagonal.
   script: script({ grip: [[0, 1000, 800], [0.5, 1000, 800], [0.75, 1240, 730], [1.0, 1000, 660], [1.25, 1240, 590], [1.5, 1000, 520], [1.75, 760, 590], [2.0, 1000, 660], [2.4, 1000, 660]] }),
@@ -127,15 +116,7 @@ const rainRing: Scene = {
   build: (fps) => {
     const hs = ringHandles('ring', 1400, 800, 65, 10, 0.2);
     const all = [control('hub', 'ring', 1400, 800), ...hs];
-    return buildScene({
-      size: STAGE,
-      layers: [layerAround('ring', pts(all))],
-      handles: all,
-      rigs: [{ id: 'ring', type: 'collision', closed: true, origins: ['hub'], handles: hs.map((h) => h.id), params: { restStrength: 60, stretchiness: 40 } }],
-      forces: GRAVITY,
-      emitters: [rain(1100, 1700, 2000, 200, Math.PI / 2, 3)],
-      simulation: { fps, seed: 5 },
-    });
+    return oneLayer('ring', all, [{ id: 'ring', type: 'collision', closed: true, origins: ['hub'], handles: hs.map((h) => h.id), params: { restStrength: 60, stretchiness: 40 } }], fps, 5, [rain(1100, 1700, 2000, 200, Math.PI / 2, 3)]);
   },
   script: script({ hub: [[0, 1400, 800], [0.4, 1400, 800], [0.6, 1600, 800], [1.0, 1200, 800], [1.4, 1600, 800], [1.6, 1400, 800], [1.8, 1400, 800], [1.8, 600, 200], [4.8, 600, 200]] }),
   seconds: 4.8,
@@ -185,6 +166,11 @@ const twoRings: Scene = {
 
 // ------------------------------------------------------------------ teleport scenes
 
+/** Held 0.3 s, then teleported from `from` to `to`, held 3.3 s. */
+function teleportAt(control: string, from: [number, number], to: [number, number]): Pick<Scene, 'script' | 'seconds' | 'boundaries' | 'teleports'> {
+  return { script: script({ [control]: [[0, ...from], [0.3, ...from], [0.3, ...to], [3.6, ...to]] }), seconds: 3.6, boundaries: [], teleports: [0.3] };
+}
+
 /** A banner (7 x 2 lattice) flying from a pole at its left edge, teleported 1000 px to the left. */
 const banner: Scene = {
   name: 'banner lattice 7x2 R50: teleport (-1000, 0)',
@@ -197,19 +183,9 @@ const banner: Scene = {
         ids.push(`b${i}_${j}`);
         all.push(response(`b${i}_${j}`, 'banner', x0 + sp * i, y0 + 40 * j, 'rest'));
       }
-    return buildScene({
-      size: STAGE,
-      layers: [layerAround('banner', pts(all))],
-      handles: all,
-      rigs: [{ id: 'banner', type: 'rest', structure: 'lattice', origins: ['top', 'bottom'], handles: ids, params: { restStrength: 50, stretchiness: 20 } }],
-      forces: GRAVITY,
-      simulation: { fps, seed: 2 },
-    });
+    return oneLayer('banner', all, [{ id: 'banner', type: 'rest', structure: 'lattice', origins: ['top', 'bottom'], handles: ids, params: { restStrength: 50, stretchiness: 20 } }], fps, 2);
   },
-  script: script({ pole: [[0, 1500, 520], [0.3, 1500, 520], [0.3, 500, 520], [3.6, 500, 520]] }),
-  seconds: 3.6,
-  boundaries: [],
-  teleports: [0.3],
+  ...teleportAt('pole', [1500, 520], [500, 520]),
   restStrength: 50,
 };
 
@@ -229,19 +205,9 @@ const blob: Scene = {
     };
     add(32, 6, 0.3);
     add(66, 11, 0);
-    return buildScene({
-      size: STAGE,
-      layers: [layerAround('blob', pts(all))],
-      handles: all,
-      rigs: [{ id: 'blob', type: 'rest', structure: 'lattice', origins: ['core'], handles: ids, params: { restStrength: 70, stretchiness: 10 } }],
-      forces: GRAVITY,
-      simulation: { fps, seed: 3 },
-    });
+    return oneLayer('blob', all, [{ id: 'blob', type: 'rest', structure: 'lattice', origins: ['core'], handles: ids, params: { restStrength: 70, stretchiness: 10 } }], fps, 3);
   },
-  script: script({ core: [[0, 700, 1000], [0.3, 700, 1000], [0.3, 1407.1068, 292.8932], [3.6, 1407.1068, 292.8932]] }),
-  seconds: 3.6,
-  boundaries: [],
-  teleports: [0.3],
+  ...teleportAt('core', [700, 1000], [1407.1068, 292.8932]),
   restStrength: 70,
 };
 
@@ -256,19 +222,9 @@ const hangingRope: Scene = {
       ids.push(`rope${k}`);
       all.push(response(`rope${k}`, 'rope', x, y + sp * k, 'rest'));
     }
-    return buildScene({
-      size: STAGE,
-      layers: [layerAround('rope', pts(all))],
-      handles: all,
-      rigs: [{ id: 'rope', type: 'rest', structure: 'rope', origins: ['hook'], handles: ids, params: { restStrength: 55, stretchiness: 30 } }],
-      forces: GRAVITY,
-      simulation: { fps, seed: 4 },
-    });
+    return oneLayer('rope', all, [{ id: 'rope', type: 'rest', structure: 'rope', origins: ['hook'], handles: ids, params: { restStrength: 55, stretchiness: 30 } }], fps, 4);
   },
-  script: script({ hook: [[0, 1200, 150], [0.3, 1200, 150], [0.3, 1200, 1150], [3.6, 1200, 1150]] }),
-  seconds: 3.6,
-  boundaries: [],
-  teleports: [0.3],
+  ...teleportAt('hook', [1200, 150], [1200, 1150]),
   restStrength: 55,
 };
 
@@ -306,10 +262,7 @@ const tassels: Scene = {
 const flap: Scene = {
   name: 'flap lattice 3x2 R85: teleport (1000, 0)',
   build: (fps) => flapScene(fps, 'drawn', 85, 10),
-  script: script({ hinge: [[0, 400, 700], [0.3, 400, 700], [0.3, 1400, 700], [3.6, 1400, 700]] }),
-  seconds: 3.6,
-  boundaries: [],
-  teleports: [0.3],
+  ...teleportAt('hinge', [400, 700], [1400, 700]),
   restStrength: 85,
 };
 
