@@ -66,11 +66,11 @@ describe.each(BACKENDS.flatMap((b) => RATES.map((fps) => [b, fps] as [BackendNam
 });
 
 describe.each(BACKENDS)('120 FPS against 24 FPS on %s', (backend) => {
-  // A zig-zag of the banner, keyed once and sampled at each rate (corners on 1/24 s, so both
-  // rates sample the same path). (The tassels on the same kind of zig-zag: planck 0.00 %, box2d3
-  // 12.9 %, see docs/rigs.md "Known limitations".)
+  // Zig-zags of the banner and of the tassels, keyed once and sampled at each rate (corners on
+  // 1/24 s, so both rates sample the same path).
   const cases: [string, string, [number, number, number][]][] = [
     ['banner lattice 7x2 R50: teleport (-1000, 0)', 'pole', [[0, 1500, 520], [0.25, 1500, 520], [0.5, 1700, 620], [0.75, 1500, 720], [1.0, 1700, 820], [1.25, 1500, 920], [2.0, 1500, 920]]],
+    ['three ropes 5/7/10 handles R50/70/95: teleport (-600, 800), then (1000, 0)', 'knot', [[0, 1300, 300], [0.375, 1300, 300], [0.75, 1500, 380], [1.125, 1300, 460], [1.5, 1500, 540], [2.25, 1500, 540]]],
   ];
   it.each(cases)('%s, zig-zag: motion within 5 %', async (name, handle, keys) => {
     const scene = SCENES.find((s) => s.name === name)!;

@@ -105,7 +105,10 @@ export class FollowRig implements RigRuntime {
     this.chain.setSprings(unit.map((hz) => ({ frequencyHz: hz, dampingRatio: STRETCH_DAMPING })), chainDrag(modeSum / n));
     this.responses.forEach((r, i) => {
       const spring = this.neighbourSprings[i];
-      if (spring !== null) this.ctx.world.setSpringParams(spring, { frequencyHz: this.ctx.capHz(handlePairHz(unit[i], i > 0)), dampingRatio: STRETCH_DAMPING });
+      // Faded out as the projection (inextensible.ts) takes the spacing over: two stiff
+      // constraints on one pair fight (a loose S0 chain on box2d3 never stopped moving at 10
+      // substeps per 1/24 s), and at Stretchiness 0 the projection alone keeps it exact.
+      if (spring !== null) this.ctx.world.setSpringParams(spring, { frequencyHz: this.ctx.capHz(handlePairHz(unit[i], i > 0)) * (1 - this.tight[i]), dampingRatio: STRETCH_DAMPING });
     });
     this.applyStrength();
   }

@@ -191,7 +191,11 @@ export class RigSystem implements SecondaryMotion {
     // Box2D v3's joints are soft springs (about 60 Hz) and drift under load at few substeps; its
     // steps are cheap, so it gets twice as many.
     const backendFactor = this.world.backend === 'box2d3' ? 2 : 1;
-    return Math.min(64, Math.max(wanted * backendFactor, recommendedSubsteps(dt, maxSpringHz(this.character.doc.rigs))));
+    const n = Math.max(wanted * backendFactor, recommendedSubsteps(dt, maxSpringHz(this.character.doc.rigs)));
+    // Substeps per second rounded up to a multiple of 120, so 24, 30, 60 and 120 FPS all step
+    // with the same substep length (box2d3 took 8 per 1/24 s at 24 FPS but 10 at 120 FPS, and
+    // a rope's motion differed by 13 %).
+    return Math.min(64, Math.max(1, Math.round(Math.ceil(n / dt / 120 - 1e-9) * 120 * dt)));
   }
 
   /** Which rest-held handles get the gravity pre-tension: those of a rig with gravity "drawn". */
