@@ -7,7 +7,7 @@ import { PlanckWorld } from './planck';
 import type { BackendName, PhysicsWorld, WorldOptions } from './types';
 
 export type * from './types';
-export { recommendedSubsteps, makeSoft, wrapAngle } from './common';
+export { recommendedSubsteps, makeSoft, wrapAngle } from './soft';
 
 export const PHYSICS_BACKENDS: readonly BackendName[] = ['planck', 'box2d3'];
 

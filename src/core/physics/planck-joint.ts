@@ -1,7 +1,7 @@
 /**
  * A soft spring joint for planck.js, which lacks zero-length, angular and prismatic-axis springs.
  * It plugs into planck's island solver (init/solve velocity constraints with warm starting) and
- * uses Box2D v3's soft-constraint coefficients (common.ts makeSoft), so its maths matches the
+ * uses Box2D v3's soft-constraint coefficients (soft.ts makeSoft), so its maths matches the
  * box2d3 backend's motor/distance/prismatic springs. Modes:
  *   point    – zero-length 2D spring between two anchors (direction defined at any distance);
  *   distance – 1D spring along the anchor-to-anchor line with a rest length;
@@ -10,7 +10,7 @@
  * Lengths are in metres here; planck.ts converts.
  */
 import { Joint, Vec2 as PVec2, type Body, type TimeStep } from 'planck';
-import { makeSoft, wrapAngle } from './common';
+import { softInto, wrapAngle } from './soft';
 
 export type SoftMode = 'point' | 'distance' | 'axis' | 'angle';
 
@@ -71,8 +71,8 @@ export class SoftSpringJoint extends Joint {
   private k22 = 0;
   private biasX = 0;
   private biasY = 0;
-  private massScale = 0;
-  private impulseScale = 0;
+  massScale = 0;
+  impulseScale = 0;
   /** Accumulated impulses (x, y for point; x only for the scalar modes). */
   private ix = 0;
   private iy = 0;
@@ -127,9 +127,7 @@ export class SoftSpringJoint extends Joint {
     this.iA = A.m_invI;
     this.iB = B.m_invI;
     const h = step.dt;
-    const soft = makeSoft(this.hz, this.zeta, h);
-    this.massScale = soft.massScale;
-    this.impulseScale = soft.impulseScale;
+    const biasRate = softInto(this.hz, this.zeta, h, this);
     this.active = this.hz > 0 && this.mA + this.mB > 0;
     if (!this.active) {
       this.ix = 0;
@@ -145,7 +143,7 @@ export class SoftSpringJoint extends Joint {
       const k = this.iA + this.iB;
       this.mass = k > 0 ? 1 / k : 0;
       this.active = k > 0;
-      this.biasX = soft.biasRate * wrapAngle(aB - aA - this.rest);
+      this.biasX = biasRate * wrapAngle(aB - aA - this.rest);
     } else {
       const ca = Math.cos(aA);
       const sa = Math.sin(aA);
@@ -174,8 +172,8 @@ export class SoftSpringJoint extends Joint {
         this.k11 = det * a22;
         this.k12 = -det * a12;
         this.k22 = det * a11;
-        this.biasX = soft.biasRate * dx;
-        this.biasY = soft.biasRate * dy;
+        this.biasX = biasRate * dx;
+        this.biasY = biasRate * dy;
       } else {
         let C: number;
         if (this.mode === 'distance') {
@@ -200,7 +198,7 @@ export class SoftSpringJoint extends Joint {
         }
         const k = mA + mB + iA * this.a1 * this.a1 + iB * this.a2 * this.a2;
         this.mass = k > 0 ? 1 / k : 0;
-        this.biasX = soft.biasRate * C;
+        this.biasX = biasRate * C;
       }
     }
 

@@ -1,21 +1,16 @@
 /**
  * planck.js backend (default): pure JS, float64, synchronous. Scales pixels to metres
  * (1 m = pixelsPerMeter px). Springs are SoftSpringJoint (planck-joint.ts); pivots and the rigid
- * part of prismatic joints are planck's RevoluteJoint / PrismaticJoint. step(dt, n) calls
+ * part of prismatic joints are planck's RevoluteJoint / PrismaticJoint (planck-rigid.ts: the same
+ * maths without allocating). step(dt, n) calls
  * world.step(dt / n) n times, re-applying the frame's forces before each substep.
  */
-import { Box, Circle, PrismaticJoint, RevoluteJoint, Vec2 as PVec2, World, type Body, type Fixture, type Joint } from 'planck';
-import {
-  DEFAULT_POINT_RADIUS_PX,
-  WorldBase,
-  wrapAngle,
-  type BodyRecBase,
-  type JointRecBase,
-  type NormalizedBody,
-  type NormalizedFilter,
-  type NormalizedSpring,
-} from './common';
+import { Box, Circle, RevoluteJoint, Vec2 as PVec2, World, type Body, type Fixture, type Joint } from 'planck';
+import { wrapAngle } from './soft';
+import type { NormalizedBody, NormalizedFilter } from './validate';
+import { DEFAULT_POINT_RADIUS_PX, WorldBase, type BodyRecBase, type JointRecBase, type NormalizedSpring } from './worldBase';
 import { SoftSpringJoint } from './planck-joint';
+import { RigidPivot, RigidPrismatic } from './planck-rigid';
 import type { BodyId, JointId, PivotDef, PrismaticDef, Vec2, WorldOptions } from './types';
 
 interface PlanckBody extends BodyRecBase {
@@ -39,7 +34,8 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
   private readonly s: number;
   private readonly velocityIterations: number;
   private readonly positionIterations: number;
-  private readonly forced = new Set<PlanckBody>();
+  /** Bodies with a force or torque this frame, in the order they got it (hasForce marks them). */
+  private readonly forced: PlanckBody[] = [];
 
   constructor(options: WorldOptions = {}) {
     super(options.gravity, options.pixelsPerMeter);
@@ -58,6 +54,15 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
 
   private v(x: number, y: number): PVec2 {
     return PVec2(x / this.s, y / this.s);
+  }
+
+  /** Scratch vector for the per-frame calls (planck copies what it is given). */
+  private readonly scratch = PVec2(0, 0);
+  /** (x, y) in metres in the scratch vector: px in, like v() but without allocating. */
+  private m(x: number, y: number): PVec2 {
+    this.scratch.x = x / this.s;
+    this.scratch.y = y / this.s;
+    return this.scratch;
   }
 
   protected makeBody(id: BodyId, d: NormalizedBody): PlanckBody {
@@ -117,7 +122,7 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
   }
 
   protected freeBody(rec: PlanckBody): void {
-    this.forced.delete(rec);
+    if (rec.hasForce) this.forced.splice(this.forced.indexOf(rec), 1);
     this.world.destroyBody(rec.body);
   }
 
@@ -150,7 +155,7 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
 
   protected makePivot(id: JointId, A: PlanckBody, B: PlanckBody, def: PivotDef, anchor: Vec2): PlanckJoint {
     const limit = def.lowerAngle !== undefined || def.upperAngle !== undefined;
-    const j = new RevoluteJoint(
+    const j = new (limit ? RevoluteJoint : RigidPivot)(
       {
         collideConnected: !!def.collideConnected,
         enableLimit: limit,
@@ -167,7 +172,7 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
   protected makePrismatic(id: JointId, A: PlanckBody, B: PlanckBody, def: PrismaticDef, anchor: Vec2, axis: Vec2, hz: number, zeta: number): PlanckJoint {
     const limit = def.lowerTranslation !== undefined || def.upperTranslation !== undefined;
     const p = this.v(anchor[0], anchor[1]);
-    const rigid = new PrismaticJoint(
+    const rigid = new RigidPrismatic(
       {
         collideConnected: !!def.collideConnected,
         enableLimit: limit,
@@ -225,10 +230,10 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
     return rec.body.getAngularVelocity();
   }
   protected teleport(rec: PlanckBody, x: number, y: number, angle: number): void {
-    rec.body.setTransform(this.v(x, y), angle);
+    rec.body.setTransform(this.m(x, y), angle);
   }
   protected writeVelocity(rec: PlanckBody, vx: number, vy: number): void {
-    rec.body.setLinearVelocity(this.v(vx, vy));
+    rec.body.setLinearVelocity(this.m(vx, vy));
   }
   protected writeAngularVelocity(rec: PlanckBody, w: number): void {
     rec.body.setAngularVelocity(w);
@@ -246,32 +251,42 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
       const c = rec.body.getWorldCenter();
       rec.torque += (point[0] - c.x * this.s) * fy - (point[1] - c.y * this.s) * fx;
     }
-    rec.hasForce = true;
-    this.forced.add(rec);
+    this.markForced(rec);
   }
   protected addTorque(rec: PlanckBody, t: number): void {
     rec.torque += t;
+    this.markForced(rec);
+  }
+  private markForced(rec: PlanckBody): void {
+    if (rec.hasForce) return;
     rec.hasForce = true;
-    this.forced.add(rec);
+    this.forced.push(rec);
   }
 
   protected driveKinematic(rec: PlanckBody, target: [number, number, number] | null, dt: number): void {
     if (!target) {
-      rec.body.setLinearVelocity(PVec2(0, 0));
+      rec.body.setLinearVelocity(this.m(0, 0));
       rec.body.setAngularVelocity(0);
       return;
     }
     const p = rec.body.getPosition();
-    rec.body.setLinearVelocity(PVec2((target[0] / this.s - p.x) / dt, (target[1] / this.s - p.y) / dt));
+    const v = this.scratch;
+    v.x = (target[0] / this.s - p.x) / dt;
+    v.y = (target[1] / this.s - p.y) / dt;
+    rec.body.setLinearVelocity(v);
     rec.body.setAngularVelocity(wrapAngle(target[2] - rec.body.getAngle()) / dt);
   }
 
   protected advance(dt: number, substeps: number): void {
     const h = dt / substeps;
     const s = this.s;
+    const f = this.scratch;
     for (let i = 0; i < substeps; i++) {
-      for (const rec of this.forced) {
-        rec.body.applyForceToCenter(PVec2(rec.fx / s, rec.fy / s), false);
+      for (let k = 0; k < this.forced.length; k++) {
+        const rec = this.forced[k];
+        f.x = rec.fx / s;
+        f.y = rec.fy / s;
+        rec.body.applyForceToCenter(f, false);
         if (rec.torque !== 0) rec.body.applyTorque(rec.torque / (s * s), false);
       }
       this.world.step(h, this.velocityIterations, this.positionIterations);
@@ -282,15 +297,16 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
     // Remove the float drift of n substeps so kinematic bodies end exactly on target.
     for (const rec of driven) {
       const t = rec.target!;
-      rec.body.setTransform(this.v(t[0], t[1]), t[2]);
+      rec.body.setTransform(this.m(t[0], t[1]), t[2]);
     }
-    for (const rec of this.forced) {
+    for (let k = 0; k < this.forced.length; k++) {
+      const rec = this.forced[k];
       rec.fx = 0;
       rec.fy = 0;
       rec.torque = 0;
       rec.hasForce = false;
     }
-    this.forced.clear();
+    this.forced.length = 0;
   }
 
   protected writeGravity(): void {

@@ -1,0 +1,393 @@
+/**
+ * planck.js's RevoluteJoint (without limit or motor) and PrismaticJoint (without motor) with
+ * allocation-free solver steps. planck's own solver code builds a few new Vec2/Rot/Mat objects
+ * per joint per iteration (over 1 MB per frame on a rig of a hundred joints, and the garbage
+ * collections that follow); these subclasses do the same arithmetic in scalars, operation for
+ * operation in the same order, so the results are the same to the last bit (traces do not
+ * change). Rare branches (a prismatic limit that is active) are left to planck's code, which
+ * reads the same state fields these keep up to date.
+ */
+import { PrismaticJoint, RevoluteJoint, Settings, type TimeStep } from 'planck';
+
+interface V {
+  x: number;
+  y: number;
+}
+interface V3 extends V {
+  z: number;
+}
+interface BodyState {
+  m_invMass: number;
+  m_invI: number;
+  m_sweep: { localCenter: V };
+  c_position: { c: V; a: number };
+  c_velocity: { v: V; w: number };
+}
+/** The planck joint state these solvers read and write (untyped in planck's declarations). */
+interface JointState {
+  m_bodyA: BodyState;
+  m_bodyB: BodyState;
+  m_localAnchorA: V;
+  m_localAnchorB: V;
+  m_localCenterA: V;
+  m_localCenterB: V;
+  m_invMassA: number;
+  m_invMassB: number;
+  m_invIA: number;
+  m_invIB: number;
+  m_impulse: V3;
+  m_motorImpulse: number;
+  m_referenceAngle: number;
+}
+interface PrismaticState extends JointState {
+  m_localXAxisA: V;
+  m_localYAxisA: V;
+  m_axis: V;
+  m_perp: V;
+  m_a1: number;
+  m_a2: number;
+  m_s1: number;
+  m_s2: number;
+  m_motorMass: number;
+  m_K: { ex: V3; ey: V3; ez: V3 };
+  m_enableLimit: boolean;
+  m_enableMotor: boolean;
+  m_limitState: number;
+  m_lowerTranslation: number;
+  m_upperTranslation: number;
+}
+
+const linearSlop = (): number => Settings.linearSlop * Settings.lengthUnitsPerMeter;
+
+/** Copies the bodies' mass properties into the joint, as planck's initVelocityConstraints does. */
+function readMasses(j: JointState): void {
+  j.m_localCenterA = j.m_bodyA.m_sweep.localCenter;
+  j.m_localCenterB = j.m_bodyB.m_sweep.localCenter;
+  j.m_invMassA = j.m_bodyA.m_invMass;
+  j.m_invMassB = j.m_bodyB.m_invMass;
+  j.m_invIA = j.m_bodyA.m_invI;
+  j.m_invIB = j.m_bodyB.m_invI;
+}
+
+/** A pivot (revolute joint) without limit or motor. */
+export class RigidPivot extends RevoluteJoint {
+  private rAx = 0;
+  private rAy = 0;
+  private rBx = 0;
+  private rBy = 0;
+  /** The 2x2 point-constraint mass matrix (planck's m_mass ex.x, ey.x = ex.y, ey.y). */
+  private k11 = 0;
+  private k12 = 0;
+  private k22 = 0;
+
+  private get st(): JointState {
+    return this as unknown as JointState;
+  }
+
+  override initVelocityConstraints(step: TimeStep): void {
+    const j = this.st;
+    readMasses(j);
+    const A = j.m_bodyA, B = j.m_bodyB;
+    const aA = A.c_position.a, vA = A.c_velocity.v;
+    let wA = A.c_velocity.w;
+    const aB = B.c_position.a, vB = B.c_velocity.v;
+    let wB = B.c_velocity.w;
+    const sA = Math.sin(aA), cA = Math.cos(aA), sB = Math.sin(aB), cB = Math.cos(aB);
+    const pax = j.m_localAnchorA.x - j.m_localCenterA.x, pay = j.m_localAnchorA.y - j.m_localCenterA.y;
+    const pbx = j.m_localAnchorB.x - j.m_localCenterB.x, pby = j.m_localAnchorB.y - j.m_localCenterB.y;
+    const rAx = (this.rAx = cA * pax - sA * pay), rAy = (this.rAy = sA * pax + cA * pay);
+    const rBx = (this.rBx = cB * pbx - sB * pby), rBy = (this.rBy = sB * pbx + cB * pby);
+    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    this.k11 = mA + mB + rAy * rAy * iA + rBy * rBy * iB;
+    this.k12 = -rAy * rAx * iA - rBy * rBx * iB;
+    this.k22 = mA + mB + rAx * rAx * iA + rBx * rBx * iB;
+    j.m_motorImpulse = 0;
+    const I = j.m_impulse;
+    if (step.warmStarting) {
+      I.x *= step.dtRatio;
+      I.y *= step.dtRatio;
+      I.z *= step.dtRatio;
+      j.m_motorImpulse *= step.dtRatio;
+      const px = I.x, py = I.y;
+      vA.x -= mA * px;
+      vA.y -= mA * py;
+      wA -= iA * (rAx * py - rAy * px + j.m_motorImpulse + I.z);
+      vB.x += mB * px;
+      vB.y += mB * py;
+      wB += iB * (rBx * py - rBy * px + j.m_motorImpulse + I.z);
+    } else {
+      I.x = 0;
+      I.y = 0;
+      I.z = 0;
+      j.m_motorImpulse = 0;
+    }
+    A.c_velocity.w = wA;
+    B.c_velocity.w = wB;
+  }
+
+  override solveVelocityConstraints(): void {
+    const j = this.st;
+    const A = j.m_bodyA, B = j.m_bodyB;
+    const vA = A.c_velocity.v, vB = B.c_velocity.v;
+    let wA = A.c_velocity.w, wB = B.c_velocity.w;
+    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    const { rAx, rAy, rBx, rBy } = this;
+    let cx = 0, cy = 0;
+    cx += 1 * vB.x + 1 * (-wB * rBy);
+    cy += 1 * vB.y + 1 * (wB * rBx);
+    cx -= 1 * vA.x + 1 * (-wA * rAy);
+    cy -= 1 * vA.y + 1 * (wA * rAx);
+    // Mat33.solve22 of -Cdot.
+    const vx = -cx, vy = -cy;
+    const a11 = this.k11, a12 = this.k12, a21 = this.k12, a22 = this.k22;
+    let det = a11 * a22 - a12 * a21;
+    if (det !== 0) det = 1 / det;
+    const ix = det * (a22 * vx - a12 * vy);
+    const iy = det * (a11 * vy - a21 * vx);
+    j.m_impulse.x += ix;
+    j.m_impulse.y += iy;
+    vA.x -= mA * ix;
+    vA.y -= mA * iy;
+    wA -= iA * (rAx * iy - rAy * ix);
+    vB.x += mB * ix;
+    vB.y += mB * iy;
+    wB += iB * (rBx * iy - rBy * ix);
+    A.c_velocity.w = wA;
+    B.c_velocity.w = wB;
+  }
+
+  override solvePositionConstraints(): boolean {
+    const j = this.st;
+    const A = j.m_bodyA, B = j.m_bodyB;
+    const cA = A.c_position.c, cB = B.c_position.c;
+    let aA = A.c_position.a, aB = B.c_position.a;
+    const sA = Math.sin(aA), qcA = Math.cos(aA), sB = Math.sin(aB), qcB = Math.cos(aB);
+    const pax = j.m_localAnchorA.x - j.m_localCenterA.x, pay = j.m_localAnchorA.y - j.m_localCenterA.y;
+    const pbx = j.m_localAnchorB.x - j.m_localCenterB.x, pby = j.m_localAnchorB.y - j.m_localCenterB.y;
+    const rAx = qcA * pax - sA * pay, rAy = sA * pax + qcA * pay;
+    const rBx = qcB * pbx - sB * pby, rBy = sB * pbx + qcB * pby;
+    let Cx = 0, Cy = 0;
+    Cx += 1 * cB.x + 1 * rBx;
+    Cy += 1 * cB.y + 1 * rBy;
+    Cx -= 1 * cA.x + 1 * rAx;
+    Cy -= 1 * cA.y + 1 * rAy;
+    const positionError = Math.sqrt(Cx * Cx + Cy * Cy);
+    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    // Mat22.solve of C, negated.
+    const a = mA + mB + iA * rAy * rAy + iB * rBy * rBy;
+    const c = -iA * rAx * rAy - iB * rBx * rBy;
+    const b = c;
+    const d = mA + mB + iA * rAx * rAx + iB * rBx * rBx;
+    let det = a * d - b * c;
+    if (det !== 0) det = 1 / det;
+    const ix = -(det * (d * Cx - b * Cy));
+    const iy = -(det * (a * Cy - c * Cx));
+    cA.x -= mA * ix;
+    cA.y -= mA * iy;
+    aA -= iA * (rAx * iy - rAy * ix);
+    cB.x += mB * ix;
+    cB.y += mB * iy;
+    aB += iB * (rBx * iy - rBy * ix);
+    A.c_position.a = aA;
+    B.c_position.a = aB;
+    return positionError <= linearSlop() && 0 <= Settings.angularSlop;
+  }
+}
+
+const INACTIVE = 0, AT_LOWER = 1, AT_UPPER = 2, EQUAL = 3;
+
+/** A prismatic joint without motor (limits allowed). */
+export class RigidPrismatic extends PrismaticJoint {
+  private get st(): PrismaticState {
+    return this as unknown as PrismaticState;
+  }
+
+  override initVelocityConstraints(step: TimeStep): void {
+    const j = this.st;
+    if (j.m_enableMotor) return super.initVelocityConstraints(step);
+    readMasses(j);
+    const A = j.m_bodyA, B = j.m_bodyB;
+    const cA = A.c_position.c, aA = A.c_position.a, vA = A.c_velocity.v;
+    let wA = A.c_velocity.w;
+    const cB = B.c_position.c, aB = B.c_position.a, vB = B.c_velocity.v;
+    let wB = B.c_velocity.w;
+    const sA = Math.sin(aA), qcA = Math.cos(aA), sB = Math.sin(aB), qcB = Math.cos(aB);
+    const pax = j.m_localAnchorA.x - j.m_localCenterA.x, pay = j.m_localAnchorA.y - j.m_localCenterA.y;
+    const pbx = j.m_localAnchorB.x - j.m_localCenterB.x, pby = j.m_localAnchorB.y - j.m_localCenterB.y;
+    const rAx = qcA * pax - sA * pay, rAy = sA * pax + qcA * pay;
+    const rBx = qcB * pbx - sB * pby, rBy = sB * pbx + qcB * pby;
+    let dx = 0, dy = 0;
+    dx += 1 * cB.x + 1 * rBx;
+    dy += 1 * cB.y + 1 * rBy;
+    dx -= 1 * cA.x + 1 * rAx;
+    dy -= 1 * cA.y + 1 * rAy;
+    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    const X = j.m_localXAxisA, Y = j.m_localYAxisA;
+    const axx = qcA * X.x - sA * X.y, axy = sA * X.x + qcA * X.y;
+    j.m_axis.x = axx;
+    j.m_axis.y = axy;
+    const a1 = (j.m_a1 = (dx + rAx) * axy - (dy + rAy) * axx);
+    const a2 = (j.m_a2 = rBx * axy - rBy * axx);
+    j.m_motorMass = mA + mB + iA * a1 * a1 + iB * a2 * a2;
+    if (j.m_motorMass > 0) j.m_motorMass = 1 / j.m_motorMass;
+    const pxx = qcA * Y.x - sA * Y.y, pxy = sA * Y.x + qcA * Y.y;
+    j.m_perp.x = pxx;
+    j.m_perp.y = pxy;
+    const s1 = (j.m_s1 = (dx + rAx) * pxy - (dy + rAy) * pxx);
+    const s2 = (j.m_s2 = rBx * pxy - rBy * pxx);
+    const k11 = mA + mB + iA * s1 * s1 + iB * s2 * s2;
+    const k12 = iA * s1 + iB * s2;
+    const k13 = iA * s1 * a1 + iB * s2 * a2;
+    let k22 = iA + iB;
+    if (k22 == 0) k22 = 1;
+    const k23 = iA * a1 + iB * a2;
+    const k33 = mA + mB + iA * a1 * a1 + iB * a2 * a2;
+    const K = j.m_K;
+    K.ex.x = k11;
+    K.ex.y = k12;
+    K.ex.z = k13;
+    K.ey.x = k12;
+    K.ey.y = k22;
+    K.ey.z = k23;
+    K.ez.x = k13;
+    K.ez.y = k23;
+    K.ez.z = k33;
+    const I = j.m_impulse;
+    if (j.m_enableLimit) {
+      const jointTranslation = axx * dx + axy * dy;
+      if (Math.abs(j.m_upperTranslation - j.m_lowerTranslation) < 2 * linearSlop()) {
+        j.m_limitState = EQUAL;
+      } else if (jointTranslation <= j.m_lowerTranslation) {
+        if (j.m_limitState != AT_LOWER) {
+          j.m_limitState = AT_LOWER;
+          I.z = 0;
+        }
+      } else if (jointTranslation >= j.m_upperTranslation) {
+        if (j.m_limitState != AT_UPPER) {
+          j.m_limitState = AT_UPPER;
+          I.z = 0;
+        }
+      } else {
+        j.m_limitState = INACTIVE;
+        I.z = 0;
+      }
+    } else {
+      j.m_limitState = INACTIVE;
+      I.z = 0;
+    }
+    j.m_motorImpulse = 0;
+    if (step.warmStarting) {
+      I.x *= step.dtRatio;
+      I.y *= step.dtRatio;
+      I.z *= step.dtRatio;
+      j.m_motorImpulse *= step.dtRatio;
+      const axial = j.m_motorImpulse + I.z;
+      const Px = I.x * pxx + axial * axx, Py = I.x * pxy + axial * axy;
+      const LA = I.x * s1 + I.y + axial * a1;
+      const LB = I.x * s2 + I.y + axial * a2;
+      vA.x -= mA * Px;
+      vA.y -= mA * Py;
+      wA -= iA * LA;
+      vB.x += mB * Px;
+      vB.y += mB * Py;
+      wB += iB * LB;
+    } else {
+      I.x = 0;
+      I.y = 0;
+      I.z = 0;
+      j.m_motorImpulse = 0;
+    }
+    A.c_velocity.w = wA;
+    B.c_velocity.w = wB;
+  }
+
+  override solveVelocityConstraints(step: TimeStep): void {
+    const j = this.st;
+    if (j.m_enableMotor || (j.m_enableLimit && j.m_limitState != INACTIVE)) return super.solveVelocityConstraints(step);
+    const A = j.m_bodyA, B = j.m_bodyB;
+    const vA = A.c_velocity.v, vB = B.c_velocity.v;
+    let wA = A.c_velocity.w, wB = B.c_velocity.w;
+    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    const px = j.m_perp.x, py = j.m_perp.y, s1 = j.m_s1, s2 = j.m_s2;
+    let c1x = 0;
+    c1x += px * vB.x + py * vB.y + s2 * wB;
+    c1x -= px * vA.x + py * vA.y + s1 * wA;
+    const c1y = wB - wA;
+    // Mat33.solve22 of -Cdot1.
+    const K = j.m_K;
+    const a11 = K.ex.x, a12 = K.ey.x, a21 = K.ex.y, a22 = K.ey.y;
+    let det = a11 * a22 - a12 * a21;
+    if (det !== 0) det = 1 / det;
+    const vx = -c1x, vy = -c1y;
+    const dfx = det * (a22 * vx - a12 * vy);
+    const dfy = det * (a11 * vy - a21 * vx);
+    j.m_impulse.x += dfx;
+    j.m_impulse.y += dfy;
+    const Px = dfx * px, Py = dfx * py;
+    const LA = dfx * s1 + dfy;
+    const LB = dfx * s2 + dfy;
+    vA.x -= mA * Px;
+    vA.y -= mA * Py;
+    wA -= iA * LA;
+    vB.x += mB * Px;
+    vB.y += mB * Py;
+    wB += iB * LB;
+    A.c_velocity.w = wA;
+    B.c_velocity.w = wB;
+  }
+
+  override solvePositionConstraints(step: TimeStep): boolean {
+    const j = this.st;
+    const A = j.m_bodyA, B = j.m_bodyB;
+    const cA = A.c_position.c, cB = B.c_position.c;
+    let aA = A.c_position.a, aB = B.c_position.a;
+    const sA = Math.sin(aA), qcA = Math.cos(aA), sB = Math.sin(aB), qcB = Math.cos(aB);
+    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    const pax = j.m_localAnchorA.x - j.m_localCenterA.x, pay = j.m_localAnchorA.y - j.m_localCenterA.y;
+    const pbx = j.m_localAnchorB.x - j.m_localCenterB.x, pby = j.m_localAnchorB.y - j.m_localCenterB.y;
+    const rAx = qcA * pax - sA * pay, rAy = sA * pax + qcA * pay;
+    const rBx = qcB * pbx - sB * pby, rBy = sB * pbx + qcB * pby;
+    const dx = cB.x + rBx - (cA.x + rAx), dy = cB.y + rBy - (cA.y + rAy);
+    const X = j.m_localXAxisA, Y = j.m_localYAxisA;
+    const axx = qcA * X.x - sA * X.y, axy = sA * X.x + qcA * X.y;
+    const a1 = (dx + rAx) * axy - (dy + rAy) * axx;
+    const a2 = rBx * axy - rBy * axx;
+    const pxx = qcA * Y.x - sA * Y.y, pxy = sA * Y.x + qcA * Y.y;
+    const s1 = (dx + rAx) * pxy - (dy + rAy) * pxx;
+    const s2 = rBx * pxy - rBy * pxx;
+    const C1x = pxx * dx + pxy * dy;
+    const C1y = aB - aA - j.m_referenceAngle;
+    const linearError = Math.abs(C1x);
+    const angularError = Math.abs(C1y);
+    if (j.m_enableLimit) {
+      // An active limit: planck's own 3x3 solve (it recomputes all of the above from the same state).
+      const t = axx * dx + axy * dy;
+      const slop = linearSlop();
+      if (Math.abs(j.m_upperTranslation - j.m_lowerTranslation) < 2 * slop || t <= j.m_lowerTranslation || t >= j.m_upperTranslation) return super.solvePositionConstraints(step);
+    }
+    const k11 = mA + mB + iA * s1 * s1 + iB * s2 * s2;
+    const k12 = iA * s1 + iB * s2;
+    let k22 = iA + iB;
+    if (k22 == 0) k22 = 1;
+    // Mat22.solve of -C1 (ex = (k11, k12), ey = (k12, k22)).
+    const a = k11, b = k12, c = k12, d = k22;
+    let det = a * d - b * c;
+    if (det !== 0) det = 1 / det;
+    const vx = -C1x, vy = -C1y;
+    const ix = det * (d * vx - b * vy);
+    const iy = det * (a * vy - c * vx);
+    const iz = 0;
+    const Px = ix * pxx + iz * axx, Py = ix * pxy + iz * axy;
+    const LA = ix * s1 + iy + iz * a1;
+    const LB = ix * s2 + iy + iz * a2;
+    cA.x -= mA * Px;
+    cA.y -= mA * Py;
+    aA -= iA * LA;
+    cB.x += mB * Px;
+    cB.y += mB * Py;
+    aB += iB * LB;
+    A.c_position.a = aA;
+    B.c_position.a = aB;
+    return linearError <= linearSlop() && angularError <= Settings.angularSlop;
+  }
+}
