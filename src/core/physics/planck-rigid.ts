@@ -4,8 +4,8 @@
  * per joint per iteration (over 1 MB per frame on a rig of a hundred joints, and the garbage
  * collections that follow); these subclasses do the same arithmetic in scalars, operation for
  * operation in the same order, so the results are the same to the last bit (traces do not
- * change). Rare branches (a prismatic limit that is active) are left to planck's code, which
- * reads the same state fields these keep up to date.
+ * change). A prismatic motor (unused here) is left to planck's code, which reads the same state
+ * fields these keep up to date.
  */
 import { PrismaticJoint, RevoluteJoint, Settings, type TimeStep } from 'planck';
 
@@ -196,8 +196,36 @@ export class RigidPivot extends RevoluteJoint {
 
 const INACTIVE = 0, AT_LOWER = 1, AT_UPPER = 2, EQUAL = 3;
 
+function clamp(x: number, lo: number, hi: number): number {
+  return x < lo ? lo : x > hi ? hi : x;
+}
+
+/** planck's Mat33.solve33 of (vx, vy, vz), into `out` (same operations, same order). */
+function solve33(K: { ex: V3; ey: V3; ez: V3 }, vx: number, vy: number, vz: number, out: V3): void {
+  const ex = K.ex, ey = K.ey, ez = K.ez;
+  let cx = ey.y * ez.z - ey.z * ez.y;
+  let cy = ey.z * ez.x - ey.x * ez.z;
+  let cz = ey.x * ez.y - ey.y * ez.x;
+  let det = ex.x * cx + ex.y * cy + ex.z * cz;
+  if (det !== 0) det = 1 / det;
+  out.x = det * (vx * cx + vy * cy + vz * cz);
+  cx = vy * ez.z - vz * ez.y;
+  cy = vz * ez.x - vx * ez.z;
+  cz = vx * ez.y - vy * ez.x;
+  out.y = det * (ex.x * cx + ex.y * cy + ex.z * cz);
+  cx = ey.y * vz - ey.z * vy;
+  cy = ey.z * vx - ey.x * vz;
+  cz = ey.x * vy - ey.y * vx;
+  out.z = det * (ex.x * cx + ex.y * cy + ex.z * cz);
+}
+
 /** A prismatic joint without motor (limits allowed). */
 export class RigidPrismatic extends PrismaticJoint {
+  /** Scratch for the 3x3 solves. */
+  private readonly r3: V3 = { x: 0, y: 0, z: 0 };
+  /** The position solve's own 3x3 matrix (planck builds a new one per call). */
+  private readonly K3 = { ex: { x: 0, y: 0, z: 0 }, ey: { x: 0, y: 0, z: 0 }, ez: { x: 0, y: 0, z: 0 } };
+
   private get st(): PrismaticState {
     return this as unknown as PrismaticState;
   }
@@ -303,7 +331,7 @@ export class RigidPrismatic extends PrismaticJoint {
 
   override solveVelocityConstraints(step: TimeStep): void {
     const j = this.st;
-    if (j.m_enableMotor || (j.m_enableLimit && j.m_limitState != INACTIVE)) return super.solveVelocityConstraints(step);
+    if (j.m_enableMotor) return super.solveVelocityConstraints(step);
     const A = j.m_bodyA, B = j.m_bodyB;
     const vA = A.c_velocity.v, vB = B.c_velocity.v;
     let wA = A.c_velocity.w, wB = B.c_velocity.w;
@@ -313,8 +341,42 @@ export class RigidPrismatic extends PrismaticJoint {
     c1x += px * vB.x + py * vB.y + s2 * wB;
     c1x -= px * vA.x + py * vA.y + s1 * wA;
     const c1y = wB - wA;
-    // Mat33.solve22 of -Cdot1.
     const K = j.m_K;
+    if (j.m_enableLimit && j.m_limitState != INACTIVE) {
+      let cdot2 = 0;
+      cdot2 += j.m_axis.x * vB.x + j.m_axis.y * vB.y + j.m_a2 * wB;
+      cdot2 -= j.m_axis.x * vA.x + j.m_axis.y * vA.y + j.m_a1 * wA;
+      const I = j.m_impulse;
+      const f1x = I.x, f1y = I.y, f1z = I.z;
+      const df = this.r3;
+      solve33(K, -c1x, -c1y, -cdot2, df);
+      I.x += df.x;
+      I.y += df.y;
+      I.z += df.z;
+      if (j.m_limitState == AT_LOWER) I.z = Math.max(I.z, 0);
+      else if (j.m_limitState == AT_UPPER) I.z = Math.min(I.z, 0);
+      const b = -(I.z - f1z);
+      const bx = -1 * c1x + b * K.ez.x, by = -1 * c1y + b * K.ez.y;
+      const a11 = K.ex.x, a12 = K.ey.x, a21 = K.ex.y, a22 = K.ey.y;
+      let det = a11 * a22 - a12 * a21;
+      if (det !== 0) det = 1 / det;
+      I.x = det * (a22 * bx - a12 * by) + f1x;
+      I.y = det * (a11 * by - a21 * bx) + f1y;
+      const dx = I.x - f1x, dy = I.y - f1y, dz = I.z - f1z;
+      const Px = dx * px + dz * j.m_axis.x, Py = dx * py + dz * j.m_axis.y;
+      const LA = dx * s1 + dy + dz * j.m_a1;
+      const LB = dx * s2 + dy + dz * j.m_a2;
+      vA.x -= mA * Px;
+      vA.y -= mA * Py;
+      wA -= iA * LA;
+      vB.x += mB * Px;
+      vB.y += mB * Py;
+      wB += iB * LB;
+      A.c_velocity.w = wA;
+      B.c_velocity.w = wB;
+      return;
+    }
+    // Mat33.solve22 of -Cdot1.
     const a11 = K.ex.x, a12 = K.ey.x, a21 = K.ex.y, a22 = K.ey.y;
     let det = a11 * a22 - a12 * a21;
     if (det !== 0) det = 1 / det;
@@ -336,7 +398,7 @@ export class RigidPrismatic extends PrismaticJoint {
     B.c_velocity.w = wB;
   }
 
-  override solvePositionConstraints(step: TimeStep): boolean {
+  override solvePositionConstraints(): boolean {
     const j = this.st;
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
@@ -357,26 +419,63 @@ export class RigidPrismatic extends PrismaticJoint {
     const s2 = rBx * pxy - rBy * pxx;
     const C1x = pxx * dx + pxy * dy;
     const C1y = aB - aA - j.m_referenceAngle;
-    const linearError = Math.abs(C1x);
+    let linearError = Math.abs(C1x);
     const angularError = Math.abs(C1y);
+    let active = false;
+    let C2 = 0;
     if (j.m_enableLimit) {
-      // An active limit: planck's own 3x3 solve (it recomputes all of the above from the same state).
       const t = axx * dx + axy * dy;
-      const slop = linearSlop();
-      if (Math.abs(j.m_upperTranslation - j.m_lowerTranslation) < 2 * slop || t <= j.m_lowerTranslation || t >= j.m_upperTranslation) return super.solvePositionConstraints(step);
+      const slop = linearSlop(), maxCorrection = Settings.maxLinearCorrection * Settings.lengthUnitsPerMeter;
+      if (Math.abs(j.m_upperTranslation - j.m_lowerTranslation) < 2 * slop) {
+        C2 = clamp(t, -maxCorrection, maxCorrection);
+        linearError = Math.max(linearError, Math.abs(t));
+        active = true;
+      } else if (t <= j.m_lowerTranslation) {
+        C2 = clamp(t - j.m_lowerTranslation + slop, -maxCorrection, 0);
+        linearError = Math.max(linearError, j.m_lowerTranslation - t);
+        active = true;
+      } else if (t >= j.m_upperTranslation) {
+        C2 = clamp(t - j.m_upperTranslation - slop, 0, maxCorrection);
+        linearError = Math.max(linearError, t - j.m_upperTranslation);
+        active = true;
+      }
     }
+    let ix: number, iy: number, iz: number;
     const k11 = mA + mB + iA * s1 * s1 + iB * s2 * s2;
     const k12 = iA * s1 + iB * s2;
-    let k22 = iA + iB;
-    if (k22 == 0) k22 = 1;
-    // Mat22.solve of -C1 (ex = (k11, k12), ey = (k12, k22)).
-    const a = k11, b = k12, c = k12, d = k22;
-    let det = a * d - b * c;
-    if (det !== 0) det = 1 / det;
-    const vx = -C1x, vy = -C1y;
-    const ix = det * (d * vx - b * vy);
-    const iy = det * (a * vy - c * vx);
-    const iz = 0;
+    if (active) {
+      const k13 = iA * s1 * a1 + iB * s2 * a2;
+      let k22 = iA + iB;
+      if (k22 == 0) k22 = 1;
+      const k23 = iA * a1 + iB * a2;
+      const k33 = mA + mB + iA * a1 * a1 + iB * a2 * a2;
+      const K = this.K3;
+      K.ex.x = k11;
+      K.ex.y = k12;
+      K.ex.z = k13;
+      K.ey.x = k12;
+      K.ey.y = k22;
+      K.ey.z = k23;
+      K.ez.x = k13;
+      K.ez.y = k23;
+      K.ez.z = k33;
+      const r = this.r3;
+      solve33(K, -C1x, -C1y, -C2, r);
+      ix = r.x;
+      iy = r.y;
+      iz = r.z;
+    } else {
+      let k22 = iA + iB;
+      if (k22 == 0) k22 = 1;
+      // Mat22.solve of -C1 (ex = (k11, k12), ey = (k12, k22)).
+      const a = k11, b = k12, c = k12, d = k22;
+      let det = a * d - b * c;
+      if (det !== 0) det = 1 / det;
+      const vx = -C1x, vy = -C1y;
+      ix = det * (d * vx - b * vy);
+      iy = det * (a * vy - c * vx);
+      iz = 0;
+    }
     const Px = ix * pxx + iz * axx, Py = ix * pxy + iz * axy;
     const LA = ix * s1 + iy + iz * a1;
     const LB = ix * s2 + iy + iz * a2;

@@ -50,6 +50,7 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
       subStepping: false,
       blockSolve: true,
     });
+    keepSolverCapacity(this.world);
   }
 
   private v(x: number, y: number): PVec2 {
@@ -344,4 +345,23 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
       b = next;
     }
   }
+}
+
+/**
+ * planck's island solver empties its body/contact/joint lists with `length = 0` for every island
+ * of every substep, which makes V8 drop their storage and grow it again push by push. Emptying
+ * them by popping keeps the storage (same contents, same order: only the allocation goes).
+ */
+function keepSolverCapacity(world: World): void {
+  const solver = (world as unknown as { m_solver?: { m_stack: unknown[]; m_bodies: unknown[]; m_contacts: unknown[]; m_joints: unknown[]; clear?: () => void } }).m_solver;
+  if (!solver || typeof solver.clear !== 'function') return;
+  const empty = (a: unknown[]) => {
+    while (a.length > 0) a.pop();
+  };
+  solver.clear = () => {
+    empty(solver.m_stack);
+    empty(solver.m_bodies);
+    empty(solver.m_contacts);
+    empty(solver.m_joints);
+  };
 }

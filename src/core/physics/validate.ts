@@ -27,12 +27,20 @@ export function checkPositive(name: string, v: unknown): number {
 }
 
 export function checkVec(name: string, v: unknown): Vec2 {
+  const a = checkPair(name, v);
+  return [a[0], a[1]];
+}
+
+/** checkVec without the copy (for the per-frame calls): `v` itself, checked. */
+export function checkPair(name: string, v: unknown): ArrayLike<number> {
   if (!Array.isArray(v) && !(v instanceof Float64Array) && !(v instanceof Float32Array)) {
     throw new Error(`physics: ${name} must be an [x, y] pair, got ${String(v)}`);
   }
   const a = v as ArrayLike<unknown>;
   if (a.length < 2) throw new Error(`physics: ${name} must be an [x, y] pair`);
-  return [checkFinite(`${name}[0]`, a[0]), checkFinite(`${name}[1]`, a[1])];
+  if (typeof a[0] !== 'number' || !Number.isFinite(a[0])) checkFinite(`${name}[0]`, a[0]);
+  if (typeof a[1] !== 'number' || !Number.isFinite(a[1])) checkFinite(`${name}[1]`, a[1]);
+  return a as ArrayLike<number>;
 }
 
 function optional<T>(v: T | undefined, fallback: T, check: (name: string, x: unknown) => T, name: string): T {

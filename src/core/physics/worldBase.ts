@@ -21,7 +21,7 @@ import type {
   WorldStats,
 } from './types';
 import { MAX_SUBSTEPS } from './soft';
-import { checkFinite, checkNonNegative, checkPositive, checkVec, normalizeBody, normalizeFilter, type NormalizedBody, type NormalizedFilter } from './validate';
+import { checkFinite, checkNonNegative, checkPair, checkPositive, checkVec, normalizeBody, normalizeFilter, type NormalizedBody, type NormalizedFilter } from './validate';
 
 export const DEFAULT_PIXELS_PER_METER = 64;
 /** Radius of the disc whose inertia a shapeless rotating body gets by default, px. */
@@ -41,6 +41,8 @@ export interface BodyRecBase {
   target: [number, number, number] | null;
   /** Kinematic body was given a non-zero velocity that must be cancelled when no target comes. */
   moving: boolean;
+  /** Storage `target` points to when set (made on the first target). */
+  targetBuffer?: [number, number, number];
 }
 
 export interface JointRecBase {
@@ -75,11 +77,13 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
   readonly pixelsPerMeter: number;
   protected readonly bodies = new Map<BodyId, B>();
   protected readonly joints = new Map<JointId, J>();
-  /** Kinematic bodies, in creation order (deterministic iteration). */
-  protected readonly kinematics = new Map<BodyId, B>();
+  /** Kinematic bodies, in creation order (deterministic iteration; an array, so no iterator per step). */
+  protected readonly kinematics: B[] = [];
   private nextBody = 1;
   private nextJoint = 1;
   private lastStepMs = 0;
+  /** Kinematic bodies driven to a target in the current step (pooled). */
+  private readonly driven: B[] = [];
   protected destroyed = false;
   protected gravity: [number, number];
 
@@ -166,16 +170,16 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
     const id = this.nextBody++;
     const rec = this.makeBody(id, n);
     this.bodies.set(id, rec);
-    if (rec.kind === 'kinematic') this.kinematics.set(id, rec);
+    if (rec.kind === 'kinematic') this.kinematics.push(rec);
     return id;
   }
 
   destroyBody(id: BodyId): void {
     const rec = this.body(id);
-    for (const j of [...rec.joints]) this.destroyJoint(j);
+    if (rec.joints.size > 0) for (const j of [...rec.joints]) this.destroyJoint(j);
     this.freeBody(rec);
     this.bodies.delete(id);
-    this.kinematics.delete(id);
+    if (rec.kind === 'kinematic') this.kinematics.splice(this.kinematics.indexOf(rec), 1);
   }
 
   hasBody(id: BodyId): boolean {
@@ -204,14 +208,14 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
 
   setTransform(id: BodyId, position: Vec2, angle?: number): void {
     const rec = this.body(id);
-    const [x, y] = checkVec('position', position);
+    const p = checkPair('position', position);
     const a = angle === undefined ? this.angle(rec) : checkFinite('angle', angle);
-    this.teleport(rec, x, y, a);
+    this.teleport(rec, p[0], p[1], a);
   }
   setVelocity(id: BodyId, velocity: Vec2): void {
     const rec = this.body(id);
-    const [vx, vy] = checkVec('velocity', velocity);
-    if (rec.kind !== 'static') this.writeVelocity(rec, vx, vy);
+    const v = checkPair('velocity', velocity);
+    if (rec.kind !== 'static') this.writeVelocity(rec, v[0], v[1]);
   }
   setAngularVelocity(id: BodyId, omega: number): void {
     const rec = this.body(id);
@@ -226,9 +230,9 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
   }
   applyForce(id: BodyId, force: Vec2, point?: Vec2): void {
     const rec = this.body(id);
-    const [fx, fy] = checkVec('force', force);
-    const p = point === undefined ? undefined : checkVec('point', point);
-    if (rec.kind === 'dynamic') this.addForce(rec, fx, fy, p);
+    const f = checkPair('force', force);
+    if (point !== undefined) checkPair('point', point);
+    if (rec.kind === 'dynamic') this.addForce(rec, f[0], f[1], point);
   }
   applyTorque(id: BodyId, torque: number): void {
     const rec = this.body(id);
@@ -238,7 +242,8 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
   setKinematicTarget(id: BodyId, position: Vec2, angle?: number, teleport = false): void {
     const rec = this.body(id);
     if (rec.kind !== 'kinematic') throw new Error(`physics: setKinematicTarget needs a kinematic body, body ${id} is ${rec.kind}`);
-    const [x, y] = checkVec('target position', position);
+    const p = checkPair('target position', position);
+    const x = p[0], y = p[1];
     const a = angle === undefined ? (rec.target ? rec.target[2] : this.kinematicAngle(rec)) : checkFinite('target angle', angle);
     if (teleport) {
       this.teleport(rec, x, y, a);
@@ -247,7 +252,12 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
       rec.moving = false;
       rec.target = null;
     } else {
-      rec.target = [x, y, a];
+      // One buffer per body, reused frame after frame.
+      const t = (rec.targetBuffer ??= [0, 0, 0]);
+      t[0] = x;
+      t[1] = y;
+      t[2] = a;
+      rec.target = t;
     }
   }
 
@@ -373,8 +383,10 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
       throw new Error(`physics: substeps must be an integer in 1..${MAX_SUBSTEPS}, got ${substeps}`);
     }
     const t0 = now();
-    const driven: B[] = [];
-    for (const rec of this.kinematics.values()) {
+    const driven = this.driven;
+    driven.length = 0;
+    for (let i = 0; i < this.kinematics.length; i++) {
+      const rec = this.kinematics[i];
       if (rec.target) {
         this.driveKinematic(rec, rec.target, dt, substeps);
         rec.moving = true;
@@ -386,7 +398,8 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
     }
     this.advance(dt, substeps);
     this.finishStep(driven);
-    for (const rec of driven) rec.target = null;
+    for (let i = 0; i < driven.length; i++) driven[i].target = null;
+    driven.length = 0;
     this.lastStepMs = now() - t0;
   }
 
@@ -399,7 +412,7 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
     this.freeWorld();
     this.bodies.clear();
     this.joints.clear();
-    this.kinematics.clear();
+    this.kinematics.length = 0;
     this.destroyed = true;
   }
 }

@@ -13,7 +13,7 @@
 import type { CharacterDocument, HandleGroupDef, RigDef } from '../format/types';
 import { createPhysicsWorld } from '../physics/index';
 import type { BackendName, BodyId, PhysicsWorld, WorldOptions } from '../physics/types';
-import { recommendedSubsteps } from '../physics/common';
+import { recommendedSubsteps } from '../physics/soft';
 import type { PreparedCharacter } from '../sim/prepare';
 import type { PrimaryFrame, SecondaryMotion } from '../sim/simulation';
 import { CollisionRig } from './collision';
