@@ -5,10 +5,10 @@
  *   wind and gravity forces -> physics step (fixed dt = 1/fps, substeps) -> response positions,
  *   orientations from their rig neighbours (best-fit rotation) -> guard.
  *
- * Guard: no NaN or Infinity leaves here. If a response mass is not finite, runs away far beyond
- * the stage or moves absurdly fast, or a rig's structure stays torn or folded inside out for a
- * quarter of a second (RigRuntime.intact), the whole system is put back at rest at the current
- * primary pose, and `recoveries` counts it.
+ * Guard (guard.ts): no NaN or Infinity leaves here. If a response mass runs away, a rig stays torn
+ * or folded, or the rigs jam, the whole system is put back at rest at the current primary pose,
+ * and `recoveries` counts it. The step allocates nothing in the common case (pooled arrays, the
+ * neighbour graph flattened at construction).
  */
 import type { CharacterDocument, HandleGroupDef, RigDef } from '../format/types';
 import { createPhysicsWorld } from '../physics/index';
@@ -20,6 +20,7 @@ import { CollisionRig } from './collision';
 import { RigContext, type RigRuntime, type RigWarning } from './context';
 import { FollowRig } from './follow';
 import { gravityVector, Wind } from './forces';
+import { RigGuard, type RecoveryReason } from './guard';
 import { followSpring, HANDLE_MASS, restSpring, stretchSpring, WIND_DRAG } from './params';
 import { Particles } from './particles';
 import { LatticeRestRig, RopeRestRig } from './rest';
@@ -27,12 +28,6 @@ import { JointLog, describeRigSystem } from './describe';
 import type { MotionDescription } from '../sim/description';
 import { ParticleSweep, type SweepHit, type SweepSegment } from './sweep';
 import { COLLISION_THICKNESS } from './params';
-
-/** A rig torn or folded for this long (in 24-FPS frames) is put back at rest. */
-const BROKEN_FRAMES_24 = 6;
-/** Jam detection: primary still this long (s), rest-held handles slower than this (px/s). */
-const JAM_STILL_SECONDS = 1.5;
-const JAM_SPEED = 3;
 
 export interface RigSystemOptions {
   backend?: BackendName;
@@ -76,7 +71,7 @@ export class RigSystem implements SecondaryMotion {
   /** Particles the swept boundary test put back on their side of a collision rig, so far. */
   sweepCorrections = 0;
   /** What the guard last reset the rigs for (for the HUD, tests and bug reports). */
-  lastRecovery: { frame: number; why: 'runaway' | 'torn' | 'jammed'; rigs: string[]; handle: string | null } | null = null;
+  lastRecovery: { frame: number; why: RecoveryReason; rigs: string[]; handle: string | null } | null = null;
   private readonly emitted: Particles;
   private readonly wind: Wind | null;
   private readonly gravity: [number, number];
@@ -98,27 +93,31 @@ export class RigSystem implements SecondaryMotion {
   /** Collision segments as pairs of indices into responseList, for the particle sweep. */
   private readonly sweepSegments: SweepSegment[] = [];
   private readonly sweep = new ParticleSweep();
-  /** Index of each response handle in responseList. */
-  private readonly slots: Map<number, number>;
   private readonly force: [number, number] = [0, 0];
   private readonly windVelocity: [number, number] = [0, 0];
   private readonly onSweepHit = (i: number, c: SweepHit): void => {
-    const body = this.emitted.alive[i].body;
-    this.world.setTransform(body, [c.x, c.y]);
-    this.world.setVelocity(body, [c.vx, c.vy]);
+    const body = this.emitted.alive[i].body, at = this.force;
+    at[0] = c.x;
+    at[1] = c.y;
+    this.world.setTransform(body, at);
+    at[0] = c.vx;
+    at[1] = c.vy;
+    this.world.setVelocity(body, at);
   };
   private substeps: number;
-  /** Consecutive frames some rig has reported its structure torn or folded (RigRuntime.intact). */
-  private brokenFrames = 0;
-  /** Seconds the primary motion has been still, and the last primary pose (jam detection). */
-  private stillSeconds = 0;
-  private readonly lastPrimary: Float64Array;
-  /** Rest-held handles stopped farther than this from their references are jammed (px). */
-  private readonly jamDistance: number;
-  /** Per rest-held handle, how far steady forces may hold it off its reference (px). */
-  private readonly jamAllowance: Map<number, number>;
-  private readonly followRigs: FollowRig[];
-  private readonly collisionHeld: Set<number>;
+  private readonly guard: RigGuard;
+  /** Origin handles and their kinematic bodies, as arrays (no Map iterator per frame). */
+  private readonly originHandles: number[];
+  private readonly originIds: BodyId[];
+  /**
+   * The neighbour graph flattened (writeOut): for response slot i, entries nbStart[i]..nbStart[i+1]
+   * give the neighbour's handle index, its response slot (-1: not a response) and its rest
+   * offset from the handle (x, y).
+   */
+  private readonly nbStart: Int32Array;
+  private readonly nbHandle: Int32Array;
+  private readonly nbSlot: Int32Array;
+  private readonly nbRest: Float64Array;
   /** Every joint the rigs made (describe()). */
   private readonly joints: JointLog;
 
@@ -153,26 +152,32 @@ export class RigSystem implements SecondaryMotion {
     this.responseIds = this.responseList.map((h) => this.ctx.responseBodies.get(h)!);
     this.positions = new Float64Array(2 * this.responseList.length);
     this.lastPositions = new Float64Array(2 * this.responseList.length);
-    const slot = (this.slots = new Map(this.responseList.map((h, i) => [h, i] as const)));
+    const slot = new Map(this.responseList.map((h, i) => [h, i] as const));
     for (const r of this.rigs) if (r instanceof CollisionRig) for (const [a, b] of r.pairs()) this.sweepSegments.push({ a: slot.get(a)!, b: slot.get(b)! });
     this.updatePretension();
     this.velocities = new Float64Array(2 * this.responseList.length);
     this.limit = 3 * Math.hypot(doc.size[0], doc.size[1]);
-    this.lastPrimary = Float64Array.from(frame.primary);
-    this.followRigs = this.rigs.filter((r): r is FollowRig => r instanceof FollowRig);
-    this.collisionHeld = new Set(this.rigs.filter((r) => r instanceof CollisionRig).flatMap((r) => r.responses));
-    // How far gravity (at most 2g, when turned over) and wind could hold a rest-held handle from
-    // its reference, with a wide margin: a static deflection a / omega^2 on the softest rig the
-    // handle belongs to (a rope's slowest sway, which makes its tip the most yielding), times 3.
-    const wind = doc.forces.wind ? WIND_DRAG * doc.forces.wind.speed * (1 + doc.forces.wind.randomness) : 0;
-    const g = doc.forces.gravity ? 2 * doc.forces.gravity.magnitude : 0;
-    const allowance = (hz: number) => Math.max(8, (3 * (g + wind)) / (2 * Math.PI * Math.max(hz, 0.01)) ** 2);
-    this.jamDistance = allowance(restSpring(1).frequencyHz);
-    this.jamAllowance = new Map();
-    for (const r of this.rigs) {
-      if (!r.softestHz) continue;
-      const a = allowance(r.softestHz());
-      for (const h of r.responses) this.jamAllowance.set(h, Math.max(a, this.jamAllowance.get(h) ?? 0));
+    this.guard = new RigGuard(doc, this.rigs, this.ctx, this.responseList, this.limit, frame);
+    this.originHandles = [...this.ctx.originBodies.keys()];
+    this.originIds = [...this.ctx.originBodies.values()];
+    const hs = doc.handles, n = this.responseList.length;
+    const nbs = this.responseList.map((hi) => [...(this.ctx.neighbours.get(hi) ?? [])]);
+    const total = nbs.reduce((a, l) => a + l.length, 0);
+    this.nbStart = new Int32Array(n + 1);
+    this.nbHandle = new Int32Array(total);
+    this.nbSlot = new Int32Array(total);
+    this.nbRest = new Float64Array(2 * total);
+    for (let i = 0, k = 0; i < n; i++) {
+      const hi = this.responseList[i];
+      this.nbStart[i] = k;
+      for (const nb of nbs[i]) {
+        this.nbHandle[k] = nb;
+        this.nbSlot[k] = slot.get(nb) ?? -1;
+        this.nbRest[2 * k] = hs[nb].x - hs[hi].x;
+        this.nbRest[2 * k + 1] = hs[nb].y - hs[hi].y;
+        k++;
+      }
+      this.nbStart[i + 1] = k;
     }
   }
 
@@ -207,10 +212,11 @@ export class RigSystem implements SecondaryMotion {
     const w = this.world;
     this.resetRigs.length = 0;
     const p = frame.primary, at = this.force;
-    for (const [hi, body] of this.ctx.originBodies) {
+    for (let i = 0; i < this.originIds.length; i++) {
+      const hi = this.originHandles[i];
       at[0] = p[3 * hi];
       at[1] = p[3 * hi + 1];
-      w.setKinematicTarget(body, at, p[3 * hi + 2]);
+      w.setKinematicTarget(this.originIds[i], at, p[3 * hi + 2]);
     }
     for (const r of this.rigs) r.beforeStep(frame);
     this.emitted.beforeStep(frame.dt);
@@ -218,16 +224,15 @@ export class RigSystem implements SecondaryMotion {
     w.step(frame.dt, this.substeps);
     for (const r of this.rigs) r.afterStep?.(frame);
     this.time += frame.dt;
-    const broken = this.rigs.some((r) => r.intact && !r.intact());
-    this.brokenFrames = broken ? this.brokenFrames + 1 : 0;
-    const why = !this.readResponses(frame) ? 'runaway' : this.brokenFrames > BROKEN_FRAMES_24 * (1 / 24 / frame.dt) ? 'torn' : this.jammed(frame) ? 'jammed' : null;
+    const why = this.guard.check(frame, this.readResponses(frame), this.positions, this.lastPositions);
     if (why) {
       this.recoveries++;
+      const worst = this.guard.jamWorst;
       this.lastRecovery = {
         frame: frame.frame,
         why,
-        rigs: this.rigs.filter((r) => r.intact && !r.intact()).map((r) => r.def.id),
-        handle: why === 'jammed' && this.jamWorst >= 0 ? this.character.doc.handles[this.jamWorst].id : null,
+        rigs: this.guard.brokenRigs(),
+        handle: why === 'jammed' && worst >= 0 ? this.character.doc.handles[worst].id : null,
       };
       this.reset(frame);
       this.readResponses(frame);
@@ -308,54 +313,6 @@ export class RigSystem implements SecondaryMotion {
     }
   }
 
-  /**
-   * Jammed: the primary motion has been still for a while and the rest-held handles have stopped
-   * moving, yet some are far from their rest references, farther than gravity and wind could hold
-   * them. A mass-spring rig can get stuck like that after violent input (a lattice folded across
-   * its origins); at rest it has only one equilibrium short of that, so it is put back there.
-   */
-  private jammed(frame: PrimaryFrame): boolean {
-    const p = frame.primary;
-    let moved = 0;
-    for (let i = 0; i < p.length; i += 3) moved = Math.max(moved, Math.abs(p[i] - this.lastPrimary[i]), Math.abs(p[i + 1] - this.lastPrimary[i + 1]));
-    this.lastPrimary.set(p);
-    this.stillSeconds = moved < 0.05 ? this.stillSeconds + frame.dt : 0;
-    if (this.stillSeconds === 0) this.jamHistory.length = 0;
-    if (this.stillSeconds < JAM_STILL_SECONDS || this.ctx.restHeld.size === 0) return false;
-    let speed = 0, dev = 0;
-    this.jamWorst = -1;
-    for (let i = 0; i < this.responseList.length; i++) {
-      const hi = this.responseList[i];
-      if (!this.ctx.restHeld.has(hi)) continue;
-      // A follow rig still pulling this handle along the path holds it away from rest on purpose,
-      // and so does a collision pressing on a collision rig's boundary.
-      if (this.collisionHeld.has(hi)) continue;
-      if (this.followRigs.some((f) => f.followFactor > 0 && f.responses.includes(hi))) continue;
-      // Speed from the positions (Box2D v3 reports velocities for the soft constraints' bias even
-      // when nothing moves).
-      speed = Math.max(speed, Math.hypot(this.positions[2 * i] - this.lastPositions[2 * i], this.positions[2 * i + 1] - this.lastPositions[2 * i + 1]) / frame.dt);
-      // Measured against how far steady forces may hold this handle off (per its softest rig).
-      const d = Math.hypot(this.positions[2 * i] - p[3 * hi], this.positions[2 * i + 1] - p[3 * hi + 1]) / (this.jamAllowance.get(hi) ?? this.jamDistance);
-      if (d > dev) {
-        dev = d;
-        this.jamWorst = hi;
-      }
-    }
-    // Stuck, not merely slow: no closer than a moment ago (a creeping, overdamped return is fine).
-    const history = this.jamHistory;
-    history.push(dev);
-    const window = Math.round(JAM_STILL_SECONDS / frame.dt);
-    if (history.length > window) history.shift();
-    const progressing = history.length < window || dev < 0.9 * history[0];
-    return speed < JAM_SPEED && dev > 1 && !progressing;
-  }
-
-  /** The rest-held handle farthest (relative to its allowance) from its reference, last check. */
-  private jamWorst = -1;
-
-  /** Recent largest relative deviation of rest-held handles from their references, per frame. */
-  private jamHistory: number[] = [];
-
   /** Positions of the response masses at the end of the previous frame (jam detection). */
   private readonly lastPositions: Float64Array;
 
@@ -367,34 +324,22 @@ export class RigSystem implements SecondaryMotion {
     } catch {
       return false;
     }
-    const maxSpeed = this.limit * 20;
-    for (let i = 0; i < this.responseList.length; i++) {
-      const hi = this.responseList[i];
-      const x = this.positions[2 * i], y = this.positions[2 * i + 1];
-      const vx = this.velocities[2 * i], vy = this.velocities[2 * i + 1];
-      if (!Number.isFinite(x + y + vx + vy)) return false;
-      const dx = x - frame.primary[3 * hi], dy = y - frame.primary[3 * hi + 1];
-      if (dx * dx + dy * dy > this.limit * this.limit) return false;
-      if (vx * vx + vy * vy > maxSpeed * maxSpeed) return false;
-    }
-    return true;
+    return this.guard.inBounds(frame, this.positions, this.velocities);
   }
 
   /** Positions from the masses, orientations by best-fit rotation of each handle's rig neighbours. */
   private writeOut(frame: PrimaryFrame, out: Float64Array): void {
-    const index = this.slots;
-    const hs = this.character.doc.handles;
     for (let i = 0; i < this.responseList.length; i++) {
       const hi = this.responseList[i];
       const x = this.positions[2 * i], y = this.positions[2 * i + 1];
       out[3 * hi] = x;
       out[3 * hi + 1] = y;
       let dot = 0, cross = 0;
-      for (const n of this.ctx.neighbours.get(hi) ?? []) {
-        const ax = hs[n].x - hs[hi].x, ay = hs[n].y - hs[hi].y;
-        const k = index.get(n);
-        const nx = k === undefined ? frame.primary[3 * n] : this.positions[2 * k];
-        const ny = k === undefined ? frame.primary[3 * n + 1] : this.positions[2 * k + 1];
+      for (let e = this.nbStart[i]; e < this.nbStart[i + 1]; e++) {
+        const n = this.nbHandle[e], k = this.nbSlot[e];
+        const ax = this.nbRest[2 * e], ay = this.nbRest[2 * e + 1];
+        const nx = k < 0 ? frame.primary[3 * n] : this.positions[2 * k];
+        const ny = k < 0 ? frame.primary[3 * n + 1] : this.positions[2 * k + 1];
         const bx = nx - x, by = ny - y;
         dot += ax * bx + ay * by;
         cross += ax * by - ay * bx;
@@ -417,10 +362,7 @@ export class RigSystem implements SecondaryMotion {
       w.setAngularVelocity(body, 0);
     }
     for (const r of this.rigs) r.reset(frame);
-    this.brokenFrames = 0;
-    this.stillSeconds = 0;
-    this.jamHistory.length = 0;
-    this.lastPrimary.set(frame.primary);
+    this.guard.reset(frame);
     this.emitted.reset();
     this.lastParticles.length = 0;
     this.lastEmitters.length = 0;
