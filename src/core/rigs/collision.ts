@@ -33,6 +33,9 @@ export class CollisionRig implements RigRuntime {
   readonly responses: number[];
   private readonly refs: RestReferences;
   private readonly segments: Segment[] = [];
+  /** The segments' end masses (a, b per segment) and their positions, read by intact(). */
+  private readonly ends: BodyId[] = [];
+  private readonly endPos: Float64Array;
 
   constructor(
     public def: CollisionRigDef,
@@ -65,6 +68,8 @@ export class CollisionRig implements RigRuntime {
       ctx.link(a, b);
       ctx.join(a, b);
     }
+    for (const s of this.segments) this.ends.push(ctx.responseBodies.get(s.a)!, ctx.responseBodies.get(s.b)!);
+    this.endPos = new Float64Array(2 * this.ends.length);
     this.updateParams(def);
     this.reset(frame);
   }
@@ -105,10 +110,19 @@ export class CollisionRig implements RigRuntime {
    * past the twice-rest-length point where the paper notes gaps appear).
    */
   intact(): boolean {
-    const w = this.ctx.world;
-    for (const s of this.segments) {
-      const a = w.getPosition(this.ctx.responseBodies.get(s.a)!), b = w.getPosition(this.ctx.responseBodies.get(s.b)!);
-      if (Math.hypot(b[0] - a[0], b[1] - a[1]) > 4 * s.length) return false;
+    const w = this.ctx.world, q = this.endPos;
+    try {
+      w.readPositions(this.ends, q);
+    } catch {
+      // A non-finite mass (the guard's runaway check handles it): measure what can be measured.
+      for (let i = 0; i < this.ends.length; i++) {
+        const p = w.getPosition(this.ends[i]);
+        q[2 * i] = p[0];
+        q[2 * i + 1] = p[1];
+      }
+    }
+    for (let k = 0; k < this.segments.length; k++) {
+      if (Math.hypot(q[4 * k + 2] - q[4 * k], q[4 * k + 3] - q[4 * k + 1]) > 4 * this.segments[k].length) return false;
     }
     return true;
   }

@@ -42,7 +42,9 @@ export class FollowRig implements RigRuntime {
   /** Spring from each response to the node before it, or null where another rig joins them. */
   private readonly neighbourSprings: (JointId | null)[] = [];
   private readonly refPos: Float64Array;
-  private lastOrigin: [number, number] = [0, 0];
+  private readonly lastOrigin: [number, number] = [0, 0];
+  /** Scratch point for placeReferences. */
+  private readonly at: [number, number] = [0, 0];
   /** Per link, how inextensible it is (inextensible.ts). */
   private readonly tight: number[] = [];
   private chainNodes: ChainNode[] = [];
@@ -141,7 +143,8 @@ export class FollowRig implements RigRuntime {
       along.push(s);
     }
     this.chain.reset(L, along);
-    this.lastOrigin = [ox, oy];
+    this.lastOrigin[0] = ox;
+    this.lastOrigin[1] = oy;
   }
 
   reset(frame: PrimaryFrame): void {
@@ -154,7 +157,7 @@ export class FollowRig implements RigRuntime {
   }
 
   private placeReferences(teleport: boolean): void {
-    const p: [number, number] = [0, 0];
+    const p = this.at;
     for (let i = 0; i < this.responses.length; i++) {
       this.trajectory.at(this.chain.s[i + 1], p);
       this.refPos[2 * i] = p[0];
@@ -164,9 +167,10 @@ export class FollowRig implements RigRuntime {
   }
 
   beforeStep(frame: PrimaryFrame): void {
-    const [ox, oy] = this.ctx.pose(frame, this.origin);
+    const ox = frame.primary[3 * this.origin], oy = frame.primary[3 * this.origin + 1];
     const speed = Math.hypot(ox - this.lastOrigin[0], oy - this.lastOrigin[1]) / frame.dt;
-    this.lastOrigin = [ox, oy];
+    this.lastOrigin[0] = ox;
+    this.lastOrigin[1] = oy;
     const duration = this.def.params.followReturnDuration === undefined ? null : this.def.params.followReturnDuration;
     const before = this.strength;
     if (speed < STILL_SPEED) {

@@ -34,9 +34,9 @@ export function projectChain(world: PhysicsWorld, nodes: ChainNode[], rest: Arra
   let any = false;
   for (let i = 0; i < n - 1; i++) if (amount[i] > 0) any = true;
   if (!any) return;
-  const P = new Float64Array(2 * n);
-  world.readPositions(nodes.map((x) => x.body), P);
-  const start = Float64Array.from(P);
+  const { ids, P, start, pair } = scratchFor(nodes);
+  world.readPositions(ids, P);
+  start.set(P);
   for (let i = 0; i < n - 1; i++) {
     const a = amount[i];
     if (a <= 0 || nodes[i + 1].fixed) continue;
@@ -53,7 +53,29 @@ export function projectChain(world: PhysicsWorld, nodes: ChainNode[], rest: Arra
     if (mx === 0 && my === 0) continue;
     const b = nodes[i].body;
     const v = world.getVelocity(b);
-    world.setTransform(b, [P[2 * i], P[2 * i + 1]], world.getAngle(b));
-    world.setVelocity(b, [v[0] + mx / dt, v[1] + my / dt]);
+    pair[0] = P[2 * i];
+    pair[1] = P[2 * i + 1];
+    world.setTransform(b, pair, world.getAngle(b));
+    pair[0] = v[0] + mx / dt;
+    pair[1] = v[1] + my / dt;
+    world.setVelocity(b, pair);
   }
+}
+
+interface Scratch {
+  ids: BodyId[];
+  P: Float64Array;
+  start: Float64Array;
+  pair: [number, number];
+}
+/** Per chain (the rig keeps its node list), the arrays projectChain works in, made once. */
+const scratches = new WeakMap<ChainNode[], Scratch>();
+function scratchFor(nodes: ChainNode[]): Scratch {
+  let s = scratches.get(nodes);
+  if (!s || s.ids.length !== nodes.length) {
+    s = { ids: nodes.map((x) => x.body), P: new Float64Array(2 * nodes.length), start: new Float64Array(2 * nodes.length), pair: [0, 0] };
+    scratches.set(nodes, s);
+  }
+  for (let i = 0; i < nodes.length; i++) s.ids[i] = nodes[i].body;
+  return s;
 }

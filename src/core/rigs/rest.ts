@@ -265,6 +265,10 @@ export class RopeRestRig implements RigRuntime {
   private readonly refPos: Float64Array;
   /** Frequency of the rope's slowest sway (ropeJointStiffness), Hz. */
   private slowestHz = 1;
+  /** Origin, then per segment its link and its end node (intact() reads them in one call). */
+  private readonly chainBodies: BodyId[] = [];
+  private readonly chainPos: Float64Array;
+  private readonly bendUpdate = { referenceAngle: 0 };
 
   softestHz(): number {
     return this.slowestHz;
@@ -324,6 +328,9 @@ export class RopeRestRig implements RigRuntime {
       ctx.join(this.nodes[k], this.nodes[k + 1]);
       ctx.restHeld.add(this.nodes[k + 1]);
     }
+    this.chainBodies.push(originBody);
+    for (let k = 0; k < n; k++) this.chainBodies.push(this.links[k], ctx.response(this.nodes[k + 1], frame));
+    this.chainPos = new Float64Array(2 * this.chainBodies.length);
     this.updateParams(def);
     this.reset(frame);
   }
@@ -360,34 +367,43 @@ export class RopeRestRig implements RigRuntime {
 
   /** Joints torn apart (a link off its pivot) or a segment far outside its slider's range? */
   intact(): boolean {
-    const w = this.ctx.world;
-    let prev = w.getPosition(this.ctx.originBodies.get(this.origin)!);
+    const w = this.ctx.world, q = this.chainPos;
+    try {
+      w.readPositions(this.chainBodies, q);
+    } catch {
+      // A non-finite mass (the guard's runaway check handles it): measure what can be measured.
+      for (let i = 0; i < this.chainBodies.length; i++) {
+        const p = w.getPosition(this.chainBodies[i]);
+        q[2 * i] = p[0];
+        q[2 * i + 1] = p[1];
+      }
+    }
+    // Previous node at slot 2k (the origin first), link k at 2k + 1, its end node at 2k + 2.
     for (let k = 0; k < this.links.length; k++) {
-      const link = w.getPosition(this.links[k]);
-      const next = w.getPosition(this.ctx.responseBodies.get(this.nodes[k + 1])!);
+      const px = q[4 * k], py = q[4 * k + 1];
       const len = this.spacing[k];
       // Generous bounds: Box2D v3's joints are soft and drift a little under fast motion.
-      if (Math.hypot(link[0] - prev[0], link[1] - prev[1]) > 0.75 * len) return false;
-      const d = Math.hypot(next[0] - prev[0], next[1] - prev[1]);
+      if (Math.hypot(q[4 * k + 2] - px, q[4 * k + 3] - py) > 0.75 * len) return false;
+      const d = Math.hypot(q[4 * k + 4] - px, q[4 * k + 5] - py);
       if (d > 3 * len || d < 0.15 * len) return false;
-      prev = next;
     }
     return true;
   }
 
   /** Direction change of each reference segment from rest, and the bend angles between them. */
   private place(frame: PrimaryFrame): void {
-    let prevTurn = this.ctx.pose(frame, this.origin)[2];
+    const p = frame.primary, u = this.bendUpdate;
+    let prevTurn = p[3 * this.origin + 2];
     for (let k = 0; k < this.links.length; k++) {
-      const a = this.ctx.pose(frame, this.nodes[k]);
-      const b = this.ctx.pose(frame, this.nodes[k + 1]);
-      const turn = Math.atan2(b[1] - a[1], b[0] - a[0]) - this.restDir[k];
+      const a = 3 * this.nodes[k], b = 3 * this.nodes[k + 1];
+      const turn = Math.atan2(p[b + 1] - p[a + 1], p[b] - p[a]) - this.restDir[k];
       let rel = turn - prevTurn;
       rel = Math.atan2(Math.sin(rel), Math.cos(rel));
-      this.ctx.world.setSpringParams(this.bends[k], { referenceAngle: rel });
+      u.referenceAngle = rel;
+      this.ctx.world.setSpringParams(this.bends[k], u);
       prevTurn = turn;
-      this.refPos[2 * k] = b[0];
-      this.refPos[2 * k + 1] = b[1];
+      this.refPos[2 * k] = p[b];
+      this.refPos[2 * k + 1] = p[b + 1];
     }
   }
 
