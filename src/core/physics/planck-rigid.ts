@@ -59,6 +59,44 @@ interface PrismaticState extends JointState {
 
 const linearSlop = (): number => Settings.linearSlop * Settings.lengthUnitsPerMeter;
 
+/**
+ * The bodies' rotations and the anchors relative to their centres of mass, rotated (planck:
+ * Rot.neo(a) and Rot.mulVec2(q, localAnchor - localCenter)). One scratch object: the solvers
+ * run one joint at a time.
+ */
+const arm = { sA: 0, cA: 0, sB: 0, cB: 0, rAx: 0, rAy: 0, rBx: 0, rBy: 0 };
+function arms(j: JointState, aA: number, aB: number): typeof arm {
+  const sA = (arm.sA = Math.sin(aA)), cA = (arm.cA = Math.cos(aA));
+  const sB = (arm.sB = Math.sin(aB)), cB = (arm.cB = Math.cos(aB));
+  const pax = j.m_localAnchorA.x - j.m_localCenterA.x, pay = j.m_localAnchorA.y - j.m_localCenterA.y;
+  const pbx = j.m_localAnchorB.x - j.m_localCenterB.x, pby = j.m_localAnchorB.y - j.m_localCenterB.y;
+  arm.rAx = cA * pax - sA * pay;
+  arm.rAy = sA * pax + cA * pay;
+  arm.rBx = cB * pbx - sB * pby;
+  arm.rBy = sB * pbx + cB * pby;
+  return arm;
+}
+
+/** The prismatic joint's 3x3 mass matrix (planck's m_K, built the same way) into K. */
+function fillK(K: { ex: V3; ey: V3; ez: V3 }, mA: number, mB: number, iA: number, iB: number, s1: number, s2: number, a1: number, a2: number): void {
+  const k11 = mA + mB + iA * s1 * s1 + iB * s2 * s2;
+  const k12 = iA * s1 + iB * s2;
+  const k13 = iA * s1 * a1 + iB * s2 * a2;
+  let k22 = iA + iB;
+  if (k22 == 0) k22 = 1;
+  const k23 = iA * a1 + iB * a2;
+  const k33 = mA + mB + iA * a1 * a1 + iB * a2 * a2;
+  K.ex.x = k11;
+  K.ex.y = k12;
+  K.ex.z = k13;
+  K.ey.x = k12;
+  K.ey.y = k22;
+  K.ey.z = k23;
+  K.ez.x = k13;
+  K.ez.y = k23;
+  K.ez.z = k33;
+}
+
 /** Copies the bodies' mass properties into the joint, as planck's initVelocityConstraints does. */
 function readMasses(j: JointState): void {
   j.m_localCenterA = j.m_bodyA.m_sweep.localCenter;
@@ -92,11 +130,8 @@ export class RigidPivot extends RevoluteJoint {
     let wA = A.c_velocity.w;
     const aB = B.c_position.a, vB = B.c_velocity.v;
     let wB = B.c_velocity.w;
-    const sA = Math.sin(aA), cA = Math.cos(aA), sB = Math.sin(aB), cB = Math.cos(aB);
-    const pax = j.m_localAnchorA.x - j.m_localCenterA.x, pay = j.m_localAnchorA.y - j.m_localCenterA.y;
-    const pbx = j.m_localAnchorB.x - j.m_localCenterB.x, pby = j.m_localAnchorB.y - j.m_localCenterB.y;
-    const rAx = (this.rAx = cA * pax - sA * pay), rAy = (this.rAy = sA * pax + cA * pay);
-    const rBx = (this.rBx = cB * pbx - sB * pby), rBy = (this.rBy = sB * pbx + cB * pby);
+    const r = arms(j, aA, aB);
+    const rAx = (this.rAx = r.rAx), rAy = (this.rAy = r.rAy), rBx = (this.rBx = r.rBx), rBy = (this.rBy = r.rBy);
     const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
     this.k11 = mA + mB + rAy * rAy * iA + rBy * rBy * iB;
     this.k12 = -rAy * rAx * iA - rBy * rBx * iB;
@@ -161,11 +196,8 @@ export class RigidPivot extends RevoluteJoint {
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
     let aA = A.c_position.a, aB = B.c_position.a;
-    const sA = Math.sin(aA), qcA = Math.cos(aA), sB = Math.sin(aB), qcB = Math.cos(aB);
-    const pax = j.m_localAnchorA.x - j.m_localCenterA.x, pay = j.m_localAnchorA.y - j.m_localCenterA.y;
-    const pbx = j.m_localAnchorB.x - j.m_localCenterB.x, pby = j.m_localAnchorB.y - j.m_localCenterB.y;
-    const rAx = qcA * pax - sA * pay, rAy = sA * pax + qcA * pay;
-    const rBx = qcB * pbx - sB * pby, rBy = sB * pbx + qcB * pby;
+    const r = arms(j, aA, aB);
+    const rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
     let Cx = 0, Cy = 0;
     Cx += 1 * cB.x + 1 * rBx;
     Cy += 1 * cB.y + 1 * rBy;
@@ -239,11 +271,8 @@ export class RigidPrismatic extends PrismaticJoint {
     let wA = A.c_velocity.w;
     const cB = B.c_position.c, aB = B.c_position.a, vB = B.c_velocity.v;
     let wB = B.c_velocity.w;
-    const sA = Math.sin(aA), qcA = Math.cos(aA), sB = Math.sin(aB), qcB = Math.cos(aB);
-    const pax = j.m_localAnchorA.x - j.m_localCenterA.x, pay = j.m_localAnchorA.y - j.m_localCenterA.y;
-    const pbx = j.m_localAnchorB.x - j.m_localCenterB.x, pby = j.m_localAnchorB.y - j.m_localCenterB.y;
-    const rAx = qcA * pax - sA * pay, rAy = sA * pax + qcA * pay;
-    const rBx = qcB * pbx - sB * pby, rBy = sB * pbx + qcB * pby;
+    const r = arms(j, aA, aB);
+    const sA = r.sA, qcA = r.cA, rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
     let dx = 0, dy = 0;
     dx += 1 * cB.x + 1 * rBx;
     dy += 1 * cB.y + 1 * rBy;
@@ -263,23 +292,7 @@ export class RigidPrismatic extends PrismaticJoint {
     j.m_perp.y = pxy;
     const s1 = (j.m_s1 = (dx + rAx) * pxy - (dy + rAy) * pxx);
     const s2 = (j.m_s2 = rBx * pxy - rBy * pxx);
-    const k11 = mA + mB + iA * s1 * s1 + iB * s2 * s2;
-    const k12 = iA * s1 + iB * s2;
-    const k13 = iA * s1 * a1 + iB * s2 * a2;
-    let k22 = iA + iB;
-    if (k22 == 0) k22 = 1;
-    const k23 = iA * a1 + iB * a2;
-    const k33 = mA + mB + iA * a1 * a1 + iB * a2 * a2;
-    const K = j.m_K;
-    K.ex.x = k11;
-    K.ex.y = k12;
-    K.ex.z = k13;
-    K.ey.x = k12;
-    K.ey.y = k22;
-    K.ey.z = k23;
-    K.ez.x = k13;
-    K.ez.y = k23;
-    K.ez.z = k33;
+    fillK(j.m_K, mA, mB, iA, iB, s1, s2, a1, a2);
     const I = j.m_impulse;
     if (j.m_enableLimit) {
       const jointTranslation = axx * dx + axy * dy;
@@ -403,12 +416,9 @@ export class RigidPrismatic extends PrismaticJoint {
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
     let aA = A.c_position.a, aB = B.c_position.a;
-    const sA = Math.sin(aA), qcA = Math.cos(aA), sB = Math.sin(aB), qcB = Math.cos(aB);
     const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
-    const pax = j.m_localAnchorA.x - j.m_localCenterA.x, pay = j.m_localAnchorA.y - j.m_localCenterA.y;
-    const pbx = j.m_localAnchorB.x - j.m_localCenterB.x, pby = j.m_localAnchorB.y - j.m_localCenterB.y;
-    const rAx = qcA * pax - sA * pay, rAy = sA * pax + qcA * pay;
-    const rBx = qcB * pbx - sB * pby, rBy = sB * pbx + qcB * pby;
+    const r = arms(j, aA, aB);
+    const sA = r.sA, qcA = r.cA, rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
     const dx = cB.x + rBx - (cA.x + rAx), dy = cB.y + rBy - (cA.y + rAy);
     const X = j.m_localXAxisA, Y = j.m_localYAxisA;
     const axx = qcA * X.x - sA * X.y, axy = sA * X.x + qcA * X.y;
@@ -441,34 +451,17 @@ export class RigidPrismatic extends PrismaticJoint {
       }
     }
     let ix: number, iy: number, iz: number;
-    const k11 = mA + mB + iA * s1 * s1 + iB * s2 * s2;
-    const k12 = iA * s1 + iB * s2;
+    const K = this.K3;
+    fillK(K, mA, mB, iA, iB, s1, s2, a1, a2);
     if (active) {
-      const k13 = iA * s1 * a1 + iB * s2 * a2;
-      let k22 = iA + iB;
-      if (k22 == 0) k22 = 1;
-      const k23 = iA * a1 + iB * a2;
-      const k33 = mA + mB + iA * a1 * a1 + iB * a2 * a2;
-      const K = this.K3;
-      K.ex.x = k11;
-      K.ex.y = k12;
-      K.ex.z = k13;
-      K.ey.x = k12;
-      K.ey.y = k22;
-      K.ey.z = k23;
-      K.ez.x = k13;
-      K.ez.y = k23;
-      K.ez.z = k33;
-      const r = this.r3;
-      solve33(K, -C1x, -C1y, -C2, r);
-      ix = r.x;
-      iy = r.y;
-      iz = r.z;
+      const r3 = this.r3;
+      solve33(K, -C1x, -C1y, -C2, r3);
+      ix = r3.x;
+      iy = r3.y;
+      iz = r3.z;
     } else {
-      let k22 = iA + iB;
-      if (k22 == 0) k22 = 1;
       // Mat22.solve of -C1 (ex = (k11, k12), ey = (k12, k22)).
-      const a = k11, b = k12, c = k12, d = k22;
+      const a = K.ex.x, b = K.ex.y, c = K.ex.y, d = K.ey.y;
       let det = a * d - b * c;
       if (det !== 0) det = 1 / det;
       const vx = -C1x, vy = -C1y;
