@@ -97,6 +97,31 @@ function fillK(K: { ex: V3; ey: V3; ez: V3 }, mA: number, mB: number, iA: number
   K.ez.z = k33;
 }
 
+/**
+ * An impulse (Px, Py) with angular parts LA, LB on the solver velocities, as planck applies it:
+ * vA.subMul(mA, P), wA -= iA·LA, vB.addMul(mB, P), wB += iB·LB.
+ */
+function push(j: JointState, Px: number, Py: number, LA: number, LB: number): void {
+  const A = j.m_bodyA.c_velocity, B = j.m_bodyB.c_velocity;
+  A.v.x -= j.m_invMassA * Px;
+  A.v.y -= j.m_invMassA * Py;
+  A.w -= j.m_invIA * LA;
+  B.v.x += j.m_invMassB * Px;
+  B.v.y += j.m_invMassB * Py;
+  B.w += j.m_invIB * LB;
+}
+
+/** The same on the solver positions (position correction). */
+function shift(j: JointState, Px: number, Py: number, LA: number, LB: number): void {
+  const A = j.m_bodyA.c_position, B = j.m_bodyB.c_position;
+  A.c.x -= j.m_invMassA * Px;
+  A.c.y -= j.m_invMassA * Py;
+  A.a -= j.m_invIA * LA;
+  B.c.x += j.m_invMassB * Px;
+  B.c.y += j.m_invMassB * Py;
+  B.a += j.m_invIB * LB;
+}
+
 /** Copies the bodies' mass properties into the joint, as planck's initVelocityConstraints does. */
 function readMasses(j: JointState): void {
   j.m_localCenterA = j.m_bodyA.m_sweep.localCenter;
@@ -126,11 +151,7 @@ export class RigidPivot extends RevoluteJoint {
     const j = this.st;
     readMasses(j);
     const A = j.m_bodyA, B = j.m_bodyB;
-    const aA = A.c_position.a, vA = A.c_velocity.v;
-    let wA = A.c_velocity.w;
-    const aB = B.c_position.a, vB = B.c_velocity.v;
-    let wB = B.c_velocity.w;
-    const r = arms(j, aA, aB);
+    const r = arms(j, A.c_position.a, B.c_position.a);
     const rAx = (this.rAx = r.rAx), rAy = (this.rAy = r.rAy), rBx = (this.rBx = r.rBx), rBy = (this.rBy = r.rBy);
     const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
     this.k11 = mA + mB + rAy * rAy * iA + rBy * rBy * iB;
@@ -144,28 +165,20 @@ export class RigidPivot extends RevoluteJoint {
       I.z *= step.dtRatio;
       j.m_motorImpulse *= step.dtRatio;
       const px = I.x, py = I.y;
-      vA.x -= mA * px;
-      vA.y -= mA * py;
-      wA -= iA * (rAx * py - rAy * px + j.m_motorImpulse + I.z);
-      vB.x += mB * px;
-      vB.y += mB * py;
-      wB += iB * (rBx * py - rBy * px + j.m_motorImpulse + I.z);
+      push(j, px, py, rAx * py - rAy * px + j.m_motorImpulse + I.z, rBx * py - rBy * px + j.m_motorImpulse + I.z);
     } else {
       I.x = 0;
       I.y = 0;
       I.z = 0;
       j.m_motorImpulse = 0;
     }
-    A.c_velocity.w = wA;
-    B.c_velocity.w = wB;
   }
 
   override solveVelocityConstraints(): void {
     const j = this.st;
     const A = j.m_bodyA, B = j.m_bodyB;
     const vA = A.c_velocity.v, vB = B.c_velocity.v;
-    let wA = A.c_velocity.w, wB = B.c_velocity.w;
-    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    const wA = A.c_velocity.w, wB = B.c_velocity.w;
     const { rAx, rAy, rBx, rBy } = this;
     let cx = 0, cy = 0;
     cx += 1 * vB.x + 1 * (-wB * rBy);
@@ -181,22 +194,14 @@ export class RigidPivot extends RevoluteJoint {
     const iy = det * (a11 * vy - a21 * vx);
     j.m_impulse.x += ix;
     j.m_impulse.y += iy;
-    vA.x -= mA * ix;
-    vA.y -= mA * iy;
-    wA -= iA * (rAx * iy - rAy * ix);
-    vB.x += mB * ix;
-    vB.y += mB * iy;
-    wB += iB * (rBx * iy - rBy * ix);
-    A.c_velocity.w = wA;
-    B.c_velocity.w = wB;
+    push(j, ix, iy, rAx * iy - rAy * ix, rBx * iy - rBy * ix);
   }
 
   override solvePositionConstraints(): boolean {
     const j = this.st;
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
-    let aA = A.c_position.a, aB = B.c_position.a;
-    const r = arms(j, aA, aB);
+    const r = arms(j, A.c_position.a, B.c_position.a);
     const rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
     let Cx = 0, Cy = 0;
     Cx += 1 * cB.x + 1 * rBx;
@@ -214,14 +219,7 @@ export class RigidPivot extends RevoluteJoint {
     if (det !== 0) det = 1 / det;
     const ix = -(det * (d * Cx - b * Cy));
     const iy = -(det * (a * Cy - c * Cx));
-    cA.x -= mA * ix;
-    cA.y -= mA * iy;
-    aA -= iA * (rAx * iy - rAy * ix);
-    cB.x += mB * ix;
-    cB.y += mB * iy;
-    aB += iB * (rBx * iy - rBy * ix);
-    A.c_position.a = aA;
-    B.c_position.a = aB;
+    shift(j, ix, iy, rAx * iy - rAy * ix, rBx * iy - rBy * ix);
     return positionError <= linearSlop() && 0 <= Settings.angularSlop;
   }
 }
@@ -267,11 +265,8 @@ export class RigidPrismatic extends PrismaticJoint {
     if (j.m_enableMotor) return super.initVelocityConstraints(step);
     readMasses(j);
     const A = j.m_bodyA, B = j.m_bodyB;
-    const cA = A.c_position.c, aA = A.c_position.a, vA = A.c_velocity.v;
-    let wA = A.c_velocity.w;
-    const cB = B.c_position.c, aB = B.c_position.a, vB = B.c_velocity.v;
-    let wB = B.c_velocity.w;
-    const r = arms(j, aA, aB);
+    const cA = A.c_position.c, cB = B.c_position.c;
+    const r = arms(j, A.c_position.a, B.c_position.a);
     const sA = r.sA, qcA = r.cA, rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
     let dx = 0, dy = 0;
     dx += 1 * cB.x + 1 * rBx;
@@ -326,20 +321,13 @@ export class RigidPrismatic extends PrismaticJoint {
       const Px = I.x * pxx + axial * axx, Py = I.x * pxy + axial * axy;
       const LA = I.x * s1 + I.y + axial * a1;
       const LB = I.x * s2 + I.y + axial * a2;
-      vA.x -= mA * Px;
-      vA.y -= mA * Py;
-      wA -= iA * LA;
-      vB.x += mB * Px;
-      vB.y += mB * Py;
-      wB += iB * LB;
+      push(j, Px, Py, LA, LB);
     } else {
       I.x = 0;
       I.y = 0;
       I.z = 0;
       j.m_motorImpulse = 0;
     }
-    A.c_velocity.w = wA;
-    B.c_velocity.w = wB;
   }
 
   override solveVelocityConstraints(step: TimeStep): void {
@@ -347,8 +335,7 @@ export class RigidPrismatic extends PrismaticJoint {
     if (j.m_enableMotor) return super.solveVelocityConstraints(step);
     const A = j.m_bodyA, B = j.m_bodyB;
     const vA = A.c_velocity.v, vB = B.c_velocity.v;
-    let wA = A.c_velocity.w, wB = B.c_velocity.w;
-    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    const wA = A.c_velocity.w, wB = B.c_velocity.w;
     const px = j.m_perp.x, py = j.m_perp.y, s1 = j.m_s1, s2 = j.m_s2;
     let c1x = 0;
     c1x += px * vB.x + py * vB.y + s2 * wB;
@@ -379,14 +366,7 @@ export class RigidPrismatic extends PrismaticJoint {
       const Px = dx * px + dz * j.m_axis.x, Py = dx * py + dz * j.m_axis.y;
       const LA = dx * s1 + dy + dz * j.m_a1;
       const LB = dx * s2 + dy + dz * j.m_a2;
-      vA.x -= mA * Px;
-      vA.y -= mA * Py;
-      wA -= iA * LA;
-      vB.x += mB * Px;
-      vB.y += mB * Py;
-      wB += iB * LB;
-      A.c_velocity.w = wA;
-      B.c_velocity.w = wB;
+      push(j, Px, Py, LA, LB);
       return;
     }
     // Mat33.solve22 of -Cdot1.
@@ -401,21 +381,14 @@ export class RigidPrismatic extends PrismaticJoint {
     const Px = dfx * px, Py = dfx * py;
     const LA = dfx * s1 + dfy;
     const LB = dfx * s2 + dfy;
-    vA.x -= mA * Px;
-    vA.y -= mA * Py;
-    wA -= iA * LA;
-    vB.x += mB * Px;
-    vB.y += mB * Py;
-    wB += iB * LB;
-    A.c_velocity.w = wA;
-    B.c_velocity.w = wB;
+    push(j, Px, Py, LA, LB);
   }
 
   override solvePositionConstraints(): boolean {
     const j = this.st;
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
-    let aA = A.c_position.a, aB = B.c_position.a;
+    const aA = A.c_position.a, aB = B.c_position.a;
     const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
     const r = arms(j, aA, aB);
     const sA = r.sA, qcA = r.cA, rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
@@ -472,14 +445,7 @@ export class RigidPrismatic extends PrismaticJoint {
     const Px = ix * pxx + iz * axx, Py = ix * pxy + iz * axy;
     const LA = ix * s1 + iy + iz * a1;
     const LB = ix * s2 + iy + iz * a2;
-    cA.x -= mA * Px;
-    cA.y -= mA * Py;
-    aA -= iA * LA;
-    cB.x += mB * Px;
-    cB.y += mB * Py;
-    aB += iB * LB;
-    A.c_position.a = aA;
-    B.c_position.a = aB;
+    shift(j, Px, Py, LA, LB);
     return linearError <= linearSlop() && angularError <= Settings.angularSlop;
   }
 }

@@ -15,7 +15,7 @@
 import type { CollisionRigDef } from '../format/types';
 import type { BodyId, JointId } from '../physics/types';
 import type { PrimaryFrame } from '../sim/simulation';
-import { CATEGORY_COLLISION, CATEGORY_PARTICLE, type RigContext, type RigRuntime } from './context';
+import { CATEGORY_COLLISION, CATEGORY_PARTICLE, readPositionsLenient, type RigContext, type RigRuntime } from './context';
 import { COLLISION_DENSITY, COLLISION_THICKNESS, stretchSpring } from './params';
 import { RestReferences } from './restReferences';
 
@@ -111,16 +111,7 @@ export class CollisionRig implements RigRuntime {
    */
   intact(): boolean {
     const w = this.ctx.world, q = this.endPos;
-    try {
-      w.readPositions(this.ends, q);
-    } catch {
-      // A non-finite mass (the guard's runaway check handles it): measure what can be measured.
-      for (let i = 0; i < this.ends.length; i++) {
-        const p = w.getPosition(this.ends[i]);
-        q[2 * i] = p[0];
-        q[2 * i + 1] = p[1];
-      }
-    }
+    readPositionsLenient(w, this.ends, q);
     for (let k = 0; k < this.segments.length; k++) {
       if (Math.hypot(q[4 * k + 2] - q[4 * k], q[4 * k + 3] - q[4 * k + 1]) > 4 * this.segments[k].length) return false;
     }

@@ -156,3 +156,20 @@ export interface RigWarning {
   rig: string;
   message: string;
 }
+
+/**
+ * Positions of `ids` into `out` in one call; when some mass is non-finite (readPositions throws:
+ * the guard's runaway check deals with that) it reads them one by one instead, so a rig can still
+ * measure what can be measured.
+ */
+export function readPositionsLenient(world: PhysicsWorld, ids: readonly BodyId[], out: Float64Array): void {
+  try {
+    world.readPositions(ids, out);
+  } catch {
+    for (let i = 0; i < ids.length; i++) {
+      const p = world.getPosition(ids[i]);
+      out[2 * i] = p[0];
+      out[2 * i + 1] = p[1];
+    }
+  }
+}

@@ -18,7 +18,7 @@ import type { RestRigDef } from '../format/types';
 import type { BodyId, JointId } from '../physics/types';
 import type { PrimaryFrame } from '../sim/simulation';
 import { RestReferences } from './restReferences';
-import type { RigContext, RigRuntime } from './context';
+import { readPositionsLenient, type RigContext, type RigRuntime } from './context';
 import { HANDLE_MASS, chainSegmentDamping, chainSegmentHz, handlePairHz, restSpring, rigParams, stretchModeHz, stretchSpring } from './params';
 
 const LATTICE_NEIGHBOURS = 5;
@@ -368,16 +368,7 @@ export class RopeRestRig implements RigRuntime {
   /** Joints torn apart (a link off its pivot) or a segment far outside its slider's range? */
   intact(): boolean {
     const w = this.ctx.world, q = this.chainPos;
-    try {
-      w.readPositions(this.chainBodies, q);
-    } catch {
-      // A non-finite mass (the guard's runaway check handles it): measure what can be measured.
-      for (let i = 0; i < this.chainBodies.length; i++) {
-        const p = w.getPosition(this.chainBodies[i]);
-        q[2 * i] = p[0];
-        q[2 * i + 1] = p[1];
-      }
-    }
+    readPositionsLenient(w, this.chainBodies, q);
     // Previous node at slot 2k (the origin first), link k at 2k + 1, its end node at 2k + 2.
     for (let k = 0; k < this.links.length; k++) {
       const px = q[4 * k], py = q[4 * k + 1];
