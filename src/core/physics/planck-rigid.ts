@@ -1,0 +1,451 @@
+/**
+ * planck.js's RevoluteJoint (without limit or motor) and PrismaticJoint (without motor) with
+ * allocation-free solver steps. planck's own solver code builds a few new Vec2/Rot/Mat objects
+ * per joint per iteration (over 1 MB per frame on a rig of a hundred joints, and the garbage
+ * collections that follow); these subclasses do the same arithmetic in scalars, operation for
+ * operation in the same order, so the results are the same to the last bit (traces do not
+ * change). A prismatic motor (unused here) is left to planck's code, which reads the same state
+ * fields these keep up to date.
+ */
+import { PrismaticJoint, RevoluteJoint, Settings, type TimeStep } from 'planck';
+
+interface V {
+  x: number;
+  y: number;
+}
+interface V3 extends V {
+  z: number;
+}
+interface BodyState {
+  m_invMass: number;
+  m_invI: number;
+  m_sweep: { localCenter: V };
+  c_position: { c: V; a: number };
+  c_velocity: { v: V; w: number };
+}
+/** The planck joint state these solvers read and write (untyped in planck's declarations). */
+interface JointState {
+  m_bodyA: BodyState;
+  m_bodyB: BodyState;
+  m_localAnchorA: V;
+  m_localAnchorB: V;
+  m_localCenterA: V;
+  m_localCenterB: V;
+  m_invMassA: number;
+  m_invMassB: number;
+  m_invIA: number;
+  m_invIB: number;
+  m_impulse: V3;
+  m_motorImpulse: number;
+  m_referenceAngle: number;
+}
+interface PrismaticState extends JointState {
+  m_localXAxisA: V;
+  m_localYAxisA: V;
+  m_axis: V;
+  m_perp: V;
+  m_a1: number;
+  m_a2: number;
+  m_s1: number;
+  m_s2: number;
+  m_motorMass: number;
+  m_K: { ex: V3; ey: V3; ez: V3 };
+  m_enableLimit: boolean;
+  m_enableMotor: boolean;
+  m_limitState: number;
+  m_lowerTranslation: number;
+  m_upperTranslation: number;
+}
+
+const linearSlop = (): number => Settings.linearSlop * Settings.lengthUnitsPerMeter;
+
+/**
+ * The bodies' rotations and the anchors relative to their centres of mass, rotated (planck:
+ * Rot.neo(a) and Rot.mulVec2(q, localAnchor - localCenter)). One scratch object: the solvers
+ * run one joint at a time.
+ */
+const arm = { sA: 0, cA: 0, sB: 0, cB: 0, rAx: 0, rAy: 0, rBx: 0, rBy: 0 };
+function arms(j: JointState, aA: number, aB: number): typeof arm {
+  const sA = (arm.sA = Math.sin(aA)), cA = (arm.cA = Math.cos(aA));
+  const sB = (arm.sB = Math.sin(aB)), cB = (arm.cB = Math.cos(aB));
+  const pax = j.m_localAnchorA.x - j.m_localCenterA.x, pay = j.m_localAnchorA.y - j.m_localCenterA.y;
+  const pbx = j.m_localAnchorB.x - j.m_localCenterB.x, pby = j.m_localAnchorB.y - j.m_localCenterB.y;
+  arm.rAx = cA * pax - sA * pay;
+  arm.rAy = sA * pax + cA * pay;
+  arm.rBx = cB * pbx - sB * pby;
+  arm.rBy = sB * pbx + cB * pby;
+  return arm;
+}
+
+/** The prismatic joint's 3x3 mass matrix (planck's m_K, built the same way) into K. */
+function fillK(K: { ex: V3; ey: V3; ez: V3 }, mA: number, mB: number, iA: number, iB: number, s1: number, s2: number, a1: number, a2: number): void {
+  const k11 = mA + mB + iA * s1 * s1 + iB * s2 * s2;
+  const k12 = iA * s1 + iB * s2;
+  const k13 = iA * s1 * a1 + iB * s2 * a2;
+  let k22 = iA + iB;
+  if (k22 == 0) k22 = 1;
+  const k23 = iA * a1 + iB * a2;
+  const k33 = mA + mB + iA * a1 * a1 + iB * a2 * a2;
+  K.ex.x = k11;
+  K.ex.y = k12;
+  K.ex.z = k13;
+  K.ey.x = k12;
+  K.ey.y = k22;
+  K.ey.z = k23;
+  K.ez.x = k13;
+  K.ez.y = k23;
+  K.ez.z = k33;
+}
+
+/**
+ * An impulse (Px, Py) with angular parts LA, LB on the solver velocities, as planck applies it:
+ * vA.subMul(mA, P), wA -= iA·LA, vB.addMul(mB, P), wB += iB·LB.
+ */
+function push(j: JointState, Px: number, Py: number, LA: number, LB: number): void {
+  const A = j.m_bodyA.c_velocity, B = j.m_bodyB.c_velocity;
+  A.v.x -= j.m_invMassA * Px;
+  A.v.y -= j.m_invMassA * Py;
+  A.w -= j.m_invIA * LA;
+  B.v.x += j.m_invMassB * Px;
+  B.v.y += j.m_invMassB * Py;
+  B.w += j.m_invIB * LB;
+}
+
+/** The same on the solver positions (position correction). */
+function shift(j: JointState, Px: number, Py: number, LA: number, LB: number): void {
+  const A = j.m_bodyA.c_position, B = j.m_bodyB.c_position;
+  A.c.x -= j.m_invMassA * Px;
+  A.c.y -= j.m_invMassA * Py;
+  A.a -= j.m_invIA * LA;
+  B.c.x += j.m_invMassB * Px;
+  B.c.y += j.m_invMassB * Py;
+  B.a += j.m_invIB * LB;
+}
+
+/** Copies the bodies' mass properties into the joint, as planck's initVelocityConstraints does. */
+function readMasses(j: JointState): void {
+  j.m_localCenterA = j.m_bodyA.m_sweep.localCenter;
+  j.m_localCenterB = j.m_bodyB.m_sweep.localCenter;
+  j.m_invMassA = j.m_bodyA.m_invMass;
+  j.m_invMassB = j.m_bodyB.m_invMass;
+  j.m_invIA = j.m_bodyA.m_invI;
+  j.m_invIB = j.m_bodyB.m_invI;
+}
+
+/** A pivot (revolute joint) without limit or motor. */
+export class RigidPivot extends RevoluteJoint {
+  private rAx = 0;
+  private rAy = 0;
+  private rBx = 0;
+  private rBy = 0;
+  /** The 2x2 point-constraint mass matrix (planck's m_mass ex.x, ey.x = ex.y, ey.y). */
+  private k11 = 0;
+  private k12 = 0;
+  private k22 = 0;
+
+  private get st(): JointState {
+    return this as unknown as JointState;
+  }
+
+  override initVelocityConstraints(step: TimeStep): void {
+    const j = this.st;
+    readMasses(j);
+    const A = j.m_bodyA, B = j.m_bodyB;
+    const r = arms(j, A.c_position.a, B.c_position.a);
+    const rAx = (this.rAx = r.rAx), rAy = (this.rAy = r.rAy), rBx = (this.rBx = r.rBx), rBy = (this.rBy = r.rBy);
+    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    this.k11 = mA + mB + rAy * rAy * iA + rBy * rBy * iB;
+    this.k12 = -rAy * rAx * iA - rBy * rBx * iB;
+    this.k22 = mA + mB + rAx * rAx * iA + rBx * rBx * iB;
+    j.m_motorImpulse = 0;
+    const I = j.m_impulse;
+    if (step.warmStarting) {
+      I.x *= step.dtRatio;
+      I.y *= step.dtRatio;
+      I.z *= step.dtRatio;
+      j.m_motorImpulse *= step.dtRatio;
+      const px = I.x, py = I.y;
+      push(j, px, py, rAx * py - rAy * px + j.m_motorImpulse + I.z, rBx * py - rBy * px + j.m_motorImpulse + I.z);
+    } else {
+      I.x = 0;
+      I.y = 0;
+      I.z = 0;
+      j.m_motorImpulse = 0;
+    }
+  }
+
+  override solveVelocityConstraints(): void {
+    const j = this.st;
+    const A = j.m_bodyA, B = j.m_bodyB;
+    const vA = A.c_velocity.v, vB = B.c_velocity.v;
+    const wA = A.c_velocity.w, wB = B.c_velocity.w;
+    const { rAx, rAy, rBx, rBy } = this;
+    let cx = 0, cy = 0;
+    cx += 1 * vB.x + 1 * (-wB * rBy);
+    cy += 1 * vB.y + 1 * (wB * rBx);
+    cx -= 1 * vA.x + 1 * (-wA * rAy);
+    cy -= 1 * vA.y + 1 * (wA * rAx);
+    // Mat33.solve22 of -Cdot.
+    const vx = -cx, vy = -cy;
+    const a11 = this.k11, a12 = this.k12, a21 = this.k12, a22 = this.k22;
+    let det = a11 * a22 - a12 * a21;
+    if (det !== 0) det = 1 / det;
+    const ix = det * (a22 * vx - a12 * vy);
+    const iy = det * (a11 * vy - a21 * vx);
+    j.m_impulse.x += ix;
+    j.m_impulse.y += iy;
+    push(j, ix, iy, rAx * iy - rAy * ix, rBx * iy - rBy * ix);
+  }
+
+  override solvePositionConstraints(): boolean {
+    const j = this.st;
+    const A = j.m_bodyA, B = j.m_bodyB;
+    const cA = A.c_position.c, cB = B.c_position.c;
+    const r = arms(j, A.c_position.a, B.c_position.a);
+    const rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
+    let Cx = 0, Cy = 0;
+    Cx += 1 * cB.x + 1 * rBx;
+    Cy += 1 * cB.y + 1 * rBy;
+    Cx -= 1 * cA.x + 1 * rAx;
+    Cy -= 1 * cA.y + 1 * rAy;
+    const positionError = Math.sqrt(Cx * Cx + Cy * Cy);
+    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    // Mat22.solve of C, negated.
+    const a = mA + mB + iA * rAy * rAy + iB * rBy * rBy;
+    const c = -iA * rAx * rAy - iB * rBx * rBy;
+    const b = c;
+    const d = mA + mB + iA * rAx * rAx + iB * rBx * rBx;
+    let det = a * d - b * c;
+    if (det !== 0) det = 1 / det;
+    const ix = -(det * (d * Cx - b * Cy));
+    const iy = -(det * (a * Cy - c * Cx));
+    shift(j, ix, iy, rAx * iy - rAy * ix, rBx * iy - rBy * ix);
+    return positionError <= linearSlop() && 0 <= Settings.angularSlop;
+  }
+}
+
+const INACTIVE = 0, AT_LOWER = 1, AT_UPPER = 2, EQUAL = 3;
+
+function clamp(x: number, lo: number, hi: number): number {
+  return x < lo ? lo : x > hi ? hi : x;
+}
+
+/** planck's Mat33.solve33 of (vx, vy, vz), into `out` (same operations, same order). */
+function solve33(K: { ex: V3; ey: V3; ez: V3 }, vx: number, vy: number, vz: number, out: V3): void {
+  const ex = K.ex, ey = K.ey, ez = K.ez;
+  let cx = ey.y * ez.z - ey.z * ez.y;
+  let cy = ey.z * ez.x - ey.x * ez.z;
+  let cz = ey.x * ez.y - ey.y * ez.x;
+  let det = ex.x * cx + ex.y * cy + ex.z * cz;
+  if (det !== 0) det = 1 / det;
+  out.x = det * (vx * cx + vy * cy + vz * cz);
+  cx = vy * ez.z - vz * ez.y;
+  cy = vz * ez.x - vx * ez.z;
+  cz = vx * ez.y - vy * ez.x;
+  out.y = det * (ex.x * cx + ex.y * cy + ex.z * cz);
+  cx = ey.y * vz - ey.z * vy;
+  cy = ey.z * vx - ey.x * vz;
+  cz = ey.x * vy - ey.y * vx;
+  out.z = det * (ex.x * cx + ex.y * cy + ex.z * cz);
+}
+
+/** A prismatic joint without motor (limits allowed). */
+export class RigidPrismatic extends PrismaticJoint {
+  /** Scratch for the 3x3 solves. */
+  private readonly r3: V3 = { x: 0, y: 0, z: 0 };
+  /** The position solve's own 3x3 matrix (planck builds a new one per call). */
+  private readonly K3 = { ex: { x: 0, y: 0, z: 0 }, ey: { x: 0, y: 0, z: 0 }, ez: { x: 0, y: 0, z: 0 } };
+
+  private get st(): PrismaticState {
+    return this as unknown as PrismaticState;
+  }
+
+  override initVelocityConstraints(step: TimeStep): void {
+    const j = this.st;
+    if (j.m_enableMotor) return super.initVelocityConstraints(step);
+    readMasses(j);
+    const A = j.m_bodyA, B = j.m_bodyB;
+    const cA = A.c_position.c, cB = B.c_position.c;
+    const r = arms(j, A.c_position.a, B.c_position.a);
+    const sA = r.sA, qcA = r.cA, rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
+    let dx = 0, dy = 0;
+    dx += 1 * cB.x + 1 * rBx;
+    dy += 1 * cB.y + 1 * rBy;
+    dx -= 1 * cA.x + 1 * rAx;
+    dy -= 1 * cA.y + 1 * rAy;
+    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    const X = j.m_localXAxisA, Y = j.m_localYAxisA;
+    const axx = qcA * X.x - sA * X.y, axy = sA * X.x + qcA * X.y;
+    j.m_axis.x = axx;
+    j.m_axis.y = axy;
+    const a1 = (j.m_a1 = (dx + rAx) * axy - (dy + rAy) * axx);
+    const a2 = (j.m_a2 = rBx * axy - rBy * axx);
+    j.m_motorMass = mA + mB + iA * a1 * a1 + iB * a2 * a2;
+    if (j.m_motorMass > 0) j.m_motorMass = 1 / j.m_motorMass;
+    const pxx = qcA * Y.x - sA * Y.y, pxy = sA * Y.x + qcA * Y.y;
+    j.m_perp.x = pxx;
+    j.m_perp.y = pxy;
+    const s1 = (j.m_s1 = (dx + rAx) * pxy - (dy + rAy) * pxx);
+    const s2 = (j.m_s2 = rBx * pxy - rBy * pxx);
+    fillK(j.m_K, mA, mB, iA, iB, s1, s2, a1, a2);
+    const I = j.m_impulse;
+    if (j.m_enableLimit) {
+      const jointTranslation = axx * dx + axy * dy;
+      if (Math.abs(j.m_upperTranslation - j.m_lowerTranslation) < 2 * linearSlop()) {
+        j.m_limitState = EQUAL;
+      } else if (jointTranslation <= j.m_lowerTranslation) {
+        if (j.m_limitState != AT_LOWER) {
+          j.m_limitState = AT_LOWER;
+          I.z = 0;
+        }
+      } else if (jointTranslation >= j.m_upperTranslation) {
+        if (j.m_limitState != AT_UPPER) {
+          j.m_limitState = AT_UPPER;
+          I.z = 0;
+        }
+      } else {
+        j.m_limitState = INACTIVE;
+        I.z = 0;
+      }
+    } else {
+      j.m_limitState = INACTIVE;
+      I.z = 0;
+    }
+    j.m_motorImpulse = 0;
+    if (step.warmStarting) {
+      I.x *= step.dtRatio;
+      I.y *= step.dtRatio;
+      I.z *= step.dtRatio;
+      j.m_motorImpulse *= step.dtRatio;
+      const axial = j.m_motorImpulse + I.z;
+      const Px = I.x * pxx + axial * axx, Py = I.x * pxy + axial * axy;
+      const LA = I.x * s1 + I.y + axial * a1;
+      const LB = I.x * s2 + I.y + axial * a2;
+      push(j, Px, Py, LA, LB);
+    } else {
+      I.x = 0;
+      I.y = 0;
+      I.z = 0;
+      j.m_motorImpulse = 0;
+    }
+  }
+
+  override solveVelocityConstraints(step: TimeStep): void {
+    const j = this.st;
+    if (j.m_enableMotor) return super.solveVelocityConstraints(step);
+    const A = j.m_bodyA, B = j.m_bodyB;
+    const vA = A.c_velocity.v, vB = B.c_velocity.v;
+    const wA = A.c_velocity.w, wB = B.c_velocity.w;
+    const px = j.m_perp.x, py = j.m_perp.y, s1 = j.m_s1, s2 = j.m_s2;
+    let c1x = 0;
+    c1x += px * vB.x + py * vB.y + s2 * wB;
+    c1x -= px * vA.x + py * vA.y + s1 * wA;
+    const c1y = wB - wA;
+    const K = j.m_K;
+    if (j.m_enableLimit && j.m_limitState != INACTIVE) {
+      let cdot2 = 0;
+      cdot2 += j.m_axis.x * vB.x + j.m_axis.y * vB.y + j.m_a2 * wB;
+      cdot2 -= j.m_axis.x * vA.x + j.m_axis.y * vA.y + j.m_a1 * wA;
+      const I = j.m_impulse;
+      const f1x = I.x, f1y = I.y, f1z = I.z;
+      const df = this.r3;
+      solve33(K, -c1x, -c1y, -cdot2, df);
+      I.x += df.x;
+      I.y += df.y;
+      I.z += df.z;
+      if (j.m_limitState == AT_LOWER) I.z = Math.max(I.z, 0);
+      else if (j.m_limitState == AT_UPPER) I.z = Math.min(I.z, 0);
+      const b = -(I.z - f1z);
+      const bx = -1 * c1x + b * K.ez.x, by = -1 * c1y + b * K.ez.y;
+      const a11 = K.ex.x, a12 = K.ey.x, a21 = K.ex.y, a22 = K.ey.y;
+      let det = a11 * a22 - a12 * a21;
+      if (det !== 0) det = 1 / det;
+      I.x = det * (a22 * bx - a12 * by) + f1x;
+      I.y = det * (a11 * by - a21 * bx) + f1y;
+      const dx = I.x - f1x, dy = I.y - f1y, dz = I.z - f1z;
+      const Px = dx * px + dz * j.m_axis.x, Py = dx * py + dz * j.m_axis.y;
+      const LA = dx * s1 + dy + dz * j.m_a1;
+      const LB = dx * s2 + dy + dz * j.m_a2;
+      push(j, Px, Py, LA, LB);
+      return;
+    }
+    // Mat33.solve22 of -Cdot1.
+    const a11 = K.ex.x, a12 = K.ey.x, a21 = K.ex.y, a22 = K.ey.y;
+    let det = a11 * a22 - a12 * a21;
+    if (det !== 0) det = 1 / det;
+    const vx = -c1x, vy = -c1y;
+    const dfx = det * (a22 * vx - a12 * vy);
+    const dfy = det * (a11 * vy - a21 * vx);
+    j.m_impulse.x += dfx;
+    j.m_impulse.y += dfy;
+    const Px = dfx * px, Py = dfx * py;
+    const LA = dfx * s1 + dfy;
+    const LB = dfx * s2 + dfy;
+    push(j, Px, Py, LA, LB);
+  }
+
+  override solvePositionConstraints(): boolean {
+    const j = this.st;
+    const A = j.m_bodyA, B = j.m_bodyB;
+    const cA = A.c_position.c, cB = B.c_position.c;
+    const aA = A.c_position.a, aB = B.c_position.a;
+    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    const r = arms(j, aA, aB);
+    const sA = r.sA, qcA = r.cA, rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
+    const dx = cB.x + rBx - (cA.x + rAx), dy = cB.y + rBy - (cA.y + rAy);
+    const X = j.m_localXAxisA, Y = j.m_localYAxisA;
+    const axx = qcA * X.x - sA * X.y, axy = sA * X.x + qcA * X.y;
+    const a1 = (dx + rAx) * axy - (dy + rAy) * axx;
+    const a2 = rBx * axy - rBy * axx;
+    const pxx = qcA * Y.x - sA * Y.y, pxy = sA * Y.x + qcA * Y.y;
+    const s1 = (dx + rAx) * pxy - (dy + rAy) * pxx;
+    const s2 = rBx * pxy - rBy * pxx;
+    const C1x = pxx * dx + pxy * dy;
+    const C1y = aB - aA - j.m_referenceAngle;
+    let linearError = Math.abs(C1x);
+    const angularError = Math.abs(C1y);
+    let active = false;
+    let C2 = 0;
+    if (j.m_enableLimit) {
+      const t = axx * dx + axy * dy;
+      const slop = linearSlop(), maxCorrection = Settings.maxLinearCorrection * Settings.lengthUnitsPerMeter;
+      if (Math.abs(j.m_upperTranslation - j.m_lowerTranslation) < 2 * slop) {
+        C2 = clamp(t, -maxCorrection, maxCorrection);
+        linearError = Math.max(linearError, Math.abs(t));
+        active = true;
+      } else if (t <= j.m_lowerTranslation) {
+        C2 = clamp(t - j.m_lowerTranslation + slop, -maxCorrection, 0);
+        linearError = Math.max(linearError, j.m_lowerTranslation - t);
+        active = true;
+      } else if (t >= j.m_upperTranslation) {
+        C2 = clamp(t - j.m_upperTranslation - slop, 0, maxCorrection);
+        linearError = Math.max(linearError, t - j.m_upperTranslation);
+        active = true;
+      }
+    }
+    let ix: number, iy: number, iz: number;
+    const K = this.K3;
+    fillK(K, mA, mB, iA, iB, s1, s2, a1, a2);
+    if (active) {
+      const r3 = this.r3;
+      solve33(K, -C1x, -C1y, -C2, r3);
+      ix = r3.x;
+      iy = r3.y;
+      iz = r3.z;
+    } else {
+      // Mat22.solve of -C1 (ex = (k11, k12), ey = (k12, k22)).
+      const a = K.ex.x, b = K.ex.y, c = K.ex.y, d = K.ey.y;
+      let det = a * d - b * c;
+      if (det !== 0) det = 1 / det;
+      const vx = -C1x, vy = -C1y;
+      ix = det * (d * vx - b * vy);
+      iy = det * (a * vy - c * vx);
+      iz = 0;
+    }
+    const Px = ix * pxx + iz * axx, Py = ix * pxy + iz * axy;
+    const LA = ix * s1 + iy + iz * a1;
+    const LB = ix * s2 + iy + iz * a2;
+    shift(j, Px, Py, LA, LB);
+    return linearError <= linearSlop() && angularError <= Settings.angularSlop;
+  }
+}
