@@ -1,0 +1,346 @@
+/**
+ * A CPU rasteriser for export frames: textured triangle meshes with per-vertex UVs, solid
+ * rectangles and discs, composited in premultiplied alpha into an RGBA buffer, top row first.
+ * Pure TypeScript (typed arrays, no DOM), so it runs in an export worker without WebGL and in
+ * Node tests. It draws what the Pixi stage draws for an export (src/export/rasterStage.ts) the
+ * way WebGL does:
+ *
+ * - a pixel is drawn when its centre (x + 0.5, y + 0.5) is inside a triangle; vertices are
+ *   snapped to 1/256 px (or 1/16 px for meshes reaching far off the frame) and the edge functions
+ *   are exact integers, with the top-left rule on ties, so triangles sharing an edge draw every
+ *   pixel along it exactly once (no gaps, no seams blended twice);
+ * - UVs are interpolated affinely at the pixel centre and the texture is sampled bilinearly at
+ *   (u * width - 0.5, v * height - 0.5) with clamp-to-edge, on premultiplied texels (what Pixi
+ *   uploads), with 8-bit weights;
+ * - opacity multiplies the sample (Pixi's premultiplied tint); blending as Pixi's WebGL blend
+ *   functions: normal (ONE, ONE_MINUS_SRC_ALPHA), add (ONE, ONE), multiply (DST_COLOR,
+ *   ONE_MINUS_SRC_ALPHA; alpha ONE, ONE_MINUS_SRC_ALPHA), screen (ONE, ONE_MINUS_SRC_COLOR;
+ *   alpha as multiply);
+ * - rectangles and discs get their exact pixel coverage at the edges (WebGL's multisampling
+ *   approximates the same with four samples), triangle edges none (samples at the centre).
+ */
+
+/** A texture: premultiplied RGBA, rows top first. */
+export interface RasterTexture {
+  width: number;
+  height: number;
+  data: Uint8Array | Uint8ClampedArray;
+}
+
+export type RasterBlend = 'normal' | 'add' | 'multiply' | 'screen';
+
+const BLEND_CODE: Record<RasterBlend, number> = { normal: 0, add: 1, multiply: 2, screen: 3 };
+
+/** Canvas pixel = character coordinate × scale + offset (the stage's fit). */
+export interface RasterTransform {
+  scale: number;
+  x: number;
+  y: number;
+}
+
+/** x / 255 rounded, for 0 ≤ x ≤ 255 × 255. */
+const div255 = (x: number) => (x + 128 + ((x + 128) >> 8)) >> 8;
+
+/** Straight RGBA (8 bits per channel, rows top first) to premultiplied, in a new array. */
+export function premultiply(rgba: ArrayLike<number>, width: number, height: number): RasterTexture {
+  const n = width * height * 4;
+  if (rgba.length < n) throw new Error(`raster texture: ${rgba.length} bytes for ${width}x${height} pixels (${n} needed)`);
+  const data = new Uint8Array(n);
+  for (let i = 0; i < n; i += 4) {
+    const a = rgba[i + 3];
+    data[i + 3] = a;
+    if (a === 255) {
+      data[i] = rgba[i];
+      data[i + 1] = rgba[i + 1];
+      data[i + 2] = rgba[i + 2];
+    } else if (a !== 0) {
+      data[i] = div255(rgba[i] * a);
+      data[i + 1] = div255(rgba[i + 1] * a);
+      data[i + 2] = div255(rgba[i + 2] * a);
+    }
+  }
+  return { width, height, data };
+}
+
+/** 0..1 components of a CSS hex colour (#rgb, #rrggbb) or a 0xRRGGBB number. */
+export function parseColour(colour: string | number): [number, number, number] {
+  let n: number;
+  if (typeof colour === 'number') n = colour;
+  else {
+    const s = colour.trim().replace(/^#/, '');
+    const full = s.length === 3 ? s.replace(/./g, (c) => c + c) : s;
+    if (!/^[0-9a-f]{6}$/i.test(full)) throw new Error(`raster: cannot read the colour "${colour}" (expected #rrggbb)`);
+    n = parseInt(full, 16);
+  }
+  return [((n >> 16) & 255) / 255, ((n >> 8) & 255) / 255, (n & 255) / 255];
+}
+
+export class Raster {
+  /** Premultiplied RGBA, rows top first. */
+  readonly data: Uint8ClampedArray<ArrayBuffer>;
+  private readonly words: Uint32Array;
+  /** Scratch: a mesh's vertices in fixed point. */
+  private fixed = new Float64Array(0);
+
+  constructor(
+    readonly width: number,
+    readonly height: number,
+  ) {
+    if (!Number.isInteger(width) || !Number.isInteger(height) || width < 1 || height < 1) throw new Error(`raster: size must be whole pixels, got ${width}x${height}`);
+    this.data = new Uint8ClampedArray(width * height * 4);
+    this.words = new Uint32Array(this.data.buffer);
+  }
+
+  /** The 32-bit word of a premultiplied pixel in this platform's byte order. */
+  private static word(r: number, g: number, b: number, a: number): number {
+    const px = new Uint8Array([r, g, b, a]);
+    return new Uint32Array(px.buffer)[0];
+  }
+
+  /** Every pixel to transparent. */
+  clear(): void {
+    this.words.fill(0);
+  }
+
+  /**
+   * A rectangle of canvas pixels [x0, x1) × [y0, y1) (fractional edges get their coverage) in a
+   * straight colour (components 0..1) at `alpha`, blended normally.
+   */
+  fillRect(x0: number, y0: number, x1: number, y1: number, colour: [number, number, number], alpha = 1): void {
+    const W = this.width, H = this.height;
+    const px0 = Math.max(0, Math.floor(x0)), px1 = Math.min(W, Math.ceil(x1));
+    const py0 = Math.max(0, Math.floor(y0)), py1 = Math.min(H, Math.ceil(y1));
+    if (px0 >= px1 || py0 >= py1 || !(alpha > 0)) return;
+    const cover = (p: number, lo: number, hi: number) => Math.max(0, Math.min(p + 1, hi) - Math.max(p, lo));
+    const a255 = Math.round(alpha * 255);
+    const solid = a255 === 255 ? Raster.word(Math.round(colour[0] * 255), Math.round(colour[1] * 255), Math.round(colour[2] * 255), 255) : -1;
+    for (let y = py0; y < py1; y++) {
+      const cy = cover(y, y0, y1);
+      for (let x = px0; x < px1; x++) {
+        const c = cy * cover(x, x0, x1);
+        if (c >= 1 && solid !== -1) {
+          // A whole row of full coverage at once.
+          let xe = x;
+          while (xe + 1 < px1 && cover(xe + 1, x0, x1) >= 1) xe++;
+          this.words.fill(solid, y * W + x, y * W + xe + 1);
+          x = xe;
+          continue;
+        }
+        this.blendSolid(y * W + x, colour, alpha * c);
+      }
+    }
+  }
+
+  /** A disc centred at (cx, cy) canvas pixels, radius r, coverage 1 px wide at its rim. */
+  fillCircle(cx: number, cy: number, r: number, colour: [number, number, number], alpha = 1): void {
+    if (!(r > 0) || !(alpha > 0) || !Number.isFinite(cx) || !Number.isFinite(cy)) return;
+    const W = this.width, H = this.height;
+    const x0 = Math.max(0, Math.floor(cx - r - 1)), x1 = Math.min(W - 1, Math.ceil(cx + r + 1));
+    const y0 = Math.max(0, Math.floor(cy - r - 1)), y1 = Math.min(H - 1, Math.ceil(cy + r + 1));
+    for (let y = y0; y <= y1; y++) {
+      const dy = y + 0.5 - cy;
+      for (let x = x0; x <= x1; x++) {
+        const dx = x + 0.5 - cx;
+        const c = Math.min(1, r + 0.5 - Math.sqrt(dx * dx + dy * dy));
+        if (c > 0) this.blendSolid(y * W + x, colour, alpha * c);
+      }
+    }
+  }
+
+  private blendSolid(p: number, colour: [number, number, number], alpha: number): void {
+    const a = Math.round(alpha * 255);
+    if (a <= 0) return;
+    const d = this.data, i = p * 4, inv = 255 - a;
+    d[i] = Math.round(colour[0] * a) + div255(d[i] * inv);
+    d[i + 1] = Math.round(colour[1] * a) + div255(d[i + 1] * inv);
+    d[i + 2] = Math.round(colour[2] * a) + div255(d[i + 2] * inv);
+    d[i + 3] = a + div255(d[i + 3] * inv);
+  }
+
+  /**
+   * A textured triangle mesh. `positions`: x, y per vertex (character space, mapped to canvas
+   * pixels by `t`); `uvs`: u, v per vertex (0..1 over the texture); `indices`: three per
+   * triangle. Triangles of either winding are drawn; degenerate ones draw nothing.
+   */
+  drawMesh(positions: ArrayLike<number>, uvs: ArrayLike<number>, indices: ArrayLike<number>, tex: RasterTexture, t: RasterTransform, opacity = 1, blend: RasterBlend = 'normal'): void {
+    const n = positions.length >> 1;
+    if (uvs.length < 2 * n) throw new Error(`raster mesh: ${uvs.length / 2} UVs for ${n} vertices`);
+    if (tex.data.length < tex.width * tex.height * 4 || tex.width < 1 || tex.height < 1) throw new Error(`raster mesh: texture data does not hold ${tex.width}x${tex.height} pixels`);
+    const op = Math.round(Math.min(1, Math.max(0, opacity)) * 256);
+    if (op === 0 || n === 0) return;
+    // Snap to fixed point: 8 fractional bits, or 4 when the mesh reaches far outside the frame
+    // (the edge functions must stay exact integers in a double).
+    let reach = 0;
+    for (let i = 0; i < 2 * n; i += 2) {
+      const x = positions[i] * t.scale + t.x, y = positions[i + 1] * t.scale + t.y;
+      if (!Number.isFinite(x) || !Number.isFinite(y)) throw new Error(`raster mesh: vertex ${i / 2} is not finite`);
+      reach = Math.max(reach, Math.abs(x), Math.abs(y));
+    }
+    const bits = reach < 65536 ? 8 : 4;
+    const one = 1 << bits, half = one >> 1;
+    const limit = 2 ** 22;
+    if (this.fixed.length < 2 * n) this.fixed = new Float64Array(2 * n);
+    const F = this.fixed;
+    for (let i = 0; i < 2 * n; i++) {
+      const c = (i & 1 ? positions[i] * t.scale + t.y : positions[i] * t.scale + t.x) * one;
+      F[i] = Math.round(Math.max(-limit * one, Math.min(limit * one, c)));
+    }
+    const mode = BLEND_CODE[blend];
+    const W = this.width, H = this.height;
+    const tw = tex.width, th = tex.height, T = tex.data, D = this.data;
+    for (let k = 0; k + 2 < indices.length; k += 3) {
+      let ia = indices[k], ib = indices[k + 1], ic = indices[k + 2];
+      let ax = F[2 * ia], ay = F[2 * ia + 1], bx = F[2 * ib], by = F[2 * ib + 1], cx = F[2 * ic], cy = F[2 * ic + 1];
+      let area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+      if (area === 0) continue;
+      if (area < 0) {
+        [ib, ic] = [ic, ib];
+        [bx, by, cx, cy] = [cx, cy, bx, by];
+        area = -area;
+      }
+      // Pixel centres p with p·one + half inside the triangle's box.
+      const minX = Math.max(0, Math.ceil((Math.min(ax, bx, cx) - half) / one));
+      const maxX = Math.min(W - 1, Math.floor((Math.max(ax, bx, cx) - half) / one));
+      const minY = Math.max(0, Math.ceil((Math.min(ay, by, cy) - half) / one));
+      const maxY = Math.min(H - 1, Math.floor((Math.max(ay, by, cy) - half) / one));
+      if (minX > maxX || minY > maxY) continue;
+      // Edge functions E(p) = (end - start) × (p - start); weight of the vertex opposite each edge.
+      // Per pixel step in x: -dy·one; the top-left rule: ties (E = 0) count on top and left edges only.
+      const e0dx = cx - bx, e0dy = cy - by; // edge b→c, weight of a
+      const e1dx = ax - cx, e1dy = ay - cy; // edge c→a, weight of b
+      const e2dx = bx - ax, e2dy = by - ay; // edge a→b, weight of c
+      const bias0 = e0dy < 0 || (e0dy === 0 && e0dx > 0) ? 0 : -1;
+      const bias1 = e1dy < 0 || (e1dy === 0 && e1dx > 0) ? 0 : -1;
+      const bias2 = e2dy < 0 || (e2dy === 0 && e2dx > 0) ? 0 : -1;
+      const A0 = -e0dy * one, A1 = -e1dy * one, A2 = -e2dy * one;
+      // Texel coordinates (u·w − ½, v·h − ½) as functions of the weights.
+      const ua = uvs[2 * ia] * tw - 0.5, va = uvs[2 * ia + 1] * th - 0.5;
+      const ub = uvs[2 * ib] * tw - 0.5, vb = uvs[2 * ib + 1] * th - 0.5;
+      const uc = uvs[2 * ic] * tw - 0.5, vc = uvs[2 * ic + 1] * th - 0.5;
+      const dUdx = (A0 * ua + A1 * ub + A2 * uc) / area, dVdx = (A0 * va + A1 * vb + A2 * vc) / area;
+      const px0 = minX * one + half;
+      for (let y = minY; y <= maxY; y++) {
+        const py = y * one + half;
+        const w0 = e0dx * (py - by) - e0dy * (px0 - bx);
+        const w1 = e1dx * (py - cy) - e1dy * (px0 - cx);
+        const w2 = e2dx * (py - ay) - e2dy * (px0 - ax);
+        // The span of x offsets where every edge passes.
+        let lo = 0, hi = maxX - minX;
+        let s = span(w0 + bias0, A0, lo, hi);
+        if (s < 0) continue;
+        lo = s & 0xffff;
+        hi = s >>> 16;
+        s = span(w1 + bias1, A1, lo, hi);
+        if (s < 0) continue;
+        lo = s & 0xffff;
+        hi = s >>> 16;
+        s = span(w2 + bias2, A2, lo, hi);
+        if (s < 0) continue;
+        lo = s & 0xffff;
+        hi = s >>> 16;
+        let U = (w0 * ua + w1 * ub + w2 * uc) / area + dUdx * lo;
+        let V = (w0 * va + w1 * vb + w2 * vc) / area + dVdx * lo;
+        let o = (y * W + minX + lo) * 4;
+        for (let x = lo; x <= hi; x++, U += dUdx, V += dVdx, o += 4) {
+          // Bilinear, clamp to edge, 8-bit weights.
+          const fu = Math.floor(U), fv = Math.floor(V);
+          const wx = Math.round((U - fu) * 256), wy = Math.round((V - fv) * 256);
+          const x0 = fu < 0 ? 0 : fu >= tw ? tw - 1 : fu;
+          const x1 = fu + 1 < 0 ? 0 : fu + 1 >= tw ? tw - 1 : fu + 1;
+          const y0 = fv < 0 ? 0 : fv >= th ? th - 1 : fv;
+          const y1 = fv + 1 < 0 ? 0 : fv + 1 >= th ? th - 1 : fv + 1;
+          const i00 = (y0 * tw + x0) << 2, i10 = (y0 * tw + x1) << 2, i01 = (y1 * tw + x0) << 2, i11 = (y1 * tw + x1) << 2;
+          const a00 = T[i00 + 3], a10 = T[i10 + 3], a01 = T[i01 + 3], a11 = T[i11 + 3];
+          if ((a00 | a10 | a01 | a11) === 0) continue;
+          const k00 = (256 - wx) * (256 - wy), k10 = wx * (256 - wy), k01 = (256 - wx) * wy, k11 = wx * wy;
+          let sa = (a00 * k00 + a10 * k10 + a01 * k01 + a11 * k11 + 32768) >> 16;
+          let sr = (T[i00] * k00 + T[i10] * k10 + T[i01] * k01 + T[i11] * k11 + 32768) >> 16;
+          let sg = (T[i00 + 1] * k00 + T[i10 + 1] * k10 + T[i01 + 1] * k01 + T[i11 + 1] * k11 + 32768) >> 16;
+          let sb = (T[i00 + 2] * k00 + T[i10 + 2] * k10 + T[i01 + 2] * k01 + T[i11 + 2] * k11 + 32768) >> 16;
+          if (op !== 256) {
+            sa = (sa * op + 128) >> 8;
+            sr = (sr * op + 128) >> 8;
+            sg = (sg * op + 128) >> 8;
+            sb = (sb * op + 128) >> 8;
+          }
+          if (mode === 0) {
+            if (sa === 255) {
+              D[o] = sr;
+              D[o + 1] = sg;
+              D[o + 2] = sb;
+              D[o + 3] = 255;
+            } else {
+              const inv = 255 - sa;
+              D[o] = sr + div255(D[o] * inv);
+              D[o + 1] = sg + div255(D[o + 1] * inv);
+              D[o + 2] = sb + div255(D[o + 2] * inv);
+              D[o + 3] = sa + div255(D[o + 3] * inv);
+            }
+          } else blendOther(D, o, sr, sg, sb, sa, mode);
+        }
+      }
+    }
+  }
+
+  /** Straight (not premultiplied) RGBA of the frame, for GIF and frames with alpha. */
+  straight(out: Uint8ClampedArray = new Uint8ClampedArray(this.data.length)): Uint8ClampedArray {
+    const d = this.data;
+    for (let i = 0; i < d.length; i += 4) {
+      const a = d[i + 3];
+      out[i + 3] = a;
+      if (a === 255 || a === 0) {
+        out[i] = d[i];
+        out[i + 1] = d[i + 1];
+        out[i + 2] = d[i + 2];
+      } else {
+        out[i] = (d[i] * 255 + (a >> 1)) / a;
+        out[i + 1] = (d[i + 1] * 255 + (a >> 1)) / a;
+        out[i + 2] = (d[i + 2] * 255 + (a >> 1)) / a;
+      }
+    }
+    return out;
+  }
+}
+
+/**
+ * Narrows [lo, hi] to the offsets k where e + A·k ≥ 0 (e already carries the tie bias). Returns
+ * lo | hi << 16, or −1 when nothing is left. Exact: the division is checked against the integers.
+ */
+function span(e: number, A: number, lo: number, hi: number): number {
+  if (A > 0) {
+    let k = Math.ceil(-e / A);
+    if (e + A * (k - 1) >= 0) k--;
+    else if (e + A * k < 0) k++;
+    if (k > lo) lo = k;
+  } else if (A < 0) {
+    let k = Math.floor(e / -A);
+    if (e + A * (k + 1) >= 0) k++;
+    else if (e + A * k < 0) k--;
+    if (k < hi) hi = k;
+  } else if (e < 0) return -1;
+  return lo > hi ? -1 : lo | (hi << 16);
+}
+
+/** The other blend functions, on premultiplied values (Pixi's WebGL blend map). */
+function blendOther(D: Uint8ClampedArray, o: number, sr: number, sg: number, sb: number, sa: number, mode: number): void {
+  const inv = 255 - sa;
+  if (mode === 1) {
+    D[o] = sr + D[o];
+    D[o + 1] = sg + D[o + 1];
+    D[o + 2] = sb + D[o + 2];
+    D[o + 3] = sa + D[o + 3];
+    return;
+  }
+  if (mode === 2) {
+    // colour: src × dst + dst × (1 − srcα)
+    D[o] = div255(sr * D[o]) + div255(D[o] * inv);
+    D[o + 1] = div255(sg * D[o + 1]) + div255(D[o + 1] * inv);
+    D[o + 2] = div255(sb * D[o + 2]) + div255(D[o + 2] * inv);
+  } else {
+    // colour: src + dst × (1 − src)
+    D[o] = sr + div255(D[o] * (255 - sr));
+    D[o + 1] = sg + div255(D[o + 1] * (255 - sg));
+    D[o + 2] = sb + div255(D[o + 2] * (255 - sb));
+  }
+  D[o + 3] = sa + div255(D[o + 3] * inv);
+}
