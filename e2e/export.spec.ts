@@ -34,6 +34,32 @@ async function scriptedTake(page: Page, frames: number): Promise<Take> {
   return page.evaluate(([s, n]) => window.__takes!.takeFromScript(s, n), [SCRIPT, frames] as const);
 }
 
+/**
+ * The CPU rasteriser against the Pixi stage, frame by frame in straight RGBA: the airplane
+ * (letterboxed document background: its edges fall inside pixels), the rain (particles) and the
+ * blink bunny with triggers (an alternative image and a toggled layer).
+ */
+test('the CPU rasteriser draws the Pixi stage’s frames: mean difference ≤ 0.5/255, under 2 % of pixels off by more than 8', async ({ page }) => {
+  const cases: { example: string; frames: number; ks: number[]; triggers?: [number, string, 'down' | 'up'][] }[] = [
+    { example: 'airplane', frames: 48, ks: [0, 20, 47] },
+    { example: 'rain', frames: 48, ks: [30, 47] },
+    { example: 'blink', frames: 30, ks: [0, 8, 20], triggers: [[6, 'blink', 'down'], [11, 'blink', 'up'], [15, 'sweat', 'down'], [16, 'sweat', 'up']] },
+  ];
+  for (const c of cases) {
+    await openRenderPage(page, { example: c.example });
+    const script = JSON.parse(readFileSync(new URL(`../public/examples/${c.example}/performance.json`, import.meta.url), 'utf8'));
+    const take = await page.evaluate(([s, n]) => window.__takes!.takeFromScript(s, n), [script, c.frames] as const);
+    const withTriggers = c.triggers ? { ...take, triggers: c.triggers } : take;
+    const r = await page.evaluate(([t, ks, w, h]) => window.__takes!.rasterAgainstStage(t, { format: 'webm', width: w, height: h, fps: 24 }, ks), [withTriggers, c.ks, W, H] as const);
+    expect(r.frames, c.example).toBe(c.ks.length);
+    expect(r.meanDiff, c.example).toBeLessThanOrEqual(0.5);
+    // Off by more than 8/255 only along the meshes' outer edges (WebGL multisamples them).
+    expect(r.over8, c.example).toBeLessThan(0.02);
+    expect(r.firstToLast, c.example).toBeGreaterThan(4 * r.meanDiff);
+    console.log(`${c.example}: mean ${r.meanDiff.toFixed(3)}/255, max ${r.maxDiff}, ${(100 * r.over8).toFixed(2)} % of pixels off by > 8, first-to-last ${r.firstToLast.toFixed(2)}`);
+  }
+});
+
 test('workers and the page export the same pixels; parallel ranges join frame-exactly', async ({ page }) => {
   const errors: string[] = [];
   page.on('pageerror', (e) => errors.push(e.message));

@@ -11,8 +11,15 @@ import type { PreparedCharacter } from '../core/sim/prepare';
 import type { Take } from '../core/take/types';
 import type { Background } from './offscreen';
 import { isKeyFrame, type FrameRange } from './plan';
+import type { Raster } from './raster';
+
+/** RGBA pixels in memory, premultiplied (a CPU raster, or frames held for the bare encoder). */
+export type PixelFrame = Pick<Raster, 'width' | 'height' | 'data'> & Partial<Pick<Raster, 'straight'>>;
 
 export type ExportFormat = 'webm' | 'mp4' | 'gif';
+
+/** What draws export frames in the workers: the CPU rasteriser or Pixi's WebGL. */
+export type DrawWith = 'cpu' | 'webgl';
 
 export interface CodecChoice {
   config: VideoEncoderConfig;
@@ -51,8 +58,8 @@ export interface EncodedRange {
   timing: RangeTiming;
 }
 
-/** Draws output frame k (simulating up to it first) and returns the canvas showing it. */
-export type DrawFrame = (k: number, timing: RangeTiming) => Promise<HTMLCanvasElement | OffscreenCanvas>;
+/** Draws output frame k (simulating up to it first) and returns what shows it: a canvas, or the CPU raster. */
+export type DrawFrame<D = HTMLCanvasElement | OffscreenCanvas> = (k: number, timing: RangeTiming) => Promise<D>;
 
 function bytesOf(src: AllowSharedBufferSource): Uint8Array<ArrayBuffer> {
   const view = ArrayBuffer.isView(src) ? new Uint8Array(src.buffer, src.byteOffset, src.byteLength) : new Uint8Array(src);
@@ -71,8 +78,8 @@ function plainDecoderConfig(c: VideoDecoderConfig): VideoDecoderConfig {
   };
 }
 
-/** Makes the VideoFrame of a drawn canvas. */
-export type Capture = (canvas: HTMLCanvasElement | OffscreenCanvas, init: VideoFrameInit) => VideoFrame;
+/** Makes the VideoFrame of a drawn frame. */
+export type Capture<D = HTMLCanvasElement | OffscreenCanvas> = (drawn: D, init: VideoFrameInit) => VideoFrame;
 
 /** The canvas itself as the frame (a GPU-backed frame: the fast path into a hardware encoder). */
 export const canvasCapture: Capture = (canvas, init) => new VideoFrame(canvas, init);
@@ -97,6 +104,20 @@ export function readbackCapture(canvas: HTMLCanvasElement | OffscreenCanvas, wid
   };
 }
 
+/**
+ * A frame drawn by the CPU rasteriser, copied into a VideoFrame in memory: RGBX of the
+ * premultiplied pixels when opaque (what WebGL's read-back gives: uncovered pixels are black),
+ * straight RGBA when the encoder keeps alpha.
+ */
+export function rasterCapture(alpha: boolean): Capture<PixelFrame> {
+  let straight: Uint8ClampedArray<ArrayBuffer> | null = null;
+  return (raster, init) => {
+    if (alpha && !raster.straight) throw new Error('export: a frame with alpha needs its straight pixels');
+    const data = alpha && raster.straight ? raster.straight((straight ??= new Uint8ClampedArray(raster.data.length))) : raster.data;
+    return new VideoFrame(data, { format: alpha ? 'RGBA' : 'RGBX', codedWidth: raster.width, codedHeight: raster.height, timestamp: init.timestamp ?? 0, ...(init.duration !== undefined ? { duration: init.duration } : {}) });
+  };
+}
+
 /** The capture an encoder wants: the canvas for a hardware encoder or a transparent frame, read-back pixels otherwise. */
 export function captureFor(choice: CodecChoice, canvas: HTMLCanvasElement | OffscreenCanvas, width: number, height: number): Capture {
   return choice.hardware || choice.alpha ? canvasCapture : readbackCapture(canvas, width, height);
@@ -110,7 +131,7 @@ export interface VideoRangeJob {
 }
 
 /** Encodes output frames `range.from`..`range.to` into packets. `aborted()` is asked before every frame. */
-export async function encodeVideoRange(job: VideoRangeJob, draw: DrawFrame, capture: Capture, aborted: () => boolean, onFrame: () => void): Promise<EncodedRange> {
+export async function encodeVideoRange<D>(job: VideoRangeJob, draw: DrawFrame<D>, capture: Capture<D>, aborted: () => boolean, onFrame: () => void): Promise<EncodedRange> {
   const { choice, fps, range, keyEvery } = job;
   const timing = emptyTiming();
   const packets: Packet[] = [];
@@ -132,10 +153,10 @@ export async function encodeVideoRange(job: VideoRangeJob, draw: DrawFrame, capt
   try {
     for (let k = range.from; k < range.to; k++) {
       if (aborted()) return { packets: [], decoder: null, gif: null, timing };
-      const canvas = await draw(k, timing);
+      const drawn = await draw(k, timing);
       if (failure) throw failure;
       const c0 = performance.now();
-      const frame = capture(canvas, { timestamp: Math.round(k * frameUs), duration: Math.round((k + 1) * frameUs) - Math.round(k * frameUs), alpha: choice.alpha ? 'keep' : 'discard' });
+      const frame = capture(drawn, { timestamp: Math.round(k * frameUs), duration: Math.round((k + 1) * frameUs) - Math.round(k * frameUs), alpha: choice.alpha ? 'keep' : 'discard' });
       const c1 = performance.now();
       encoder.encode(frame, { keyFrame: isKeyFrame(k, range.from, keyEvery) });
       frame.close();
@@ -171,7 +192,7 @@ const gifDelayMs = (k: number, fps: number) => {
 };
 
 /** Quantises output frames of `range` into GIF frames; `pixels()` reads the frame `draw` made. */
-export async function encodeGifRange(job: GifRangeJob, draw: DrawFrame, pixels: () => Uint8ClampedArray, aborted: () => boolean, onFrame: () => void): Promise<EncodedRange> {
+export async function encodeGifRange<D>(job: GifRangeJob, draw: DrawFrame<D>, pixels: () => Uint8ClampedArray, aborted: () => boolean, onFrame: () => void): Promise<EncodedRange> {
   const { fps, range, transparent, width, height } = job;
   const timing = emptyTiming();
   // The first range writes the header with its first frame; later ranges only frames.
@@ -204,6 +225,8 @@ export interface RangeRequest {
   height: number;
   background: Background;
   schedule: number[];
+  /** Who draws the frames: the CPU rasteriser (raster.ts) or Pixi's WebGL on an OffscreenCanvas. */
+  drawWith: DrawWith;
   job: { kind: 'video'; video: VideoRangeJob } | { kind: 'gif'; gif: GifRangeJob };
 }
 
@@ -214,4 +237,8 @@ export const NO_WORKER_WEBGL = 'ExportNoWorkerWebGL';
 /** The export worker's protocol (src/worker/export.worker.ts implements it; export.ts calls it through Comlink). */
 export interface ExportWorkerApi {
   encodeRange(req: RangeRequest, onFrame: () => void): Promise<EncodedRange>;
+  /** The benchmark's bare encoder: holds these frames (premultiplied RGBA, opaque) for `bareEncode`. */
+  bareLoad(frames: Uint8ClampedArray<ArrayBuffer>[], width: number, height: number): Promise<void>;
+  /** Encodes the held frames as `job` (frame `range.from + i` is the i-th held one); resolves with the packet count. */
+  bareEncode(job: VideoRangeJob): Promise<number>;
 }

@@ -7,8 +7,10 @@
  *
  * Off the main thread, on every core: the frames are split into consecutive ranges (plan.ts),
  * each starting on a key frame; one export worker per range (src/worker/export.worker.ts)
- * replays the take, draws its range with Pixi on an OffscreenCanvas and encodes it; the ranges
- * are joined in order (mux.ts). Where workers cannot draw WebGL the page draws instead (one
+ * replays the take, draws its range and encodes it; the ranges are joined in order (mux.ts).
+ * The workers draw with the CPU rasteriser (raster.ts, rasterStage.ts) where WebGL is software
+ * or missing (every worker then draws on its own core), with Pixi's WebGL on an OffscreenCanvas
+ * where there is a GPU (`drawWith`). Where workers cannot draw WebGL the page draws instead (one
  * range, yielding to the event loop between frames). An AbortSignal cancels (the workers are
  * terminated at once).
  */
@@ -18,12 +20,13 @@ import type { VideoCodec } from 'mediabunny';
 import type { PreparedCharacter } from '../core/sim/prepare';
 import { TakeReplay } from '../core/take/replay';
 import type { Take } from '../core/take/types';
-import { NO_WORKER_WEBGL, captureFor, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
+import { NO_WORKER_WEBGL, captureFor, type DrawWith, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
 import { exportSchedule, keyFrameInterval, minRangeFrames, splitFrames, type FrameRange } from './plan';
 import { joinGif, muxVideo, rangesJoinable } from './mux';
-import { OffscreenStage, frameDrawer, type Background } from './offscreen';
+import { OffscreenStage, cssColour, frameDrawer, rasterTexture, type Background } from './offscreen';
+import { RasterStage } from './rasterStage';
 
-export type { ExportFormat } from './encode';
+export type { DrawWith, ExportFormat } from './encode';
 export { exportSchedule } from './plan';
 
 export interface ExportOptions {
@@ -41,6 +44,12 @@ export interface ExportOptions {
   renderIn?: 'worker' | 'page';
   /** At most this many workers (default: navigator.hardwareConcurrency, at most 8). */
   workers?: number;
+  /**
+   * What draws the frames in the workers: 'cpu' (the rasteriser), 'webgl' (Pixi), or 'auto'
+   * (default): the rasteriser where this browser's WebGL is software (SwiftShader, llvmpipe…)
+   * or missing, WebGL where there is a GPU.
+   */
+  drawWith?: DrawWith | 'auto';
   /** Called after each frame with the frames done, the total and the estimated seconds left. */
   onProgress?: (done: number, total: number, etaSeconds?: number) => void;
   signal?: AbortSignal;
@@ -65,6 +74,8 @@ export interface ExportResult {
   timing: { setupMs: number; simulateMs: number; drawMs: number; yieldMs: number; captureMs: number; encodeWaitMs: number };
   /** Where the frames were drawn, and by how many workers at once. */
   renderer?: 'worker' | 'page';
+  /** What drew them: the CPU rasteriser or WebGL (the page always draws with WebGL). */
+  drawnWith?: DrawWith;
   workers?: number;
   /** Whether the encoder was a hardware one. */
   hardware?: boolean;
@@ -121,7 +132,33 @@ function checkOptions(o: ExportOptions): void {
   if (o.format === 'mp4' && (o.width % 2 || o.height % 2)) throw new Error('MP4 (H.264) needs an even width and height');
   const fps = o.fps ?? 24;
   if (!Number.isFinite(fps) || fps < 1 || fps > 120) throw new Error(`export FPS must be from 1 to 120, got ${fps}`);
+  if (o.drawWith !== undefined && !['auto', 'cpu', 'webgl'].includes(o.drawWith)) throw new Error(`export drawWith must be 'auto', 'cpu' or 'webgl', got ${String(o.drawWith)}`);
   if (o.workers !== undefined && (!Number.isInteger(o.workers) || o.workers < 1)) throw new Error(`export workers must be a whole number of at least 1, got ${o.workers}`);
+}
+
+let probedDrawWith: DrawWith | null = null;
+
+/**
+ * 'auto': the CPU rasteriser when WebGL here is a software rasteriser or missing (it then draws
+ * 40–150 ms a frame and every context shares one GPU process, so workers do not draw in
+ * parallel), WebGL when there is a GPU (well under a millisecond a frame, and a hardware encoder
+ * takes the canvas itself). Asked once per page: the renderer's name, from a 1×1 context.
+ */
+export function autoDrawWith(): DrawWith {
+  if (probedDrawWith) return probedDrawWith;
+  let name = '';
+  try {
+    const gl = new OffscreenCanvas(1, 1).getContext('webgl');
+    if (gl) {
+      const info = gl.getExtension('WEBGL_debug_renderer_info');
+      name = String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+      gl.getExtension('WEBGL_lose_context')?.loseContext();
+    }
+  } catch {
+    name = '';
+  }
+  probedDrawWith = !name || /swiftshader|llvmpipe|softpipe|software|basic render/i.test(name) ? 'cpu' : 'webgl';
+  return probedDrawWith;
 }
 
 const defaultBitrate = (o: ExportOptions, fps: number) => o.bitrate ?? Math.max(1_000_000, Math.round(0.1 * o.width * o.height * fps));
@@ -136,6 +173,7 @@ interface Plan {
   background: Background;
   schedule: number[];
   choice: CodecChoice | null;
+  drawWith: DrawWith;
 }
 
 /**
@@ -184,7 +222,7 @@ function workersWanted(o: ExportOptions): number {
 
 /** Renders and encodes `ranges` in one worker each; rejects with ExportCancelled on abort. */
 async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => void): Promise<EncodedRange[]> {
-  const { options, schedule, fps, background, choice } = plan;
+  const { options, schedule, fps, background, choice, drawWith } = plan;
   const images = await layerImages(plan.textures);
   const workers = ranges.map(() => new Worker(new URL('../worker/export.worker.ts', import.meta.url), { type: 'module', name: 'export' }));
   const signal = options.signal;
@@ -205,6 +243,7 @@ async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => voi
         height: options.height,
         background,
         schedule,
+        drawWith,
         job: choice
           ? { kind: 'video', video: { choice, fps, range, keyEvery: keyFrameInterval(fps) } }
           : { kind: 'gif', gif: { fps, range, transparent: background.kind === 'transparent', width: options.width, height: options.height } },
@@ -259,7 +298,8 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
   const { width, height, format } = options;
   const schedule = exportSchedule(take, fps);
   const choice = format === 'gif' ? null : await chooseCodec(format, width, height, fps, defaultBitrate(options, fps), background.kind === 'transparent', options.latencyMode);
-  const plan: Plan = { prepared, textures, take, options, fps, background, schedule, choice };
+  const drawWith = !options.drawWith || options.drawWith === 'auto' ? autoDrawWith() : options.drawWith;
+  const plan: Plan = { prepared, textures, take, options, fps, background, schedule, choice, drawWith };
   const yieldMs = { ms: 0 };
   let renderer: 'worker' | 'page' = options.renderIn ?? (canUseWorkers() ? 'worker' : 'page');
   let ranges: EncodedRange[] = [];
@@ -303,55 +343,119 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
     seconds: (performance.now() - t0) / 1000,
     timing,
     renderer,
+    drawnWith: renderer === 'worker' ? drawWith : 'webgl',
     workers,
     hardware: choice?.hardware ?? false,
   };
 }
 
 /**
- * The bare encoder, for the benchmark: the export's frames drawn first (on the page, not timed),
- * then encoded by one VideoEncoder with the configuration the export would use, with nothing
- * else running. Returns the encoding's wall time (first frame in to flush done), ms.
+ * The bare encoder, for the benchmark: the export's frames drawn first (on the page by the CPU
+ * rasteriser, not timed) and handed to as many export workers as the export uses, each holding
+ * the frames of its range; then, timed, each worker encodes its range with the configuration the
+ * export uses, through the same encoding loop (encodeVideoRange with in-memory frames), all at
+ * once. Returns the wall time from the start signal until the last worker is done, ms.
  */
-export async function bareEncoderMs(prepared: PreparedCharacter, textures: Map<string, Texture>, take: Take, options: ExportOptions): Promise<{ ms: number; frames: number; codec: string }> {
+export async function bareEncoderMs(prepared: PreparedCharacter, textures: Map<string, Texture>, take: Take, options: ExportOptions): Promise<{ ms: number; frames: number; codec: string; workers: number }> {
   checkOptions(options);
   if (options.format === 'gif') throw new Error('the bare encoder is for video formats');
   const fps = options.fps ?? 24;
+  const { width, height } = options;
   const background = options.background ?? { kind: 'document' };
   const schedule = exportSchedule(take, fps);
-  const choice = await chooseCodec(options.format, options.width, options.height, fps, defaultBitrate(options, fps), background.kind === 'transparent', options.latencyMode);
+  const choice = await chooseCodec(options.format, width, height, fps, defaultBitrate(options, fps), false, options.latencyMode);
+  const parts = splitFrames(schedule.length, workersWanted(options), minRangeFrames(fps));
   const replay = await TakeReplay.create(prepared, take, { transparent: background.kind !== 'document' });
-  const stage = await OffscreenStage.create(replay.sim, textures, options.width, options.height, background);
-  // Frames as plain RGBA in memory, so that the timed part is the encoder's work alone.
-  const frames: VideoFrame[] = [];
+  const frames: Uint8ClampedArray<ArrayBuffer>[] = [];
   try {
-    const frameUs = 1e6 / fps;
-    for (let k = 0; k < schedule.length; k++) {
-      replay.seek(schedule[k]);
-      stage.draw();
-      const rgba = stage.pixels();
-      const timestamp = Math.round(k * frameUs);
-      frames.push(new VideoFrame(rgba, { format: 'RGBA', codedWidth: options.width, codedHeight: options.height, timestamp, duration: Math.round((k + 1) * frameUs) - timestamp }));
+    const images = await layerImages(textures);
+    const stage = new RasterStage(replay.sim, new Map(images.map(([id, b]) => [id, rasterTexture(b)])), width, height, background, cssColour);
+    stage.swaps = replay.swaps;
+    for (const f of schedule) {
+      replay.seek(f);
+      frames.push(stage.draw().data.slice());
     }
   } finally {
-    stage.destroy();
     replay.destroy();
   }
-  let packets = 0;
-  let failure: Error | null = null;
-  const encoder = new VideoEncoder({ output: () => void packets++, error: (e) => void (failure ??= new Error(e.message)) });
-  encoder.configure(choice.config);
-  const keyEvery = keyFrameInterval(fps);
-  const t0 = performance.now();
-  for (let k = 0; k < frames.length; k++) {
-    encoder.encode(frames[k], { keyFrame: k % keyEvery === 0 });
-    frames[k].close();
-    while (encoder.encodeQueueSize > 2) await new Promise<void>((r) => encoder.addEventListener('dequeue', () => r(), { once: true }));
+  const workers = parts.map(() => new Worker(new URL('../worker/export.worker.ts', import.meta.url), { type: 'module', name: 'export' }));
+  try {
+    const apis = workers.map((w) => Comlink.wrap<ExportWorkerApi>(w));
+    await Promise.all(parts.map((p, i) => {
+      const mine = frames.slice(p.from, p.to);
+      return apis[i].bareLoad(Comlink.transfer(mine, mine.map((f) => f.buffer)), width, height);
+    }));
+    const t0 = performance.now();
+    const packets = await Promise.all(parts.map((range, i) => apis[i].bareEncode({ choice, fps, range, keyEvery: keyFrameInterval(fps) })));
+    const ms = performance.now() - t0;
+    const total = packets.reduce((a, b) => a + b, 0);
+    if (total !== schedule.length) throw new Error(`bare encoder gave ${total} packets for ${schedule.length} frames`);
+    return { ms, frames: schedule.length, codec: choice.config.codec, workers: parts.length };
+  } finally {
+    for (const w of workers) w.terminate();
   }
-  await encoder.flush();
-  const ms = performance.now() - t0;
-  encoder.close();
-  if (failure) throw failure;
-  if (packets !== frames.length) throw new Error(`bare encoder gave ${packets} packets for ${frames.length} frames`);
-  return { ms, frames: frames.length, codec: choice.config.codec };
+}
+
+/** How far the CPU rasteriser's frames are from the Pixi stage's (straight RGBA, 0..255 per channel). */
+export interface FrameComparison {
+  frames: number;
+  /** Mean over frames of the mean absolute difference per channel. */
+  meanDiff: number;
+  /** The largest difference of any channel of any pixel. */
+  maxDiff: number;
+  /** Fraction of pixels (over all frames) with some channel differing by more than 8. */
+  over8: number;
+  /** Mean absolute difference between the first and the last frame compared (the comparison can tell frames apart). */
+  firstToLast: number;
+}
+
+/**
+ * For the browser test: output frames `ks` of an export drawn by the CPU rasteriser and by a
+ * Pixi stage on the page (`Stage.render`, as the live stage draws; the page exporter's stage),
+ * compared pixel by pixel.
+ */
+export async function rasterAgainstStage(prepared: PreparedCharacter, textures: Map<string, Texture>, take: Take, options: ExportOptions, ks: number[]): Promise<FrameComparison> {
+  checkOptions(options);
+  const { width, height } = options;
+  const fps = options.fps ?? 24;
+  const background = options.background ?? { kind: 'document' };
+  const schedule = exportSchedule(take, fps);
+  const replay = await TakeReplay.create(prepared, take, { transparent: background.kind !== 'document' });
+  let pixi: OffscreenStage | null = null;
+  try {
+    const images = await layerImages(textures);
+    const cpu = new RasterStage(replay.sim, new Map(images.map(([id, b]) => [id, rasterTexture(b)])), width, height, background, cssColour);
+    cpu.swaps = replay.swaps;
+    pixi = await OffscreenStage.create(replay.sim, textures, width, height, background);
+    pixi.stage.swaps = replay.swaps;
+    const drawn: Uint8ClampedArray[] = [];
+    let sum = 0, max = 0, over = 0;
+    for (const k of [...ks].sort((a, b) => a - b)) {
+      if (!(k >= 0 && k < schedule.length)) throw new Error(`frame ${k} is not in the export (0..${schedule.length - 1})`);
+      replay.seek(schedule[k]);
+      const a = cpu.draw().straight();
+      pixi.draw();
+      const b = pixi.pixels();
+      let s = 0;
+      for (let i = 0; i < a.length; i += 4) {
+        let worst = 0;
+        for (let c = 0; c < 4; c++) {
+          const d = Math.abs(a[i + c] - b[i + c]);
+          s += d;
+          if (d > worst) worst = d;
+        }
+        if (worst > max) max = worst;
+        if (worst > 8) over++;
+      }
+      sum += s / a.length;
+      drawn.push(a);
+    }
+    const [first, last] = [drawn[0], drawn[drawn.length - 1]];
+    let fl = 0;
+    for (let i = 0; i < first.length; i++) fl += Math.abs(first[i] - last[i]);
+    return { frames: drawn.length, meanDiff: sum / drawn.length, maxDiff: max, over8: over / ((drawn.length * first.length) / 4), firstToLast: fl / first.length };
+  } finally {
+    pixi?.destroy();
+    replay.destroy();
+  }
 }

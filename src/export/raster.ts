@@ -283,7 +283,7 @@ export class Raster {
   }
 
   /** Straight (not premultiplied) RGBA of the frame, for GIF and frames with alpha. */
-  straight(out: Uint8ClampedArray = new Uint8ClampedArray(this.data.length)): Uint8ClampedArray {
+  straight(out: Uint8ClampedArray<ArrayBuffer> = new Uint8ClampedArray(this.data.length)): Uint8ClampedArray<ArrayBuffer> {
     const d = this.data;
     for (let i = 0; i < d.length; i += 4) {
       const a = d[i + 3];

@@ -22,7 +22,7 @@ import { TakeReplay, replayHashes } from '../core/take/replay';
 import { captureFrame, type Trace } from '../core/sim/trace';
 import { parseTake } from '../core/take/validate';
 import type { Take } from '../core/take/types';
-import { bareEncoderMs, type ExportOptions, type ExportResult } from '../export/export';
+import { bareEncoderMs, rasterAgainstStage, type ExportOptions, type ExportResult, type FrameComparison } from '../export/export';
 import { decodeShare, embedImages, encodeShare, shareUrl } from '../io/share';
 import { decodeBase64, encodeBase64 } from '../core/util/base64';
 import type { CharacterDocument } from '../core/format/types';
@@ -49,7 +49,9 @@ export interface TakesAutomation {
   resimulate(take: Take, changes: Resimulation): Take;
   export(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<ExportedFile>;
   /** The benchmark's yardstick: ms one bare encoder takes for the export's frames (src/export/export.ts). */
-  bareEncoder(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<{ ms: number; frames: number; codec: string }>;
+  bareEncoder(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<{ ms: number; frames: number; codec: string; workers: number }>;
+  /** Export frames `ks` drawn by the CPU rasteriser against the Pixi stage's (src/export/export.ts). */
+  rasterAgainstStage(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>, ks: number[]): Promise<FrameComparison>;
   /** Demuxes a file with mediabunny: codec, size and packet (frame) count of its video track. */
   probe(base64: string): Promise<{ codec: string | null; width: number; height: number; frames: number; duration: number }>;
   shareLink(take: Take, embed: boolean): Promise<string>;
@@ -141,6 +143,7 @@ function RenderPage() {
         return { ...meta, base64: encodeBase64(bytes), bytes: bytes.length };
       },
       bareEncoder: (take, options) => bareEncoderMs(state!.loaded.prepared, state!.loaded.textures, parseTake(take), options),
+      rasterAgainstStage: (take, options, ks) => rasterAgainstStage(state!.loaded.prepared, state!.loaded.textures, parseTake(take), options, ks),
       probe: async (b64) => {
         const input = new Input({ source: new BufferSource(decodeBase64(b64)), formats: ALL_FORMATS });
         const track = await input.getPrimaryVideoTrack();
