@@ -67,16 +67,23 @@ test('workers and the page export the same pixels; parallel ranges join frame-ex
   const take = await scriptedTake(page, 48);
   const cores = await page.evaluate(() => navigator.hardwareConcurrency);
   const dir = mkdtempSync(join(tmpdir(), 'export-'));
-  // The document's background (letterboxed: its edges fall inside pixels) and a chosen colour.
-  const cases = [['webm', { kind: 'document' }], ['gif', { kind: 'document' }], ['gif', { kind: 'colour', colour: '#336699' }]] as const;
-  for (const [format, background] of cases) {
-    const inWorkers = await exportInPage(page, take, { format, width: W, height: H, fps: 24, background });
+  // The document's background (letterboxed: its edges fall inside pixels) and a chosen colour;
+  // workers drawing with the CPU rasteriser, and with WebGL (Pixi, as the page: same pixels).
+  const cases = [
+    ['webm', { kind: 'document' }, 'cpu'],
+    ['gif', { kind: 'document' }, 'cpu'],
+    ['gif', { kind: 'colour', colour: '#336699' }, 'cpu'],
+    ['gif', { kind: 'document' }, 'webgl'],
+  ] as const;
+  for (const [format, background, drawWith] of cases) {
+    const inWorkers = await exportInPage(page, take, { format, width: W, height: H, fps: 24, background, drawWith });
     const onPage = await exportInPage(page, take, { format, width: W, height: H, fps: 24, background, renderIn: 'page' });
     expect(inWorkers.renderer).toBe('worker');
+    expect(inWorkers.drawnWith).toBe(drawWith);
     expect(inWorkers.workers).toBe(cores >= 2 ? 2 : 1);
     expect(onPage.renderer).toBe('page');
     const paths = [inWorkers, onPage].map((f, i) => {
-      const p = join(dir, `${i}-${background.kind}.${format}`);
+      const p = join(dir, `${i}-${background.kind}-${drawWith}.${format}`);
       writeFileSync(p, f.data);
       return p;
     });
@@ -84,9 +91,10 @@ test('workers and the page export the same pixels; parallel ranges join frame-ex
     const [a, b] = paths.map(decode);
     expect(a).toHaveLength(48);
     expect(b).toHaveLength(48);
-    // Same pictures (up to the encoder's noise), and the comparison can tell frames apart.
+    // Same pictures (up to the encoder's noise; a GIF's palette follows each frame's colours, so
+    // the rasteriser's ~0.1/255 difference moves it a little), and the comparison can tell frames apart.
     const diffs = a.map((f, i) => meanDiff(f, b[i]));
-    expect(Math.max(...diffs)).toBeLessThan(format === 'gif' ? 0.1 : 2);
+    expect(Math.max(...diffs), `${format} ${background.kind} ${drawWith}`).toBeLessThan(format === 'webm' ? 2 : drawWith === 'cpu' ? 0.5 : 0.1);
     expect(meanDiff(a[0], a[47])).toBeGreaterThan(4 * Math.max(...diffs, 0.25));
   }
   expect(errors).toEqual([]);
