@@ -23,7 +23,8 @@ import type { Take } from '../core/take/types';
 import { NO_WORKER_WEBGL, captureFor, type DrawWith, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
 import { exportSchedule, keyFrameInterval, minRangeFrames, splitFrames, type FrameRange } from './plan';
 import { joinGif, muxVideo, rangesJoinable } from './mux';
-import { OffscreenStage, cssColour, frameDrawer, rasterTexture, type Background } from './offscreen';
+import { OffscreenStage, frameDrawer, type Background } from './offscreen';
+import { cssColour, rasterTexture } from './pixels';
 import { RasterStage } from './rasterStage';
 
 export type { DrawWith, ExportFormat } from './encode';

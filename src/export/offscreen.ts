@@ -9,9 +9,7 @@
 import { Color, Graphics, type Texture } from 'pixi.js';
 import { Stage, type OverlayFlags } from '../render/stage';
 import type { Simulation } from '../core/sim/simulation';
-import type { TakeReplay } from '../core/take/replay';
-import type { RangeTiming } from './encode';
-import { premultiply, type RasterTexture } from './raster';
+export { frameDrawer } from './frames';
 
 export type Background = { kind: 'document' } | { kind: 'colour'; colour: string } | { kind: 'transparent' };
 
@@ -46,21 +44,6 @@ export function pixelReader(source: HTMLCanvasElement | OffscreenCanvas, width: 
     return ctx.getImageData(0, 0, width, height).data;
   };
 }
-
-/** An image's pixels, premultiplied, for the CPU rasteriser (read through a 2D canvas of its size). */
-export function rasterTexture(image: ImageBitmap): RasterTexture {
-  const { width, height } = image;
-  const ctx = new OffscreenCanvas(width, height).getContext('2d', { willReadFrequently: true });
-  if (!ctx) throw new Error('export: no 2D canvas to read layer images through');
-  ctx.drawImage(image, 0, 0);
-  return premultiply(ctx.getImageData(0, 0, width, height).data, width, height);
-}
-
-/** A CSS colour's components 0..1, as Pixi reads it. */
-export const cssColour = (css: string): [number, number, number] => {
-  const [r, g, b] = new Color(css).toRgbArray();
-  return [r, g, b];
-};
 
 /** The page fallback: a stage in a hidden host element. */
 export class OffscreenStage {
@@ -103,22 +86,6 @@ export class OffscreenStage {
     this.stage.destroy();
     this.host.remove();
   }
-}
-
-/**
- * Draws output frame k: replays the take up to the frame the schedule shows there (forwards
- * only), then renders. Timing goes to `simulateMs` and `drawMs`.
- */
-export function frameDrawer<C>(replay: TakeReplay, schedule: number[], render: () => C): (k: number, timing: RangeTiming) => Promise<C> {
-  return async (k, timing) => {
-    const a = performance.now();
-    replay.seek(schedule[k]);
-    const b = performance.now();
-    const canvas = render();
-    timing.simulateMs += b - a;
-    timing.drawMs += performance.now() - b;
-    return canvas;
-  };
 }
 
 /**

@@ -38,6 +38,9 @@ export interface RasterTransform {
   y: number;
 }
 
+/** The rasteriser reads and writes pixels as 32-bit words in little-endian order (every browser's). */
+const LITTLE_ENDIAN = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
+
 /** x / 255 rounded, for 0 ≤ x ≤ 255 × 255. */
 const div255 = (x: number) => (x + 128 + ((x + 128) >> 8)) >> 8;
 
@@ -87,6 +90,7 @@ export class Raster {
     readonly height: number,
   ) {
     if (!Number.isInteger(width) || !Number.isInteger(height) || width < 1 || height < 1) throw new Error(`raster: size must be whole pixels, got ${width}x${height}`);
+    if (!LITTLE_ENDIAN) throw new Error('raster: this platform stores words big-endian; export with drawWith "webgl"');
     this.data = new Uint8ClampedArray(width * height * 4);
     this.words = new Uint32Array(this.data.buffer);
   }
@@ -187,7 +191,8 @@ export class Raster {
     }
     const mode = BLEND_CODE[blend];
     const W = this.width, H = this.height;
-    const tw = tex.width, th = tex.height, T = tex.data, D = this.data;
+    const tw = tex.width, th = tex.height, D = this.data, D32 = this.words;
+    const T32 = tex.data.byteOffset % 4 === 0 ? new Uint32Array(tex.data.buffer, tex.data.byteOffset, tw * th) : new Uint32Array(new Uint8Array(tex.data.subarray(0, tw * th * 4)).buffer);
     for (let k = 0; k + 2 < indices.length; k += 3) {
       let ia = indices[k], ib = indices[k + 1], ic = indices[k + 2];
       let ax = F[2 * ia], ay = F[2 * ia + 1], bx = F[2 * ib], by = F[2 * ib + 1], cx = F[2 * ic], cy = F[2 * ic + 1];
@@ -242,21 +247,34 @@ export class Raster {
         let V = (w0 * va + w1 * vb + w2 * vc) / area + dVdx * lo;
         let o = (y * W + minX + lo) * 4;
         for (let x = lo; x <= hi; x++, U += dUdx, V += dVdx, o += 4) {
-          // Bilinear, clamp to edge, 8-bit weights.
+          // Bilinear, clamp to edge, 8-bit weights; texels as little-endian words (r | g << 8 | b << 16 | a << 24).
           const fu = Math.floor(U), fv = Math.floor(V);
-          const wx = Math.round((U - fu) * 256), wy = Math.round((V - fv) * 256);
           const x0 = fu < 0 ? 0 : fu >= tw ? tw - 1 : fu;
           const x1 = fu + 1 < 0 ? 0 : fu + 1 >= tw ? tw - 1 : fu + 1;
-          const y0 = fv < 0 ? 0 : fv >= th ? th - 1 : fv;
-          const y1 = fv + 1 < 0 ? 0 : fv + 1 >= th ? th - 1 : fv + 1;
-          const i00 = (y0 * tw + x0) << 2, i10 = (y0 * tw + x1) << 2, i01 = (y1 * tw + x0) << 2, i11 = (y1 * tw + x1) << 2;
-          const a00 = T[i00 + 3], a10 = T[i10 + 3], a01 = T[i01 + 3], a11 = T[i11 + 3];
-          if ((a00 | a10 | a01 | a11) === 0) continue;
-          const k00 = (256 - wx) * (256 - wy), k10 = wx * (256 - wy), k01 = (256 - wx) * wy, k11 = wx * wy;
-          let sa = (a00 * k00 + a10 * k10 + a01 * k01 + a11 * k11 + 32768) >> 16;
-          let sr = (T[i00] * k00 + T[i10] * k10 + T[i01] * k01 + T[i11] * k11 + 32768) >> 16;
-          let sg = (T[i00 + 1] * k00 + T[i10 + 1] * k10 + T[i01 + 1] * k01 + T[i11 + 1] * k11 + 32768) >> 16;
-          let sb = (T[i00 + 2] * k00 + T[i10 + 2] * k10 + T[i01 + 2] * k01 + T[i11 + 2] * k11 + 32768) >> 16;
+          const r0 = (fv < 0 ? 0 : fv >= th ? th - 1 : fv) * tw;
+          const r1 = (fv + 1 < 0 ? 0 : fv + 1 >= th ? th - 1 : fv + 1) * tw;
+          const p00 = T32[r0 + x0], p10 = T32[r0 + x1], p01 = T32[r1 + x0], p11 = T32[r1 + x1];
+          let sr: number, sg: number, sb: number, sa: number;
+          if (p00 === p10 && p00 === p01 && p00 === p11) {
+            // A flat patch (most of a cartoon's pixels): no weighting needed.
+            if (p00 === 0) continue;
+            if (p00 >>> 24 === 255 && op === 256 && mode === 0) {
+              D32[o >> 2] = p00;
+              continue;
+            }
+            sr = p00 & 255;
+            sg = (p00 >>> 8) & 255;
+            sb = (p00 >>> 16) & 255;
+            sa = p00 >>> 24;
+          } else {
+            const wx = Math.round((U - fu) * 256), wy = Math.round((V - fv) * 256);
+            const k00 = (256 - wx) * (256 - wy), k10 = wx * (256 - wy), k01 = (256 - wx) * wy, k11 = wx * wy;
+            sa = ((p00 >>> 24) * k00 + (p10 >>> 24) * k10 + (p01 >>> 24) * k01 + (p11 >>> 24) * k11 + 32768) >> 16;
+            if (sa === 0) continue;
+            sr = ((p00 & 255) * k00 + (p10 & 255) * k10 + (p01 & 255) * k01 + (p11 & 255) * k11 + 32768) >> 16;
+            sg = (((p00 >>> 8) & 255) * k00 + ((p10 >>> 8) & 255) * k10 + ((p01 >>> 8) & 255) * k01 + ((p11 >>> 8) & 255) * k11 + 32768) >> 16;
+            sb = (((p00 >>> 16) & 255) * k00 + ((p10 >>> 16) & 255) * k10 + ((p01 >>> 16) & 255) * k01 + ((p11 >>> 16) & 255) * k11 + 32768) >> 16;
+          }
           if (op !== 256) {
             sa = (sa * op + 128) >> 8;
             sr = (sr * op + 128) >> 8;

@@ -7,15 +7,12 @@
  * results in order. It also serves the benchmark's bare encoder (`bareLoad`, `bareEncode`).
  */
 import * as Comlink from 'comlink';
-import { DOMAdapter, Texture, WebWorkerAdapter } from 'pixi.js';
-import { Stage } from '../render/stage';
 import { TakeReplay } from '../core/take/replay';
-import { NO_WORKER_WEBGL, captureFor, encodeGifRange, encodeVideoRange, rasterCapture, type EncodedRange, type ExportWorkerApi, type PixelFrame, type RangeRequest, type VideoRangeJob } from '../export/encode';
-import { clearedBackgroundRenderer, cssColour, dressExportStage, frameDrawer, pixelReader, rasterTexture } from '../export/offscreen';
+import { encodeGifRange, encodeVideoRange, rasterCapture, type EncodedRange, type ExportWorkerApi, type PixelFrame, type RangeRequest, type VideoRangeJob } from '../export/encode';
+import { frameDrawer } from '../export/frames';
+import { cssColour, rasterTexture } from '../export/pixels';
 import { RasterStage } from '../export/rasterStage';
 import type { Raster } from '../export/raster';
-
-DOMAdapter.set(WebWorkerAdapter);
 
 function transferOut(result: EncodedRange): EncodedRange {
   const transfer: Transferable[] = result.packets.map((p) => p.data.buffer);
@@ -30,7 +27,10 @@ async function rangeOnCpu(req: RangeRequest, replay: TakeReplay, t0: number, onF
   const stage = new RasterStage(replay.sim, textures, req.width, req.height, req.background, cssColour);
   stage.swaps = replay.swaps;
   replay.seek(req.schedule[range.from]);
-  const draw = frameDrawer<Raster>(replay, req.schedule, () => stage.draw());
+  // An output frame showing the same take frame as the one before (exporting above the take's
+  // rate) is the same picture: not drawn again.
+  let shown = -1;
+  const draw = frameDrawer<Raster>(replay, req.schedule, (f) => (f === shown ? stage.raster : ((shown = f), stage.draw())));
   const setupMs = performance.now() - t0;
   const tick = () => void onFrame();
   let straight: Uint8ClampedArray<ArrayBuffer> | null = null;
@@ -42,39 +42,6 @@ async function rangeOnCpu(req: RangeRequest, replay: TakeReplay, t0: number, onF
   return result;
 }
 
-/** The range drawn by Pixi's WebGL on an OffscreenCanvas. */
-async function rangeOnWebgl(req: RangeRequest, replay: TakeReplay, t0: number, onFrame: () => void): Promise<EncodedRange> {
-  const range = req.job.kind === 'video' ? req.job.video.range : req.job.gif.range;
-  const canvas = new OffscreenCanvas(req.width, req.height);
-  let stage: Stage;
-  try {
-    stage = await Stage.createOffscreen(canvas, { preserveDrawingBuffer: true });
-  } catch (e) {
-    const err = new Error(`export worker: no WebGL on an OffscreenCanvas here (${(e as Error).message})`);
-    err.name = NO_WORKER_WEBGL;
-    throw err;
-  }
-  try {
-    const textures = new Map(req.images.map(([id, bitmap]) => [id, Texture.from(bitmap)]));
-    dressExportStage(stage, replay.sim, textures, req.width, req.height, req.background);
-    stage.swaps = replay.swaps;
-    // Simulate up to the range's first frame (nothing drawn before it).
-    replay.seek(req.schedule[range.from]);
-    const render = clearedBackgroundRenderer(stage, canvas, replay.sim, req.width, req.height, req.background);
-    const draw = frameDrawer(replay, req.schedule, () => {
-      render();
-      return canvas;
-    });
-    const setupMs = performance.now() - t0;
-    const tick = () => void onFrame();
-    const result = req.job.kind === 'video' ? await encodeVideoRange(req.job.video, draw, captureFor(req.job.video.choice, canvas, req.width, req.height), () => false, tick) : await encodeGifRange(req.job.gif, draw, pixelReader(canvas, req.width, req.height), () => false, tick);
-    result.timing.setupMs = setupMs;
-    return result;
-  } finally {
-    stage.destroy();
-  }
-}
-
 let held: { frames: Uint8ClampedArray<ArrayBuffer>[]; width: number; height: number } | null = null;
 
 const api: ExportWorkerApi = {
@@ -82,7 +49,9 @@ const api: ExportWorkerApi = {
     const t0 = performance.now();
     const replay = await TakeReplay.create(req.prepared, req.take, { transparent: req.background.kind !== 'document' });
     try {
-      return transferOut(await (req.drawWith === 'cpu' ? rangeOnCpu : rangeOnWebgl)(req, replay, t0, onFrame));
+      // Pixi and the WebGL stage load only when a range is drawn with them.
+      const draw = req.drawWith === 'cpu' ? rangeOnCpu : (await import('../export/webglRange')).rangeOnWebgl;
+      return transferOut(await draw(req, replay, t0, onFrame));
     } finally {
       replay.destroy();
     }

@@ -278,6 +278,7 @@ export function TakesPanel(props: TakesPanelProps) {
             <span>
               {state.exporting.done}/{state.exporting.total}
               {state.exporting.eta !== undefined && ` · ${Math.ceil(state.exporting.eta)} s left`}
+              {' · stage paused'}
             </span>
             <button type="button" onClick={() => ctl.cancelExport()} aria-label="Cancel export">
               Cancel
