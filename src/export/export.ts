@@ -221,11 +221,34 @@ function workersWanted(o: ExportOptions): number {
   return o.workers ?? Math.max(1, Math.min(8, cores));
 }
 
+/** An export worker with its one Comlink proxy (kept: dropping it would release the worker's endpoint). */
+interface PooledWorker {
+  worker: Worker;
+  api: Comlink.Remote<ExportWorkerApi>;
+}
+
+/**
+ * Workers of finished exports, loaded and warm (their code compiled), for the next export: a
+ * worker holds nothing between ranges (each range builds and destroys its own replay). At most
+ * 8; a cancelled or failed export terminates its workers instead.
+ */
+const idleWorkers: PooledWorker[] = [];
+
+function takeWorkers(n: number): PooledWorker[] {
+  const out = idleWorkers.splice(0, n);
+  while (out.length < n) {
+    const worker = new Worker(new URL('../worker/export.worker.ts', import.meta.url), { type: 'module', name: 'export' });
+    out.push({ worker, api: Comlink.wrap<ExportWorkerApi>(worker) });
+  }
+  return out;
+}
+
 /** Renders and encodes `ranges` in one worker each; rejects with ExportCancelled on abort. */
 async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => void): Promise<EncodedRange[]> {
   const { options, schedule, fps, background, choice, drawWith } = plan;
   const images = await layerImages(plan.textures);
-  const workers = ranges.map(() => new Worker(new URL('../worker/export.worker.ts', import.meta.url), { type: 'module', name: 'export' }));
+  const workers = takeWorkers(ranges.length);
+  let finished = false;
   const signal = options.signal;
   let onAbort: () => void = () => {};
   const aborted = new Promise<never>((_, reject) => {
@@ -249,13 +272,18 @@ async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => voi
           ? { kind: 'video', video: { choice, fps, range, keyEvery: keyFrameInterval(fps) } }
           : { kind: 'gif', gif: { fps, range, transparent: background.kind === 'transparent', width: options.width, height: options.height } },
       };
-      return Comlink.wrap<ExportWorkerApi>(workers[i]).encodeRange(req, onFrame);
+      return workers[i].api.encodeRange(req, onFrame);
     });
-    return await Promise.race([Promise.all(jobs), aborted]);
+    const done = await Promise.race([Promise.all(jobs), aborted]);
+    finished = !signal?.aborted;
+    return done;
   } finally {
     signal?.removeEventListener('abort', onAbort);
     aborted.catch(() => {});
-    for (const w of workers) w.terminate();
+    for (const w of workers) {
+      if (finished && idleWorkers.length < 8) idleWorkers.push(w);
+      else w.worker.terminate();
+    }
   }
 }
 
