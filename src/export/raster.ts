@@ -191,7 +191,7 @@ export class Raster {
     }
     const mode = BLEND_CODE[blend];
     const W = this.width, H = this.height;
-    const tw = tex.width, th = tex.height, D = this.data, D32 = this.words;
+    const tw = tex.width, th = tex.height, tw1 = tw - 1, th1 = th - 1, D = this.data, D32 = this.words;
     const T32 = tex.data.byteOffset % 4 === 0 ? new Uint32Array(tex.data.buffer, tex.data.byteOffset, tw * th) : new Uint32Array(new Uint8Array(tex.data.subarray(0, tw * th * 4)).buffer);
     for (let k = 0; k + 2 < indices.length; k += 3) {
       let ia = indices[k], ib = indices[k + 1], ic = indices[k + 2];
@@ -249,11 +249,24 @@ export class Raster {
         for (let x = lo; x <= hi; x++, U += dUdx, V += dVdx, o += 4) {
           // Bilinear, clamp to edge, 8-bit weights; texels as little-endian words (r | g << 8 | b << 16 | a << 24).
           const fu = Math.floor(U), fv = Math.floor(V);
-          const x0 = fu < 0 ? 0 : fu >= tw ? tw - 1 : fu;
-          const x1 = fu + 1 < 0 ? 0 : fu + 1 >= tw ? tw - 1 : fu + 1;
-          const r0 = (fv < 0 ? 0 : fv >= th ? th - 1 : fv) * tw;
-          const r1 = (fv + 1 < 0 ? 0 : fv + 1 >= th ? th - 1 : fv + 1) * tw;
-          const p00 = T32[r0 + x0], p10 = T32[r0 + x1], p01 = T32[r1 + x0], p11 = T32[r1 + x1];
+          let p00: number, p10: number, p01: number, p11: number;
+          if (fu >= 0 && fv >= 0 && fu < tw1 && fv < th1) {
+            // Inside the texture (nearly every pixel): no clamping.
+            const i = fv * tw + fu;
+            p00 = T32[i];
+            p10 = T32[i + 1];
+            p01 = T32[i + tw];
+            p11 = T32[i + tw + 1];
+          } else {
+            const x0 = fu < 0 ? 0 : fu >= tw ? tw - 1 : fu;
+            const x1 = fu + 1 < 0 ? 0 : fu + 1 >= tw ? tw - 1 : fu + 1;
+            const r0 = (fv < 0 ? 0 : fv >= th ? th - 1 : fv) * tw;
+            const r1 = (fv + 1 < 0 ? 0 : fv + 1 >= th ? th - 1 : fv + 1) * tw;
+            p00 = T32[r0 + x0];
+            p10 = T32[r0 + x1];
+            p01 = T32[r1 + x0];
+            p11 = T32[r1 + x1];
+          }
           let sr: number, sg: number, sb: number, sa: number;
           if (p00 === p10 && p00 === p01 && p00 === p11) {
             // A flat patch (most of a cartoon's pixels): no weighting needed.
@@ -267,7 +280,7 @@ export class Raster {
             sb = (p00 >>> 16) & 255;
             sa = p00 >>> 24;
           } else {
-            const wx = Math.round((U - fu) * 256), wy = Math.round((V - fv) * 256);
+            const wx = ((U - fu) * 256 + 0.5) | 0, wy = ((V - fv) * 256 + 0.5) | 0;
             const k00 = (256 - wx) * (256 - wy), k10 = wx * (256 - wy), k01 = (256 - wx) * wy, k11 = wx * wy;
             sa = ((p00 >>> 24) * k00 + (p10 >>> 24) * k10 + (p01 >>> 24) * k01 + (p11 >>> 24) * k11 + 32768) >> 16;
             if (sa === 0) continue;

@@ -84,8 +84,10 @@ export class RasterStage {
   /** Draws the simulation's current frame; returns the raster holding it. */
   draw(): Raster {
     const r = this.raster;
-    r.clear();
-    if (this.fill) r.fillRect(...this.fill.rect, this.fill.colour);
+    const f = this.fill;
+    // A background over the whole frame writes every pixel: no clearing first.
+    if (!f || f.rect[0] > 0 || f.rect[1] > 0 || f.rect[2] < this.width || f.rect[3] < this.height) r.clear();
+    if (f) r.fillRect(...f.rect, f.colour);
     const t = this.transform;
     const swaps = this.swaps;
     for (const l of this.layers) {
