@@ -10,6 +10,7 @@ const all: Record<string, () => Promise<{ run: () => Promise<void> }>> = {
   scenes: () => import('./scenes' as string),
   'scenes-browser': () => import('./scenes-browser' as string),
   export: () => import('./export' as string),
+  raster: () => import('./raster' as string),
 };
 
 const wanted = process.argv.slice(2).filter((a) => !a.startsWith('-'));

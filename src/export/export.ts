@@ -96,11 +96,25 @@ async function supported(config: VideoEncoderConfig): Promise<boolean> {
   return !!s.supported;
 }
 
+/** Codec choices already asked of this browser (isConfigSupported is slow under load and its answer does not change). */
+const codecChoices = new Map<string, Promise<CodecChoice>>();
+
 /**
  * The first codec this browser encodes at this size: VP9 then VP8 for WebM, H.264 for MP4; a
  * hardware encoder where the browser offers one for it, else any.
  */
-export async function chooseCodec(format: 'webm' | 'mp4', width: number, height: number, fps: number, bitrate: number, wantAlpha: boolean, latencyMode: LatencyMode = 'quality'): Promise<CodecChoice> {
+export function chooseCodec(format: 'webm' | 'mp4', width: number, height: number, fps: number, bitrate: number, wantAlpha: boolean, latencyMode: LatencyMode = 'quality'): Promise<CodecChoice> {
+  const key = JSON.stringify([format, width, height, fps, bitrate, wantAlpha, latencyMode]);
+  let choice = codecChoices.get(key);
+  if (!choice) {
+    choice = askCodec(format, width, height, fps, bitrate, wantAlpha, latencyMode);
+    codecChoices.set(key, choice);
+    choice.catch(() => codecChoices.delete(key));
+  }
+  return choice;
+}
+
+async function askCodec(format: 'webm' | 'mp4', width: number, height: number, fps: number, bitrate: number, wantAlpha: boolean, latencyMode: LatencyMode): Promise<CodecChoice> {
   if (typeof VideoEncoder === 'undefined') throw new Error('this browser has no WebCodecs VideoEncoder; export a GIF instead');
   const tries: [string, VideoCodec][] =
     format === 'webm'
