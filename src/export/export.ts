@@ -194,9 +194,11 @@ interface Plan {
 /**
  * Counts frames done over all ranges; reports progress with an estimate of the time left. The
  * workers' per-frame calls come over their own message ports, so some may arrive after a range's
- * result: `finish()` reports the whole count once the ranges are in, and later calls are ignored.
+ * result, or after a cancel: `finish()` reports the whole count once the ranges are in, `stop()`
+ * ends an export that failed, and later calls are ignored either way (a late report would show
+ * an export in progress that has ended).
  */
-function progressCounter(total: number, t0: number, report?: ExportOptions['onProgress']): (() => void) & { finish(): void } {
+function progressCounter(total: number, t0: number, report?: ExportOptions['onProgress']): (() => void) & { finish(): void; stop(): void } {
   let done = 0;
   let finished = false;
   const tick = () => {
@@ -210,6 +212,10 @@ function progressCounter(total: number, t0: number, report?: ExportOptions['onPr
       if (finished) return;
       finished = true;
       if (done < total) report?.(total, total, 0);
+    },
+    /** Reports nothing more (the export failed or was cancelled: ticks still in flight from its workers are dropped). */
+    stop() {
+      finished = true;
     },
   });
 }
@@ -347,28 +353,37 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
   let renderer: 'worker' | 'page' = options.renderIn ?? (canUseWorkers() ? 'worker' : 'page');
   let ranges: EncodedRange[] = [];
   let workers = 1;
-  if (renderer === 'worker') {
-    let parts = splitFrames(schedule.length, workersWanted(options), minRangeFrames(fps));
-    try {
-      const progress = progressCounter(schedule.length, t0, options.onProgress);
-      ranges = await encodeInWorkers(plan, parts, progress);
-      // Parallel H.264 encoders may choose different parameter sets: then one range, one encoder.
-      if (choice && !rangesJoinable(ranges) && parts.length > 1) {
-        parts = [{ from: 0, to: schedule.length }];
-        const again = progressCounter(schedule.length, performance.now(), options.onProgress);
-        ranges = await encodeInWorkers(plan, parts, again);
-        again.finish();
-      } else progress.finish();
-      workers = parts.length;
-    } catch (e) {
-      if ((e as Error).name !== NO_WORKER_WEBGL) throw e;
-      renderer = 'page';
+  const counters: ReturnType<typeof progressCounter>[] = [];
+  const counter = (c: ReturnType<typeof progressCounter>) => (counters.push(c), c);
+  try {
+    if (renderer === 'worker') {
+      let parts = splitFrames(schedule.length, workersWanted(options), minRangeFrames(fps));
+      try {
+        const progress = counter(progressCounter(schedule.length, t0, options.onProgress));
+        ranges = await encodeInWorkers(plan, parts, progress);
+        // Parallel H.264 encoders may choose different parameter sets: then one range, one encoder.
+        if (choice && !rangesJoinable(ranges) && parts.length > 1) {
+          parts = [{ from: 0, to: schedule.length }];
+          progress.stop();
+          const again = counter(progressCounter(schedule.length, performance.now(), options.onProgress));
+          ranges = await encodeInWorkers(plan, parts, again);
+          again.finish();
+        } else progress.finish();
+        workers = parts.length;
+      } catch (e) {
+        if ((e as Error).name !== NO_WORKER_WEBGL) throw e;
+        for (const c of counters) c.stop();
+        renderer = 'page';
+      }
     }
-  }
-  if (renderer === 'page') {
-    const progress = progressCounter(schedule.length, t0, options.onProgress);
-    ranges = await encodeOnPage(plan, progress, yieldMs);
-    progress.finish();
+    if (renderer === 'page') {
+      const progress = counter(progressCounter(schedule.length, t0, options.onProgress));
+      ranges = await encodeOnPage(plan, progress, yieldMs);
+      progress.finish();
+    }
+  } catch (e) {
+    for (const c of counters) c.stop();
+    throw e;
   }
   if (options.signal?.aborted) throw new ExportCancelled();
   const setupMs = Math.max(...ranges.map((r) => r.timing.setupMs));
