@@ -27,7 +27,7 @@ function pngTexture(path: string): RasterTexture {
   const rgba = new Uint8Array(n * 4);
   for (let i = 0; i < n; i++) {
     const g = src[i * c];
-    rgba[4 * i] = c >= 3 ? g : g;
+    rgba[4 * i] = g;
     rgba[4 * i + 1] = c >= 3 ? src[i * c + 1] : g;
     rgba[4 * i + 2] = c >= 3 ? src[i * c + 2] : g;
     rgba[4 * i + 3] = c === 4 ? src[i * c + 3] : c === 2 ? src[i * c + 1] : 255;
