@@ -9,8 +9,7 @@
 import { Color, Graphics, type Texture } from 'pixi.js';
 import { Stage, type OverlayFlags } from '../render/stage';
 import type { Simulation } from '../core/sim/simulation';
-import type { TakeReplay } from '../core/take/replay';
-import type { RangeTiming } from './encode';
+export { frameDrawer } from './frames';
 
 export type Background = { kind: 'document' } | { kind: 'colour'; colour: string } | { kind: 'transparent' };
 
@@ -87,22 +86,6 @@ export class OffscreenStage {
     this.stage.destroy();
     this.host.remove();
   }
-}
-
-/**
- * Draws output frame k: replays the take up to the frame the schedule shows there (forwards
- * only), then renders. Timing goes to `simulateMs` and `drawMs`.
- */
-export function frameDrawer<C extends HTMLCanvasElement | OffscreenCanvas>(replay: TakeReplay, schedule: number[], render: () => C): (k: number, timing: RangeTiming) => Promise<C> {
-  return async (k, timing) => {
-    const a = performance.now();
-    replay.seek(schedule[k]);
-    const b = performance.now();
-    const canvas = render();
-    timing.simulateMs += b - a;
-    timing.drawMs += performance.now() - b;
-    return canvas;
-  };
 }
 
 /**
