@@ -21,6 +21,7 @@
 import type { CharacterDocument, LayerDef } from '../core/format/types';
 import * as C from './commands';
 import { EDIT } from './changes';
+import { DEFAULT_GRAVITY, DEFAULT_WIND, NEW_EMITTER } from '../core/format/defaults';
 import type { EditorState, Tool } from './store';
 import type { PointerInput } from './input';
 import { commandKey } from './input';
@@ -283,11 +284,11 @@ export class Tools {
     const len = Math.hypot(dx, dy);
     const dir = Math.round(Math.atan2(dy, dx) * 1000) / 1000;
     if (tool === 'wind') {
-      const wind = dragged ? { speed: Math.round(len * 2), direction: dir, randomness: this.s.doc!.forces.wind?.randomness ?? 0.3 } : (this.s.doc!.forces.wind ?? { speed: 120, direction: 0, randomness: 0.3 });
+      const wind = dragged ? { speed: Math.round(len * 2), direction: dir, randomness: this.s.doc!.forces.wind?.randomness ?? DEFAULT_WIND.randomness } : (this.s.doc!.forces.wind ?? { ...DEFAULT_WIND });
       s.apply('set wind', (d) => C.setWind(d, wind), { change: EDIT.rigs() });
       s.say(`Wind ${wind.speed} px/s towards ${Math.round((wind.direction * 180) / Math.PI)}°; fine-tune it under Forces`);
     } else if (tool === 'gravity') {
-      const gravity = dragged ? { magnitude: Math.round(len * 4), direction: dir } : { magnitude: 980, direction: Math.PI / 2 };
+      const gravity = dragged ? { magnitude: Math.round(len * 4), direction: dir } : { ...DEFAULT_GRAVITY };
       s.apply('set gravity', (d) => C.setGravity(d, gravity), { change: EDIT.rigs() });
       s.say(`Gravity ${gravity.magnitude} px/s² towards ${Math.round((gravity.direction * 180) / Math.PI)}°`);
     } else {
@@ -295,7 +296,7 @@ export class Tools {
       const b: [number, number] = dragged ? [Math.round(to[0]), Math.round(to[1])] : [a[0] + 80, a[1]];
       const direction = Math.round((Math.atan2(b[1] - a[1], b[0] - a[0]) + Math.PI / 2) * 1000) / 1000;
       const id = C.freshId(this.s.doc!, 'emitter');
-      s.apply('add emitter', (d) => C.addEmitter(d, { id, a, b, direction, speed: 60, rate: 12, lifetime: 4, radius: 4, bounce: 0.3, friction: 0.2 }).doc, { select: { emitter: id }, change: EDIT.rigs() });
+      s.apply('add emitter', (d) => C.addEmitter(d, { id, a, b, direction, ...NEW_EMITTER }).doc, { select: { emitter: id }, change: EDIT.rigs() });
       s.say('Emitter added: particles spawn along the segment; set rate, speed, bounce and friction under Emitters');
     }
   }

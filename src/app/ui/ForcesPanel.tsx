@@ -1,4 +1,5 @@
 /** Forces (gravity, wind) and particle emitters, with what each setting does. */
+import { DEFAULT_GRAVITY, DEFAULT_WIND, EMITTER_OMITTED } from '../../core/format/defaults';
 import * as C from '../../editor/commands';
 import { EDIT } from '../../editor/changes';
 import { useEditor } from '../../editor/store';
@@ -21,7 +22,7 @@ export function ForcesPanel() {
     <>
       <Section title="Forces">
         <label className="toggle">
-          <input type="checkbox" checked={!!g} aria-label="Gravity on" onChange={(e) => apply(e.target.checked ? 'gravity on' : 'gravity off', (d) => C.setGravity(d, e.target.checked ? { magnitude: 980, direction: Math.PI / 2 } : null))} /> Gravity
+          <input type="checkbox" checked={!!g} aria-label="Gravity on" onChange={(e) => apply(e.target.checked ? 'gravity on' : 'gravity off', (d) => C.setGravity(d, e.target.checked ? { ...DEFAULT_GRAVITY } : null))} /> Gravity
         </label>
         {g && (
           <>
@@ -30,7 +31,7 @@ export function ForcesPanel() {
           </>
         )}
         <label className="toggle">
-          <input type="checkbox" checked={!!w} aria-label="Wind on" onChange={(e) => apply(e.target.checked ? 'wind on' : 'wind off', (d) => C.setWind(d, e.target.checked ? { speed: 120, direction: 0, randomness: 0.3 } : null))} /> Wind
+          <input type="checkbox" checked={!!w} aria-label="Wind on" onChange={(e) => apply(e.target.checked ? 'wind on' : 'wind off', (d) => C.setWind(d, e.target.checked ? { ...DEFAULT_WIND } : null))} /> Wind
         </label>
         {w && (
           <>
@@ -70,7 +71,7 @@ export function ForcesPanel() {
                 ['friction', 'Friction', 0, 1, 0.01, '', ['0 slippery', '1 grippy'], 'How much a particle slows sliding along a collision rig.'],
               ] as const
             ).map(([k, label, min, max, step, unit, ends, help]) => (
-              <ParamSlider key={k} label={label} min={min} max={max} step={step} unit={unit} value={(em[k] as number | undefined) ?? (k === 'bounce' ? 0.2 : 0.3)} ends={[...ends]} help={help} onChange={(v) => apply(`emitter ${label}`, (d) => C.updateEmitter(d, em.id, { [k]: v }), { coalesce: `${em.id}.${k}` })} onCommit={end} />
+              <ParamSlider key={k} label={label} min={min} max={max} step={step} unit={unit} value={(em[k] as number | undefined) ?? (k === 'bounce' || k === 'friction' ? EMITTER_OMITTED[k] : 0)} ends={[...ends]} help={help} onChange={(v) => apply(`emitter ${label}`, (d) => C.updateEmitter(d, em.id, { [k]: v }), { coalesce: `${em.id}.${k}` })} onCommit={end} />
             ))}
             <ParamSlider label="Direction" min={-180} max={180} unit="°" value={deg(em.direction)} ends={['−180°', '180°']} help="Launch direction: 0° right, 90° down." onChange={(v) => apply('emitter direction', (d) => C.updateEmitter(d, em.id, { direction: rad(v) }), { coalesce: `${em.id}.dir` })} onCommit={end} />
             <label className="field">
