@@ -3,8 +3,20 @@
  * Zero-length and angular springs are b2MotorJoint springs, rest-length springs are
  * b2DistanceJoint springs, pivots b2RevoluteJoint, prismatic springs b2PrismaticJoint with
  * enableSpring; kinematic bodies use b2Body_SetTargetTransform. step(dt, n) is one
- * b2World_Step(dt, n). Every getter of the binding allocates an object that must be deleted, so
- * reads go through scratch objects and `delete()` at once; batch them with readPositions.
+ * b2World_Step(dt, n).
+ *
+ * The JS/WASM boundary is the cost here, not Box2D: every getter of the binding returning a
+ * vector allocates a C++ copy and a JS handle that must be deleted (~4 µs), and every b2BodyId
+ * argument is marshalled field by field (~1 µs). So the step reads poses in one batch: after
+ * b2World_Step, b2World_GetBodyEvents gives the move event of every awake body (all our
+ * non-static bodies: sleep is off) and the events array is read straight from the WASM heap
+ * through typed-array views (userData, b2Transform, b2BodyId: 32 bytes each, see Box2D's
+ * types.h); each body keeps its pose until the next step or a teleport, so getPosition,
+ * getAngle, readPositions and readTransforms make no binding call. Velocities have no batched
+ * source in the binding: one getter per body, cached until the next step or write. Scratch
+ * vectors and transforms passed to setters are written into the heap directly, and joint
+ * parameters are only sent when they change. The heap layout is checked once per module against
+ * the getters (a probe world); when the check fails every read goes through the getters.
  *
  * Loading: the module is created once per page/worker/process (cached). In Node the package
  * finds its .wasm next to its .mjs; in a Vite build `new URL('Box2D.deluxe.wasm',
@@ -63,15 +75,140 @@ export function loadBox2D3(options: Box2D3LoadOptions = {}): Promise<Box2DModule
   return cached;
 }
 
+/** The embind handle's pointer into the WASM heap (0 when the binding does not expose it). */
+function ptrOf(handle: unknown): number {
+  const rec = (handle as { $$?: { ptr?: unknown } }).$$;
+  return rec && typeof rec.ptr === 'number' ? rec.ptr : 0;
+}
+
+/** Typed-array views of the module's heap, renewed when the memory grows (the module replaces HEAPU8). */
+class HeapView {
+  private src: Uint8Array | null = null;
+  f32: Float32Array<ArrayBufferLike> = new Float32Array(0);
+  i32: Int32Array<ArrayBufferLike> = new Int32Array(0);
+  u16: Uint16Array<ArrayBufferLike> = new Uint16Array(0);
+  constructor(private readonly B: Box2DModule) {}
+  /** Call before reading or writing through the views (any binding call may have grown the heap). */
+  sync(): void {
+    const u8 = (this.B as unknown as { HEAPU8: Uint8Array }).HEAPU8;
+    if (u8 === this.src) return;
+    this.src = u8;
+    this.f32 = new Float32Array(u8.buffer);
+    this.i32 = new Int32Array(u8.buffer);
+    this.u16 = new Uint16Array(u8.buffer);
+  }
+}
+
+/** Bytes per b2BodyMoveEvent in wasm32, and its fields' offsets in 4-byte words. */
+const MOVE_EVENT_WORDS = 8;
+const EV_PX = 1, EV_PY = 2, EV_QC = 3, EV_QS = 4, EV_INDEX = 5, EV_GEN_U16 = 13;
+
+/** Heap views per module when its layout passed the probe, null when reads must use the getters. */
+const heaps = new WeakMap<Box2DModule, HeapView | null>();
+
+function heapFor(B: Box2DModule): HeapView | null {
+  let h = heaps.get(B);
+  if (h === undefined) {
+    h = probeHeap(B) ? new HeapView(B) : null;
+    heaps.set(B, h);
+  }
+  return h;
+}
+
+/**
+ * Checks the raw layout this backend relies on against the binding's own accessors: scratch
+ * vectors written through the heap read back through their properties, and a probe world's move
+ * events equal every body's position and rotation getters bit for bit. Any mismatch (another
+ * binding build) turns the heap path off.
+ */
+function probeHeap(B: Box2DModule): boolean {
+  const h = new HeapView(B);
+  const v = new B.b2Vec2(0, 0);
+  let ok = false;
+  try {
+    const pv = ptrOf(v) >> 2;
+    if (pv === 0) return false;
+    h.sync();
+    h.f32[pv] = 1.25;
+    h.f32[pv + 1] = -3.5;
+    if (v.x !== 1.25 || v.y !== -3.5) return false;
+    const wd = B.b2DefaultWorldDef();
+    wd.enableSleep = false;
+    const wid = B.b2CreateWorld(wd);
+    wd.delete();
+    try {
+      const ids: B2BodyId[] = [];
+      for (let i = 0; i < 3; i++) {
+        const bd = B.b2DefaultBodyDef();
+        bd.type = i === 2 ? B.b2BodyType.b2_kinematicBody : B.b2BodyType.b2_dynamicBody;
+        v.x = 0.1 + i;
+        v.y = -0.7 * i;
+        bd.position = v;
+        v.x = 3 - i;
+        v.y = 1 + 0.5 * i;
+        bd.linearVelocity = v;
+        bd.angularVelocity = 0.3 + i;
+        bd.enableSleep = false;
+        ids.push(B.b2CreateBody(wid, bd));
+        bd.delete();
+      }
+      B.b2World_Step(wid, 1 / 60, 2);
+      const ev = B.b2World_GetBodyEvents(wid);
+      const pe = ptrOf(ev) >> 2;
+      const count = ev.moveCount;
+      h.sync();
+      const base = pe === 0 ? 0 : h.i32[pe] >> 2;
+      const countRaw = pe === 0 ? -1 : h.i32[pe + 1];
+      ev.delete();
+      if (pe === 0 || count !== ids.length || countRaw !== count) return false;
+      let matched = 0;
+      for (let k = 0; k < count; k++) {
+        const o = base + k * MOVE_EVENT_WORDS;
+        const id = ids.find((b) => b.index1 === h.i32[o + EV_INDEX] && b.generation === h.u16[2 * o + EV_GEN_U16]);
+        if (!id) return false;
+        const p = B.b2Body_GetPosition(id);
+        const q = B.b2Body_GetRotation(id);
+        const same = p.x === h.f32[o + EV_PX] && p.y === h.f32[o + EV_PY] && q.c === h.f32[o + EV_QC] && q.s === h.f32[o + EV_QS];
+        p.delete();
+        q.delete();
+        if (!same) return false;
+        matched++;
+      }
+      ok = matched === ids.length;
+    } finally {
+      B.b2DestroyWorld(wid);
+    }
+    return ok;
+  } catch {
+    return false;
+  } finally {
+    v.delete();
+  }
+}
+
 interface B2Body extends BodyRecBase {
   bid: B2BodyId;
   shapes: B2ShapeId[];
   /** Last known angle of a kinematic body (only we move it), radians. */
   angle: number;
+  /** Pose as Box2D stores it (float32 metres, rotation cosine/sine), valid while poseAt === the world's step count. */
+  px: number;
+  py: number;
+  qc: number;
+  qs: number;
+  poseAt: number;
+  /** Linear velocity (float32 m/s), valid while velAt === the world's step count. */
+  vx: number;
+  vy: number;
+  velAt: number;
 }
 
 interface B2Joint extends JointRecBase {
   jid: B2JointId;
+  /** Parameters last sent to Box2D (NaN: never), so unchanged ones are not sent again. */
+  sentHz: number;
+  sentZeta: number;
+  sentRef: number;
 }
 
 export class Box2D3World extends WorldBase<B2Body, B2Joint> {
@@ -83,6 +220,17 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   private readonly tv2: B2Vec2;
   private readonly tr: B2Rot;
   private readonly txf: B2Transform;
+  /** Heap views when the layout probe passed, else null (getters only). */
+  private readonly heap: HeapView | null;
+  /** Word offsets of the scratch objects in the heap (tv, tv2: x, y; tr: c, s; txf: p.x, p.y, q.c, q.s). */
+  private readonly tvAt: number;
+  private readonly tv2At: number;
+  private readonly trAt: number;
+  private readonly txfAt: number;
+  /** Our body records by Box2D body index (Box2D reuses an index after a destroy, with a new generation). */
+  private readonly byIndex: (B2Body | undefined)[] = [];
+  /** b2World_Step calls so far: cached poses and velocities are valid for one value. */
+  private steps = 0;
 
   constructor(B: Box2DModule, options: WorldOptions = {}) {
     super(options.gravity, options.pixelsPerMeter);
@@ -92,6 +240,12 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     this.tv2 = new B.b2Vec2(0, 0);
     this.tr = B.b2MakeRot(0);
     this.txf = new B.b2Transform();
+    this.heap = heapFor(B);
+    this.tvAt = ptrOf(this.tv) >> 2;
+    this.tv2At = ptrOf(this.tv2) >> 2;
+    this.trAt = ptrOf(this.tr) >> 2;
+    this.txfAt = ptrOf(this.txf) >> 2;
+    if (this.heap && (!this.tvAt || !this.tv2At || !this.trAt || !this.txfAt)) throw new Error('physics: box2d3 scratch objects have no heap address');
     const wd = B.b2DefaultWorldDef();
     wd.gravity = this.vec(this.gravity[0], this.gravity[1]);
     wd.enableSleep = false;
@@ -102,18 +256,44 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
 
   /** Scratch vector in metres from pixels (valid until the next vec() call). */
   private vec(x: number, y: number, v: B2Vec2 = this.tv): B2Vec2 {
-    v.x = x / this.s;
-    v.y = y / this.s;
+    const h = this.heap;
+    if (h) {
+      // A float32 store rounds as the property setter does.
+      h.sync();
+      const at = v === this.tv ? this.tvAt : this.tv2At;
+      h.f32[at] = x / this.s;
+      h.f32[at + 1] = y / this.s;
+    } else {
+      v.x = x / this.s;
+      v.y = y / this.s;
+    }
     return v;
   }
   private rot(a: number): B2Rot {
-    this.tr.c = Math.cos(a);
-    this.tr.s = Math.sin(a);
+    const h = this.heap;
+    if (h) {
+      h.sync();
+      h.f32[this.trAt] = Math.cos(a);
+      h.f32[this.trAt + 1] = Math.sin(a);
+    } else {
+      this.tr.c = Math.cos(a);
+      this.tr.s = Math.sin(a);
+    }
     return this.tr;
   }
   private xf(x: number, y: number, a: number): B2Transform {
-    this.txf.p = this.vec(x, y);
-    this.txf.q = this.rot(a);
+    const h = this.heap;
+    if (h) {
+      h.sync();
+      const f = h.f32, at = this.txfAt;
+      f[at] = x / this.s;
+      f[at + 1] = y / this.s;
+      f[at + 2] = Math.cos(a);
+      f[at + 3] = Math.sin(a);
+    } else {
+      this.txf.p = this.vec(x, y);
+      this.txf.q = this.rot(a);
+    }
     return this.txf;
   }
 
@@ -189,10 +369,13 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
       md.delete();
       if (d.fixedRotation) inertia = 0;
     }
-    return { id, kind: d.kind, mass, inertia, joints: new Set(), target: null, moving: false, bid, shapes, angle: d.angle };
+    const rec: B2Body = { id, kind: d.kind, mass, inertia, joints: new Set(), target: null, moving: false, bid, shapes, angle: d.angle, px: 0, py: 0, qc: 1, qs: 0, poseAt: -1, vx: 0, vy: 0, velAt: -1 };
+    this.byIndex[bid.index1] = rec;
+    return rec;
   }
 
   protected freeBody(rec: B2Body): void {
+    if (this.byIndex[rec.bid.index1] === rec) this.byIndex[rec.bid.index1] = undefined;
     this.B.b2DestroyBody(rec.bid);
   }
 
@@ -207,17 +390,12 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   }
 
   private rec(id: JointId, kind: B2Joint['kind'], a: B2Body, b: B2Body, jid: B2JointId, hz: number, zeta: number, rest: number, ref: number): B2Joint {
-    return { id, kind, bodyA: a.id, bodyB: b.id, jid, hz, zeta, restLength: rest, referenceAngle: ref };
-  }
-
-  /** Pose of a body in px/rad (reads). */
-  private pose(rec: B2Body): [number, number, number] {
-    const [x, y] = this.position(rec);
-    return [x, y, this.angle(rec)];
+    return { id, kind, bodyA: a.id, bodyB: b.id, jid, hz, zeta, restLength: rest, referenceAngle: ref, sentHz: hz, sentZeta: zeta, sentRef: ref };
   }
 
   private toLocal(rec: B2Body, p: Vec2): [number, number] {
-    const [x, y, a] = this.pose(rec);
+    const [x, y] = this.position(rec);
+    const a = this.angle(rec);
     const c = Math.cos(a);
     const sn = Math.sin(a);
     const dx = p[0] - x;
@@ -321,31 +499,41 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     return this.rec(id, 'prismatic', A, Bd, jid, hz, zeta, def.restTranslation ?? 0, 0);
   }
 
+  /**
+   * Sends only what changed: the setters below only store their value, except
+   * b2DistanceJoint_SetLength, which also clears the joint's accumulated impulses and so is
+   * sent on every update of a spring, changed or not. b2Joint_WakeBodies is not needed: sleep
+   * is off for every body.
+   */
   protected updateSpring(rec: B2Joint): void {
     const B = this.B;
+    const hz = rec.hz !== rec.sentHz;
+    const zeta = rec.zeta !== rec.sentZeta;
+    rec.sentHz = rec.hz;
+    rec.sentZeta = rec.zeta;
     switch (rec.kind) {
       case 'pointSpring':
-        B.b2MotorJoint_SetLinearHertz(rec.jid, hzOf(rec.hz));
-        B.b2MotorJoint_SetLinearDampingRatio(rec.jid, rec.zeta);
+        if (hz) B.b2MotorJoint_SetLinearHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) B.b2MotorJoint_SetLinearDampingRatio(rec.jid, rec.zeta);
         break;
       case 'spring':
-        B.b2DistanceJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
-        B.b2DistanceJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
+        if (hz) B.b2DistanceJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) B.b2DistanceJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
         B.b2DistanceJoint_SetLength(rec.jid, rec.restLength / this.s);
         break;
       case 'angularSpring':
-        B.b2MotorJoint_SetAngularHertz(rec.jid, hzOf(rec.hz));
-        B.b2MotorJoint_SetAngularDampingRatio(rec.jid, rec.zeta);
-        B.b2Joint_SetLocalFrameA(rec.jid, this.xf(0, 0, rec.referenceAngle));
+        if (hz) B.b2MotorJoint_SetAngularHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) B.b2MotorJoint_SetAngularDampingRatio(rec.jid, rec.zeta);
+        if (rec.referenceAngle !== rec.sentRef) B.b2Joint_SetLocalFrameA(rec.jid, this.xf(0, 0, rec.referenceAngle));
+        rec.sentRef = rec.referenceAngle;
         break;
       case 'prismatic':
-        B.b2PrismaticJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
-        B.b2PrismaticJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
+        if (hz) B.b2PrismaticJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) B.b2PrismaticJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
         break;
       default:
         break;
     }
-    B.b2Joint_WakeBodies(rec.jid);
   }
 
   protected freeJoint(rec: B2Joint): void {
@@ -363,32 +551,53 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     }
   }
 
-  protected position(rec: B2Body): [number, number] {
+  /** Makes rec's cached pose current (a getter only when no move event brought it this step). */
+  private pose(rec: B2Body): B2Body {
+    if (rec.poseAt === this.steps) return rec;
     const p = this.B.b2Body_GetPosition(rec.bid);
-    const out: [number, number] = [p.x * this.s, p.y * this.s];
+    const q = this.B.b2Body_GetRotation(rec.bid);
+    rec.px = p.x;
+    rec.py = p.y;
+    rec.qc = q.c;
+    rec.qs = q.s;
     p.delete();
-    return out;
+    q.delete();
+    rec.poseAt = this.steps;
+    return rec;
+  }
+  /** Makes rec's cached linear velocity current. */
+  private vel(rec: B2Body): B2Body {
+    if (rec.velAt === this.steps) return rec;
+    const v = this.B.b2Body_GetLinearVelocity(rec.bid);
+    rec.vx = v.x;
+    rec.vy = v.y;
+    v.delete();
+    rec.velAt = this.steps;
+    return rec;
+  }
+
+  protected position(rec: B2Body): [number, number] {
+    this.pose(rec);
+    return [rec.px * this.s, rec.py * this.s];
   }
   protected angle(rec: B2Body): number {
-    const q = this.B.b2Body_GetRotation(rec.bid);
-    const a = Math.atan2(q.s, q.c);
-    q.delete();
-    return a;
+    this.pose(rec);
+    return Math.atan2(rec.qs, rec.qc);
   }
   protected velocity(rec: B2Body): [number, number] {
-    const v = this.B.b2Body_GetLinearVelocity(rec.bid);
-    const out: [number, number] = [v.x * this.s, v.y * this.s];
-    v.delete();
-    return out;
+    this.vel(rec);
+    return [rec.vx * this.s, rec.vy * this.s];
   }
   protected angularVelocity(rec: B2Body): number {
     return this.B.b2Body_GetAngularVelocity(rec.bid);
   }
   protected teleport(rec: B2Body, x: number, y: number, angle: number): void {
     rec.angle = angle;
+    rec.poseAt = -1;
     this.B.b2Body_SetTransform(rec.bid, this.vec(x, y), this.rot(angle));
   }
   protected writeVelocity(rec: B2Body, vx: number, vy: number): void {
+    rec.velAt = -1;
     this.B.b2Body_SetLinearVelocity(rec.bid, this.vec(vx, vy));
   }
   protected writeAngularVelocity(rec: B2Body, w: number): void {
@@ -410,6 +619,7 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   }
 
   protected driveKinematic(rec: B2Body, target: [number, number, number] | null, dt: number, substeps: number): void {
+    rec.velAt = -1;
     if (!target) {
       this.B.b2Body_SetLinearVelocity(rec.bid, this.vec(0, 0));
       this.B.b2Body_SetAngularVelocity(rec.bid, 0);
@@ -432,6 +642,29 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
 
   protected advance(dt: number, substeps: number): void {
     this.B.b2World_Step(this.wid, dt, substeps);
+    this.steps++;
+    if (this.heap) this.takeMoves(this.heap);
+  }
+
+  /** Copies every moved body's transform from the step's move events (one binding call). */
+  private takeMoves(h: HeapView): void {
+    const ev = this.B.b2World_GetBodyEvents(this.wid);
+    const at = ptrOf(ev) >> 2;
+    h.sync();
+    const i32 = h.i32, f32 = h.f32, u16 = h.u16;
+    const base = i32[at] >> 2;
+    const count = i32[at + 1];
+    ev.delete();
+    const steps = this.steps;
+    for (let k = 0, o = base; k < count; k++, o += MOVE_EVENT_WORDS) {
+      const rec = this.byIndex[i32[o + EV_INDEX]];
+      if (rec === undefined || rec.bid.generation !== u16[2 * o + EV_GEN_U16]) continue;
+      rec.px = f32[o + EV_PX];
+      rec.py = f32[o + EV_PY];
+      rec.qc = f32[o + EV_QC];
+      rec.qs = f32[o + EV_QS];
+      rec.poseAt = steps;
+    }
   }
 
   protected finishStep(): void {
@@ -443,19 +676,26 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   }
 
   protected readMany(ids: ArrayLike<BodyId>, out: Float64Array, what: 'pos' | 'xf' | 'vel'): void {
-    const B = this.B;
     const s = this.s;
-    const stride = what === 'xf' ? 3 : 2;
-    for (let i = 0; i < ids.length; i++) {
-      const bid = this.bodies.get(ids[i])!.bid;
-      const v = what === 'vel' ? B.b2Body_GetLinearVelocity(bid) : B.b2Body_GetPosition(bid);
-      out[i * stride] = v.x * s;
-      out[i * stride + 1] = v.y * s;
-      v.delete();
-      if (stride === 3) {
-        const q = B.b2Body_GetRotation(bid);
-        out[i * stride + 2] = Math.atan2(q.s, q.c);
-        q.delete();
+    const bodies = this.bodies;
+    if (what === 'vel') {
+      for (let i = 0; i < ids.length; i++) {
+        const rec = this.vel(bodies.get(ids[i])!);
+        out[2 * i] = rec.vx * s;
+        out[2 * i + 1] = rec.vy * s;
+      }
+    } else if (what === 'pos') {
+      for (let i = 0; i < ids.length; i++) {
+        const rec = this.pose(bodies.get(ids[i])!);
+        out[2 * i] = rec.px * s;
+        out[2 * i + 1] = rec.py * s;
+      }
+    } else {
+      for (let i = 0; i < ids.length; i++) {
+        const rec = this.pose(bodies.get(ids[i])!);
+        out[3 * i] = rec.px * s;
+        out[3 * i + 1] = rec.py * s;
+        out[3 * i + 2] = Math.atan2(rec.qs, rec.qc);
       }
     }
   }
@@ -465,10 +705,9 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     const s = this.s;
     for (const rec of this.bodies.values()) {
       if (rec.kind !== 'dynamic') continue;
-      const v = this.B.b2Body_GetLinearVelocity(rec.bid);
+      this.vel(rec);
       const w = this.B.b2Body_GetAngularVelocity(rec.bid);
-      e += 0.5 * rec.mass * (v.x * v.x + v.y * v.y) * s * s + 0.5 * rec.inertia * w * w;
-      v.delete();
+      e += 0.5 * rec.mass * (rec.vx * rec.vx + rec.vy * rec.vy) * s * s + 0.5 * rec.inertia * w * w;
     }
     return e;
   }
