@@ -75,6 +75,8 @@ export function loadBox2D3(options: Box2D3LoadOptions = {}): Promise<Box2DModule
   return cached;
 }
 
+// ---------------------------------------------------------------- the WASM heap
+
 /** The embind handle's pointer into the WASM heap (0 when the binding does not expose it). */
 function ptrOf(handle: unknown): number {
   const rec = (handle as { $$?: { ptr?: unknown } }).$$;
@@ -87,6 +89,8 @@ class HeapView {
   f32: Float32Array<ArrayBufferLike> = new Float32Array(0);
   i32: Int32Array<ArrayBufferLike> = new Int32Array(0);
   u16: Uint16Array<ArrayBufferLike> = new Uint16Array(0);
+  /** Velocities can be read from the world's body states (the probe found and checked them). */
+  states = false;
   constructor(private readonly B: Box2DModule) {}
   /** Call before reading or writing through the views (any binding call may have grown the heap). */
   sync(): void {
@@ -99,9 +103,62 @@ class HeapView {
   }
 }
 
-/** Bytes per b2BodyMoveEvent in wasm32, and its fields' offsets in 4-byte words. */
-const MOVE_EVENT_WORDS = 8;
+/**
+ * b2BodyMoveEvent (Box2D's public types.h) in wasm32, in 4-byte words: userData, transform
+ * (p.x, p.y, q.c, q.s), bodyId (index1; world0 and generation as uint16), fellAsleep.
+ */
+const EV_WORDS = 8;
 const EV_PX = 1, EV_PY = 2, EV_QC = 3, EV_QS = 4, EV_INDEX = 5, EV_GEN_U16 = 13;
+/**
+ * Box2D's internal layout at the binding's commit (physics_world.h, solver_set.h, body.h) in
+ * wasm32 words, for velocities: b2World.bodyMoveEvents {data, count} lies 47 words after
+ * b2World.solverSets {data, count}; a b2SolverSet is 16 words, the awake set is set 2, its
+ * bodySims {data, count} at word 0 and bodyStates at word 3, both parallel to the move events; a
+ * b2BodySim is 24 words, transform at 0 and bodyId (index1 - 1) at 22; a b2BodyState is 8 words,
+ * linear velocity at 0. Each step checks it (counts, every sim's body and transform against its
+ * move event) before taking a value.
+ */
+const WORLD_MOVES = 47, SET_WORDS = 16, AWAKE_SET = 2, SET_SIMS = 0, SET_STATES = 3, SIM_WORDS = 24, SIM_BODY = 22, STATE_WORDS = 8;
+
+/** Word index of the awake solver set if `w` (word of b2World.solverSets) looks like one, else -1. */
+function awakeSet(h: HeapView, w: number): number {
+  const ptr = h.i32[w];
+  if (!(ptr > 0) || (ptr & 3) !== 0 || !(h.i32[w + 1] > AWAKE_SET)) return -1;
+  return (ptr >> 2) + AWAKE_SET * SET_WORDS;
+}
+
+/** Does the awake set hold exactly the bodies of the move events at `base` (words), in order and pose? */
+function simsMatch(h: HeapView, awake: number, base: number, count: number): boolean {
+  const i32 = h.i32;
+  if (i32[awake + SET_SIMS + 1] !== count || i32[awake + SET_STATES + 1] !== count) return false;
+  const sims = i32[awake + SET_SIMS] >> 2;
+  for (let k = 0, e = base, m = sims; k < count; k++, e += EV_WORDS, m += SIM_WORDS) {
+    if (i32[m + SIM_BODY] + 1 !== i32[e + EV_INDEX] || i32[m] !== i32[e + EV_PX] || i32[m + 1] !== i32[e + EV_PY] || i32[m + 2] !== i32[e + EV_QC] || i32[m + 3] !== i32[e + EV_QS]) return false;
+  }
+  return true;
+}
+
+/** Finds the world whose `count` move events start at byte address `events`: the word of its solverSets, or 0. */
+function findWorld(h: HeapView, events: number, count: number): number {
+  const i32 = h.i32;
+  for (let i = WORLD_MOVES, n = i32.length - 1; i < n; i++) {
+    if (i32[i] !== events || i32[i + 1] !== count) continue;
+    const w = i - WORLD_MOVES;
+    const awake = awakeSet(h, w);
+    if (awake >= 0 && simsMatch(h, awake, events >> 2, count)) return w;
+  }
+  return 0;
+}
+
+/** The step's move events through the binding: out = [word index, count]. */
+function bodyEvents(B: Box2DModule, h: HeapView, wid: B2WorldId, out: Int32Array): void {
+  const ev = B.b2World_GetBodyEvents(wid);
+  const at = ptrOf(ev) >> 2;
+  h.sync();
+  out[0] = at === 0 ? 0 : h.i32[at] >> 2;
+  out[1] = at === 0 ? -1 : h.i32[at + 1];
+  ev.delete();
+}
 
 /** Heap views per module when its layout passed the probe, null when reads must use the getters. */
 const heaps = new WeakMap<Box2DModule, HeapView | null>();
@@ -109,22 +166,29 @@ const heaps = new WeakMap<Box2DModule, HeapView | null>();
 function heapFor(B: Box2DModule): HeapView | null {
   let h = heaps.get(B);
   if (h === undefined) {
-    h = probeHeap(B) ? new HeapView(B) : null;
+    h = new HeapView(B);
+    try {
+      if (!probeHeap(B, h)) h = null;
+    } catch {
+      h = null;
+    }
     heaps.set(B, h);
   }
   return h;
 }
 
 /**
- * Checks the raw layout this backend relies on against the binding's own accessors: scratch
- * vectors written through the heap read back through their properties, and a probe world's move
- * events equal every body's position and rotation getters bit for bit. Any mismatch (another
- * binding build) turns the heap path off.
+ * Checks the raw layout against the binding's own accessors: a scratch vector written through
+ * the heap reads back through its properties, and in a probe world every body's move event equals
+ * its position and rotation getters, and its state in the world its velocity getters, bit for
+ * bit. A mismatch (another binding build) turns velocities (h.states) or the whole heap path off.
  */
-function probeHeap(B: Box2DModule): boolean {
-  const h = new HeapView(B);
+function probeHeap(B: Box2DModule, h: HeapView): boolean {
   const v = new B.b2Vec2(0, 0);
-  let ok = false;
+  const wd = B.b2DefaultWorldDef();
+  wd.enableSleep = false;
+  const wid = B.b2CreateWorld(wd);
+  wd.delete();
   try {
     const pv = ptrOf(v) >> 2;
     if (pv === 0) return false;
@@ -132,56 +196,49 @@ function probeHeap(B: Box2DModule): boolean {
     h.f32[pv] = 1.25;
     h.f32[pv + 1] = -3.5;
     if (v.x !== 1.25 || v.y !== -3.5) return false;
-    const wd = B.b2DefaultWorldDef();
-    wd.enableSleep = false;
-    const wid = B.b2CreateWorld(wd);
-    wd.delete();
-    try {
-      const ids: B2BodyId[] = [];
-      for (let i = 0; i < 3; i++) {
-        const bd = B.b2DefaultBodyDef();
-        bd.type = i === 2 ? B.b2BodyType.b2_kinematicBody : B.b2BodyType.b2_dynamicBody;
-        v.x = 0.1 + i;
-        v.y = -0.7 * i;
-        bd.position = v;
-        v.x = 3 - i;
-        v.y = 1 + 0.5 * i;
-        bd.linearVelocity = v;
-        bd.angularVelocity = 0.3 + i;
-        bd.enableSleep = false;
-        ids.push(B.b2CreateBody(wid, bd));
-        bd.delete();
-      }
-      B.b2World_Step(wid, 1 / 60, 2);
-      const ev = B.b2World_GetBodyEvents(wid);
-      const pe = ptrOf(ev) >> 2;
-      const count = ev.moveCount;
-      h.sync();
-      const base = pe === 0 ? 0 : h.i32[pe] >> 2;
-      const countRaw = pe === 0 ? -1 : h.i32[pe + 1];
-      ev.delete();
-      if (pe === 0 || count !== ids.length || countRaw !== count) return false;
-      let matched = 0;
-      for (let k = 0; k < count; k++) {
-        const o = base + k * MOVE_EVENT_WORDS;
-        const id = ids.find((b) => b.index1 === h.i32[o + EV_INDEX] && b.generation === h.u16[2 * o + EV_GEN_U16]);
-        if (!id) return false;
-        const p = B.b2Body_GetPosition(id);
-        const q = B.b2Body_GetRotation(id);
-        const same = p.x === h.f32[o + EV_PX] && p.y === h.f32[o + EV_PY] && q.c === h.f32[o + EV_QC] && q.s === h.f32[o + EV_QS];
-        p.delete();
-        q.delete();
-        if (!same) return false;
-        matched++;
-      }
-      ok = matched === ids.length;
-    } finally {
-      B.b2DestroyWorld(wid);
+    const ids: B2BodyId[] = [];
+    for (let i = 0; i < 3; i++) {
+      const bd = B.b2DefaultBodyDef();
+      bd.type = i === 2 ? B.b2BodyType.b2_kinematicBody : B.b2BodyType.b2_dynamicBody;
+      v.x = 0.1 + i;
+      v.y = -0.7 * i;
+      bd.position = v;
+      v.x = 3 - i;
+      v.y = 1 + 0.5 * i;
+      bd.linearVelocity = v;
+      bd.angularVelocity = 0.3 + i;
+      bd.enableSleep = false;
+      ids.push(B.b2CreateBody(wid, bd));
+      bd.delete();
     }
-    return ok;
-  } catch {
-    return false;
+    B.b2World_Step(wid, 1 / 60, 2);
+    const ev = new Int32Array(2);
+    bodyEvents(B, h, wid, ev);
+    const [base, count] = ev;
+    if (base === 0 || count !== ids.length) return false;
+    const w = findWorld(h, base << 2, count);
+    const states = w > 0 ? h.i32[awakeSet(h, w) + SET_STATES] >> 2 : 0;
+    let statesMatch = w > 0;
+    for (let k = 0; k < count; k++) {
+      const o = base + k * EV_WORDS;
+      const id = ids.find((b) => b.index1 === h.i32[o + EV_INDEX] && b.generation === h.u16[2 * o + EV_GEN_U16]);
+      if (!id) return false;
+      const p = B.b2Body_GetPosition(id);
+      const q = B.b2Body_GetRotation(id);
+      const lv = B.b2Body_GetLinearVelocity(id);
+      const av = B.b2Body_GetAngularVelocity(id);
+      const same = p.x === h.f32[o + EV_PX] && p.y === h.f32[o + EV_PY] && q.c === h.f32[o + EV_QC] && q.s === h.f32[o + EV_QS];
+      const st = states + k * STATE_WORDS;
+      if (!(lv.x !== 0 && lv.x === h.f32[st] && lv.y === h.f32[st + 1] && av === h.f32[st + 2])) statesMatch = false;
+      p.delete();
+      q.delete();
+      lv.delete();
+      if (!same) return false;
+    }
+    h.states = statesMatch;
+    return true;
   } finally {
+    B.b2DestroyWorld(wid);
     v.delete();
   }
 }
@@ -231,6 +288,10 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   private readonly byIndex: (B2Body | undefined)[] = [];
   /** b2World_Step calls so far: cached poses and velocities are valid for one value. */
   private steps = 0;
+  /** Word of this world's b2World.solverSets in the heap: 0 not looked for yet, -1 not usable. */
+  private worldAt = 0;
+  /** Scratch for bodyEvents: word index and count. */
+  private readonly ev = new Int32Array(2);
 
   constructor(B: Box2DModule, options: WorldOptions = {}) {
     super(options.gravity, options.pixelsPerMeter);
@@ -646,17 +707,35 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     if (this.heap) this.takeMoves(this.heap);
   }
 
-  /** Copies every moved body's transform from the step's move events (one binding call). */
+  /**
+   * After a step: every awake body's pose from the move events, and its velocity from the body
+   * states beside them while this world's structure is found and matches. No binding call once
+   * the world is found; one (b2World_GetBodyEvents) otherwise.
+   */
   private takeMoves(h: HeapView): void {
-    const ev = this.B.b2World_GetBodyEvents(this.wid);
-    const at = ptrOf(ev) >> 2;
     h.sync();
+    let base = 0, count = 0, states = -1;
+    const w = this.worldAt;
+    if (w > 0) {
+      base = h.i32[w + WORLD_MOVES] >> 2;
+      count = h.i32[w + WORLD_MOVES + 1];
+      const awake = awakeSet(h, w);
+      if (awake >= 0 && simsMatch(h, awake, base, count)) states = h.i32[awake + SET_STATES] >> 2;
+      else this.worldAt = -1; // no longer matches: the binding's events from now on
+    }
+    if (states < 0) {
+      bodyEvents(this.B, h, this.wid, this.ev);
+      base = this.ev[0];
+      count = this.ev[1];
+      if (base === 0 || count < 0) return;
+      if (this.worldAt === 0 && h.states && count > 0) {
+        this.worldAt = findWorld(h, base << 2, count) || -1;
+        if (this.worldAt > 0) states = h.i32[awakeSet(h, this.worldAt) + SET_STATES] >> 2;
+      }
+    }
     const i32 = h.i32, f32 = h.f32, u16 = h.u16;
-    const base = i32[at] >> 2;
-    const count = i32[at + 1];
-    ev.delete();
     const steps = this.steps;
-    for (let k = 0, o = base; k < count; k++, o += MOVE_EVENT_WORDS) {
+    for (let k = 0, o = base; k < count; k++, o += EV_WORDS) {
       const rec = this.byIndex[i32[o + EV_INDEX]];
       if (rec === undefined || rec.bid.generation !== u16[2 * o + EV_GEN_U16]) continue;
       rec.px = f32[o + EV_PX];
@@ -664,6 +743,12 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
       rec.qc = f32[o + EV_QC];
       rec.qs = f32[o + EV_QS];
       rec.poseAt = steps;
+      if (states >= 0) {
+        const st = states + k * STATE_WORDS;
+        rec.vx = f32[st];
+        rec.vy = f32[st + 1];
+        rec.velAt = steps;
+      }
     }
   }
 
