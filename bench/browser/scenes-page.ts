@@ -1,14 +1,15 @@
 /**
- * The browser half of `npm run bench -- scenes-browser`: receives prepared scenes from Node
- * (bench/scenes-browser.ts), runs each performance on both backends in this page, times the rig
- * step, the deformation and the stage's render (Pixi WebGL, layers drawn with a white texture),
- * and returns the samples.
+ * The browser half of `npm run bench -- scenes-browser`: receives one prepared scene at a time
+ * from Node (bench/scenes-browser.ts), runs its performance on one backend in this page, times
+ * the rig step, the deformation and the stage's render (Pixi WebGL, layers drawn with a white
+ * texture), and returns the samples with the page's heap sizes (so a leak across scenes shows).
  */
 import { assembleCharacter, type LayerGeometry } from '../../src/core/sim/prepare';
 import type { CharacterDocument } from '../../src/core/format/types';
 import type { PerformanceScript } from '../../src/core/sim/performance';
 import type { BackendName } from '../../src/core/physics/types';
 import type { Simulation } from '../../src/core/sim/simulation';
+import { loadBox2D3 } from '../../src/core/physics/box2d3';
 import { Stage } from '../../src/render/stage';
 import { timeScene, type SceneSamples } from '../sceneRun';
 import { decode } from './transfer';
@@ -20,32 +21,81 @@ interface Job {
   script: PerformanceScript;
 }
 
+export interface PageInfo {
+  crossOriginIsolated: boolean;
+  /** Smallest step of performance.now() seen, ms (5 µs cross-origin isolated in Chromium, else 100 µs). */
+  timerResolutionMs: number;
+  /** The Box2D v3 build the page loads: SIMD + threads needs cross-origin isolation. */
+  box2d3Build: 'deluxe' | 'compat';
+  userAgent: string;
+}
+
+export interface PageResult {
+  name: string;
+  backend: BackendName;
+  samples: SceneSamples;
+  /** Bytes malloc'd in the Box2D WASM heap after the run (the world is destroyed by then). */
+  wasmAllocated: number;
+  /** JS heap in use after the run (Chromium's performance.memory), or -1. */
+  jsHeapUsed: number;
+  /** Wall time of the whole run in the page (setup, frames, teardown), ms. */
+  runMs: number;
+}
+
 declare global {
   interface Window {
-    sceneBench: (payload: unknown, backends: BackendName[]) => Promise<{ name: string; backend: BackendName; samples: SceneSamples }[]>;
+    sceneBench: (payload: unknown, backend: BackendName) => Promise<PageResult>;
+    sceneBenchInfo: () => PageInfo;
     sceneBenchReady: boolean;
+    /** What the running scene is doing ("setup", "frame 12", ...), read by Node when it overruns. */
+    sceneBenchProgress: string;
   }
 }
 
 const stage = await Stage.create(document.getElementById('stage')!);
+// The character only, as the performer's stage shows it, unless the page is opened with
+// ?overlays (BENCH_OVERLAYS=1): the editor's overlays (handles, springs, collision quads) are Pixi
+// Graphics rebuilt every frame, and with them the run stalled inside Pixi's graphics batching
+// (GraphicsContextSystem) on snowman/box2d3 after ghost.
+if (!new URLSearchParams(location.search).has('overlays')) stage.overlays = { handles: false, springs: false, references: false, collision: false, particles: true, mesh: false };
+const box2d = await loadBox2D3();
+const out = document.getElementById('out')!;
 
-window.sceneBench = async (payload, backends) => {
-  const jobs = decode(payload) as Job[];
-  const out = [];
-  for (const job of jobs) {
-    for (const backend of backends) {
-      const prepared = assembleCharacter(structuredClone(job.doc), job.geometries);
-      const draw = (sim: Simulation) => {
-        if (stage.simulation !== sim) stage.setCharacter(sim, new Map());
-        stage.render();
-      };
-      out.push({ name: job.name, backend, samples: await timeScene(prepared, job.script, backend, draw) });
-      document.getElementById('out')!.textContent = `${job.name} ${backend} done`;
-      console.log(`${job.name} ${backend} done`);
-    }
+function timerResolution(): number {
+  let best = Infinity;
+  for (let i = 0; i < 200; i++) {
+    const t0 = performance.now();
+    let t1 = t0;
+    while (t1 === t0) t1 = performance.now();
+    best = Math.min(best, t1 - t0);
   }
-  return out;
+  return best;
+}
+
+window.sceneBenchInfo = () => {
+  const simd = WebAssembly.validate(new Uint8Array([0, 97, 115, 109, 1, 0, 0, 0, 1, 5, 1, 96, 0, 1, 123, 3, 2, 1, 0, 10, 10, 1, 8, 0, 65, 0, 253, 15, 253, 98, 11]));
+  return { crossOriginIsolated: globalThis.crossOriginIsolated === true, timerResolutionMs: timerResolution(), box2d3Build: simd && globalThis.crossOriginIsolated ? 'deluxe' : 'compat', userAgent: navigator.userAgent };
 };
+
+window.sceneBench = async (payload, backend) => {
+  const t0 = performance.now();
+  const job = decode(payload) as Job;
+  const prepared = assembleCharacter(structuredClone(job.doc), job.geometries);
+  let frame = 0;
+  const draw = (sim: Simulation) => {
+    window.sceneBenchProgress = `${job.name} ${backend}: render after frame ${++frame}`;
+    if (stage.simulation !== sim) stage.setCharacter(sim, new Map());
+    stage.render();
+    window.sceneBenchProgress = `${job.name} ${backend}: frame ${frame + 1}`;
+  };
+  window.sceneBenchProgress = `${job.name} ${backend}: setup (rigs and world)`;
+  out.textContent = `${job.name} ${backend} running`;
+  const samples = await timeScene(prepared, job.script, backend, draw);
+  window.sceneBenchProgress = `${job.name} ${backend}: done`;
+  out.textContent = `${job.name} ${backend} done`;
+  const memory = (performance as unknown as { memory?: { usedJSHeapSize: number } }).memory;
+  return { name: job.name, backend, samples, wasmAllocated: box2d.GetMemoryStats().allocatedSpace, jsHeapUsed: memory ? memory.usedJSHeapSize : -1, runMs: performance.now() - t0 };
+};
+window.sceneBenchProgress = 'idle';
 window.sceneBenchReady = true;
-console.log('scene bench page ready');
-document.getElementById('out')!.textContent = 'ready';
+out.textContent = 'ready';
