@@ -7,14 +7,14 @@
  * Pixi WebGL, in software here, so render times are pessimistic; the character and particles,
  * without the editor's overlays) and the whole frame.
  *
- * Each scene has a time limit (BENCH_SCENE_TIMEOUT seconds, default 90): a scene that overruns it,
- * throws or crashes the page is reported as failed with the reason, the page is reopened, and the
- * run goes on. The page's Box2D WASM heap and JS heap are printed after every scene, so a leak
- * across scenes shows.
+ * Each run (scene and backend) gets a fresh page, an untimed warm-up run and then the timed one,
+ * within a time limit (BENCH_SCENE_TIMEOUT seconds, default 90): a run that overruns it, throws or
+ * crashes the page is reported as failed with the reason, and the next run goes on. The page's Box2D WASM heap and JS heap are printed after every run (after two runs of the
+ * scene in that page, so a leak shows).
  *   npm run bench -- scenes-browser      (port: BENCH_PORT, default 5183; CHROMIUM_PATH;
  *   BENCH_SCENES=rain,ghost for some scenes only; BENCH_VERBOSE=1 for the page's console;
  *   BENCH_DEBUG=1 to get the stack of a page stuck in a script; BENCH_OVERLAYS=1 to draw the
- *   editor's overlays too)
+ *   editor's overlays too; BENCH_WARMUP=0 to skip the untimed warm-up runs)
  */
 import { createServer } from 'vite';
 import { chromium, type Browser, type CDPSession, type Page } from '@playwright/test';
@@ -122,26 +122,37 @@ export async function run(): Promise<void> {
   const rows: Row[] = [];
   const errors: string[] = [];
   try {
-    let page = await openPage(browser, url, errors);
-    const info: PageInfo = await page.evaluate(() => window.sceneBenchInfo());
+    const payloadOf = ({ name, prepared, script }: (typeof scenes)[number]) => encode({ name, doc: prepared.doc, geometries: new Map(prepared.layers.map((l) => [l.def.id, l.geometry])), script });
+    const first = await openPage(browser, url, errors);
+    const info: PageInfo = await first.evaluate(() => window.sceneBenchInfo());
+    await first.close();
     console.log(`scenes-browser: Chromium ${browser.version()}, cross-origin isolated ${info.crossOriginIsolated}, performance.now() resolution ${(info.timerResolutionMs * 1000).toFixed(1)} µs, box2d3 build ${info.box2d3Build}; ${scenes.length} scenes x ${BACKEND_NAMES.length} backends, ${SCENE_FRAMES} frames each, ${limitMs / 1000} s limit per run`);
     if (!info.crossOriginIsolated) console.log('scenes-browser: WARNING the page is not cross-origin isolated (COOP/COEP headers missing): coarse timer, box2d3 compat build');
-    for (const { name, prepared, script } of scenes) {
-      // Sent once per run as JSON-safe data (typed arrays included), decoded in the page.
-      const payload = encode({ name, doc: prepared.doc, geometries: new Map(prepared.layers.map((l) => [l.def.id, l.geometry])), script });
+    for (const scene of scenes) {
+      const { name } = scene;
+      // Sent as JSON-safe data (typed arrays included), decoded in the page.
+      const payload = payloadOf(scene);
       for (const backend of BACKEND_NAMES) {
         const what = `${name} ${backend}`;
+        // Every run in a fresh page: nothing (Pixi's renderer state, the WASM heap, JIT state)
+        // carries over from the run before, as when the app opens a character. Runs sharing one
+        // page stalled in the page's render after some sequences (fishbowl/box2d3 after rain).
+        const page = await openPage(browser, url, errors);
         try {
-          const result = await limited(page.evaluate(([p, b]) => window.sceneBench(p, b), [payload, backend] as [unknown, BackendName]), limitMs, page, what);
+          const job = () => limited(page.evaluate(([p, b]) => window.sceneBench(p, b), [payload, backend] as [unknown, BackendName]), limitMs, page, what);
+          // One untimed run first, so the timed one does not pay for compiling the engine's JS
+          // and tiering up Box2D's WASM (more than its warm-up frames cover).
+          if (process.env.BENCH_WARMUP !== '0') await job();
+          const result = await job();
           rows.push({ name, backend, result });
           const s = summarize(result.samples.sim), d = summarize(result.samples.deform), g = summarize(result.samples.draw);
           console.log(`scenes-browser: ${what}: sim ${ms(s.median)} / ${ms(s.p95)} ms (${goalMet(s.median, s.p95)}), deform ${ms(d.median)} / ${ms(d.p95)} ms, render ${ms(g.median)} / ${ms(g.p95)} ms (median / p95); run ${(result.runMs / 1000).toFixed(1)} s; WASM heap ${result.wasmAllocated} B allocated, JS heap ${(result.jsHeapUsed / 1e6).toFixed(1)} MB`);
         } catch (e) {
           const failure = (e as Error).message.split('\n')[0];
           rows.push({ name, backend, failure });
-          console.log(`scenes-browser: ${what}: FAILED (${failure}); ${await stuckAt(page)}; reopening the page`);
+          console.log(`scenes-browser: ${what}: FAILED (${failure}); ${await stuckAt(page)}`);
+        } finally {
           await page.close().catch(() => undefined);
-          page = await openPage(browser, url, errors);
         }
       }
     }
