@@ -7,16 +7,16 @@
  *
  * The JS/WASM boundary is the cost here, not Box2D: every getter of the binding returning a
  * vector allocates a C++ copy and a JS handle that must be deleted (~4 µs), and every b2BodyId
- * argument is marshalled field by field (~1 µs). So the step reads poses in one batch: after
- * b2World_Step, b2World_GetBodyEvents gives the move event of every awake body (all our
- * non-static bodies: sleep is off) and the events array is read straight from the WASM heap
- * through typed-array views (userData, b2Transform, b2BodyId: 32 bytes each, see Box2D's
- * types.h); each body keeps its pose until the next step or a teleport, so getPosition,
- * getAngle, readPositions and readTransforms make no binding call. Velocities have no batched
- * source in the binding: one getter per body, cached until the next step or write. Scratch
- * vectors and transforms passed to setters are written into the heap directly, and joint
- * parameters are only sent when they change. The heap layout is checked once per module against
- * the getters (a probe world); when the check fails every read goes through the getters.
+ * argument is marshalled field by field (~1 µs). So state is read in one batch per step, straight
+ * from the WASM heap through typed-array views: every awake body's move event (b2BodyMoveEvent,
+ * Box2D's public types.h: all our non-static bodies, sleep is off) for its transform, and the
+ * awake solver set's body states beside them for its velocity (Box2D's internal layout, found
+ * once per world and checked every step against the move events). Each body keeps that state
+ * until the next step or a write to it, so getPosition, getAngle, getVelocity and the batched
+ * reads make no binding call; a body created or written since the step is read through the
+ * getters once. Scratch vectors and transforms passed to setters are written into the heap
+ * directly, and joint parameters are only sent when they change. The layout is probed once per
+ * module against the getters; where it does not match, reads fall back to the getters.
  *
  * Loading: the module is created once per page/worker/process (cached). In Node the package
  * finds its .wasm next to its .mjs; in a Vite build `new URL('Box2D.deluxe.wasm',
