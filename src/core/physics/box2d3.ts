@@ -3,8 +3,20 @@
  * Zero-length and angular springs are b2MotorJoint springs, rest-length springs are
  * b2DistanceJoint springs, pivots b2RevoluteJoint, prismatic springs b2PrismaticJoint with
  * enableSpring; kinematic bodies use b2Body_SetTargetTransform. step(dt, n) is one
- * b2World_Step(dt, n). Every getter of the binding allocates an object that must be deleted, so
- * reads go through scratch objects and `delete()` at once; batch them with readPositions.
+ * b2World_Step(dt, n).
+ *
+ * The JS/WASM boundary is the cost here, not Box2D: every getter of the binding returning a
+ * vector allocates a C++ copy and a JS handle that must be deleted (~4 µs), and every b2BodyId
+ * argument is marshalled field by field (~1 µs). So state is read in one batch per step, straight
+ * from the WASM heap through typed-array views: every awake body's move event (b2BodyMoveEvent,
+ * Box2D's public types.h: all our non-static bodies, sleep is off) for its transform, and the
+ * awake solver set's body states beside them for its velocity (Box2D's internal layout, found
+ * once per world and checked every step against the move events). Each body keeps that state
+ * until the next step or a write to it, so getPosition, getAngle, getVelocity and the batched
+ * reads make no binding call; a body created or written since the step is read through the
+ * getters once. Scratch vectors and transforms passed to setters are written into the heap
+ * directly, and joint parameters are only sent when they change. The layout is probed once per
+ * module against the getters; where it does not match, reads fall back to the getters.
  *
  * Loading: the module is created once per page/worker/process (cached). In Node the package
  * finds its .wasm next to its .mjs; in a Vite build `new URL('Box2D.deluxe.wasm',
@@ -63,15 +75,197 @@ export function loadBox2D3(options: Box2D3LoadOptions = {}): Promise<Box2DModule
   return cached;
 }
 
+// ---------------------------------------------------------------- the WASM heap
+
+/** The embind handle's pointer into the WASM heap (0 when the binding does not expose it). */
+function ptrOf(handle: unknown): number {
+  const rec = (handle as { $$?: { ptr?: unknown } }).$$;
+  return rec && typeof rec.ptr === 'number' ? rec.ptr : 0;
+}
+
+/** Typed-array views of the module's heap, renewed when the memory grows (the module replaces HEAPU8). */
+class HeapView {
+  private src: Uint8Array | null = null;
+  f32: Float32Array<ArrayBufferLike> = new Float32Array(0);
+  i32: Int32Array<ArrayBufferLike> = new Int32Array(0);
+  u16: Uint16Array<ArrayBufferLike> = new Uint16Array(0);
+  /** Velocities can be read from the world's body states (the probe found and checked them). */
+  states = false;
+  constructor(private readonly B: Box2DModule) {}
+  /** Call before reading or writing through the views (any binding call may have grown the heap). */
+  sync(): void {
+    const u8 = (this.B as unknown as { HEAPU8: Uint8Array }).HEAPU8;
+    if (u8 === this.src) return;
+    this.src = u8;
+    this.f32 = new Float32Array(u8.buffer);
+    this.i32 = new Int32Array(u8.buffer);
+    this.u16 = new Uint16Array(u8.buffer);
+  }
+}
+
+/**
+ * b2BodyMoveEvent (Box2D's public types.h) in wasm32, in 4-byte words: userData, transform
+ * (p.x, p.y, q.c, q.s), bodyId (index1; world0 and generation as uint16), fellAsleep.
+ */
+const EV_WORDS = 8;
+const EV_PX = 1, EV_PY = 2, EV_QC = 3, EV_QS = 4, EV_INDEX = 5, EV_GEN_U16 = 13;
+/**
+ * Box2D's internal layout at the binding's commit (physics_world.h, solver_set.h, body.h) in
+ * wasm32 words, for velocities: b2World.bodyMoveEvents {data, count} lies 47 words after
+ * b2World.solverSets {data, count}; a b2SolverSet is 16 words, the awake set is set 2, its
+ * bodySims {data, count} at word 0 and bodyStates at word 3, both parallel to the move events; a
+ * b2BodySim is 24 words, transform at 0 and bodyId (index1 - 1) at 22; a b2BodyState is 8 words,
+ * linear velocity at 0. Each step checks it (counts, every sim's body and transform against its
+ * move event) before taking a value.
+ */
+const WORLD_MOVES = 47, SET_WORDS = 16, AWAKE_SET = 2, SET_SIMS = 0, SET_STATES = 3, SIM_WORDS = 24, SIM_BODY = 22, STATE_WORDS = 8;
+
+/** Word index of the awake solver set if `w` (word of b2World.solverSets) looks like one, else -1. */
+function awakeSet(h: HeapView, w: number): number {
+  const ptr = h.i32[w];
+  if (!(ptr > 0) || (ptr & 3) !== 0 || !(h.i32[w + 1] > AWAKE_SET)) return -1;
+  return (ptr >> 2) + AWAKE_SET * SET_WORDS;
+}
+
+/** Does the awake set hold exactly the bodies of the move events at `base` (words), in order and pose? */
+function simsMatch(h: HeapView, awake: number, base: number, count: number): boolean {
+  const i32 = h.i32;
+  if (i32[awake + SET_SIMS + 1] !== count || i32[awake + SET_STATES + 1] !== count) return false;
+  const sims = i32[awake + SET_SIMS] >> 2;
+  for (let k = 0, e = base, m = sims; k < count; k++, e += EV_WORDS, m += SIM_WORDS) {
+    if (i32[m + SIM_BODY] + 1 !== i32[e + EV_INDEX] || i32[m] !== i32[e + EV_PX] || i32[m + 1] !== i32[e + EV_PY] || i32[m + 2] !== i32[e + EV_QC] || i32[m + 3] !== i32[e + EV_QS]) return false;
+  }
+  return true;
+}
+
+/** Finds the world whose `count` move events start at byte address `events`: the word of its solverSets, or 0. */
+function findWorld(h: HeapView, events: number, count: number): number {
+  const i32 = h.i32;
+  for (let i = WORLD_MOVES, n = i32.length - 1; i < n; i++) {
+    if (i32[i] !== events || i32[i + 1] !== count) continue;
+    const w = i - WORLD_MOVES;
+    const awake = awakeSet(h, w);
+    if (awake >= 0 && simsMatch(h, awake, events >> 2, count)) return w;
+  }
+  return 0;
+}
+
+/** The step's move events through the binding: out = [word index, count]. */
+function bodyEvents(B: Box2DModule, h: HeapView, wid: B2WorldId, out: Int32Array): void {
+  const ev = B.b2World_GetBodyEvents(wid);
+  const at = ptrOf(ev) >> 2;
+  h.sync();
+  out[0] = at === 0 ? 0 : h.i32[at] >> 2;
+  out[1] = at === 0 ? -1 : h.i32[at + 1];
+  ev.delete();
+}
+
+/** Heap views per module when its layout passed the probe, null when reads must use the getters. */
+const heaps = new WeakMap<Box2DModule, HeapView | null>();
+
+function heapFor(B: Box2DModule): HeapView | null {
+  let h = heaps.get(B);
+  if (h === undefined) {
+    h = new HeapView(B);
+    try {
+      if (!probeHeap(B, h)) h = null;
+    } catch {
+      h = null;
+    }
+    heaps.set(B, h);
+  }
+  return h;
+}
+
+/**
+ * Checks the raw layout against the binding's own accessors: a scratch vector written through
+ * the heap reads back through its properties, and in a probe world every body's move event equals
+ * its position and rotation getters, and its state in the world its velocity getters, bit for
+ * bit. A mismatch (another binding build) turns velocities (h.states) or the whole heap path off.
+ */
+function probeHeap(B: Box2DModule, h: HeapView): boolean {
+  const v = new B.b2Vec2(0, 0);
+  const wd = B.b2DefaultWorldDef();
+  wd.enableSleep = false;
+  const wid = B.b2CreateWorld(wd);
+  wd.delete();
+  try {
+    const pv = ptrOf(v) >> 2;
+    if (pv === 0) return false;
+    h.sync();
+    h.f32[pv] = 1.25;
+    h.f32[pv + 1] = -3.5;
+    if (v.x !== 1.25 || v.y !== -3.5) return false;
+    const ids: B2BodyId[] = [];
+    for (let i = 0; i < 3; i++) {
+      const bd = B.b2DefaultBodyDef();
+      bd.type = i === 2 ? B.b2BodyType.b2_kinematicBody : B.b2BodyType.b2_dynamicBody;
+      v.x = 0.1 + i;
+      v.y = -0.7 * i;
+      bd.position = v;
+      v.x = 3 - i;
+      v.y = 1 + 0.5 * i;
+      bd.linearVelocity = v;
+      bd.angularVelocity = 0.3 + i;
+      bd.enableSleep = false;
+      ids.push(B.b2CreateBody(wid, bd));
+      bd.delete();
+    }
+    B.b2World_Step(wid, 1 / 60, 2);
+    const ev = new Int32Array(2);
+    bodyEvents(B, h, wid, ev);
+    const [base, count] = ev;
+    if (base === 0 || count !== ids.length) return false;
+    const w = findWorld(h, base << 2, count);
+    const states = w > 0 ? h.i32[awakeSet(h, w) + SET_STATES] >> 2 : 0;
+    let statesMatch = w > 0;
+    for (let k = 0; k < count; k++) {
+      const o = base + k * EV_WORDS;
+      const id = ids.find((b) => b.index1 === h.i32[o + EV_INDEX] && b.generation === h.u16[2 * o + EV_GEN_U16]);
+      if (!id) return false;
+      const p = B.b2Body_GetPosition(id);
+      const q = B.b2Body_GetRotation(id);
+      const lv = B.b2Body_GetLinearVelocity(id);
+      const av = B.b2Body_GetAngularVelocity(id);
+      const same = p.x === h.f32[o + EV_PX] && p.y === h.f32[o + EV_PY] && q.c === h.f32[o + EV_QC] && q.s === h.f32[o + EV_QS];
+      const st = states + k * STATE_WORDS;
+      if (!(lv.x !== 0 && lv.x === h.f32[st] && lv.y === h.f32[st + 1] && av === h.f32[st + 2])) statesMatch = false;
+      p.delete();
+      q.delete();
+      lv.delete();
+      if (!same) return false;
+    }
+    h.states = statesMatch;
+    return true;
+  } finally {
+    B.b2DestroyWorld(wid);
+    v.delete();
+  }
+}
+
 interface B2Body extends BodyRecBase {
   bid: B2BodyId;
   shapes: B2ShapeId[];
   /** Last known angle of a kinematic body (only we move it), radians. */
   angle: number;
+  /** Pose as Box2D stores it (float32 metres, rotation cosine/sine), valid while poseAt === the world's step count. */
+  px: number;
+  py: number;
+  qc: number;
+  qs: number;
+  poseAt: number;
+  /** Linear velocity (float32 m/s), valid while velAt === the world's step count. */
+  vx: number;
+  vy: number;
+  velAt: number;
 }
 
 interface B2Joint extends JointRecBase {
   jid: B2JointId;
+  /** Parameters last sent to Box2D (NaN: never), so unchanged ones are not sent again. */
+  sentHz: number;
+  sentZeta: number;
+  sentRef: number;
 }
 
 export class Box2D3World extends WorldBase<B2Body, B2Joint> {
@@ -83,6 +277,21 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   private readonly tv2: B2Vec2;
   private readonly tr: B2Rot;
   private readonly txf: B2Transform;
+  /** Heap views when the layout probe passed, else null (getters only). */
+  private readonly heap: HeapView | null;
+  /** Word offsets of the scratch objects in the heap (tv, tv2: x, y; tr: c, s; txf: p.x, p.y, q.c, q.s). */
+  private readonly tvAt: number;
+  private readonly tv2At: number;
+  private readonly trAt: number;
+  private readonly txfAt: number;
+  /** Our body records by Box2D body index (Box2D reuses an index after a destroy, with a new generation). */
+  private readonly byIndex: (B2Body | undefined)[] = [];
+  /** b2World_Step calls so far: cached poses and velocities are valid for one value. */
+  private steps = 0;
+  /** Word of this world's b2World.solverSets in the heap: 0 not looked for yet, -1 not usable. */
+  private worldAt = 0;
+  /** Scratch for bodyEvents: word index and count. */
+  private readonly ev = new Int32Array(2);
 
   constructor(B: Box2DModule, options: WorldOptions = {}) {
     super(options.gravity, options.pixelsPerMeter);
@@ -92,6 +301,12 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     this.tv2 = new B.b2Vec2(0, 0);
     this.tr = B.b2MakeRot(0);
     this.txf = new B.b2Transform();
+    this.heap = heapFor(B);
+    this.tvAt = ptrOf(this.tv) >> 2;
+    this.tv2At = ptrOf(this.tv2) >> 2;
+    this.trAt = ptrOf(this.tr) >> 2;
+    this.txfAt = ptrOf(this.txf) >> 2;
+    if (this.heap && (!this.tvAt || !this.tv2At || !this.trAt || !this.txfAt)) throw new Error('physics: box2d3 scratch objects have no heap address');
     const wd = B.b2DefaultWorldDef();
     wd.gravity = this.vec(this.gravity[0], this.gravity[1]);
     wd.enableSleep = false;
@@ -102,18 +317,44 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
 
   /** Scratch vector in metres from pixels (valid until the next vec() call). */
   private vec(x: number, y: number, v: B2Vec2 = this.tv): B2Vec2 {
-    v.x = x / this.s;
-    v.y = y / this.s;
+    const h = this.heap;
+    if (h) {
+      // A float32 store rounds as the property setter does.
+      h.sync();
+      const at = v === this.tv ? this.tvAt : this.tv2At;
+      h.f32[at] = x / this.s;
+      h.f32[at + 1] = y / this.s;
+    } else {
+      v.x = x / this.s;
+      v.y = y / this.s;
+    }
     return v;
   }
   private rot(a: number): B2Rot {
-    this.tr.c = Math.cos(a);
-    this.tr.s = Math.sin(a);
+    const h = this.heap;
+    if (h) {
+      h.sync();
+      h.f32[this.trAt] = Math.cos(a);
+      h.f32[this.trAt + 1] = Math.sin(a);
+    } else {
+      this.tr.c = Math.cos(a);
+      this.tr.s = Math.sin(a);
+    }
     return this.tr;
   }
   private xf(x: number, y: number, a: number): B2Transform {
-    this.txf.p = this.vec(x, y);
-    this.txf.q = this.rot(a);
+    const h = this.heap;
+    if (h) {
+      h.sync();
+      const f = h.f32, at = this.txfAt;
+      f[at] = x / this.s;
+      f[at + 1] = y / this.s;
+      f[at + 2] = Math.cos(a);
+      f[at + 3] = Math.sin(a);
+    } else {
+      this.txf.p = this.vec(x, y);
+      this.txf.q = this.rot(a);
+    }
     return this.txf;
   }
 
@@ -189,10 +430,13 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
       md.delete();
       if (d.fixedRotation) inertia = 0;
     }
-    return { id, kind: d.kind, mass, inertia, joints: new Set(), target: null, moving: false, bid, shapes, angle: d.angle };
+    const rec: B2Body = { id, kind: d.kind, mass, inertia, joints: new Set(), target: null, moving: false, bid, shapes, angle: d.angle, px: 0, py: 0, qc: 1, qs: 0, poseAt: -1, vx: 0, vy: 0, velAt: -1 };
+    this.byIndex[bid.index1] = rec;
+    return rec;
   }
 
   protected freeBody(rec: B2Body): void {
+    if (this.byIndex[rec.bid.index1] === rec) this.byIndex[rec.bid.index1] = undefined;
     this.B.b2DestroyBody(rec.bid);
   }
 
@@ -207,17 +451,12 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   }
 
   private rec(id: JointId, kind: B2Joint['kind'], a: B2Body, b: B2Body, jid: B2JointId, hz: number, zeta: number, rest: number, ref: number): B2Joint {
-    return { id, kind, bodyA: a.id, bodyB: b.id, jid, hz, zeta, restLength: rest, referenceAngle: ref };
-  }
-
-  /** Pose of a body in px/rad (reads). */
-  private pose(rec: B2Body): [number, number, number] {
-    const [x, y] = this.position(rec);
-    return [x, y, this.angle(rec)];
+    return { id, kind, bodyA: a.id, bodyB: b.id, jid, hz, zeta, restLength: rest, referenceAngle: ref, sentHz: hz, sentZeta: zeta, sentRef: ref };
   }
 
   private toLocal(rec: B2Body, p: Vec2): [number, number] {
-    const [x, y, a] = this.pose(rec);
+    const [x, y] = this.position(rec);
+    const a = this.angle(rec);
     const c = Math.cos(a);
     const sn = Math.sin(a);
     const dx = p[0] - x;
@@ -321,31 +560,41 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     return this.rec(id, 'prismatic', A, Bd, jid, hz, zeta, def.restTranslation ?? 0, 0);
   }
 
+  /**
+   * Sends only what changed: the setters below only store their value, except
+   * b2DistanceJoint_SetLength, which also clears the joint's accumulated impulses and so is
+   * sent on every update of a spring, changed or not. b2Joint_WakeBodies is not needed: sleep
+   * is off for every body.
+   */
   protected updateSpring(rec: B2Joint): void {
     const B = this.B;
+    const hz = rec.hz !== rec.sentHz;
+    const zeta = rec.zeta !== rec.sentZeta;
+    rec.sentHz = rec.hz;
+    rec.sentZeta = rec.zeta;
     switch (rec.kind) {
       case 'pointSpring':
-        B.b2MotorJoint_SetLinearHertz(rec.jid, hzOf(rec.hz));
-        B.b2MotorJoint_SetLinearDampingRatio(rec.jid, rec.zeta);
+        if (hz) B.b2MotorJoint_SetLinearHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) B.b2MotorJoint_SetLinearDampingRatio(rec.jid, rec.zeta);
         break;
       case 'spring':
-        B.b2DistanceJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
-        B.b2DistanceJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
+        if (hz) B.b2DistanceJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) B.b2DistanceJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
         B.b2DistanceJoint_SetLength(rec.jid, rec.restLength / this.s);
         break;
       case 'angularSpring':
-        B.b2MotorJoint_SetAngularHertz(rec.jid, hzOf(rec.hz));
-        B.b2MotorJoint_SetAngularDampingRatio(rec.jid, rec.zeta);
-        B.b2Joint_SetLocalFrameA(rec.jid, this.xf(0, 0, rec.referenceAngle));
+        if (hz) B.b2MotorJoint_SetAngularHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) B.b2MotorJoint_SetAngularDampingRatio(rec.jid, rec.zeta);
+        if (rec.referenceAngle !== rec.sentRef) B.b2Joint_SetLocalFrameA(rec.jid, this.xf(0, 0, rec.referenceAngle));
+        rec.sentRef = rec.referenceAngle;
         break;
       case 'prismatic':
-        B.b2PrismaticJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
-        B.b2PrismaticJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
+        if (hz) B.b2PrismaticJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) B.b2PrismaticJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
         break;
       default:
         break;
     }
-    B.b2Joint_WakeBodies(rec.jid);
   }
 
   protected freeJoint(rec: B2Joint): void {
@@ -363,32 +612,53 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     }
   }
 
-  protected position(rec: B2Body): [number, number] {
+  /** Makes rec's cached pose current (a getter only when no move event brought it this step). */
+  private pose(rec: B2Body): B2Body {
+    if (rec.poseAt === this.steps) return rec;
     const p = this.B.b2Body_GetPosition(rec.bid);
-    const out: [number, number] = [p.x * this.s, p.y * this.s];
+    const q = this.B.b2Body_GetRotation(rec.bid);
+    rec.px = p.x;
+    rec.py = p.y;
+    rec.qc = q.c;
+    rec.qs = q.s;
     p.delete();
-    return out;
+    q.delete();
+    rec.poseAt = this.steps;
+    return rec;
+  }
+  /** Makes rec's cached linear velocity current. */
+  private vel(rec: B2Body): B2Body {
+    if (rec.velAt === this.steps) return rec;
+    const v = this.B.b2Body_GetLinearVelocity(rec.bid);
+    rec.vx = v.x;
+    rec.vy = v.y;
+    v.delete();
+    rec.velAt = this.steps;
+    return rec;
+  }
+
+  protected position(rec: B2Body): [number, number] {
+    this.pose(rec);
+    return [rec.px * this.s, rec.py * this.s];
   }
   protected angle(rec: B2Body): number {
-    const q = this.B.b2Body_GetRotation(rec.bid);
-    const a = Math.atan2(q.s, q.c);
-    q.delete();
-    return a;
+    this.pose(rec);
+    return Math.atan2(rec.qs, rec.qc);
   }
   protected velocity(rec: B2Body): [number, number] {
-    const v = this.B.b2Body_GetLinearVelocity(rec.bid);
-    const out: [number, number] = [v.x * this.s, v.y * this.s];
-    v.delete();
-    return out;
+    this.vel(rec);
+    return [rec.vx * this.s, rec.vy * this.s];
   }
   protected angularVelocity(rec: B2Body): number {
     return this.B.b2Body_GetAngularVelocity(rec.bid);
   }
   protected teleport(rec: B2Body, x: number, y: number, angle: number): void {
     rec.angle = angle;
+    rec.poseAt = -1;
     this.B.b2Body_SetTransform(rec.bid, this.vec(x, y), this.rot(angle));
   }
   protected writeVelocity(rec: B2Body, vx: number, vy: number): void {
+    rec.velAt = -1;
     this.B.b2Body_SetLinearVelocity(rec.bid, this.vec(vx, vy));
   }
   protected writeAngularVelocity(rec: B2Body, w: number): void {
@@ -410,6 +680,7 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   }
 
   protected driveKinematic(rec: B2Body, target: [number, number, number] | null, dt: number, substeps: number): void {
+    rec.velAt = -1;
     if (!target) {
       this.B.b2Body_SetLinearVelocity(rec.bid, this.vec(0, 0));
       this.B.b2Body_SetAngularVelocity(rec.bid, 0);
@@ -432,6 +703,53 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
 
   protected advance(dt: number, substeps: number): void {
     this.B.b2World_Step(this.wid, dt, substeps);
+    this.steps++;
+    if (this.heap) this.takeMoves(this.heap);
+  }
+
+  /**
+   * After a step: every awake body's pose from the move events, and its velocity from the body
+   * states beside them while this world's structure is found and matches. No binding call once
+   * the world is found; one (b2World_GetBodyEvents) otherwise.
+   */
+  private takeMoves(h: HeapView): void {
+    h.sync();
+    let base = 0, count = 0, states = -1;
+    const w = this.worldAt;
+    if (w > 0) {
+      base = h.i32[w + WORLD_MOVES] >> 2;
+      count = h.i32[w + WORLD_MOVES + 1];
+      const awake = awakeSet(h, w);
+      if (awake >= 0 && simsMatch(h, awake, base, count)) states = h.i32[awake + SET_STATES] >> 2;
+      else this.worldAt = -1; // no longer matches: the binding's events from now on
+    }
+    if (states < 0) {
+      bodyEvents(this.B, h, this.wid, this.ev);
+      base = this.ev[0];
+      count = this.ev[1];
+      if (base === 0 || count < 0) return;
+      if (this.worldAt === 0 && h.states && count > 0) {
+        this.worldAt = findWorld(h, base << 2, count) || -1;
+        if (this.worldAt > 0) states = h.i32[awakeSet(h, this.worldAt) + SET_STATES] >> 2;
+      }
+    }
+    const i32 = h.i32, f32 = h.f32, u16 = h.u16;
+    const steps = this.steps;
+    for (let k = 0, o = base; k < count; k++, o += EV_WORDS) {
+      const rec = this.byIndex[i32[o + EV_INDEX]];
+      if (rec === undefined || rec.bid.generation !== u16[2 * o + EV_GEN_U16]) continue;
+      rec.px = f32[o + EV_PX];
+      rec.py = f32[o + EV_PY];
+      rec.qc = f32[o + EV_QC];
+      rec.qs = f32[o + EV_QS];
+      rec.poseAt = steps;
+      if (states >= 0) {
+        const st = states + k * STATE_WORDS;
+        rec.vx = f32[st];
+        rec.vy = f32[st + 1];
+        rec.velAt = steps;
+      }
+    }
   }
 
   protected finishStep(): void {
@@ -443,19 +761,26 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   }
 
   protected readMany(ids: ArrayLike<BodyId>, out: Float64Array, what: 'pos' | 'xf' | 'vel'): void {
-    const B = this.B;
     const s = this.s;
-    const stride = what === 'xf' ? 3 : 2;
-    for (let i = 0; i < ids.length; i++) {
-      const bid = this.bodies.get(ids[i])!.bid;
-      const v = what === 'vel' ? B.b2Body_GetLinearVelocity(bid) : B.b2Body_GetPosition(bid);
-      out[i * stride] = v.x * s;
-      out[i * stride + 1] = v.y * s;
-      v.delete();
-      if (stride === 3) {
-        const q = B.b2Body_GetRotation(bid);
-        out[i * stride + 2] = Math.atan2(q.s, q.c);
-        q.delete();
+    const bodies = this.bodies;
+    if (what === 'vel') {
+      for (let i = 0; i < ids.length; i++) {
+        const rec = this.vel(bodies.get(ids[i])!);
+        out[2 * i] = rec.vx * s;
+        out[2 * i + 1] = rec.vy * s;
+      }
+    } else if (what === 'pos') {
+      for (let i = 0; i < ids.length; i++) {
+        const rec = this.pose(bodies.get(ids[i])!);
+        out[2 * i] = rec.px * s;
+        out[2 * i + 1] = rec.py * s;
+      }
+    } else {
+      for (let i = 0; i < ids.length; i++) {
+        const rec = this.pose(bodies.get(ids[i])!);
+        out[3 * i] = rec.px * s;
+        out[3 * i + 1] = rec.py * s;
+        out[3 * i + 2] = Math.atan2(rec.qs, rec.qc);
       }
     }
   }
@@ -465,10 +790,9 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     const s = this.s;
     for (const rec of this.bodies.values()) {
       if (rec.kind !== 'dynamic') continue;
-      const v = this.B.b2Body_GetLinearVelocity(rec.bid);
+      this.vel(rec);
       const w = this.B.b2Body_GetAngularVelocity(rec.bid);
-      e += 0.5 * rec.mass * (v.x * v.x + v.y * v.y) * s * s + 0.5 * rec.inertia * w * w;
-      v.delete();
+      e += 0.5 * rec.mass * (rec.vx * rec.vx + rec.vy * rec.vy) * s * s + 0.5 * rec.inertia * w * w;
     }
     return e;
   }
