@@ -3,7 +3,7 @@
  * 24, 30, 60 and 120 FPS, through the code `npm run simulate` runs (createSecondaryMotion,
  * Simulation, runTrace) and measured on the traces (acceptanceMeasure.ts): no particle through
  * a moving rig, no guard reset, settled within 3 s of a 1000 px teleport at Rest strength >= 50,
- * no jump beyond 2 x the primary motion + 60 px outside the second after a teleport, "sag"
+ * no jump beyond 2 x the primary motion + 60 px on any frame outside the second after a teleport, "sag"
  * ropes and flaps hang, particle ids stable, and 120 FPS moves within 5 % of 24 FPS.
  * The table of results prints at the end: npx vitest run tests/rigs/acceptance.test.ts
  */
@@ -55,11 +55,9 @@ describe.each(BACKENDS.flatMap((b) => RATES.map((fps) => [b, fps] as [BackendNam
       expect(m.through, `${what}: particles through (swept)`).toBe(0);
       expect(m.entered, `${what}: particles entered (state)`).toBe(0);
     }
-    // The pop rule is the teleports' (issue 10, item 2): from the first teleport on, outside the
-    // second after each, no response handle moves farther in a frame than 2 x the primary motion
-    // + 60 px. (Right after a zig-zag reversing at 1000 px/s an underdamped boundary (zeta 0.2)
-    // legitimately whips faster: up to 36 px over at 24 FPS; reported, not held.)
-    if (scene.teleports.length > 0) expect(m.jumpExcess, `${what}: a response handle jumped beyond 2 x primary + 60 px`).toBeLessThanOrEqual(0);
+    // The jump rule (issue 10): on every frame outside the second after each teleport, no
+    // response handle moves farther in a frame than 2 x the largest primary motion + 60 px.
+    expect(m.jumpExcess, `${what}: a response handle jumped beyond 2 x primary + 60 px`).toBeLessThanOrEqual(0);
     if (scene.restStrength >= 50) for (const s of m.settle) expect(s, `${what}: settled after a teleport (s)`).toBeLessThan(3);
     if (scene.sag) expect(m.sagDepth!, `${what}: tip below its origin (px)`).toBeGreaterThan(scene.sag.below);
   });

@@ -28,7 +28,7 @@ export interface Measured {
   resets: number;
   /** Per teleport, seconds until every response handle stays within SETTLE_PX of its reference and slower than SETTLE_SPEED. */
   settle: number[];
-  /** Largest (response jump - (2 x primary jump + 60)) from the first teleport on, outside the second after each (<= 0 passes). */
+  /** Largest (response jump - (2 x primary jump + 60)) over every frame outside the second after each teleport (<= 0 passes). */
   jumpExcess: number;
   /** Largest per-frame response jump (px). */
   maxJump: number;
@@ -186,8 +186,8 @@ export function measure(scene: Scene, trace: Trace): Measured {
     for (const id of primaries) pj = Math.max(pj, Math.hypot(fr.handles[id][0] - last.handles[id][0], fr.handles[id][1] - last.handles[id][1]));
     m.maxJump = Math.max(m.maxJump, rj);
     const nearTeleport = teleportFrames.some((tf) => f >= tf && (f - tf) * dt < 1);
-    // Judged from the first teleport on (a scene without one: every frame, reported only).
-    if (!nearTeleport && (teleportFrames.length === 0 || f >= teleportFrames[0])) m.jumpExcess = Math.max(m.jumpExcess, rj - (2 * pj + 60));
+    // Judged on every frame outside the second after each teleport.
+    if (!nearTeleport) m.jumpExcess = Math.max(m.jumpExcess, rj - (2 * pj + 60));
     // Settling after each teleport (until the next one).
     teleportFrames.forEach((tf, k) => {
       const end = k + 1 < teleportFrames.length ? teleportFrames[k + 1] : F.length;

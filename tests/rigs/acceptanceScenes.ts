@@ -328,6 +328,89 @@ const sagFlap: Scene = {
   restStrength: 8,
 };
 
+
+// ------------------------------------------------------------------ whip scenes (the jump rule without a teleport)
+
+/** A zig-zag of `legs` legs of (dx, dy) each, at `speed` px/s, after a 0.3 s hold, then held `hold` s. */
+function zigzag(handle: string, x: number, y: number, dx: number, dy: number, legs: number, speed: number, hold: number): Pick<Scene, 'script' | 'seconds'> {
+  const leg = Math.hypot(dx, dy) / speed;
+  const keys: [number, number, number][] = [[0, x, y], [0.3, x, y]];
+  for (let k = 1; k <= legs; k++) keys.push([r6(0.3 + k * leg), x + (k % 2) * dx, y + (k % 2) * dy]);
+  const end = 0.3 + legs * leg;
+  keys.push([r6(end + hold), keys[keys.length - 1][1], keys[keys.length - 1][2]]);
+  return { script: script({ [handle]: keys }), seconds: r6(end + hold) };
+}
+
+/** A long, loose rope (20 handles of 18 px, R20, Stretchiness 70) hanging from a hand zig-zagging sideways 300 px at 1500 px/s. */
+const whipRope: Scene = {
+  name: 'loose rope 20 handles R20 S70: zig-zag 1500 px/s',
+  build: (fps) => {
+    const x = 1200, y = 200, sp = 18;
+    const all: H[] = [control('hand', 'whip', x, y)];
+    const ids: string[] = [];
+    for (let k = 1; k <= 20; k++) {
+      ids.push(`w${k}`);
+      all.push(response(`w${k}`, 'whip', x, y + sp * k, 'rest'));
+    }
+    return oneLayer('whip', all, [{ id: 'whip', type: 'rest', structure: 'rope', origins: ['hand'], handles: ids, params: { restStrength: 20, stretchiness: 70 } }], fps, 12);
+  },
+  ...zigzag('hand', 1200, 200, 300, 0, 8, 1500, 1.5),
+  boundaries: [],
+  teleports: [],
+  restStrength: 20,
+};
+
+/** A flag (9 x 3 lattice, R35, Stretchiness 60) on a pole zig-zagging diagonally 280 px at 1200 px/s. */
+const whipFlag: Scene = {
+  name: 'flag lattice 9x3 R35 S60: zig-zag 1200 px/s',
+  build: (fps) => {
+    const x0 = 900, y0 = 600, sp = 28;
+    const all: H[] = [control('mast', 'flag', x0, y0 + 28), origin('m0', 'flag', x0, y0), origin('m1', 'flag', x0, y0 + 28), origin('m2', 'flag', x0, y0 + 56)];
+    const ids: string[] = [];
+    for (let i = 1; i <= 9; i++)
+      for (let j = 0; j < 3; j++) {
+        ids.push(`fl${i}_${j}`);
+        all.push(response(`fl${i}_${j}`, 'flag', x0 + sp * i, y0 + sp * j, 'rest'));
+      }
+    return oneLayer('flag', all, [{ id: 'flag', type: 'rest', structure: 'lattice', origins: ['m0', 'm1', 'm2'], handles: ids, params: { restStrength: 35, stretchiness: 60 } }], fps, 13);
+  },
+  ...zigzag('mast', 900, 628, 200, -200, 6, 1200, 1.5),
+  boundaries: [],
+  teleports: [],
+  restStrength: 35,
+};
+
+/**
+ * A wide collision canopy (15 handles, R40, Stretchiness 50) swung twice round a 220 px circle at
+ * 1200 px/s (7/6 s a turn). Dry: in rain 3-19 drops end up through it (swept) on both backends
+ * at every rate, with or without the jump limit (a particle finding, left to the particle code);
+ * here only the jump rule, resets and ids are judged.
+ */
+const circleCanopy: Scene = {
+  name: 'canopy 15 handles R40 S50: circle 1200 px/s',
+  build: (fps) => {
+    const hs = canopyHandles('can', 1100, 500, 380, 15, 0.5);
+    const all = [control('shaft', 'can', 1100, 700), ...hs];
+    return oneLayer('can', all, [{ id: 'canopy', type: 'collision', closed: false, origins: ['shaft'], handles: hs.map((h) => h.id), params: { restStrength: 40, stretchiness: 50 } }], fps, 14);
+  },
+  // Keys every 1/24 s on the circle (two turns of 7/6 s), then held.
+  script: script({
+    shaft: [
+      [0, 1100, 700],
+      [0.3, 1100, 700],
+      ...Array.from({ length: 56 }, (_, k): [number, number, number] => {
+        const a = (2 * Math.PI * (k + 1)) / 28;
+        return [r6(0.3 + (k + 1) / 24), r6(1100 + 220 * Math.sin(a)), r6(700 - 220 * (1 - Math.cos(a)))];
+      }),
+      [r6(0.3 + 56 / 24 + 1), 1100, 700],
+    ],
+  }),
+  seconds: 3.7,
+  boundaries: [],
+  teleports: [],
+  restStrength: 40,
+};
+
 export const SCENES: Scene[] = [
   domeCanopy,
   zigzagUmbrella,
@@ -343,4 +426,7 @@ export const SCENES: Scene[] = [
   // Drawn horizontal to the left, 14 x 14 px.
   sagRope('sag rope 14x14 px drawn left, R12', 14, 14, Math.PI, 12, 80),
   sagFlap,
+  whipRope,
+  whipFlag,
+  circleCanopy,
 ];

@@ -29,6 +29,16 @@ import type { MotionDescription } from '../sim/description';
 import { ParticleSweep, type SweepHit, type SweepSegment } from './sweep';
 import { COLLISION_THICKNESS } from './params';
 
+/**
+ * The jump limit (limitJumps): a response handle moves at most JUMP_FACTOR x the largest primary
+ * motion of the frame + JUMP_PX - JUMP_MARGIN in a frame, except in the second after a teleport
+ * (a primary handle moving more than TELEPORT_PX in one frame).
+ */
+const JUMP_FACTOR = 2;
+const JUMP_PX = 60;
+const JUMP_MARGIN = 2;
+const TELEPORT_PX = 200;
+
 export interface RigSystemOptions {
   backend?: BackendName;
   world?: WorldOptions;
@@ -80,6 +90,13 @@ export class RigSystem implements SecondaryMotion {
   private readonly positions: Float64Array;
   private readonly velocities: Float64Array;
   private readonly limit: number;
+  /** Handles that are not responses (origins, controls, the rest): the primary motion the jump limit is measured against. */
+  private readonly primaryList: number[];
+  /** The primary pose of the previous frame, and seconds since the last teleport (jump limit). */
+  private readonly lastPrimary: Float64Array;
+  private sinceTeleport = Infinity;
+  /** Handle-frames the jump limit slowed, so far. */
+  jumpLimited = 0;
   private time = 0;
   private readonly lastParticles: [number, number][] = [];
   private readonly lastEmitters: number[] = [];
@@ -157,6 +174,9 @@ export class RigSystem implements SecondaryMotion {
     this.updatePretension();
     this.velocities = new Float64Array(2 * this.responseList.length);
     this.limit = 3 * Math.hypot(doc.size[0], doc.size[1]);
+    const isResponse = new Set(this.responseList);
+    this.primaryList = doc.handles.map((_, i) => i).filter((i) => !isResponse.has(i));
+    this.lastPrimary = Float64Array.from(frame.primary);
     this.guard = new RigGuard(doc, this.rigs, this.ctx, this.responseList, this.limit, frame);
     this.originHandles = [...this.ctx.originBodies.keys()];
     this.originIds = [...this.ctx.originBodies.values()];
@@ -242,6 +262,8 @@ export class RigSystem implements SecondaryMotion {
       this.readResponses(frame);
       for (const r of this.rigs) this.resetRigs.push(r.def.id);
     }
+    else this.limitJumps(frame);
+    this.lastPrimary.set(frame.primary);
     this.writeOut(frame, out);
     const sweeping = this.sweepSegments.length > 0 && !why;
     const n = this.emitted.read(sweeping);
@@ -249,6 +271,51 @@ export class RigSystem implements SecondaryMotion {
     this.emitted.remember();
     this.lastPositions.set(this.positions);
     this.collectParticles(n);
+  }
+
+  /**
+   * The jump limit (docs/rigs.md, "Jump limit"): outside the second after a teleport, no response
+   * handle moves farther in a frame than JUMP_FACTOR x the largest primary motion of the frame +
+   * JUMP_PX. A handle that would (an underdamped boundary or a loose rope whipping at a
+   * reversal) is slowed relative to its own primary-carried motion: its motion relative to that
+   * this frame, and its relative velocity, are scaled by the same factor, so it ends the frame
+   * just inside the bound on the path it was taking and keeps its direction. Acts on nothing
+   * else (most frames: no handle is near the bound).
+   */
+  private limitJumps(frame: PrimaryFrame): void {
+    const p = frame.primary, q = this.lastPrimary;
+    let primary = 0;
+    for (let i = 0; i < this.primaryList.length; i++) {
+      const h = this.primaryList[i];
+      primary = Math.max(primary, Math.hypot(p[3 * h] - q[3 * h], p[3 * h + 1] - q[3 * h + 1]));
+    }
+    if (primary > TELEPORT_PX) this.sinceTeleport = 0;
+    else this.sinceTeleport += frame.dt;
+    if (this.sinceTeleport < 1) return;
+    const bound = JUMP_FACTOR * primary + JUMP_PX - JUMP_MARGIN;
+    const pos = this.positions, last = this.lastPositions, vel = this.velocities, at = this.force;
+    for (let i = 0; i < this.responseList.length; i++) {
+      const dx = pos[2 * i] - last[2 * i], dy = pos[2 * i + 1] - last[2 * i + 1];
+      const d = Math.hypot(dx, dy);
+      if (d <= bound) continue;
+      // The handle's primary-carried motion this frame (its reference's, rigidly with the layer).
+      const hi = this.responseList[i];
+      const cx = p[3 * hi] - q[3 * hi], cy = p[3 * hi + 1] - q[3 * hi + 1];
+      // The largest s in [0, 1] with |c + s (d - c)| <= bound (|c| <= primary < bound, so one exists).
+      const rx = dx - cx, ry = dy - cy;
+      const a = rx * rx + ry * ry, b = cx * rx + cy * ry, c = cx * cx + cy * cy - bound * bound;
+      const s = a > 0 ? Math.max(0, Math.min(1, (-b + Math.sqrt(Math.max(0, b * b - a * c))) / a)) : 1;
+      pos[2 * i] = last[2 * i] + cx + s * rx;
+      pos[2 * i + 1] = last[2 * i + 1] + cy + s * ry;
+      at[0] = pos[2 * i];
+      at[1] = pos[2 * i + 1];
+      this.world.setTransform(this.responseIds[i], at);
+      const vx = cx / frame.dt, vy = cy / frame.dt;
+      at[0] = vel[2 * i] = vx + s * (vel[2 * i] - vx);
+      at[1] = vel[2 * i + 1] = vy + s * (vel[2 * i + 1] - vy);
+      this.world.setVelocity(this.responseIds[i], at);
+      this.jumpLimited++;
+    }
   }
 
   /** Fills the pooled particle list (finite positions only), with emitters and ids alongside. */
@@ -367,6 +434,7 @@ export class RigSystem implements SecondaryMotion {
     }
     for (const r of this.rigs) r.reset(frame);
     this.guard.reset(frame);
+    this.lastPrimary.set(frame.primary);
     this.emitted.reset();
     this.lastParticles.length = 0;
     this.lastEmitters.length = 0;
