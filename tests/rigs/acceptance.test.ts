@@ -10,6 +10,7 @@
 import { afterAll, describe, expect, it } from 'vitest';
 import type { BackendName } from '../../src/core/physics/types';
 import { createSecondaryMotion } from '../../src/core/rigs/index';
+import type { RigSystem } from '../../src/core/rigs/system';
 import { Simulation } from '../../src/core/sim/simulation';
 import { runTrace, type Trace } from '../../src/core/sim/trace';
 import { parsePerformance, type PerformanceScript } from '../../src/core/sim/performance';
@@ -21,31 +22,33 @@ import { BACKENDS } from './helpers';
 const RATES = [24, 30, 60, 120] as const;
 
 /** What `npm run simulate` does after loading: backend, rigs, Simulation, runTrace. */
-async function simulate(prepared: PreparedCharacter, backend: BackendName, script: PerformanceScript, frames: number): Promise<Trace> {
+async function simulate(prepared: PreparedCharacter, backend: BackendName, script: PerformanceScript, frames: number, limits?: { n: number; least: number }): Promise<Trace> {
   prepared.doc.simulation.backend = backend;
-  const secondary = await createSecondaryMotion(prepared);
+  const secondary = (await createSecondaryMotion(prepared)) as RigSystem;
   const sim = new Simulation(prepared, { secondary });
   const trace = runTrace(sim, script, frames);
+  if (limits) (limits.n = secondary.jumpLimited), (limits.least = secondary.jumpLeast);
   sim.destroy();
   return trace;
 }
 
-const rows: { scene: string; backend: string; fps: number; m: Measured }[] = [];
+const rows: { scene: string; backend: string; fps: number; m: Measured; limits: { n: number; least: number } }[] = [];
 
 afterAll(() => {
   if (rows.length === 0) return;
   const f = (v: number, d = 1) => (Number.isFinite(v) ? v.toFixed(d) : '-');
-  const lines = ['scene | backend | fps | particle-frames near rig | through (swept) | entered (state) | resets | settle s | max jump px | jump excess px | sag px | id problems'];
-  for (const { scene, backend, fps, m } of rows)
-    lines.push([scene, backend, fps, m.nearBoundary, m.through, m.entered, m.resets, m.settle.map((s) => f(s, 2)).join(' / ') || '-', f(m.maxJump), f(m.jumpExcess), m.sagDepth === null ? '-' : f(m.sagDepth), m.idProblems].join(' | '));
+  const lines = ['scene | backend | fps | particle-frames near rig | through (swept) | entered (state) | resets | settle s | max jump px | jump excess px | sag px | id problems | jump-limited handle-frames (least factor)'];
+  for (const { scene, backend, fps, m, limits } of rows)
+    lines.push([scene, backend, fps, m.nearBoundary, m.through, m.entered, m.resets, m.settle.map((s) => f(s, 2)).join(' / ') || '-', f(m.maxJump), f(m.jumpExcess), m.sagDepth === null ? '-' : f(m.sagDepth), m.idProblems, limits.n ? `${limits.n} (${f(limits.least, 2)})` : 0].join(' | '));
   console.log(lines.join('\n'));
 });
 
 describe.each(BACKENDS.flatMap((b) => RATES.map((fps) => [b, fps] as [BackendName, number])))('acceptance on %s at %i FPS', (backend, fps) => {
   it.each(SCENES.map((s) => [s.name, s] as [string, Scene]))('%s', async (_, scene) => {
-    const trace = await simulate(scene.build(fps), backend, scene.script, Math.round(scene.seconds * fps) + 1);
+    const limits = { n: 0, least: 1 };
+    const trace = await simulate(scene.build(fps), backend, scene.script, Math.round(scene.seconds * fps) + 1, limits);
     const m = measure(scene, trace);
-    rows.push({ scene: scene.name, backend, fps, m });
+    rows.push({ scene: scene.name, backend, fps, m, limits });
     const what = `${scene.name} on ${backend} at ${fps} FPS`;
     expect(m.resets, `${what}: guard resets`).toBe(0);
     expect(m.idProblems, `${what}: particle id problems`).toBe(0);

@@ -95,8 +95,9 @@ export class RigSystem implements SecondaryMotion {
   /** The primary pose of the previous frame, and seconds since the last teleport (jump limit). */
   private readonly lastPrimary: Float64Array;
   private sinceTeleport = Infinity;
-  /** Handle-frames the jump limit slowed, so far. */
+  /** Handle-frames the jump limit slowed, so far, and the smallest factor it scaled a relative motion by (1: none). */
   jumpLimited = 0;
+  jumpLeast = 1;
   private time = 0;
   private readonly lastParticles: [number, number][] = [];
   private readonly lastEmitters: number[] = [];
@@ -315,6 +316,7 @@ export class RigSystem implements SecondaryMotion {
       at[1] = vel[2 * i + 1] = vy + s * (vel[2 * i + 1] - vy);
       this.world.setVelocity(this.responseIds[i], at);
       this.jumpLimited++;
+      this.jumpLeast = Math.min(this.jumpLeast, s);
     }
   }
 
