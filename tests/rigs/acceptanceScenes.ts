@@ -383,7 +383,8 @@ const whipFlag: Scene = {
 /**
  * A wide collision canopy (15 handles, R40, Stretchiness 50) swung twice round a 220 px circle at
  * 1200 px/s (7/6 s a turn). Dry: in rain 3-19 drops end up through it (swept) on both backends
- * at every rate, with or without the jump limit (a particle finding, left to the particle code);
+ * at every rate, also at 60 and 120 FPS where the jump limit never acts (a particle finding,
+ * left to the particle code);
  * here only the jump rule, resets and ids are judged.
  */
 const circleCanopy: Scene = {
