@@ -262,8 +262,7 @@ export class RigSystem implements SecondaryMotion {
       this.reset(frame);
       this.readResponses(frame);
       for (const r of this.rigs) this.resetRigs.push(r.def.id);
-    }
-    else this.limitJumps(frame);
+    } else this.limitJumps(frame);
     this.lastPrimary.set(frame.primary);
     this.writeOut(frame, out);
     const sweeping = this.sweepSegments.length > 0 && !why;
@@ -302,7 +301,9 @@ export class RigSystem implements SecondaryMotion {
       // The handle's primary-carried motion this frame (its reference's, rigidly with the layer).
       const hi = this.responseList[i];
       const cx = p[3 * hi] - q[3 * hi], cy = p[3 * hi + 1] - q[3 * hi + 1];
-      // The largest s in [0, 1] with |c + s (d - c)| <= bound (|c| <= primary < bound, so one exists).
+      // The largest s in [0, 1] with |c + s (d - c)| <= bound. (If |c| > bound, a handle far out on
+      // a turning layer carried faster than any primary handle, none reaches it: then s is the
+      // one nearest to it, so the handle keeps close to its reference's own motion.)
       const rx = dx - cx, ry = dy - cy;
       const a = rx * rx + ry * ry, b = cx * rx + cy * ry, c = cx * cx + cy * cy - bound * bound;
       const s = a > 0 ? Math.max(0, Math.min(1, (-b + Math.sqrt(Math.max(0, b * b - a * c))) / a)) : 1;
