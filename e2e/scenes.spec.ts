@@ -9,6 +9,7 @@ import { readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { expect, test } from '@playwright/test';
+import { sweptThrough } from '../tests/rigs/acceptanceMeasure';
 
 const EXAMPLES = join(dirname(fileURLToPath(import.meta.url)), '..', 'public', 'examples');
 const index = JSON.parse(readFileSync(join(EXAMPLES, 'index.json'), 'utf8')) as { name: string; figure: string }[];
@@ -18,6 +19,8 @@ interface Frame {
   handles: Record<string, [number, number, number]>;
   references: Record<string, P>;
   particles: P[];
+  /** Parallel to particles, stable for a particle's life (omitted on frames without particles). */
+  particleIds?: number[];
   layers: Record<string, [number, number, number, number]>;
 }
 
@@ -69,19 +72,23 @@ for (const { name, figure } of index) {
       maxOffset = Math.max(maxOffset, m);
       const segs = segments(f);
       for (let a = 0; a < segs.length; a++) for (let b = a + 1; b < segs.length; b++) for (const [p, q] of segs[a]) for (const [r, s] of segs[b]) if (cross(p, q, r, s)) boundaryCrossings++;
-      // Particles keep their order from frame to frame (new ones are appended, dead ones drop
-      // out), so survivors pair up in order; a pair's step must not cross a boundary.
+      // A particle (followed by its id) must not pass through a boundary over a frame: its
+      // straight step must not meet a segment moving from its place in the frame before to its
+      // place in this one and end on the other side of it.
       particlesSeen = Math.max(particlesSeen, f.particles.length);
       if (i === 0) return;
-      const before = trace.frames[i - 1].particles;
-      let j = 0;
-      for (const p of before) {
-        if (j >= f.particles.length) break;
-        const q = f.particles[j];
-        if (Math.hypot(q[0] - p[0], q[1] - p[1]) > 60) continue; // p died
-        j++;
-        for (const list of segs) for (const [r, s] of list) if (cross(p, q, r, s)) particleCrossings++;
-      }
+      const g = trace.frames[i - 1];
+      const before = new Map((g.particleIds ?? []).map((id, k) => [id, g.particles[k]] as const));
+      const segsBefore = segments(g);
+      (f.particleIds ?? []).forEach((id, k) => {
+        const p = before.get(id);
+        if (!p) return; // born this frame
+        const q = f.particles[k];
+        segs.forEach((list, b) => list.forEach(([r1, s1], n) => {
+          const [r0, s0] = segsBefore[b][n];
+          if (sweptThrough(p, q, r0, s0, r1, s1)) particleCrossings++;
+        }));
+      });
     });
     const end = Math.max(...offsets.slice(-Math.round(doc.simulation.fps / 2)));
     const forced = doc.emitters.some((e) => e.enabled !== false) || (doc.forces.wind?.randomness ?? 0) > 0;
