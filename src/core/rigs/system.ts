@@ -147,7 +147,7 @@ export class RigSystem implements SecondaryMotion {
     this.gravity = gravityVector(doc.forces);
     world.setGravity(this.gravity);
     this.wind = doc.forces.wind && doc.forces.wind.speed > 0 ? new Wind(doc.forces.wind, doc.simulation.seed) : null;
-    this.emitted = new Particles(world, doc.emitters, doc.simulation.seed, doc.size);
+    this.emitted = new Particles(world, doc.emitters, doc.simulation.seed, doc.size, doc.forces);
     this.responseList = [...this.ctx.responseBodies.keys()].sort((a, b) => a - b);
     this.responseIds = this.responseList.map((h) => this.ctx.responseBodies.get(h)!);
     this.positions = new Float64Array(2 * this.responseList.length);
@@ -223,7 +223,7 @@ export class RigSystem implements SecondaryMotion {
       w.setKinematicTarget(this.originIds[i], at, p[3 * hi + 2]);
     }
     for (const r of this.rigs) r.beforeStep(frame);
-    this.emitted.beforeStep(frame.dt);
+    this.emitted.beforeStep(frame.dt, this.sweepSegments, this.lastPositions);
     this.applyForces(frame);
     w.step(frame.dt, this.substeps);
     for (const r of this.rigs) r.afterStep?.(frame);
