@@ -73,9 +73,12 @@ export class ParticleSweep {
       let moved = false;
       let vx = vel[2 * i], vy = vel[2 * i + 1];
       const clear = P.radius + halfThickness;
+      // The last two segments that corrected the particle (a fold, when they keep undoing each other).
+      let lastSeg = -1, prevSeg = -1;
       // A correction against one segment can push the particle across another where the
       // boundary folds: check again (a few passes at most).
-      for (let pass = 0, again = true; again && pass < 4; pass++) {
+      let again = true;
+      for (let pass = 0; again && pass < 4; pass++) {
         again = false;
         for (let s = 0; s < segments.length; s++) {
           const S = segments[s];
@@ -143,6 +146,24 @@ export class ParticleSweep {
           vy = svy + rvy;
           moved = true;
           again = true;
+          if (s !== lastSeg) {
+            prevSeg = lastSeg;
+            lastSeg = s;
+          }
+        }
+      }
+      if (again && prevSeg >= 0) {
+        // Still undoing each other after the last pass: the particle is pinched in the fold
+        // between two segments (it started within the thickness of both, on opposite sides of
+        // each). It moves with the handle they share, keeping its place in the fold.
+        const A = segments[lastSeg], B = segments[prevSeg];
+        const h = A.a === B.a || A.a === B.b ? A.a : A.b === B.a || A.b === B.b ? A.b : -1;
+        if (h >= 0) {
+          const hvx = (cur[2 * h] - prev[2 * h]) / dt, hvy = (cur[2 * h + 1] - prev[2 * h + 1]) / dt;
+          x1 = x0 + hvx * dt;
+          y1 = y0 + hvy * dt;
+          vx = hvx;
+          vy = hvy;
         }
       }
       if (moved) {
