@@ -8,6 +8,7 @@
  * ends under gravity and wind). Spawn places come from the seeded generator.
  */
 import type { EmitterDef, ForcesDef } from '../format/types';
+import { EMITTER_OMITTED } from '../format/defaults';
 import type { BodyId, PhysicsWorld } from '../physics/types';
 import { Random } from '../util/random';
 import { CATEGORY_COLLISION, CATEGORY_PARTICLE } from './context';
@@ -226,9 +227,9 @@ export class Particles {
           velocity: [e.speed * Math.cos(e.direction), e.speed * Math.sin(e.direction)],
           bullet: true,
           fixedRotation: true,
-          shapes: [{ type: 'circle', radius: e.radius, density: PARTICLE_DENSITY, friction: e.friction ?? 0.2, restitution: e.bounce ?? 0.2, filter: { category: CATEGORY_PARTICLE, mask: CATEGORY_COLLISION } }],
+          shapes: [{ type: 'circle', radius: e.radius, density: PARTICLE_DENSITY, friction: e.friction ?? EMITTER_OMITTED.friction, restitution: e.bounce ?? EMITTER_OMITTED.bounce, filter: { category: CATEGORY_PARTICLE, mask: CATEGORY_COLLISION } }],
         });
-        this.alive.push({ body, emitter: i, age: 0, id: this.nextId++, px: x, py: y, radius: e.radius, bounce: e.bounce ?? 0.2, mass: this.world.getMass(body) });
+        this.alive.push({ body, emitter: i, age: 0, id: this.nextId++, px: x, py: y, radius: e.radius, bounce: e.bounce ?? EMITTER_OMITTED.bounce, mass: this.world.getMass(body) });
       }
     }
   }
