@@ -1,5 +1,5 @@
 /**
- * Export speed: a take of the airplane's scripted performance (2 s, 48 frames) exported
+ * Export speed: a take of the airplane's scripted performance (2 s, 48 frames; BENCH_SECONDS=10 loops it) exported
  * frame-exactly in headless Chromium (software WebGL and software encoders here), at 640x480
  * and 1280x720, WebM (VP9) and MP4 (H.264), drawn in the export workers by the CPU rasteriser
  * (the default here: this WebGL is software) and by Pixi's WebGL, and with BENCH_PAGE=1 on the
@@ -24,7 +24,22 @@ import { summarize, table } from './stats';
 
 const RUNS = Number(process.env.BENCH_RUNS ?? 3);
 const LATENCY = (process.env.BENCH_LATENCY ?? 'quality') as LatencyMode;
-const FRAMES = 48;
+/** BENCH_SECONDS=10: the airplane's 2-second performance played back to back to that length (a longer take amortises an export's fixed costs). */
+const SECONDS = Number(process.env.BENCH_SECONDS ?? 2);
+const FRAMES = Math.round(SECONDS * 24);
+
+/** The script's keys repeated end to end until `seconds` (each repeat starts where the script's keys start). */
+function looped(script: { tracks: { keys: number[][] }[] }, seconds: number) {
+  const length = Math.max(...script.tracks.map((t) => t.keys[t.keys.length - 1][0])) + 1 / 24;
+  return {
+    ...script,
+    tracks: script.tracks.map((t) => {
+      const keys: number[][] = [];
+      for (let k = 0; k * length < seconds; k++) for (const key of t.keys) if (key[0] + k * length < seconds) keys.push([Math.round((key[0] + k * length) * 1e6) / 1e6, ...key.slice(1)]);
+      return { ...t, keys };
+    }),
+  };
+}
 const PAGE = process.env.BENCH_PAGE === '1';
 type Variant = { renderIn: 'worker' | 'page'; drawWith?: 'cpu' | 'webgl' };
 const VARIANTS: Variant[] = [{ renderIn: 'worker', drawWith: 'cpu' }, { renderIn: 'worker', drawWith: 'webgl' }, ...(PAGE ? [{ renderIn: 'page' } as const] : [])];
@@ -36,7 +51,7 @@ export async function run(): Promise<void> {
   try {
     const page = await browser.newPage({ baseURL: url, viewport: { width: 1400, height: 900 } });
     await openRenderPage(page, { example: 'airplane' });
-    const script = JSON.parse(readFileSync(join(REPO_ROOT, 'public/examples/airplane/performance.json'), 'utf8'));
+    const script = looped(JSON.parse(readFileSync(join(REPO_ROOT, 'public/examples/airplane/performance.json'), 'utf8')), SECONDS);
     const take = await page.evaluate(([s, n]) => window.__takes!.takeFromScript(s, n), [script, FRAMES] as const);
     const load0 = loadavg()[0];
     const rows: (string | number)[][] = [['format', 'size', 'drawn in', 'by', 'workers', 'median s', 'x real time', 'bare encoder s', 'export / bare', 'setup ms', 'sim ms/f', 'draw ms/f', 'capture ms/f', 'encode wait ms/f']];
