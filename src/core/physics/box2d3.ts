@@ -26,16 +26,9 @@
  * config sends COOP/COEP); elsewhere pass box2d3.factory (e.g. the compat build).
  */
 import Box2DFactory from 'box2d3-wasm';
-import {
-  DEFAULT_POINT_RADIUS_PX,
-  WorldBase,
-  wrapAngle,
-  type BodyRecBase,
-  type JointRecBase,
-  type NormalizedBody,
-  type NormalizedFilter,
-  type NormalizedSpring,
-} from './common';
+import { wrapAngle } from './soft';
+import type { NormalizedBody, NormalizedFilter } from './validate';
+import { DEFAULT_POINT_RADIUS_PX, WorldBase, type BodyRecBase, type JointRecBase, type NormalizedSpring } from './worldBase';
 import type { Box2D3LoadOptions, BodyId, JointId, PivotDef, PrismaticDef, Vec2, WorldOptions } from './types';
 
 export type Box2DModule = Awaited<ReturnType<typeof Box2DFactory>>;
