@@ -1,7 +1,7 @@
 // Probe: per-frame worst distance from reference and speed of a rig's responses after a teleport
-//   npx tsx review/probe-settle.ts SCENE BACKEND FPS RIG[,RIG] [every]
+//   npx tsx tests/unseen/probes/probe-settle.ts SCENE BACKEND FPS RIG[,RIG] [every]
 import { probeRun } from './probeScene';
-import { teleportFrames } from '../tests/unseen/measure';
+import { teleportFrames } from '../measure';
 const { scene, trace, doc, fps, rest } = await probeRun();
 const [rigs, every] = rest;
 const ids = doc.rigs.filter((r) => rigs.split(',').includes(r.id)).flatMap((r) => r.handles);

@@ -1,6 +1,6 @@
 // Shared by the probes: argv = SCENE BACKEND FPS ...rest; runs the scene through the simulate path.
-import { SCENES } from '../tests/unseen/scenes';
-import { runScene, type Backend, type Fps } from '../tests/unseen/run';
+import { SCENES } from '../scenes';
+import { runScene, type Backend, type Fps } from '../run';
 
 export async function probeRun() {
   const [name, backend, fps, ...rest] = process.argv.slice(2);

@@ -1,6 +1,6 @@
-// Probe: where 120 FPS and 24 FPS differ most on a scene (npx tsx review/probe.ts SCENE BACKEND)
-import { SCENES } from '../tests/unseen/scenes';
-import { runScene, type Backend } from '../tests/unseen/run';
+// Probe: where 120 FPS and 24 FPS differ most on a scene (npx tsx tests/unseen/probes/probe.ts SCENE BACKEND)
+import { SCENES } from '../scenes';
+import { runScene, type Backend } from '../run';
 const [name, backend] = [process.argv[2] ?? 'pole-flag', (process.argv[3] ?? 'planck') as Backend];
 const scene = SCENES.map((s) => s()).find((s) => s.name === name)!;
 const a = await runScene(scene, backend, 24);

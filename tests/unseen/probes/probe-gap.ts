@@ -1,5 +1,5 @@
 // Probe: a particle's distance to each ring's polygon around a frame (is it pinched between the rings?)
-//   npx tsx review/probe-gap.ts SCENE BACKEND FPS PARTICLE F0 F1
+//   npx tsx tests/unseen/probes/probe-gap.ts SCENE BACKEND FPS PARTICLE F0 F1
 import { probeRun } from './probeScene';
 const { scene, trace, doc, fps, rest } = await probeRun();
 const [pid, f0, f1] = rest;

@@ -1,5 +1,5 @@
 // Probe: a particle's signed distance to each segment of a rig over frames (y down; + is one side)
-//   npx tsx review/probe-side.ts SCENE BACKEND FPS RIG PARTICLE F0 F1
+//   npx tsx tests/unseen/probes/probe-side.ts SCENE BACKEND FPS RIG PARTICLE F0 F1
 import { probeRun } from './probeScene';
 const { scene, trace, doc, fps, rest } = await probeRun();
 const [rig, pid, f0, f1] = rest;

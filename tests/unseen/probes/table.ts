@@ -1,12 +1,12 @@
 /**
  * Review table: every scene x backend x FPS through the simulate code path, measured.
- *   npx tsx review/table.ts [scene ...]     (prints a Markdown table; writes review/out/results.json)
+ *   npx tsx tests/unseen/probes/table.ts [scene ...]     (prints a Markdown table; writes unseen-out/out/results.json)
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
-import { SCENES } from '../tests/unseen/scenes';
-import { BACKENDS, RATES, runScene } from '../tests/unseen/run';
-import { jumpRule, nonFinite, particlesThrough, rateDifference, resetFrames, sagDrop, settling, teleportFrames } from '../tests/unseen/measure';
-import type { Trace } from '../src/core/sim/trace';
+import { SCENES } from '../scenes';
+import { BACKENDS, RATES, runScene } from '../run';
+import { jumpRule, nonFinite, particlesThrough, rateDifference, resetFrames, sagDrop, settling, teleportFrames } from '../measure';
+import type { Trace } from '../../../src/core/sim/trace';
 
 const wanted = process.argv.slice(2);
 const rows: Record<string, unknown>[] = [];
@@ -46,5 +46,5 @@ for (const make of SCENES) {
     }
   }
 }
-mkdirSync('review/out', { recursive: true });
-writeFileSync('review/out/results.json', JSON.stringify(rows, null, 1));
+mkdirSync('unseen-out/out', { recursive: true });
+writeFileSync('unseen-out/out/results.json', JSON.stringify(rows, null, 1));

@@ -1,7 +1,7 @@
 // Probe: the particles counted through / inside a barrier, with where and when
-//   npx tsx review/probe-through.ts SCENE BACKEND FPS
+//   npx tsx tests/unseen/probes/probe-through.ts SCENE BACKEND FPS
 import { probeRun } from './probeScene';
-import { particlesThrough, teleportFrames } from '../tests/unseen/measure';
+import { particlesThrough, teleportFrames } from '../measure';
 const { scene, trace, doc, fps, rest } = await probeRun();
 console.log('teleport frames', teleportFrames(trace, doc));
 for (const rig of scene.checks.barriers ?? []) {

@@ -1,10 +1,10 @@
 // Measures a trace written by `npm run simulate` against its review scene:
-//   npx tsx review/measure-cli.ts SCENE trace.json [in-process BACKEND to compare bytes]
+//   npx tsx tests/unseen/probes/measure-cli.ts SCENE trace.json [in-process BACKEND to compare bytes]
 import { readFileSync } from 'node:fs';
-import { SCENES } from '../tests/unseen/scenes';
-import { runScene, type Backend, type Fps } from '../tests/unseen/run';
-import { jumpRule, nonFinite, particlesThrough, resetFrames, sagDrop, settling, teleportFrames } from '../tests/unseen/measure';
-import type { Trace } from '../src/core/sim/trace';
+import { SCENES } from '../scenes';
+import { runScene, type Backend, type Fps } from '../run';
+import { jumpRule, nonFinite, particlesThrough, resetFrames, sagDrop, settling, teleportFrames } from '../measure';
+import type { Trace } from '../../../src/core/sim/trace';
 const [name, file, backend] = process.argv.slice(2);
 const scene = SCENES.map((s) => s()).find((s) => s.name === name)!;
 const text = readFileSync(file, 'utf8');

@@ -1,5 +1,5 @@
 // Probe: fastest particle (px/s, from consecutive frames by id) and fastest primary handle of a run
-//   npx tsx review/probe-speeds.ts SCENE BACKEND FPS
+//   npx tsx tests/unseen/probes/probe-speeds.ts SCENE BACKEND FPS
 import { probeRun } from './probeScene';
 const { trace, doc, fps } = await probeRun();
 let pmax = 0, hmax = 0;

@@ -1,5 +1,5 @@
 // Probe: frames where a response handle has no entry in the trace's "references"
-//   npx tsx review/probe-refs.ts SCENE BACKEND FPS
+//   npx tsx tests/unseen/probes/probe-refs.ts SCENE BACKEND FPS
 import { probeRun } from './probeScene';
 const { trace, doc } = await probeRun();
 const resp = doc.handles.filter((h) => h.kind === 'response').map((h) => h.id);

@@ -1,12 +1,12 @@
 // The scene bench's rig-step timing (bench/sceneRun.ts) on the review scenes at 24 FPS:
-//   npx tsx review/bench-unseen.ts      (wall and CPU medians / p95 per frame, ms; goal median <= 1, p95 <= 3)
+//   npx tsx tests/unseen/probes/bench-unseen.ts      (wall and CPU medians / p95 per frame, ms; goal median <= 1, p95 <= 3)
 import { cpus, loadavg } from 'node:os';
-import { timeScene } from '../bench/sceneRun';
-import { summarize, table } from '../bench/stats';
-import { parseCharacterJson } from '../src/core/format/validate';
-import { prepareFromDisk } from '../src/node/load';
-import { parsePerformance } from '../src/core/sim/performance';
-import { SCENES } from '../tests/unseen/scenes';
+import { timeScene } from '../../../bench/sceneRun';
+import { summarize, table } from '../../../bench/stats';
+import { parseCharacterJson } from '../../../src/core/format/validate';
+import { prepareFromDisk } from '../../../src/node/load';
+import { parsePerformance } from '../../../src/core/sim/performance';
+import { SCENES } from '../scenes';
 const cpu = () => { const u = process.cpuUsage(); return (u.user + u.system) / 1000; };
 console.log(`load average ${loadavg().map((v) => v.toFixed(1)).join(' ')} on ${cpus().length} CPUs`);
 const rows: (string | number)[][] = [['scene', 'backend', 'sim median ms', 'sim p95 ms', 'cpu median ms', 'cpu p95 ms', 'goal (cpu)']];
