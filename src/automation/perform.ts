@@ -11,7 +11,7 @@
  *   const file = await exportInPage(page, take, { format: 'webm', width: 640, height: 480 });
  */
 import type { CDPSession, Page } from '@playwright/test';
-import { parsePerformance, sampleTrack, scriptDuration, type PerformanceScript } from '../core/sim/performance';
+import { parsePerformance, sampleTrack, scriptFrames, type PerformanceScript } from '../core/sim/performance';
 import type { Take } from '../core/take/types';
 import type { ExportOptions } from '../export/export';
 import type { ExportedFile } from '../render-page/main';
@@ -60,10 +60,7 @@ async function toClient(page: Page, x: number, y: number): Promise<Point> {
   return p;
 }
 
-/** The frame count a script gives at its fps. */
-export function scriptFrames(script: PerformanceScript): number {
-  return Math.max(1, Math.round(scriptDuration(script) * script.fps));
-}
+export { scriptFrames };
 
 interface Pointers {
   down(at: Point[]): Promise<void>;

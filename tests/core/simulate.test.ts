@@ -73,4 +73,35 @@ describe('headless simulation', () => {
     expect(r3.status).toBe(2);
     expect(r3.stderr).toContain('--frames must be a whole number');
   });
+
+  it('the CLI takes its rate and length from the script unless told, and has --help', () => {
+    const dir = mkdtempSync(join(tmpdir(), 'sm-'));
+    const cli = (script: object, ...extra: string[]) => {
+      const f = join(dir, `p${Math.random().toString(36).slice(2)}.json`);
+      writeFileSync(f, JSON.stringify(script));
+      return spawnSync(TSX, [join(REPO_ROOT, 'src/cli/simulate.ts'), 'airplane', '--script', f, ...extra], { encoding: 'utf8' });
+    };
+    const keys = [[0, 500, 290], [0.5, 400, 250]];
+    const track = { handle: 'plane-control', keys };
+    // The script's fps and duration: 60 FPS for 0.75 s = 45 frames.
+    const a = cli({ name: 'test', description: 'a short glide', fps: 60, duration: 0.75, tracks: [track] });
+    expect(a.status, a.stderr).toBe(0);
+    const ta = JSON.parse(a.stdout);
+    expect([ta.fps, ta.frames.length]).toEqual([60, 45]);
+    // --fps wins over the script; no duration: the last key (0.5 s at 30 FPS = 15 frames).
+    const b = cli({ fps: 60, tracks: [track] }, '--fps', '30');
+    expect([JSON.parse(b.stdout).fps, JSON.parse(b.stdout).frames.length]).toEqual([30, 15]);
+    // --seconds at the character's rate when the script names none (airplane: 24 FPS).
+    const c = cli({ tracks: [track] }, '--seconds', '2');
+    expect([JSON.parse(c.stdout).fps, JSON.parse(c.stdout).frames.length]).toEqual([24, 48]);
+    // A script rate the simulation cannot run is refused, saying where.
+    const d = cli({ fps: 25, tracks: [track] });
+    expect(d.status).toBe(1);
+    expect(d.stderr).toContain('fps: the script is at 25 FPS');
+    const e = cli({ tracks: [track] }, '--frames', '5', '--seconds', '1');
+    expect(e.status).toBe(2);
+    const h = spawnSync(TSX, [join(REPO_ROOT, 'src/cli/simulate.ts'), '--help'], { encoding: 'utf8' });
+    expect(h.status).toBe(0);
+    expect(h.stdout).toContain('--seconds S');
+  });
 });

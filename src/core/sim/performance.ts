@@ -1,7 +1,9 @@
 /**
  * Performance scripts: what the performer's hands do, as keyed tracks per control handle.
- *   {"fps": 24, "tracks": [{"handle": "<control id>", "keys": [[t_seconds, x, y], ...]}]}
+ *   {"fps": 24, "duration": 3, "tracks": [{"handle": "<control id>", "keys": [[t_seconds, x, y], ...]}]}
  * Positions are linear between keys and held after the last key (and before the first).
+ * `name` and `description` are free text; `duration` (seconds) is the script's length when it
+ * should run on after its last key (default: the last key's time).
  */
 import { Checker, aKind } from '../format/check';
 import type { CharacterDocument } from '../format/types';
@@ -17,7 +19,12 @@ export interface PerformanceTrack {
 }
 
 export interface PerformanceScript {
+  /** The rate the script was written for (24 when it says none). */
   fps: number;
+  /** True when the script's own `fps` key gave `fps` (the simulate CLI then runs at it). */
+  fpsGiven?: boolean;
+  /** Seconds the script lasts, when it says (else its last key). */
+  duration?: number;
   tracks: PerformanceTrack[];
 }
 
@@ -26,7 +33,13 @@ export function parsePerformance(input: unknown, doc?: CharacterDocument): Perfo
   const out: PerformanceScript = { fps: 24, tracks: [] };
   if (c.isObject(input, '')) {
     c.noUnknownKeys(input, '', ['fps', 'tracks', 'name', 'description', 'duration']);
-    out.fps = c.number(input, 'fps', '', { optional: true, min: 1, max: 240 }) ?? 24;
+    const fps = c.number(input, 'fps', '', { optional: true, min: 1, max: 240 });
+    out.fps = fps ?? 24;
+    if (fps !== undefined) out.fpsGiven = true;
+    const duration = c.number(input, 'duration', '', { optional: true, min: 0, max: MAX_SCRIPT_SECONDS });
+    if (duration !== undefined) out.duration = duration;
+    c.string(input, 'name', '', { optional: true });
+    c.string(input, 'description', '', { optional: true, maxChars: 10 * LIMITS.idChars });
     // Key positions lie in the character's coordinate box (the largest stage's without a character).
     const bound = coordinateBound(doc ? doc.size : [MAX_STAGE_SIDE, MAX_STAGE_SIDE]);
     const handleById = new Map(doc?.handles.map((h) => [h.id, h]));
@@ -83,9 +96,15 @@ export function sampleTrack(track: PerformanceTrack, t: number, out: [number, nu
   return out;
 }
 
-/** Seconds covered by the script (its last key). */
+/** Seconds covered by the script: its `duration`, else its last key. */
 export function scriptDuration(script: PerformanceScript): number {
+  if (script.duration !== undefined) return script.duration;
   let d = 0;
   for (const t of script.tracks) d = Math.max(d, t.keys[t.keys.length - 1][0]);
   return d;
+}
+
+/** The frame count a script gives at `fps` (default its own). */
+export function scriptFrames(script: PerformanceScript, fps = script.fps): number {
+  return Math.max(1, Math.round(scriptDuration(script) * fps));
 }
