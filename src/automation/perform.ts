@@ -137,11 +137,11 @@ async function settle(page: Page, script: PerformanceScript, t: number): Promise
 export async function performScript(page: Page, input: PerformanceScript | unknown, o: PerformOptions = {}): Promise<Take> {
   const doc = await page.evaluate(() => window.__takes!.doc());
   const script = parsePerformance(input, doc ?? undefined);
-  if (doc && script.fps !== doc.simulation.fps) throw new Error(`the script is at ${script.fps} FPS but the character animates at ${doc.simulation.fps} FPS`);
+  if (doc && script.fpsGiven && script.fps !== doc.simulation.fps) throw new Error(`the script is at ${script.fps} FPS but the character animates at ${doc.simulation.fps} FPS`);
   if (script.tracks.length === 0) throw new Error('the script has no tracks');
-  const frames = o.frames ?? scriptFrames(script);
+  const fps = doc && !script.fpsGiven ? doc.simulation.fps : script.fps;
+  const frames = o.frames ?? scriptFrames(script, fps);
   const pointers = script.tracks.length > 1 || o.touch ? await touchPointers(page) : mousePointers(page);
-  const fps = script.fps;
   if (!o.realtime) await page.evaluate(() => window.__sm!.pause(true));
   // Grab each handle where it is, then bring it to the script's first position.
   await pointers.down(await handleClients(page, script));
