@@ -36,13 +36,23 @@ export class CollisionRig implements RigRuntime {
   /** The segments' end masses (a, b per segment) and their positions, read by intact(). */
   private readonly ends: BodyId[] = [];
   private readonly endPos: Float64Array;
+  /** Letting other rigs' boundaries through (tangle recovery, tangle.ts)? */
+  private passThrough = false;
+  /** Each segment's rectangles (A, B), their transforms and their end masses' velocities (afterStep). */
+  private readonly rects: BodyId[] = [];
+  private readonly rectT: Float64Array;
+  private readonly endVel: Float64Array;
+  private readonly at: [number, number] = [0, 0];
+  private readonly vel: [number, number] = [0, 0];
+  /** How many times a flipped segment was put back (tests, HUD). */
+  unflips = 0;
 
   constructor(
     public def: CollisionRigDef,
     private readonly ctx: RigContext,
     frame: PrimaryFrame,
     /** Distinct per rig: a rig's own rectangles never collide with each other. */
-    group: number,
+    private readonly group: number,
   ) {
     this.responses = def.handles.map((id) => ctx.index(id));
     const w = ctx.world;
@@ -68,8 +78,13 @@ export class CollisionRig implements RigRuntime {
       ctx.link(a, b);
       ctx.join(a, b);
     }
-    for (const s of this.segments) this.ends.push(ctx.responseBodies.get(s.a)!, ctx.responseBodies.get(s.b)!);
+    for (const s of this.segments) {
+      this.ends.push(ctx.responseBodies.get(s.a)!, ctx.responseBodies.get(s.b)!);
+      this.rects.push(s.rectA, s.rectB);
+    }
     this.endPos = new Float64Array(2 * this.ends.length);
+    this.endVel = new Float64Array(2 * this.ends.length);
+    this.rectT = new Float64Array(3 * this.rects.length);
     this.updateParams(def);
     this.reset(frame);
   }
@@ -83,26 +98,75 @@ export class CollisionRig implements RigRuntime {
     }
   }
 
-  reset(frame: PrimaryFrame): void {
-    this.refs.place(frame, true);
-    // Rectangles onto their segments of the reference boundary, both overlapping fully.
+  /**
+   * Lets other rigs' boundaries through (on) or collides with them again (off); particles collide
+   * either way. The tangle watch (tangle.ts) uses it to bring rigs locked into each other home.
+   */
+  setPassThrough(on: boolean): void {
+    if (on === this.passThrough) return;
+    this.passThrough = on;
+    const filter = { category: CATEGORY_COLLISION, mask: on ? CATEGORY_PARTICLE : CATEGORY_COLLISION | CATEGORY_PARTICLE, group: this.group };
     for (const s of this.segments) {
-      const pa = this.ctx.pose(frame, s.a), pb = this.ctx.pose(frame, s.b);
-      const turn = Math.atan2(pb[1] - pa[1], pb[0] - pa[0]) - s.dir;
-      // Each rectangle keeps its pivot at its own handle: A's rest centre is length/2 ahead of a.
-      const ux = Math.cos(s.dir + turn), uy = Math.sin(s.dir + turn);
-      const half = s.length / 2;
-      this.ctx.world.setTransform(s.rectA, [pa[0] + ux * half, pa[1] + uy * half], s.dir + turn);
-      this.ctx.world.setTransform(s.rectB, [pb[0] - ux * half, pb[1] - uy * half], s.dir + turn);
-      for (const b of [s.rectA, s.rectB]) {
-        this.ctx.world.setVelocity(b, [0, 0]);
-        this.ctx.world.setAngularVelocity(b, 0);
-      }
+      this.ctx.world.setFilter(s.rectA, filter);
+      this.ctx.world.setFilter(s.rectB, filter);
     }
+  }
+
+  reset(frame: PrimaryFrame): void {
+    this.setPassThrough(false);
+    this.refs.place(frame, true);
+    // Rectangles onto their segments of the reference boundary, both overlapping fully, at rest.
+    const p = frame.primary;
+    this.segments.forEach((s, k) => this.placeSegment(k, p[3 * s.a], p[3 * s.a + 1], p[3 * s.b], p[3 * s.b + 1], null));
   }
 
   beforeStep(frame: PrimaryFrame): void {
     this.refs.place(frame, false);
+  }
+
+  /**
+   * Un-flipping (docs/rigs.md, "Recovery"). Violent input can throw a segment's two rectangles
+   * round their pivots so that both point backwards; the slider then holds the pair flipped, and
+   * with it the two handles far too close, for good (measured: 11 px apart instead of 28, still
+   * so 5 s after a teleport at 120 FPS, on both engines). The rectangles are invisible collision
+   * proxies, so a flipped pair is put back onto its segment, moving with its handles; the
+   * handles themselves are not moved and spread back continuously.
+   */
+  afterStep(): void {
+    const w = this.ctx.world, t = this.rectT, q = this.endPos;
+    w.readTransforms(this.rects, t);
+    readPositionsLenient(w, this.ends, q);
+    let read = false;
+    for (let k = 0; k < this.segments.length; k++) {
+      const ux = q[4 * k + 2] - q[4 * k], uy = q[4 * k + 3] - q[4 * k + 1];
+      if (!(ux * ux + uy * uy > 1e-6)) continue;
+      const ta = t[6 * k + 2], tb = t[6 * k + 5];
+      if (Math.cos(ta) * ux + Math.sin(ta) * uy >= 0 && Math.cos(tb) * ux + Math.sin(tb) * uy >= 0) continue;
+      if (!read) {
+        w.readVelocities(this.ends, this.endVel);
+        read = true;
+      }
+      this.unflips++;
+      this.placeSegment(k, q[4 * k], q[4 * k + 1], q[4 * k + 2], q[4 * k + 3], this.endVel);
+    }
+  }
+
+  /** Segment k's rectangles onto the line from (ax, ay) to (bx, by), each at its own handle. */
+  private placeSegment(k: number, ax: number, ay: number, bx: number, by: number, endVel: Float64Array | null): void {
+    const s = this.segments[k], w = this.ctx.world, at = this.at, v = this.vel;
+    const angle = Math.atan2(by - ay, bx - ax);
+    const ux = Math.cos(angle), uy = Math.sin(angle), half = s.length / 2;
+    for (let side = 0; side < 2; side++) {
+      const x = side === 0 ? ax : bx, y = side === 0 ? ay : by, sign = side === 0 ? 1 : -1;
+      at[0] = x + sign * ux * half;
+      at[1] = y + sign * uy * half;
+      const body = side === 0 ? s.rectA : s.rectB;
+      w.setTransform(body, at, angle);
+      v[0] = endVel ? endVel[4 * k + 2 * side] : 0;
+      v[1] = endVel ? endVel[4 * k + 2 * side + 1] : 0;
+      w.setVelocity(body, v);
+      w.setAngularVelocity(body, 0);
+    }
   }
 
   /**

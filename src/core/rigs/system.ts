@@ -17,6 +17,7 @@ import { recommendedSubsteps } from '../physics/soft';
 import type { PreparedCharacter } from '../sim/prepare';
 import type { ParameterChange, PrimaryFrame, SecondaryMotion } from '../sim/simulation';
 import { CollisionRig } from './collision';
+import { TangleWatch } from './tangle';
 import { RigContext, type RigRuntime, type RigWarning } from './context';
 import { FollowRig } from './follow';
 import { gravityVector, Wind } from './forces';
@@ -110,6 +111,8 @@ export class RigSystem implements SecondaryMotion {
   private readonly pretensioned = new Set<number>();
   /** Collision segments as pairs of indices into responseList, for the particle sweep. */
   private readonly sweepSegments: SweepSegment[] = [];
+  /** Collision rigs locked into each other pass through until apart (tangle.ts). */
+  private readonly tangles: TangleWatch;
   private readonly sweep = new ParticleSweep();
   private readonly force: [number, number] = [0, 0];
   private readonly windVelocity: [number, number] = [0, 0];
@@ -172,6 +175,10 @@ export class RigSystem implements SecondaryMotion {
     this.lastPositions = new Float64Array(2 * this.responseList.length);
     const slot = new Map(this.responseList.map((h, i) => [h, i] as const));
     for (const r of this.rigs) if (r instanceof CollisionRig) for (const [a, b, outside] of r.pairs()) this.sweepSegments.push({ a: slot.get(a)!, b: slot.get(b)!, outside });
+    const drawn = new Float64Array(2 * this.responseList.length);
+    this.responseList.forEach((h, i) => ([drawn[2 * i], drawn[2 * i + 1]] = this.ctx.rest(h)));
+    const boundaries = this.rigs.filter((r): r is CollisionRig => r instanceof CollisionRig);
+    this.tangles = new TangleWatch(boundaries.map((r) => ({ slots: r.responses.map((h) => slot.get(h)!), closed: r.def.closed === true, setPassThrough: (on: boolean) => r.setPassThrough(on) })), drawn);
     this.updatePretension();
     this.velocities = new Float64Array(2 * this.responseList.length);
     this.limit = 3 * Math.hypot(doc.size[0], doc.size[1]);
@@ -262,7 +269,10 @@ export class RigSystem implements SecondaryMotion {
       this.reset(frame);
       this.readResponses(frame);
       for (const r of this.rigs) this.resetRigs.push(r.def.id);
-    } else this.limitJumps(frame);
+    } else {
+      this.tangles.check(this.positions, frame.dt);
+      this.limitJumps(frame);
+    }
     this.lastPrimary.set(frame.primary);
     this.writeOut(frame, out);
     const sweeping = this.sweepSegments.length > 0 && !why;
@@ -436,6 +446,7 @@ export class RigSystem implements SecondaryMotion {
       w.setAngularVelocity(body, 0);
     }
     for (const r of this.rigs) r.reset(frame);
+    this.tangles.reset();
     this.guard.reset(frame);
     this.lastPrimary.set(frame.primary);
     this.emitted.reset();
