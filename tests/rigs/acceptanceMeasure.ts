@@ -3,15 +3,24 @@
  * suite. Everything is measured from the trace's frame-end positions, independently of how the
  * simulation keeps particles out (sweep.ts):
  *
- * - through (swept): a particle's straight path over a frame, relative to each boundary segment
- *   moving linearly between its frame-end positions, meets the segment (exact: the collinearity
- *   quadratic, the meeting point within the segment) and ends more than 0.5 px on the other side
- *   of it than it started.
- * - entered (state): for a closed boundary, a particle inside the polygon (more than 1 px from
- *   its edges) on a frame when it was outside on the previous one; for an open canopy, a particle
- *   in the region under it (between the canopy and its chord moved 60 px away from the convex
- *   side) having been above it (over the chord, on the convex side, outside that region) on the
- *   previous frame.
+ * - through (swept): a particle's straight path over a frame, against each boundary polyline
+ *   with its handles moving linearly between their frame-end positions, meets the polyline
+ *   (exact: per segment the roots in the frame of the collinearity quadratic where it changes
+ *   sign, the meeting point within the segment; a shared handle counted once). Counted when the
+ *   particle next ends more than 0.5 px from the polyline having met it an odd number of times
+ *   since it was last that clear (it changed sides), or twice or more within one frame (through
+ *   and back). So a leak cannot hide in a frame that ends on the boundary's centre line, nor in
+ *   two segments' corrections undoing each other at a fold.
+ * - entered (state), judged on positions only, against the polyline on each frame: for a closed
+ *   boundary, a particle inside the polygon (more than 1 px from its edges) on a frame when it
+ *   was outside on the previous one; for an open canopy, a particle under it (the vertical line
+ *   through it meets the canopy once, above it) on a frame when it was over it (met once, below
+ *   it) on the previous one, each judged against the canopy on its own frame, or the reverse.
+ *   Undecided, so not counted: within 1 px of the canopy, or where the line meets it more than
+ *   once (a wave folded over, a tip curled back, where "over" has no plain meaning; a drop in a
+ *   crumpled stretch that later shows under a rising tip has gone round the tip as often as
+ *   through). A wavy canopy changing its bulge flips nothing. Leaks that this misses (at a fold,
+ *   or ending on the centre line) the swept count catches: it is the complete one.
  * - resets, settle time after each teleport, the largest per-frame jump beyond the
  *   2 x primary + 60 px rule outside the second after a teleport, and sag depth.
  */
@@ -40,8 +49,8 @@ export interface Measured {
 
 export const SETTLE_PX = 3;
 export const SETTLE_SPEED = 30;
-/** Depth (px) of the region under an open canopy counted as "under" it. */
-const UNDER_DEPTH = 60;
+/** A particle farther than this (px) from a boundary's centre line is clear of it (through, swept). */
+const CLEAR_PX = 0.5;
 
 /** Signed distance-ish cross product of (b - a) x (p - a). */
 const cross = (ax: number, ay: number, bx: number, by: number, px: number, py: number) => (bx - ax) * (py - ay) - (by - ay) * (px - ax);
@@ -81,6 +90,63 @@ export function sweptThrough(p0: P, p1: P, a0: P, b0: P, a1: P, b1: P, tol = 0.5
   return false;
 }
 
+/** Roots in [0, 1] where c0 + c1 t + c2 t^2 changes sign, into `out` (0, 1 or 2 of them). */
+function signChanges(c0: number, c1: number, c2: number, out: number[]): void {
+  out.length = 0;
+  if (Math.abs(c2) < 1e-12 * (Math.abs(c1) + Math.abs(c0) + 1)) {
+    if (c1 !== 0) out.push(-c0 / c1);
+  } else {
+    const disc = c1 * c1 - 4 * c2 * c0;
+    if (disc > 0) {
+      const s = Math.sqrt(disc);
+      out.push((-c1 - s) / (2 * c2), (-c1 + s) / (2 * c2));
+    }
+  }
+  for (let k = out.length - 1; k >= 0; k--) if (!(out[k] >= 0 && out[k] <= 1)) out.splice(k, 1);
+}
+
+/**
+ * How many times a point moving linearly from p0 to p1 meets a polyline whose vertices move
+ * linearly from `poly0` to `poly1` over the frame (each segment over [0, 1) of its length, the
+ * last of an open polyline over [0, 1], so a shared vertex counts once).
+ */
+export function pathCrossings(p0: P, p1: P, poly0: P[], poly1: P[], closed: boolean): number {
+  const n = closed ? poly0.length : poly0.length - 1;
+  const roots: number[] = [];
+  let count = 0;
+  for (let s = 0; s < n; s++) {
+    const a0 = poly0[s], b0 = poly0[(s + 1) % poly0.length], a1 = poly1[s], b1 = poly1[(s + 1) % poly1.length];
+    const e0x = b0[0] - a0[0], e0y = b0[1] - a0[1], dex = b1[0] - a1[0] - e0x, dey = b1[1] - a1[1] - e0y;
+    const q0x = p0[0] - a0[0], q0y = p0[1] - a0[1], dqx = p1[0] - a1[0] - q0x, dqy = p1[1] - a1[1] - q0y;
+    signChanges(e0x * q0y - e0y * q0x, e0x * dqy - e0y * dqx + dex * q0y - dey * q0x, dex * dqy - dey * dqx, roots);
+    const last = !closed && s === n - 1;
+    for (const t of roots) {
+      const ex = e0x + dex * t, ey = e0y + dey * t, l2 = ex * ex + ey * ey;
+      if (l2 < 1e-18) continue;
+      const u = ((q0x + dqx * t) * ex + (q0y + dqy * t) * ey) / l2;
+      if (u >= 0 && (u < 1 || (last && u <= 1))) count++;
+    }
+  }
+  return count;
+}
+
+/**
+ * Over or under an open polyline (y down), where that is plain: the vertical line through the
+ * point meets the polyline once, above the point ('under') or below it ('over'); not at all:
+ * 'other' (beside it); more than once (a wave folded over, a tip curled back): undecided.
+ */
+export function overUnder(poly: P[], x: number, y: number): 'over' | 'under' | 'other' | 'undecided' {
+  let above = 0, below = 0;
+  for (let i = 0; i + 1 < poly.length; i++) {
+    const [ax, ay] = poly[i], [bx, by] = poly[i + 1];
+    if (ax <= x === bx <= x) continue;
+    const yy = ay + ((by - ay) * (x - ax)) / (bx - ax);
+    if (yy < y) above++;
+    else below++;
+  }
+  return above + below === 0 ? 'other' : above + below > 1 ? 'undecided' : above === 1 ? 'under' : 'over';
+}
+
 /** Even-odd point in polygon. */
 export function inPolygon(poly: P[], x: number, y: number): boolean {
   let c = false;
@@ -104,25 +170,21 @@ function edgeDistance(poly: P[], closed: boolean, x: number, y: number): number 
   return best;
 }
 
-type Where = 'inside' | 'above' | 'other';
+type Where = 'inside' | 'over' | 'under' | 'other' | 'undecided';
 
-/** Where a particle is relative to one boundary on one frame. */
+/** Where a particle is relative to one boundary on one frame (undecided within 1 px of it). */
 function where(frame: TraceFrame, b: Scene['boundaries'][number], p: P): Where {
   const poly = b.ids.map((id) => [frame.handles[id][0], frame.handles[id][1]] as P);
-  if (b.closed) return inPolygon(poly, p[0], p[1]) && edgeDistance(poly, true, p[0], p[1]) > 1 ? 'inside' : 'other';
-  // Open canopy: chord from the first to the last handle; "up" is the side the canopy bulges to
-  // (away from its mean, which lies on the chord's other side for a canopy of either bend).
-  const a = poly[0], z = poly[poly.length - 1];
-  const L = Math.hypot(z[0] - a[0], z[1] - a[1]);
-  const tx = (z[0] - a[0]) / L, ty = (z[1] - a[1]) / L;
-  let nx = -ty, ny = tx;
-  let bulge = 0;
-  for (const q of poly) bulge += (q[0] - a[0]) * nx + (q[1] - a[1]) * ny;
-  if (bulge < 0) (nx = -nx), (ny = -ny);
-  const region: P[] = [...poly, [z[0] - nx * UNDER_DEPTH, z[1] - ny * UNDER_DEPTH], [a[0] - nx * UNDER_DEPTH, a[1] - ny * UNDER_DEPTH]];
-  if (inPolygon(region, p[0], p[1])) return edgeDistance(poly, false, p[0], p[1]) > 1 ? 'inside' : 'other';
-  const s = (p[0] - a[0]) * tx + (p[1] - a[1]) * ty, n = (p[0] - a[0]) * nx + (p[1] - a[1]) * ny;
-  return s >= 0 && s <= L && n > -UNDER_DEPTH / 2 ? 'above' : 'other';
+  if (edgeDistance(poly, b.closed, p[0], p[1]) <= 1) return 'undecided';
+  if (b.closed) return inPolygon(poly, p[0], p[1]) ? 'inside' : 'other';
+  return overUnder(poly, p[0], p[1]);
+}
+
+/** Per particle and boundary: its state on the last frame, and the crossings since it was last clear. */
+interface Track {
+  state: Where;
+  crossings: number;
+  multiple: boolean;
 }
 
 export function measure(scene: Scene, trace: Trace): Measured {
@@ -135,46 +197,43 @@ export function measure(scene: Scene, trace: Trace): Measured {
   const dead = new Set<number>();
   let maxId = -1;
   // Particles: id -> position on the previous frame, and where it was per boundary.
-  let prev = new Map<number, { p: P; where: Where[] }>();
+  let prev = new Map<number, { p: P; track: Track[] }>();
   for (let f = 0; f < F.length; f++) {
     const fr = F[f];
     if (fr.resets) m.resets += fr.resets.length;
     // Particles.
     const ids = fr.particleIds ?? [];
     if (fr.particles.length > 0 && (ids.length !== fr.particles.length || new Set(ids).size !== ids.length)) m.idProblems++;
-    const now = new Map<number, { p: P; where: Where[] }>();
+    const now = new Map<number, { p: P; track: Track[] }>();
+    const polys = scene.boundaries.map((b) => b.ids.map((id) => [fr.handles[id][0], fr.handles[id][1]] as P));
+    const lastPolys = f > 0 ? scene.boundaries.map((b) => b.ids.map((id) => [F[f - 1].handles[id][0], F[f - 1].handles[id][1]] as P)) : polys;
     fr.particles.forEach((p, i) => {
       const id = ids[i];
       if (dead.has(id)) m.idProblems++;
       if (!prev.has(id) && id <= maxId && f > 0) m.idProblems++; // a new particle gets a new, larger id
       maxId = Math.max(maxId, id);
       m.particleFrames++;
-      const wh = scene.boundaries.map((b) => where(fr, b, p));
       const before = prev.get(id);
+      const track = scene.boundaries.map((b, k): Track => {
+        const wh = where(fr, b, p);
+        if (!before) return { state: wh, crossings: 0, multiple: false };
+        const last = before.track[k];
+        const state = wh;
+        if (b.closed ? state === 'inside' && last.state !== 'inside' : (state === 'under' && last.state === 'over') || (state === 'over' && last.state === 'under')) m.entered++;
+        const c = pathCrossings(before.p, p, lastPolys[k], polys[k], b.closed);
+        const crossings = last.crossings + c, multiple = last.multiple || c >= 2;
+        if (edgeDistance(polys[k], b.closed, p[0], p[1]) <= CLEAR_PX) return { state, crossings, multiple };
+        if (crossings % 2 === 1 || multiple) m.through++;
+        return { state, crossings: 0, multiple: false };
+      });
       if (before) {
         // The same particle: it moves no faster than rain, gravity and a bounce off a fast
         // boundary allow (a boundary thrown by a teleport may fling drops faster: skipped then).
         const flung = teleportFrames.some((tf) => f >= tf && (f - tf) * dt < 1);
         if (!flung && Math.hypot(p[0] - before.p[0], p[1] - before.p[1]) > 6000 * dt + 5) m.idProblems++;
-        const last = F[f - 1];
-        scene.boundaries.forEach((b, k) => {
-          if (wh[k] === 'inside' && (b.closed ? before.where[k] !== 'inside' : before.where[k] === 'above')) m.entered++;
-          const n = b.closed ? b.ids.length : b.ids.length - 1;
-          for (let s = 0; s < n; s++) {
-            const ia = b.ids[s], ib = b.ids[(s + 1) % b.ids.length];
-            const a0 = last.handles[ia], b0 = last.handles[ib], a1 = fr.handles[ia], b1 = fr.handles[ib];
-            if (sweptThrough(before.p, p, [a0[0], a0[1]], [b0[0], b0[1]], [a1[0], a1[1]], [b1[0], b1[1]])) {
-              m.through++;
-              break;
-            }
-          }
-        });
       }
-      for (const b of scene.boundaries) {
-        const poly = b.ids.map((id) => [fr.handles[id][0], fr.handles[id][1]] as P);
-        if (edgeDistance(poly, b.closed, p[0], p[1]) < 10) m.nearBoundary++;
-      }
-      now.set(id, { p, where: wh });
+      polys.forEach((poly, k) => edgeDistance(poly, scene.boundaries[k].closed, p[0], p[1]) < 10 && m.nearBoundary++);
+      now.set(id, { p, track });
     });
     for (const id of prev.keys()) if (!now.has(id)) dead.add(id);
     prev = now;

@@ -412,6 +412,42 @@ const circleCanopy: Scene = {
   restStrength: 40,
 };
 
+/**
+ * The wide canopy of `circleCanopy` (15 handles, 380 px arc, 364 px wide) in rain at 2000 px/s,
+ * its shaft swung twice round a circle of `radius` px at `speed` px/s (keys every 1/24 s), then
+ * held. The swing throws the canopy into waves with sharp bends and hairpin folds at its tips,
+ * where resolving a drop against one segment at a time pushed it across the neighbour.
+ */
+function rainCircleCanopy(radius: number, speed: number, restStrength: number, seed: number): Scene {
+  const turn = (2 * Math.PI * radius) / speed;
+  const keys = Math.ceil(2 * turn * 24);
+  const end = r6(0.3 + keys / 24);
+  const n = 15;
+  return {
+    name: `rain canopy ${n} handles R${restStrength} S50: circle r${radius} ${speed} px/s, rain 2000 px/s`,
+    build: (fps) => {
+      const hs = canopyHandles('rc', 1100, 500, 380, n, 0.5);
+      const all = [control('shaft', 'rc', 1100, 700), ...hs];
+      return oneLayer('rc', all, [{ id: 'canopy', type: 'collision', closed: false, origins: ['shaft'], handles: hs.map((h) => h.id), params: { restStrength, stretchiness: 50 } }], fps, seed, [rain(1100 - radius - 240, 1100 + radius + 240, 2000, 320)]);
+    },
+    script: script({
+      shaft: [
+        [0, 1100, 700],
+        [0.3, 1100, 700],
+        ...Array.from({ length: keys }, (_, k): [number, number, number] => {
+          const a = Math.min(2 * turn, (k + 1) / 24) * (speed / radius);
+          return [r6(0.3 + (k + 1) / 24), r6(1100 + radius * Math.sin(a)), r6(700 - radius * (1 - Math.cos(a)))];
+        }),
+        [r6(end + 0.6), 1100, 700],
+      ],
+    }),
+    seconds: r6(end + 0.6),
+    boundaries: [{ ids: Array.from({ length: n }, (_, k) => `rc${k}`), closed: false }],
+    teleports: [],
+    restStrength,
+  };
+}
+
 export const SCENES: Scene[] = [
   domeCanopy,
   zigzagUmbrella,
@@ -430,4 +466,6 @@ export const SCENES: Scene[] = [
   whipRope,
   whipFlag,
   circleCanopy,
+  rainCircleCanopy(150, 1000, 20, 41),
 ];
+
