@@ -29,7 +29,7 @@
  * 4. A particle that met nothing but ends within CENTRE_BAND of a segment's centre line (deep in
  *    its box, where the engine may push it out either way) is moved out to the side it is on.
  *
- * Nothing is allocated per frame; particles and segments whose boxes over the frame do not meet
+ * No object or array is created per frame; particles and segments whose boxes over the frame do not meet
  * are skipped. The same input gives the same output bit for bit.
  */
 
