@@ -22,6 +22,7 @@ import type { RigContext, RigRuntime } from './context';
 import { chainDrag, chainSegmentHz, followSpring, HANDLE_DAMPING, handlePairHz, stretchModeHz, stretchSpring, STRETCH_DAMPING } from './params';
 import { projectChain, tightness, type ChainNode } from './inextensible';
 import { Trajectory } from './trajectory';
+import { hypot } from '../math/hypot';
 
 /** Origin speed (px/s) below which the primary motion counts as stopped. */
 const STILL_SPEED = 12;
@@ -171,7 +172,7 @@ export class FollowRig implements RigRuntime {
 
   beforeStep(frame: PrimaryFrame): void {
     const ox = frame.primary[3 * this.origin], oy = frame.primary[3 * this.origin + 1];
-    const speed = Math.hypot(ox - this.lastOrigin[0], oy - this.lastOrigin[1]) / frame.dt;
+    const speed = hypot(ox - this.lastOrigin[0], oy - this.lastOrigin[1]) / frame.dt;
     this.lastOrigin[0] = ox;
     this.lastOrigin[1] = oy;
     const duration = this.def.params.followReturnDuration === undefined ? null : this.def.params.followReturnDuration;

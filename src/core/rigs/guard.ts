@@ -14,6 +14,7 @@ import type { RigContext, RigRuntime } from './context';
 import { FollowRig } from './follow';
 import { CollisionRig } from './collision';
 import { restSpring, WIND_DRAG } from './params';
+import { hypot } from '../math/hypot';
 
 /** A rig torn or folded for this long (in 24-FPS frames) is put back at rest. */
 const BROKEN_FRAMES_24 = 6;
@@ -148,9 +149,9 @@ export class RigGuard {
       if (this.collisionHeld[i] || this.followPulls(i)) continue;
       // Speed from the positions (Box2D v3 reports velocities for the soft constraints' bias even
       // when nothing moves).
-      speed = Math.max(speed, Math.hypot(positions[2 * i] - lastPositions[2 * i], positions[2 * i + 1] - lastPositions[2 * i + 1]) / frame.dt);
+      speed = Math.max(speed, hypot(positions[2 * i] - lastPositions[2 * i], positions[2 * i + 1] - lastPositions[2 * i + 1]) / frame.dt);
       // Measured against how far steady forces may hold this handle off (per its softest rig).
-      const d = Math.hypot(positions[2 * i] - p[3 * hi], positions[2 * i + 1] - p[3 * hi + 1]) / this.allowance[i];
+      const d = hypot(positions[2 * i] - p[3 * hi], positions[2 * i + 1] - p[3 * hi + 1]) / this.allowance[i];
       if (d > dev) {
         dev = d;
         this.jamWorst = hi;

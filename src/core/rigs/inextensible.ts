@@ -9,6 +9,7 @@
  * projection is complete (spacing exact); it fades out linearly to none at TIGHT_BELOW.
  */
 import type { BodyId, PhysicsWorld } from '../physics/types';
+import { hypot } from '../math/hypot';
 
 export const TIGHT_BELOW = 25;
 
@@ -41,7 +42,7 @@ export function projectChain(world: PhysicsWorld, nodes: ChainNode[], rest: Arra
     const a = amount[i];
     if (a <= 0 || nodes[i + 1].fixed) continue;
     const dx = P[2 * i + 2] - P[2 * i], dy = P[2 * i + 3] - P[2 * i + 1];
-    const d = Math.hypot(dx, dy);
+    const d = hypot(dx, dy);
     if (d < 1e-9) continue;
     const c = (a * (d - rest[i])) / d;
     P[2 * i + 2] -= c * dx;

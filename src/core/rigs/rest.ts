@@ -20,6 +20,7 @@ import type { PrimaryFrame } from '../sim/simulation';
 import { RestReferences } from './restReferences';
 import { readPositionsLenient, type RigContext, type RigRuntime } from './context';
 import { HANDLE_MASS, chainSegmentDamping, chainSegmentHz, handlePairHz, restSpring, rigParams, stretchModeHz, stretchSpring } from './params';
+import { hypot } from '../math/hypot';
 
 const LATTICE_NEIGHBOURS = 5;
 /**
@@ -129,7 +130,7 @@ export class LatticeRestRig implements RigRuntime {
     // the layer is the new rest shape rather than a strain.
     const p = frame.primary, u = this.update;
     for (const e of this.edges) {
-      u.restLength = Math.max(1e-3, Math.hypot(p[3 * e.a] - p[3 * e.b], p[3 * e.a + 1] - p[3 * e.b + 1]));
+      u.restLength = Math.max(1e-3, hypot(p[3 * e.a] - p[3 * e.b], p[3 * e.a + 1] - p[3 * e.b + 1]));
       this.ctx.world.setSpringParams(e.spring, u);
     }
   }
@@ -174,7 +175,7 @@ export class LatticeRestRig implements RigRuntime {
     for (let i = 0; i < this.responses.length; i++) {
       const r = this.responses[i];
       const ox = q[2 * i] - p[3 * r], oy = q[2 * i + 1] - p[3 * r + 1];
-      speed = Math.max(speed, Math.hypot(ox - o[2 * i], oy - o[2 * i + 1]) / frame.dt);
+      speed = Math.max(speed, hypot(ox - o[2 * i], oy - o[2 * i + 1]) / frame.dt);
       o[2 * i] = ox;
       o[2 * i + 1] = oy;
     }
@@ -406,8 +407,8 @@ export class RopeRestRig implements RigRuntime {
       const px = q[4 * k], py = q[4 * k + 1];
       const len = this.spacing[k];
       // Generous bounds: Box2D v3's joints are soft and drift a little under fast motion.
-      if (Math.hypot(q[4 * k + 2] - px, q[4 * k + 3] - py) > 0.75 * len) return false;
-      const d = Math.hypot(q[4 * k + 4] - px, q[4 * k + 5] - py);
+      if (hypot(q[4 * k + 2] - px, q[4 * k + 3] - py) > 0.75 * len) return false;
+      const d = hypot(q[4 * k + 4] - px, q[4 * k + 5] - py);
       if (d > 3 * len || d < 0.15 * len) return false;
     }
     return true;
@@ -457,7 +458,7 @@ export class RopeRestRig implements RigRuntime {
   /** Carries the rope along the part of its origin's step beyond ROPE_FOLLOW_SPEED (a teleport). */
   private carry(frame: PrimaryFrame): void {
     const o = this.ctx.pose(frame, this.origin), last = this.lastOrigin;
-    const dx = o[0] - last[0], dy = o[1] - last[1], d = Math.hypot(dx, dy);
+    const dx = o[0] - last[0], dy = o[1] - last[1], d = hypot(dx, dy);
     last[0] = o[0];
     last[1] = o[1];
     const limit = ROPE_FOLLOW_SPEED * frame.dt;
@@ -474,7 +475,7 @@ export class RopeRestRig implements RigRuntime {
     // another rope on the same origin has moved it already).
     const origin = this.ctx.originBodies.get(this.origin)!;
     const q = w.getPosition(origin);
-    if (Math.hypot(q[0] - (o[0] - dx), q[1] - (o[1] - dy)) < 0.5 * limit) move(origin);
+    if (hypot(q[0] - (o[0] - dx), q[1] - (o[1] - dy)) < 0.5 * limit) move(origin);
     for (const l of this.links) move(l);
     for (const r of this.responses) move(this.ctx.responseBodies.get(r)!);
     this.dampers.shift(sx, sy);

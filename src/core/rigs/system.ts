@@ -28,6 +28,7 @@ import { JointLog, describeRigSystem } from './describe';
 import type { MotionDescription } from '../sim/description';
 import { ParticleSweep, type SweepHit, type SweepSegment } from './sweep';
 import { COLLISION_THICKNESS } from './params';
+import { hypot } from '../math/hypot';
 
 /**
  * The jump limit (limitJumps): a response handle moves at most JUMP_FACTOR x the largest primary
@@ -287,7 +288,7 @@ export class RigSystem implements SecondaryMotion {
     let primary = 0;
     for (let i = 0; i < this.primaryList.length; i++) {
       const h = this.primaryList[i];
-      primary = Math.max(primary, Math.hypot(p[3 * h] - q[3 * h], p[3 * h + 1] - q[3 * h + 1]));
+      primary = Math.max(primary, hypot(p[3 * h] - q[3 * h], p[3 * h + 1] - q[3 * h + 1]));
     }
     if (primary > TELEPORT_PX) this.sinceTeleport = 0;
     else this.sinceTeleport += frame.dt;
@@ -296,7 +297,7 @@ export class RigSystem implements SecondaryMotion {
     const pos = this.positions, last = this.lastPositions, vel = this.velocities, at = this.force;
     for (let i = 0; i < this.responseList.length; i++) {
       const dx = pos[2 * i] - last[2 * i], dy = pos[2 * i + 1] - last[2 * i + 1];
-      const d = Math.hypot(dx, dy);
+      const d = hypot(dx, dy);
       if (d <= bound) continue;
       // The handle's primary-carried motion this frame (its reference's, rigidly with the layer).
       const hi = this.responseList[i];

@@ -1,3 +1,5 @@
+import { hypot } from '../math/hypot';
+
 /**
  * The origin's trajectory for the follow rig: a polyline of the origin's past positions,
  * parametrised by arc length. Arc lengths grow with the path (the head is at `length`); old
@@ -44,13 +46,13 @@ export class Trajectory {
   /** Appends the origin's new position if it moved at least `minStep` px. */
   push(x: number, y: number, minStep = 0.25): void {
     const n = this.xs.length;
-    const d = Math.hypot(x - this.xs[n - 1], y - this.ys[n - 1]);
+    const d = hypot(x - this.xs[n - 1], y - this.ys[n - 1]);
     if (d < minStep) {
       // Small moves still move the head so the path ends exactly at the origin.
       if (n >= 2) {
         this.xs[n - 1] = x;
         this.ys[n - 1] = y;
-        this.ss[n - 1] = this.ss[n - 2] + Math.hypot(x - this.xs[n - 2], y - this.ys[n - 2]);
+        this.ss[n - 1] = this.ss[n - 2] + hypot(x - this.xs[n - 2], y - this.ys[n - 2]);
       }
       return;
     }
