@@ -264,6 +264,44 @@ describe.each(BACKENDS)('physics backend %s', (backend) => {
     expect(() => pw.setSpringParams(spring, { restLength: 10 })).toThrow(/restLength/);
   });
 
+  it('setSpringRestLengths does what setSpringParams({ restLength }) does, spring by spring, and checks the same', async () => {
+    // Two identical worlds with three rest-length springs each, driven with changing lengths:
+    // one spring by spring, the other batched. Same state bit for bit.
+    const build = async () => {
+      const pw = await world(backend);
+      const a = pw.createBody({ kind: 'static', position: [0, 0] });
+      const springs = [40, 60, 80].map((x, i) => {
+        const b = pw.createBody({ kind: 'dynamic', position: [x, 30 * i], mass: 1 + i, fixedRotation: true });
+        return { b, j: pw.createSpring({ bodyA: a, bodyB: b, restLength: Math.hypot(x, 30 * i), frequencyHz: 2 + i, dampingRatio: 0.3 }) };
+      });
+      return { pw, springs };
+    };
+    const one = await build(), many = await build();
+    const lengths = new Float64Array(3);
+    const out1 = new Float64Array(6), out2 = new Float64Array(6);
+    for (let f = 0; f < 60; f++) {
+      for (let i = 0; i < 3; i++) lengths[i] = 50 + 20 * i + 15 * Math.sin(0.2 * f + i);
+      one.springs.forEach((s, i) => one.pw.setSpringParams(s.j, { restLength: lengths[i] }));
+      many.pw.setSpringRestLengths(many.springs.map((s) => s.j), lengths);
+      one.pw.step(1 / 24, 4);
+      many.pw.step(1 / 24, 4);
+    }
+    one.pw.readPositions(one.springs.map((s) => s.b), out1);
+    many.pw.readPositions(many.springs.map((s) => s.b), out2);
+    expect(Array.from(out2)).toEqual(Array.from(out1));
+    // The springs did follow the lengths (the masses are not where they started).
+    expect(Math.abs(out1[0] - 40)).toBeGreaterThan(1);
+    const ids = many.springs.map((s) => s.j);
+    expect(() => many.pw.setSpringRestLengths(ids, [10, NaN, 10])).toThrow(/restLength/);
+    expect(() => many.pw.setSpringRestLengths(ids, [10, 0, 10])).toThrow(/restLength/);
+    expect(() => many.pw.setSpringRestLengths(ids, [10, 10])).toThrow(/3 springs but 2 lengths/);
+    const p = many.pw.createBody({ kind: 'dynamic', position: [5, 5] });
+    const zero = many.pw.createSpring({ bodyA: many.springs[0].b, bodyB: p, restLength: 0, frequencyHz: 1, dampingRatio: 0 });
+    expect(() => many.pw.setSpringRestLengths([zero], [10])).toThrow(/restLength can only change/);
+    one.pw.destroy();
+    many.pw.destroy();
+  });
+
   it('moves kinematic bodies exactly onto their targets and holds them without a new target', async () => {
     const pw = await make();
     const k = pw.createBody({ kind: 'kinematic', position: [10, 10] });

@@ -265,6 +265,11 @@ export interface PhysicsWorld {
   createPrismatic(def: PrismaticDef): JointId;
   /** Change spring parameters in place; takes effect on the next step. */
   setSpringParams(id: JointId, update: SpringUpdate): void;
+  /**
+   * setSpringParams(ids[i], { restLength: lengths[i] }) for each i in order, for the per-frame
+   * updates of many springs: the numbers come in an array, so the call allocates nothing.
+   */
+  setSpringRestLengths(ids: ArrayLike<JointId>, lengths: ArrayLike<number>): void;
   destroyJoint(id: JointId): void;
   hasJoint(id: JointId): boolean;
 

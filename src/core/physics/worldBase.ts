@@ -352,6 +352,18 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
     this.updateSpring(rec);
   }
 
+  setSpringRestLengths(ids: ArrayLike<JointId>, lengths: ArrayLike<number>): void {
+    if (lengths.length < ids.length) throw new Error(`physics: setSpringRestLengths: ${ids.length} springs but ${lengths.length} lengths`);
+    for (let i = 0; i < ids.length; i++) {
+      const rec = this.joint(ids[i]);
+      const rest = lengths[i];
+      // The checks of setSpringParams, inline: a call with the number would box it.
+      if (!(rest > 0) || rest === Infinity || rec.kind !== 'spring') this.setSpringParams(ids[i], { restLength: rest });
+      rec.restLength = rest;
+      this.updateSpring(rec);
+    }
+  }
+
   destroyJoint(id: JointId): void {
     const rec = this.joint(id);
     this.freeJoint(rec);

@@ -67,7 +67,9 @@ export class LatticeRestRig implements RigRuntime {
   private foldSeconds = 0;
   /** Factor on the neighbour springs' frequencies now (1: as the parameters say). */
   private slack = 1;
-  private readonly update: { restLength: number } = { restLength: 1 };
+  /** The edges' springs and this frame's rest lengths, for one batched update per frame. */
+  private readonly edgeSprings: JointId[];
+  private readonly edgeLengths: Float64Array;
 
   constructor(
     public def: RestRigDef,
@@ -100,6 +102,8 @@ export class LatticeRestRig implements RigRuntime {
         ctx.join(r, n);
       }
     }
+    this.edgeSprings = this.edges.map((e) => e.spring);
+    this.edgeLengths = new Float64Array(this.edges.length);
     this.bodies = this.responses.map((r) => ctx.response(r, frame));
     this.positions = new Float64Array(2 * this.responses.length);
     this.lastOffset = new Float64Array(2 * this.responses.length);
@@ -128,11 +132,12 @@ export class LatticeRestRig implements RigRuntime {
     this.refs.place(frame, teleport);
     // Neighbour springs keep the spacing of the references, so a primary stretch or squash of
     // the layer is the new rest shape rather than a strain.
-    const p = frame.primary, u = this.update;
-    for (const e of this.edges) {
-      u.restLength = Math.max(1e-3, hypot(p[3 * e.a] - p[3 * e.b], p[3 * e.a + 1] - p[3 * e.b + 1]));
-      this.ctx.world.setSpringParams(e.spring, u);
+    const p = frame.primary, len = this.edgeLengths;
+    for (let i = 0; i < this.edges.length; i++) {
+      const e = this.edges[i];
+      len[i] = Math.max(1e-3, hypot(p[3 * e.a] - p[3 * e.b], p[3 * e.a + 1] - p[3 * e.b + 1]));
     }
+    this.ctx.world.setSpringRestLengths(this.edgeSprings, len);
   }
 
   reset(frame: PrimaryFrame): void {
