@@ -23,7 +23,10 @@ import { applyRigid, fitRotation, invertRigidApply, type Rigid } from '../math/p
 
 const now = (): number => (typeof performance !== 'undefined' ? performance.now() : Date.now());
 
-/** What the secondary-motion rigs see of a frame. */
+/**
+ * What the secondary-motion rigs see of a frame. The Simulation hands the same object to every
+ * call, updated in place (nothing allocated per frame): read it during the call, do not keep it.
+ */
 export interface PrimaryFrame {
   character: PreparedCharacter;
   frame: number;
@@ -108,6 +111,7 @@ export class Simulation {
   private readonly controlLocal: Float64Array;
   private secondary: SecondaryMotion | null;
   private readonly tmp: [number, number] = [0, 0];
+  private frameView: PrimaryFrame | undefined;
   /** Counts steps, resets and changes of the secondary motion (see `revision`). */
   private rev = 0;
   /** The last step fell back to the primary pose (a non-finite response). */
@@ -260,8 +264,11 @@ export class Simulation {
     this.timing.deformationMs = now() - t0 - this.timing.simulationMs;
   }
 
+  /** The frame handed to the secondary motion: one object, its frame number updated per call. */
   private primaryFrame(): PrimaryFrame {
-    return { character: this.character, frame: this.frame, dt: this.dt, primary: this.primary };
+    const f = (this.frameView ??= { character: this.character, frame: 0, dt: this.dt, primary: this.primary });
+    f.frame = this.frame;
+    return f;
   }
 
   private computePrimary(): void {
