@@ -3,8 +3,6 @@
  * page (bench/browser/): plays a performance through a Simulation on one backend and records,
  * per frame, the rig step (SecondaryMotion.step: physics and rigs), the rest of Simulation.step
  * (primary pose, LBS of every layer) and, when given, what `draw` costs (the browser's render).
- * `onMeasured(true)` is called before the first frame that is kept (after the warm-up), and
- * `onMeasured(false)` after the last, so a caller can bracket what is measured (bench/scenes.ts).
  * Imports only the core, so it runs in Node and in a page.
  */
 import { Simulation, type SecondaryMotion } from '../src/core/sim/simulation';
@@ -50,7 +48,7 @@ function timed(inner: SecondaryMotion, out: number[], cpuOut: number[], cpu?: ()
  * `cpu`: a CPU-time clock in ms (Node: process.cpuUsage), so a shared machine's scheduling
  * (other processes running while a frame is timed) can be told apart from the step's own cost.
  */
-export async function timeScene(prepared: PreparedCharacter, script: PerformanceScript, backend: BackendName, draw?: (sim: Simulation) => void, frames = SCENE_FRAMES, cpu?: () => number, onMeasured?: (measuring: boolean) => void): Promise<SceneSamples> {
+export async function timeScene(prepared: PreparedCharacter, script: PerformanceScript, backend: BackendName, draw?: (sim: Simulation) => void, frames = SCENE_FRAMES, cpu?: () => number): Promise<SceneSamples> {
   const simMs: number[] = [];
   const simCpu: number[] = [];
   const totalMs: number[] = [];
@@ -65,7 +63,6 @@ export async function timeScene(prepared: PreparedCharacter, script: Performance
       sim.reset(true);
       continue;
     }
-    if (f === SCENE_WARMUP + 1) onMeasured?.(true);
     const t0 = performance.now();
     sim.step();
     totalMs.push(performance.now() - t0);
@@ -79,7 +76,6 @@ export async function timeScene(prepared: PreparedCharacter, script: Performance
       drawMs.push(performance.now() - t1);
     }
   }
-  onMeasured?.(false);
   sim.destroy();
   const w = SCENE_WARMUP;
   return {

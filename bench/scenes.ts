@@ -9,12 +9,11 @@
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { Session } from 'node:inspector';
 import { PerformanceObserver } from 'node:perf_hooks';
 import { getHeapStatistics } from 'node:v8';
 import { EXAMPLES_DIR, loadCharacter, loadPerformance } from '../src/node/load';
 import type { BackendName } from '../src/core/physics/types';
-import { SCENE_FRAMES, SCENE_WARMUP, timeScene } from './sceneRun';
+import { SCENE_FRAMES, timeScene } from './sceneRun';
 import { summarize, table } from './stats';
 
 /** The paper's reported per-frame times (ms) where it names the scene. */
@@ -86,50 +85,8 @@ async function allocations(prepared: Parameters<typeof timeScene>[0], script: Pa
   return { median: summarize(bytes).median, mean, minor, major };
 }
 
-interface ProfileNode {
-  callFrame: { functionName: string; url: string; lineNumber: number };
-  selfSize: number;
-  children: ProfileNode[];
-}
-
-/**
- * Who allocates in the rig step: a third run of the scene under V8's sampling heap profiler
- * (every ~64 bytes, counting objects a GC has already collected), over the measured frames.
- * A sample counts when the rig step (src/core/rigs/system.ts) is on its stack; it is the
- * physics library's when the nearest frame with a source is in node_modules (planck, the
- * box2d3-wasm glue) or is generated code (url "", a line number: embind's invokers), else ours
- * (our modules, and builtins such as Array.prototype.push called from them). Sampled, so a
- * mean per frame to within ~10 %, not a median.
- */
-function allocationOwners(prepared: Parameters<typeof timeScene>[0], script: Parameters<typeof timeScene>[1], backend: BackendName): Promise<{ ours: number; library: number }> {
-  const session = new Session();
-  session.connect();
-  let profile: { head: ProfileNode } | null = null;
-  // The in-process inspector answers synchronously, so the bracket is exactly the measured frames.
-  const bracket = (on: boolean): void => {
-    if (on) session.post('HeapProfiler.startSampling', { samplingInterval: 64, includeObjectsCollectedByMajorGC: true, includeObjectsCollectedByMinorGC: true } as object);
-    else session.post('HeapProfiler.stopSampling', (err, r) => { if (!err) profile = r.profile as unknown as { head: ProfileNode }; });
-  };
-  return timeScene(prepared, script, backend, undefined, undefined, undefined, bracket).then(() => {
-    session.disconnect();
-    let ours = 0, library = 0;
-    const walk = (n: ProfileNode, inStep: boolean, owner: 'ours' | 'library'): void => {
-      const { url, lineNumber } = n.callFrame;
-      const step = inStep || url.endsWith('/src/core/rigs/system.ts');
-      const own = url.includes('/node_modules/') || (url === '' && lineNumber >= 0) ? 'library' : url !== '' ? 'ours' : owner;
-      if (step && own === 'library') library += n.selfSize;
-      else if (step) ours += n.selfSize;
-      for (const c of n.children) walk(c, step, own);
-    };
-    const head = (profile as { head: ProfileNode } | null)?.head;
-    if (head) walk(head, false, 'ours');
-    const frames = SCENE_FRAMES - 1 - SCENE_WARMUP;
-    return { ours: ours / frames, library: library / frames };
-  });
-}
-
 export async function run(): Promise<void> {
-  const rows: (string | number)[][] = [sceneHeader(['sim cpu median ms', 'sim cpu p95 ms', 'sim alloc median B/frame', 'sim alloc mean B/frame', 'of which ours B/frame', 'of which library B/frame', 'GCs minor/major'])];
+  const rows: (string | number)[][] = [sceneHeader(['sim cpu median ms', 'sim cpu p95 ms', 'sim alloc median B/frame', 'sim alloc mean B/frame', 'GCs minor/major'])];
   // BENCH_SCENES=rain,frog and BENCH_BACKENDS=planck narrow the run (as in scenes-browser).
   const only = process.env.BENCH_SCENES?.split(',').filter(Boolean);
   const backends = process.env.BENCH_BACKENDS?.split(',').filter(Boolean) ?? BACKEND_NAMES;
@@ -138,12 +95,11 @@ export async function run(): Promise<void> {
       const r = await timeScene(prepared, script, backend, undefined, undefined, cpuMs);
       const s = summarize(r.sim), d = summarize(r.deform), c = summarize(r.simCpu);
       const a = await allocations(prepared, script, backend);
-      const o = await allocationOwners(prepared, script, backend);
-      rows.push([name, backend, s.median, s.p95, goalMet(s.median, s.p95), d.median, d.p95, c.median, c.p95, Math.round(a.median), Math.round(a.mean), Math.round(o.ours), Math.round(o.library), `${a.minor}/${a.major}`, PAPER[name]?.sim ?? '', PAPER[name]?.anim ?? '']);
+      rows.push([name, backend, s.median, s.p95, goalMet(s.median, s.p95), d.median, d.p95, c.median, c.p95, Math.round(a.median), Math.round(a.mean), `${a.minor}/${a.major}`, PAPER[name]?.sim ?? '', PAPER[name]?.anim ?? '']);
     }
   }
   console.log(`(load average ${(await import('node:os')).loadavg().map((x) => x.toFixed(1)).join(' ')} on ${(await import('node:os')).cpus().length} CPUs: wall-time p95s include time other processes held the CPU; the cpu columns do not)`);
-  console.log(`\n## Scenes (Node): per frame over ${SCENE_FRAMES} frames of each performance; goal sim median <= 1 ms, p95 <= 3 ms (paper: sim 1.03 ghost .. 5.97 frog; animation 4.83 snowman .. 17.16 swinging girl). Render: see scenes-browser. Allocation: bytes the rig step allocates per frame (JS heap; WASM memory not included), and of that (sampled, mean) our code's and the physics library's (planck, the box2d3-wasm glue), GCs over the whole run.`);
+  console.log(`\n## Scenes (Node): per frame over ${SCENE_FRAMES} frames of each performance; goal sim median <= 1 ms, p95 <= 3 ms (paper: sim 1.03 ghost .. 5.97 frog; animation 4.83 snowman .. 17.16 swinging girl). Render: see scenes-browser. Allocation: bytes the rig step allocates per frame (JS heap; WASM memory not included), GCs over the whole run.`);
   console.log(table(rows));
 }
 
