@@ -302,6 +302,37 @@ describe.each(BACKENDS)('physics backend %s', (backend) => {
     many.pw.destroy();
   });
 
+  it('setSpringReferenceAngles does what setSpringParams({ referenceAngle }) does, spring by spring, and checks the same', async () => {
+    const build = async () => {
+      const pw = await world(backend);
+      const base = pw.createBody({ kind: 'kinematic', position: [0, 0] });
+      const arms = [0, 1].map((i) => {
+        const b = pw.createBody({ kind: 'dynamic', position: [60 * (i + 1), 0], mass: 1, inertia: 50 });
+        pw.createPivot({ bodyA: base, bodyB: b, anchor: [60 * (i + 1), 0] });
+        return { b, j: pw.createAngularSpring({ bodyA: base, bodyB: b, frequencyHz: 2, dampingRatio: 0.2 }) };
+      });
+      return { pw, arms };
+    };
+    const one = await build(), many = await build();
+    const angles = new Float64Array(2);
+    for (let f = 0; f < 48; f++) {
+      angles[0] = 0.8 * Math.sin(0.3 * f);
+      angles[1] = -0.5 + 0.01 * f;
+      one.arms.forEach((a, i) => one.pw.setSpringParams(a.j, { referenceAngle: angles[i] }));
+      many.pw.setSpringReferenceAngles(many.arms.map((a) => a.j), angles);
+      one.pw.step(1 / 24, 4);
+      many.pw.step(1 / 24, 4);
+    }
+    const a1 = one.arms.map((a) => one.pw.getAngle(a.b)), a2 = many.arms.map((a) => many.pw.getAngle(a.b));
+    expect(a2).toEqual(a1);
+    expect(a1[1]).toBeLessThan(-0.01); // the spring turned the arm (from 0 towards its reference, -0.5 .. -0.03)
+    const ids = many.arms.map((a) => a.j);
+    expect(() => many.pw.setSpringReferenceAngles(ids, [0, Infinity])).toThrow(/referenceAngle/);
+    expect(() => many.pw.setSpringReferenceAngles(ids, [0])).toThrow(/2 springs but 1 angles/);
+    one.pw.destroy();
+    many.pw.destroy();
+  });
+
   it('moves kinematic bodies exactly onto their targets and holds them without a new target', async () => {
     const pw = await make();
     const k = pw.createBody({ kind: 'kinematic', position: [10, 10] });

@@ -270,6 +270,8 @@ export interface PhysicsWorld {
    * updates of many springs: the numbers come in an array, so the call allocates nothing.
    */
   setSpringRestLengths(ids: ArrayLike<JointId>, lengths: ArrayLike<number>): void;
+  /** setSpringParams(ids[i], { referenceAngle: angles[i] }) for each i in order, likewise. */
+  setSpringReferenceAngles(ids: ArrayLike<JointId>, angles: ArrayLike<number>): void;
   destroyJoint(id: JointId): void;
   hasJoint(id: JointId): boolean;
 

@@ -82,7 +82,7 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
   private nextBody = 1;
   private nextJoint = 1;
   private lastStepMs = 0;
-  /** Kinematic bodies driven to a target in the current step (pooled). */
+  /** Kinematic bodies driven to a target in the current (or last) step (pooled). */
   private readonly driven: B[] = [];
   protected destroyed = false;
   protected gravity: [number, number];
@@ -364,6 +364,17 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
     }
   }
 
+  setSpringReferenceAngles(ids: ArrayLike<JointId>, angles: ArrayLike<number>): void {
+    if (angles.length < ids.length) throw new Error(`physics: setSpringReferenceAngles: ${ids.length} springs but ${angles.length} angles`);
+    for (let i = 0; i < ids.length; i++) {
+      const rec = this.joint(ids[i]);
+      const ref = angles[i];
+      if (!Number.isFinite(ref) || rec.kind !== 'angularSpring') this.setSpringParams(ids[i], { referenceAngle: ref });
+      rec.referenceAngle = ref;
+      this.updateSpring(rec);
+    }
+  }
+
   destroyJoint(id: JointId): void {
     const rec = this.joint(id);
     this.freeJoint(rec);
@@ -396,22 +407,24 @@ export abstract class WorldBase<B extends BodyRecBase, J extends JointRecBase> i
     }
     const t0 = now();
     const driven = this.driven;
-    driven.length = 0;
+    let n = 0;
     for (let i = 0; i < this.kinematics.length; i++) {
       const rec = this.kinematics[i];
       if (rec.target) {
         this.driveKinematic(rec, rec.target, dt, substeps);
         rec.moving = true;
-        driven.push(rec);
+        driven[n++] = rec;
       } else if (rec.moving) {
         this.driveKinematic(rec, null, dt, substeps);
         rec.moving = false;
       }
     }
+    // Cut to this step's bodies, not emptied and refilled: V8 frees the storage of a long array
+    // whose length is set to 0, and a push then allocates it again.
+    driven.length = n;
     this.advance(dt, substeps);
     this.finishStep(driven);
-    for (let i = 0; i < driven.length; i++) driven[i].target = null;
-    driven.length = 0;
+    for (let i = 0; i < n; i++) driven[i].target = null;
     this.lastStepMs = now() - t0;
   }
 

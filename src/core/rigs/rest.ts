@@ -187,8 +187,9 @@ export class LatticeRestRig implements RigRuntime {
     // Moving, and not yet letting go: a swing, not a jam. Once letting go, it keeps going
     // (the handles move as they unfold) until nothing is inverted.
     if (speed > FOLD_SPEED && this.slack === 1) return false;
-    for (const t of this.triangles) {
-      const [i, j, k] = t.h, [si, sj, sk] = t.slot;
+    for (let n = 0; n < this.triangles.length; n++) {
+      const { h, slot } = this.triangles[n];
+      const i = h[0], j = h[1], k = h[2], si = slot[0], sj = slot[1], sk = slot[2];
       const a0 = (p[3 * j] - p[3 * i]) * (p[3 * k + 1] - p[3 * i + 1]) - (p[3 * j + 1] - p[3 * i + 1]) * (p[3 * k] - p[3 * i]);
       const ax = si < 0 ? p[3 * i] : q[2 * si], ay = si < 0 ? p[3 * i + 1] : q[2 * si + 1];
       const bx = sj < 0 ? p[3 * j] : q[2 * sj], by = sj < 0 ? p[3 * j + 1] : q[2 * sj + 1];
@@ -304,7 +305,8 @@ export class RopeRestRig implements RigRuntime {
   /** Origin, then per segment its link and its end node (intact() reads them in one call). */
   private readonly chainBodies: BodyId[] = [];
   private readonly chainPos: Float64Array;
-  private readonly bendUpdate = { referenceAngle: 0 };
+  /** This frame's bend angles, for one batched update of the bends per frame. */
+  private readonly bendAngles: Float64Array;
 
   softestHz(): number {
     return this.slowestHz;
@@ -368,6 +370,7 @@ export class RopeRestRig implements RigRuntime {
     this.chainBodies.push(originBody);
     for (let k = 0; k < n; k++) this.chainBodies.push(this.links[k], ctx.response(this.nodes[k + 1], frame));
     this.chainPos = new Float64Array(2 * this.chainBodies.length);
+    this.bendAngles = new Float64Array(n);
     this.updateParams(def);
     this.reset(frame);
   }
@@ -421,19 +424,19 @@ export class RopeRestRig implements RigRuntime {
 
   /** Direction change of each reference segment from rest, and the bend angles between them. */
   private place(frame: PrimaryFrame): void {
-    const p = frame.primary, u = this.bendUpdate;
+    const p = frame.primary, angles = this.bendAngles;
     let prevTurn = p[3 * this.origin + 2];
     for (let k = 0; k < this.links.length; k++) {
       const a = 3 * this.nodes[k], b = 3 * this.nodes[k + 1];
       const turn = Math.atan2(p[b + 1] - p[a + 1], p[b] - p[a]) - this.restDir[k];
       let rel = turn - prevTurn;
       rel = Math.atan2(Math.sin(rel), Math.cos(rel));
-      u.referenceAngle = rel;
-      this.ctx.world.setSpringParams(this.bends[k], u);
+      angles[k] = rel;
       prevTurn = turn;
       this.refPos[2 * k] = p[b];
       this.refPos[2 * k + 1] = p[b + 1];
     }
+    this.ctx.world.setSpringReferenceAngles(this.bends, angles);
   }
 
   reset(frame: PrimaryFrame): void {
@@ -462,10 +465,10 @@ export class RopeRestRig implements RigRuntime {
 
   /** Carries the rope along the part of its origin's step beyond ROPE_FOLLOW_SPEED (a teleport). */
   private carry(frame: PrimaryFrame): void {
-    const o = this.ctx.pose(frame, this.origin), last = this.lastOrigin;
-    const dx = o[0] - last[0], dy = o[1] - last[1], d = hypot(dx, dy);
-    last[0] = o[0];
-    last[1] = o[1];
+    const ox = frame.primary[3 * this.origin], oy = frame.primary[3 * this.origin + 1], last = this.lastOrigin;
+    const dx = ox - last[0], dy = oy - last[1], d = hypot(dx, dy);
+    last[0] = ox;
+    last[1] = oy;
     const limit = ROPE_FOLLOW_SPEED * frame.dt;
     if (!(d > limit)) return;
     const f = 1 - limit / d, sx = dx * f, sy = dy * f;
@@ -480,7 +483,7 @@ export class RopeRestRig implements RigRuntime {
     // another rope on the same origin has moved it already).
     const origin = this.ctx.originBodies.get(this.origin)!;
     const q = w.getPosition(origin);
-    if (hypot(q[0] - (o[0] - dx), q[1] - (o[1] - dy)) < 0.5 * limit) move(origin);
+    if (hypot(q[0] - (ox - dx), q[1] - (oy - dy)) < 0.5 * limit) move(origin);
     for (const l of this.links) move(l);
     for (const r of this.responses) move(this.ctx.responseBodies.get(r)!);
     this.dampers.shift(sx, sy);

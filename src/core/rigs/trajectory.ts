@@ -66,9 +66,9 @@ export class Trajectory {
     let k = 0;
     while (k + 2 < this.ss.length && this.ss[k + 1] < s) k++;
     if (k > 0) {
-      this.xs.splice(0, k);
-      this.ys.splice(0, k);
-      this.ss.splice(0, k);
+      dropFront(this.xs, k);
+      dropFront(this.ys, k);
+      dropFront(this.ss, k);
     }
   }
 
@@ -102,4 +102,10 @@ export class Trajectory {
   get pointCount(): number {
     return this.xs.length;
   }
+}
+
+/** Removes the first k entries in place (splice would return them in a new array). */
+function dropFront(a: number[], k: number): void {
+  a.copyWithin(0, k);
+  a.length -= k;
 }
