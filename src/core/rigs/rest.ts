@@ -20,6 +20,7 @@ import type { PrimaryFrame } from '../sim/simulation';
 import { RestReferences } from './restReferences';
 import { readPositionsLenient, type RigContext, type RigRuntime } from './context';
 import { HANDLE_MASS, chainSegmentDamping, chainSegmentHz, handlePairHz, restSpring, rigParams, stretchModeHz, stretchSpring } from './params';
+import { hypot } from '../math/hypot';
 
 const LATTICE_NEIGHBOURS = 5;
 /**
@@ -66,7 +67,9 @@ export class LatticeRestRig implements RigRuntime {
   private foldSeconds = 0;
   /** Factor on the neighbour springs' frequencies now (1: as the parameters say). */
   private slack = 1;
-  private readonly update: { restLength: number } = { restLength: 1 };
+  /** The edges' springs and this frame's rest lengths, for one batched update per frame. */
+  private readonly edgeSprings: JointId[];
+  private readonly edgeLengths: Float64Array;
 
   constructor(
     public def: RestRigDef,
@@ -99,6 +102,8 @@ export class LatticeRestRig implements RigRuntime {
         ctx.join(r, n);
       }
     }
+    this.edgeSprings = this.edges.map((e) => e.spring);
+    this.edgeLengths = new Float64Array(this.edges.length);
     this.bodies = this.responses.map((r) => ctx.response(r, frame));
     this.positions = new Float64Array(2 * this.responses.length);
     this.lastOffset = new Float64Array(2 * this.responses.length);
@@ -127,11 +132,12 @@ export class LatticeRestRig implements RigRuntime {
     this.refs.place(frame, teleport);
     // Neighbour springs keep the spacing of the references, so a primary stretch or squash of
     // the layer is the new rest shape rather than a strain.
-    const p = frame.primary, u = this.update;
-    for (const e of this.edges) {
-      u.restLength = Math.max(1e-3, Math.hypot(p[3 * e.a] - p[3 * e.b], p[3 * e.a + 1] - p[3 * e.b + 1]));
-      this.ctx.world.setSpringParams(e.spring, u);
+    const p = frame.primary, len = this.edgeLengths;
+    for (let i = 0; i < this.edges.length; i++) {
+      const e = this.edges[i];
+      len[i] = Math.max(1e-3, hypot(p[3 * e.a] - p[3 * e.b], p[3 * e.a + 1] - p[3 * e.b + 1]));
     }
+    this.ctx.world.setSpringRestLengths(this.edgeSprings, len);
   }
 
   reset(frame: PrimaryFrame): void {
@@ -174,15 +180,16 @@ export class LatticeRestRig implements RigRuntime {
     for (let i = 0; i < this.responses.length; i++) {
       const r = this.responses[i];
       const ox = q[2 * i] - p[3 * r], oy = q[2 * i + 1] - p[3 * r + 1];
-      speed = Math.max(speed, Math.hypot(ox - o[2 * i], oy - o[2 * i + 1]) / frame.dt);
+      speed = Math.max(speed, hypot(ox - o[2 * i], oy - o[2 * i + 1]) / frame.dt);
       o[2 * i] = ox;
       o[2 * i + 1] = oy;
     }
     // Moving, and not yet letting go: a swing, not a jam. Once letting go, it keeps going
     // (the handles move as they unfold) until nothing is inverted.
     if (speed > FOLD_SPEED && this.slack === 1) return false;
-    for (const t of this.triangles) {
-      const [i, j, k] = t.h, [si, sj, sk] = t.slot;
+    for (let n = 0; n < this.triangles.length; n++) {
+      const { h, slot } = this.triangles[n];
+      const i = h[0], j = h[1], k = h[2], si = slot[0], sj = slot[1], sk = slot[2];
       const a0 = (p[3 * j] - p[3 * i]) * (p[3 * k + 1] - p[3 * i + 1]) - (p[3 * j + 1] - p[3 * i + 1]) * (p[3 * k] - p[3 * i]);
       const ax = si < 0 ? p[3 * i] : q[2 * si], ay = si < 0 ? p[3 * i + 1] : q[2 * si + 1];
       const bx = sj < 0 ? p[3 * j] : q[2 * sj], by = sj < 0 ? p[3 * j + 1] : q[2 * sj + 1];
@@ -298,7 +305,8 @@ export class RopeRestRig implements RigRuntime {
   /** Origin, then per segment its link and its end node (intact() reads them in one call). */
   private readonly chainBodies: BodyId[] = [];
   private readonly chainPos: Float64Array;
-  private readonly bendUpdate = { referenceAngle: 0 };
+  /** This frame's bend angles, for one batched update of the bends per frame. */
+  private readonly bendAngles: Float64Array;
 
   softestHz(): number {
     return this.slowestHz;
@@ -362,6 +370,7 @@ export class RopeRestRig implements RigRuntime {
     this.chainBodies.push(originBody);
     for (let k = 0; k < n; k++) this.chainBodies.push(this.links[k], ctx.response(this.nodes[k + 1], frame));
     this.chainPos = new Float64Array(2 * this.chainBodies.length);
+    this.bendAngles = new Float64Array(n);
     this.updateParams(def);
     this.reset(frame);
   }
@@ -406,8 +415,8 @@ export class RopeRestRig implements RigRuntime {
       const px = q[4 * k], py = q[4 * k + 1];
       const len = this.spacing[k];
       // Generous bounds: Box2D v3's joints are soft and drift a little under fast motion.
-      if (Math.hypot(q[4 * k + 2] - px, q[4 * k + 3] - py) > 0.75 * len) return false;
-      const d = Math.hypot(q[4 * k + 4] - px, q[4 * k + 5] - py);
+      if (hypot(q[4 * k + 2] - px, q[4 * k + 3] - py) > 0.75 * len) return false;
+      const d = hypot(q[4 * k + 4] - px, q[4 * k + 5] - py);
       if (d > 3 * len || d < 0.15 * len) return false;
     }
     return true;
@@ -415,19 +424,19 @@ export class RopeRestRig implements RigRuntime {
 
   /** Direction change of each reference segment from rest, and the bend angles between them. */
   private place(frame: PrimaryFrame): void {
-    const p = frame.primary, u = this.bendUpdate;
+    const p = frame.primary, angles = this.bendAngles;
     let prevTurn = p[3 * this.origin + 2];
     for (let k = 0; k < this.links.length; k++) {
       const a = 3 * this.nodes[k], b = 3 * this.nodes[k + 1];
       const turn = Math.atan2(p[b + 1] - p[a + 1], p[b] - p[a]) - this.restDir[k];
       let rel = turn - prevTurn;
       rel = Math.atan2(Math.sin(rel), Math.cos(rel));
-      u.referenceAngle = rel;
-      this.ctx.world.setSpringParams(this.bends[k], u);
+      angles[k] = rel;
       prevTurn = turn;
       this.refPos[2 * k] = p[b];
       this.refPos[2 * k + 1] = p[b + 1];
     }
+    this.ctx.world.setSpringReferenceAngles(this.bends, angles);
   }
 
   reset(frame: PrimaryFrame): void {
@@ -456,10 +465,10 @@ export class RopeRestRig implements RigRuntime {
 
   /** Carries the rope along the part of its origin's step beyond ROPE_FOLLOW_SPEED (a teleport). */
   private carry(frame: PrimaryFrame): void {
-    const o = this.ctx.pose(frame, this.origin), last = this.lastOrigin;
-    const dx = o[0] - last[0], dy = o[1] - last[1], d = Math.hypot(dx, dy);
-    last[0] = o[0];
-    last[1] = o[1];
+    const ox = frame.primary[3 * this.origin], oy = frame.primary[3 * this.origin + 1], last = this.lastOrigin;
+    const dx = ox - last[0], dy = oy - last[1], d = hypot(dx, dy);
+    last[0] = ox;
+    last[1] = oy;
     const limit = ROPE_FOLLOW_SPEED * frame.dt;
     if (!(d > limit)) return;
     const f = 1 - limit / d, sx = dx * f, sy = dy * f;
@@ -474,7 +483,7 @@ export class RopeRestRig implements RigRuntime {
     // another rope on the same origin has moved it already).
     const origin = this.ctx.originBodies.get(this.origin)!;
     const q = w.getPosition(origin);
-    if (Math.hypot(q[0] - (o[0] - dx), q[1] - (o[1] - dy)) < 0.5 * limit) move(origin);
+    if (hypot(q[0] - (ox - dx), q[1] - (oy - dy)) < 0.5 * limit) move(origin);
     for (const l of this.links) move(l);
     for (const r of this.responses) move(this.ctx.responseBodies.get(r)!);
     this.dampers.shift(sx, sy);

@@ -1,3 +1,5 @@
+import { hypot } from '../math/hypot';
+
 /**
  * The origin's trajectory for the follow rig: a polyline of the origin's past positions,
  * parametrised by arc length. Arc lengths grow with the path (the head is at `length`); old
@@ -44,13 +46,13 @@ export class Trajectory {
   /** Appends the origin's new position if it moved at least `minStep` px. */
   push(x: number, y: number, minStep = 0.25): void {
     const n = this.xs.length;
-    const d = Math.hypot(x - this.xs[n - 1], y - this.ys[n - 1]);
+    const d = hypot(x - this.xs[n - 1], y - this.ys[n - 1]);
     if (d < minStep) {
       // Small moves still move the head so the path ends exactly at the origin.
       if (n >= 2) {
         this.xs[n - 1] = x;
         this.ys[n - 1] = y;
-        this.ss[n - 1] = this.ss[n - 2] + Math.hypot(x - this.xs[n - 2], y - this.ys[n - 2]);
+        this.ss[n - 1] = this.ss[n - 2] + hypot(x - this.xs[n - 2], y - this.ys[n - 2]);
       }
       return;
     }
@@ -64,9 +66,9 @@ export class Trajectory {
     let k = 0;
     while (k + 2 < this.ss.length && this.ss[k + 1] < s) k++;
     if (k > 0) {
-      this.xs.splice(0, k);
-      this.ys.splice(0, k);
-      this.ss.splice(0, k);
+      dropFront(this.xs, k);
+      dropFront(this.ys, k);
+      dropFront(this.ss, k);
     }
   }
 
@@ -100,4 +102,10 @@ export class Trajectory {
   get pointCount(): number {
     return this.xs.length;
   }
+}
+
+/** Removes the first k entries in place (splice would return them in a new array). */
+function dropFront(a: number[], k: number): void {
+  a.copyWithin(0, k);
+  a.length -= k;
 }
