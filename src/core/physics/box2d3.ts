@@ -259,6 +259,7 @@ interface B2Joint extends JointRecBase {
   sentHz: number;
   sentZeta: number;
   sentRef: number;
+  sentLength: number;
 }
 
 export class Box2D3World extends WorldBase<B2Body, B2Joint> {
@@ -444,7 +445,7 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   }
 
   private rec(id: JointId, kind: B2Joint['kind'], a: B2Body, b: B2Body, jid: B2JointId, hz: number, zeta: number, rest: number, ref: number): B2Joint {
-    return { id, kind, bodyA: a.id, bodyB: b.id, jid, hz, zeta, restLength: rest, referenceAngle: ref, sentHz: hz, sentZeta: zeta, sentRef: ref };
+    return { id, kind, bodyA: a.id, bodyB: b.id, jid, hz, zeta, restLength: rest, referenceAngle: ref, sentHz: hz, sentZeta: zeta, sentRef: ref, sentLength: rest };
   }
 
   private toLocal(rec: B2Body, p: Vec2): [number, number] {
@@ -554,10 +555,13 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   }
 
   /**
-   * Sends only what changed: the setters below only store their value, except
-   * b2DistanceJoint_SetLength, which also clears the joint's accumulated impulses and so is
-   * sent on every update of a spring, changed or not. b2Joint_WakeBodies is not needed: sleep
-   * is off for every body.
+   * Sends only what changed. b2DistanceJoint_SetLength also clears the joint's accumulated
+   * impulses (its warm start), so it is sent only when the length changed by more than a
+   * millionth: the lattice sets its edges' lengths every frame from the primary pose, whose
+   * differences change in the last bits as a layer moves, and clearing the warm start every frame
+   * made the motion depend on the frame rate (a lattice flag at 120 FPS differed from 24 FPS by
+   * 12 % of its swing; planck's setLength keeps its impulses). b2Joint_WakeBodies is not needed:
+   * sleep is off for every body.
    */
   protected updateSpring(rec: B2Joint): void {
     const B = this.B;
@@ -573,7 +577,10 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
       case 'spring':
         if (hz) B.b2DistanceJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
         if (zeta) B.b2DistanceJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
-        B.b2DistanceJoint_SetLength(rec.jid, rec.restLength / this.s);
+        if (Math.abs(rec.restLength - rec.sentLength) > 1e-6 * rec.sentLength) {
+          B.b2DistanceJoint_SetLength(rec.jid, rec.restLength / this.s);
+          rec.sentLength = rec.restLength;
+        }
         break;
       case 'angularSpring':
         if (hz) B.b2MotorJoint_SetAngularHertz(rec.jid, hzOf(rec.hz));

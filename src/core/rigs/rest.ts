@@ -30,13 +30,17 @@ const LATTICE_NEIGHBOURS = 5;
  * reference springs alone bring every handle home; once nothing is inverted the neighbour springs
  * come back at the same pace. A triangle counts as inverted when its signed area has the other
  * sign from the primary pose's and is more than INVERTED of it. A loose lattice swinging through
- * an inverted shape is moving, so it is left alone; once letting go has begun, it goes on while
- * anything is inverted (the handles move as they unfold).
+ * an inverted shape is moving, so it is left alone, unless it stays inverted for FOLD_PERSIST
+ * seconds (a fold jiggling in place: measured, a Rest 50 blob thrown 1000 px stayed folded 2.5 s
+ * on box2d3 at 120 FPS); once letting go has begun, it goes on while anything is inverted (the
+ * handles move as they unfold).
  */
 const FOLD_GRACE = 0.2;
 const FOLD_FADE = 0.3;
 const INVERTED = 0.05;
 const FOLD_SPEED = 40;
+/** Inverted this long (s) counts as folded even while moving (a fold jiggling in place). */
+const FOLD_PERSIST = 0.5;
 
 interface Edge {
   a: number;
@@ -65,6 +69,8 @@ export class LatticeRestRig implements RigRuntime {
   private readonly lastOffset: Float64Array;
   /** Seconds some neighbourhood has been inverted (decays when none is), capped. */
   private foldSeconds = 0;
+  /** Seconds some neighbourhood has been inverted without a break. */
+  private invertedSeconds = 0;
   /** Factor on the neighbour springs' frequencies now (1: as the parameters say). */
   private slack = 1;
   /** The edges' springs and this frame's rest lengths, for one batched update per frame. */
@@ -144,6 +150,7 @@ export class LatticeRestRig implements RigRuntime {
     this.place(frame, true);
     this.lastOffset.fill(0);
     this.foldSeconds = 0;
+    this.invertedSeconds = 0;
     this.setSlack(1);
   }
 
@@ -184,10 +191,8 @@ export class LatticeRestRig implements RigRuntime {
       o[2 * i] = ox;
       o[2 * i + 1] = oy;
     }
-    // Moving, and not yet letting go: a swing, not a jam. Once letting go, it keeps going
-    // (the handles move as they unfold) until nothing is inverted.
-    if (speed > FOLD_SPEED && this.slack === 1) return false;
-    for (let n = 0; n < this.triangles.length; n++) {
+    let inverted = false;
+    for (let n = 0; n < this.triangles.length && !inverted; n++) {
       const { h, slot } = this.triangles[n];
       const i = h[0], j = h[1], k = h[2], si = slot[0], sj = slot[1], sk = slot[2];
       const a0 = (p[3 * j] - p[3 * i]) * (p[3 * k + 1] - p[3 * i + 1]) - (p[3 * j + 1] - p[3 * i + 1]) * (p[3 * k] - p[3 * i]);
@@ -195,9 +200,14 @@ export class LatticeRestRig implements RigRuntime {
       const bx = sj < 0 ? p[3 * j] : q[2 * sj], by = sj < 0 ? p[3 * j + 1] : q[2 * sj + 1];
       const cx = sk < 0 ? p[3 * k] : q[2 * sk], cy = sk < 0 ? p[3 * k + 1] : q[2 * sk + 1];
       const a1 = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
-      if (a0 * a1 < 0 && Math.abs(a1) > INVERTED * Math.abs(a0)) return true;
+      inverted = a0 * a1 < 0 && Math.abs(a1) > INVERTED * Math.abs(a0);
     }
-    return false;
+    this.invertedSeconds = inverted ? this.invertedSeconds + frame.dt : 0;
+    if (!inverted) return false;
+    // Moving, and not yet letting go: a swing, not a jam, unless it has stayed inverted longer
+    // than a swing through takes (a fold jiggling in place). Once letting go, it keeps going
+    // (the handles move as they unfold) until nothing is inverted.
+    return speed <= FOLD_SPEED || this.slack < 1 || this.invertedSeconds > FOLD_PERSIST;
   }
 
   afterStep(frame: PrimaryFrame): void {

@@ -33,8 +33,9 @@ import { hypot } from '../math/hypot';
 
 /**
  * The jump limit (limitJumps): a response handle moves at most JUMP_FACTOR x the largest primary
- * motion of the frame + JUMP_PX - JUMP_MARGIN in a frame, except in the second after a teleport
- * (a primary handle moving more than TELEPORT_PX in one frame).
+ * motion of the frame + JUMP_PX - JUMP_MARGIN in a frame at 24 FPS (the same speed at other
+ * rates: the constant part scales with the frame's length), except in the second after a
+ * teleport (a primary handle moving more than TELEPORT_PX in one frame).
  */
 const JUMP_FACTOR = 2;
 const JUMP_PX = 60;
@@ -271,8 +272,9 @@ export class RigSystem implements SecondaryMotion {
       this.readResponses(frame);
       for (const r of this.rigs) this.resetRigs.push(r.def.id);
     } else {
-      this.tangles.check(this.positions, frame.dt);
       this.limitJumps(frame);
+      // Rigs flung across the stage by a cut are let through each other at once.
+      this.tangles.check(this.positions, frame.dt, this.sinceTeleport < 1);
     }
     this.lastPrimary.set(frame.primary);
     this.writeOut(frame, out);
@@ -303,7 +305,9 @@ export class RigSystem implements SecondaryMotion {
     if (primary > TELEPORT_PX) this.sinceTeleport = 0;
     else this.sinceTeleport += frame.dt;
     if (this.sinceTeleport < 1) return;
-    const bound = JUMP_FACTOR * primary + JUMP_PX - JUMP_MARGIN;
+    // The constant part is a speed (JUMP_PX per 24-FPS frame), so that the limit, and what it does
+    // to the motion, is the same at every display rate; at 24 FPS it is the bound itself.
+    const bound = JUMP_FACTOR * primary + (JUMP_PX - JUMP_MARGIN) * frame.dt * 24;
     const pos = this.positions, last = this.lastPositions, vel = this.velocities, at = this.force;
     for (let i = 0; i < this.responseList.length; i++) {
       const dx = pos[2 * i] - last[2 * i], dy = pos[2 * i + 1] - last[2 * i + 1];

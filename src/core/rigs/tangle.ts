@@ -60,8 +60,11 @@ export class TangleWatch {
     this.tangledNow = new Uint8Array(rigs.length);
   }
 
-  /** After a step: positions of the response slots now. */
-  check(positions: Float64Array, dt: number): void {
+  /**
+   * After a step: positions of the response slots now; `now`: let tangled pairs through at once
+   * (the second after a teleport, when rigs fly across the stage and waiting only tears them).
+   */
+  check(positions: Float64Array, dt: number, now = false): void {
     if (this.pairA.length === 0) return;
     this.bounds(positions);
     this.tangledNow.fill(0);
@@ -73,7 +76,7 @@ export class TangleWatch {
       }
       this.tangledFor[k] += dt;
       // Already passing through: stay so while tangled. Otherwise only once it has lasted.
-      if (this.through[i] || this.through[j] || this.tangledFor[k] >= TANGLE_SECONDS - 1e-9) {
+      if (now || this.through[i] || this.through[j] || this.tangledFor[k] >= TANGLE_SECONDS - 1e-9) {
         this.tangledNow[i] = 1;
         this.tangledNow[j] = 1;
       }
