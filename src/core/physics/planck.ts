@@ -11,6 +11,7 @@ import type { NormalizedBody, NormalizedFilter } from './validate';
 import { DEFAULT_POINT_RADIUS_PX, WorldBase, type BodyRecBase, type JointRecBase, type NormalizedSpring } from './worldBase';
 import { SoftSpringJoint } from './planck-joint';
 import { RigidPivot, RigidPrismatic } from './planck-rigid';
+import { installToiFirstPass } from './planck-toi';
 import type { BodyId, JointId, PivotDef, PrismaticDef, Vec2, WorldOptions } from './types';
 
 interface PlanckBody extends BodyRecBase {
@@ -51,6 +52,7 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
       blockSolve: true,
     });
     keepSolverCapacity(this.world);
+    installToiFirstPass(this.world);
   }
 
   private v(x: number, y: number): PVec2 {
