@@ -9,18 +9,12 @@
  */
 import { describe, expect, it } from 'vitest';
 import { Box, Circle, DistanceProxy, Settings, Sweep, TimeOfImpact, TOIInput, TOIOutput, TOIOutputState, Vec2, World, stats, type Shape } from 'planck';
+import { Random } from '../../src/core/util/random';
 import { installToiFirstPass, surelyClear, type ContactState } from '../../src/core/physics/planck-toi';
 
-/** A small deterministic generator (mulberry32). */
 function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
+  const g = new Random(seed);
+  return () => g.next();
 }
 
 const slop = Settings.linearSlop * Settings.lengthUnitsPerMeter;
