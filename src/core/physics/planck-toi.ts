@@ -92,13 +92,18 @@ function startPose(sw: SweepState, out: Pose): void {
   out.y = sw.c0.y - (s * sw.localCenter.x + c * sw.localCenter.y);
 }
 
+/** |(x, y)| (Math.hypot is several times slower; these are bounds with a margin). */
+function len(x: number, y: number): number {
+  return Math.sqrt(x * x + y * y);
+}
+
 /** The largest distance from the centre of mass to a core point of the shape (local frame). */
 function reach(sh: ShapeState, lc: V): number {
-  if (sh.m_type === 'circle') return Math.hypot(sh.m_p.x - lc.x, sh.m_p.y - lc.y);
+  if (sh.m_type === 'circle') return len(sh.m_p.x - lc.x, sh.m_p.y - lc.y);
   let r = 0;
   for (let i = 0; i < sh.m_count; i++) {
     const v = sh.m_vertices[i];
-    const d = Math.hypot(v.x - lc.x, v.y - lc.y);
+    const d = len(v.x - lc.x, v.y - lc.y);
     if (d > r) r = d;
   }
   return r;
@@ -106,7 +111,7 @@ function reach(sh: ShapeState, lc: V): number {
 
 /** How far any core point of the shape can move over the body's sweep. */
 function travel(sw: SweepState, sh: ShapeState): number {
-  const dc = Math.hypot(sw.c.x - sw.c0.x, sw.c.y - sw.c0.y);
+  const dc = len(sw.c.x - sw.c0.x, sw.c.y - sw.c0.y);
   const da = Math.abs(sw.a - sw.a0);
   return da === 0 ? dc : dc + da * reach(sh, sw.localCenter);
 }
@@ -151,7 +156,7 @@ function coreGap(sa: ShapeState, A: Pose, sb: ShapeState, B: Pose): number {
   if (ta === 'circle' && tb === 'circle') {
     const ax = A.x + A.c * sa.m_p.x - A.s * sa.m_p.y, ay = A.y + A.s * sa.m_p.x + A.c * sa.m_p.y;
     const bx = B.x + B.c * sb.m_p.x - B.s * sb.m_p.y, by = B.y + B.s * sb.m_p.x + B.c * sb.m_p.y;
-    return Math.hypot(bx - ax, by - ay);
+    return len(bx - ax, by - ay);
   }
   if (ta === 'polygon' && tb === 'circle') {
     return pointGap(sa, A, B.x + B.c * sb.m_p.x - B.s * sb.m_p.y, B.y + B.s * sb.m_p.x + B.c * sb.m_p.y);
