@@ -37,6 +37,10 @@ export interface SoftJointOptions {
 
 const internals = (b: Body): BodyInternals => b as unknown as BodyInternals;
 
+/** The modes as small integers for the solver's branches. */
+const POINT = 0, DISTANCE = 1, AXIS = 2, ANGLE = 3;
+const MODE_CODE: Record<SoftMode, number> = { point: POINT, distance: DISTANCE, axis: AXIS, angle: ANGLE };
+
 export class SoftSpringJoint extends Joint {
   readonly mode: SoftMode;
   hz: number;
@@ -48,6 +52,12 @@ export class SoftSpringJoint extends Joint {
   private readonly lby: number;
   private readonly axx: number;
   private readonly axy: number;
+  /** The mode's code, the two bodies' solver state and their solver velocities (fixed objects in planck). */
+  private readonly m: number;
+  private readonly A: BodyInternals;
+  private readonly B: BodyInternals;
+  private readonly vA: BodyInternals['c_velocity'];
+  private readonly vB: BodyInternals['c_velocity'];
 
   // Per-step solver state.
   private active = false;
@@ -90,6 +100,11 @@ export class SoftSpringJoint extends Joint {
     this.lby = o.localAnchorB?.y ?? 0;
     this.axx = o.localAxisA?.x ?? 1;
     this.axy = o.localAxisA?.y ?? 0;
+    this.m = MODE_CODE[o.mode];
+    this.A = internals(bodyA);
+    this.B = internals(bodyB);
+    this.vA = this.A.c_velocity;
+    this.vB = this.B.c_velocity;
   }
 
   /** planck's Joint declares m_type internal; keep it writable here. */
@@ -111,17 +126,9 @@ export class SoftSpringJoint extends Joint {
   }
   _reset(): void {}
 
-  /** Body internals are typed loosely by planck; these accessors keep the casts in one place. */
-  private get bA(): BodyInternals {
-    return internals(this.getBodyA());
-  }
-  private get bB(): BodyInternals {
-    return internals(this.getBodyB());
-  }
-
   initVelocityConstraints(step: TimeStep): void {
-    const A = this.bA;
-    const B = this.bB;
+    const A = this.A;
+    const B = this.B;
     this.mA = A.m_invMass;
     this.mB = B.m_invMass;
     this.iA = A.m_invI;
@@ -138,8 +145,9 @@ export class SoftSpringJoint extends Joint {
     const aB = B.c_position.a;
     const cA = A.c_position.c;
     const cB = B.c_position.c;
+    const m = this.m;
 
-    if (this.mode === 'angle') {
+    if (m === ANGLE) {
       const k = this.iA + this.iB;
       this.mass = k > 0 ? 1 / k : 0;
       this.active = k > 0;
@@ -155,15 +163,15 @@ export class SoftSpringJoint extends Joint {
       const pay = this.lay - lcA.y;
       const pbx = this.lbx - lcB.x;
       const pby = this.lby - lcB.y;
-      this.rAx = ca * pax - sa * pay;
-      this.rAy = sa * pax + ca * pay;
-      this.rBx = cb * pbx - sb * pby;
-      this.rBy = sb * pbx + cb * pby;
-      const dx = cB.x + this.rBx - cA.x - this.rAx;
-      const dy = cB.y + this.rBy - cA.y - this.rAy;
-      const { mA, mB, iA, iB, rAx, rAy, rBx, rBy } = this;
+      const rAx = (this.rAx = ca * pax - sa * pay);
+      const rAy = (this.rAy = sa * pax + ca * pay);
+      const rBx = (this.rBx = cb * pbx - sb * pby);
+      const rBy = (this.rBy = sb * pbx + cb * pby);
+      const dx = cB.x + rBx - cA.x - rAx;
+      const dy = cB.y + rBy - cA.y - rAy;
+      const mA = this.mA, mB = this.mB, iA = this.iA, iB = this.iB;
 
-      if (this.mode === 'point') {
+      if (m === POINT) {
         const a11 = mA + mB + rAy * rAy * iA + rBy * rBy * iB;
         const a12 = -rAy * rAx * iA - rBy * rBx * iB;
         const a22 = mA + mB + rAx * rAx * iA + rBx * rBx * iB;
@@ -176,7 +184,8 @@ export class SoftSpringJoint extends Joint {
         this.biasY = biasRate * dy;
       } else {
         let C: number;
-        if (this.mode === 'distance') {
+        if (m === DISTANCE) {
+          // b2Length's sqrt (Math.hypot is slower and allocates its result).
           const len = Math.hypot(dx, dy);
           if (len < 1e-9) {
             this.active = false;
@@ -214,9 +223,10 @@ export class SoftSpringJoint extends Joint {
 
   /** Apply an impulse (scalar modes use only x) to both bodies' solver velocities. */
   private apply(px: number, py: number): void {
-    const vA = this.bA.c_velocity;
-    const vB = this.bB.c_velocity;
-    if (this.mode === 'angle') {
+    const vA = this.vA;
+    const vB = this.vB;
+    const m = this.m;
+    if (m === ANGLE) {
       vA.w -= this.iA * px;
       vB.w += this.iB * px;
       return;
@@ -225,7 +235,7 @@ export class SoftSpringJoint extends Joint {
     let Py = py;
     let LA: number;
     let LB: number;
-    if (this.mode === 'point') {
+    if (m === POINT) {
       LA = this.rAx * Py - this.rAy * Px;
       LB = this.rBx * Py - this.rBy * Px;
     } else {
@@ -234,28 +244,31 @@ export class SoftSpringJoint extends Joint {
       LA = px * this.a1;
       LB = px * this.a2;
     }
-    vA.v.x -= this.mA * Px;
-    vA.v.y -= this.mA * Py;
+    const a = vA.v, b = vB.v;
+    a.x -= this.mA * Px;
+    a.y -= this.mA * Py;
     vA.w -= this.iA * LA;
-    vB.v.x += this.mB * Px;
-    vB.v.y += this.mB * Py;
+    b.x += this.mB * Px;
+    b.y += this.mB * Py;
     vB.w += this.iB * LB;
   }
 
   solveVelocityConstraints(): void {
     if (!this.active) return;
-    const vA = this.bA.c_velocity;
-    const vB = this.bB.c_velocity;
-    if (this.mode === 'angle') {
+    const vA = this.vA;
+    const vB = this.vB;
+    const m = this.m;
+    if (m === ANGLE) {
       const cdot = vB.w - vA.w;
       const imp = -this.massScale * this.mass * (cdot + this.biasX) - this.impulseScale * this.ix;
       this.ix += imp;
       this.apply(imp, 0);
       return;
     }
-    if (this.mode === 'point') {
-      const cx = vB.v.x - vB.w * this.rBy - vA.v.x + vA.w * this.rAy + this.biasX;
-      const cy = vB.v.y + vB.w * this.rBx - vA.v.y - vA.w * this.rAx + this.biasY;
+    const a = vA.v, b = vB.v;
+    if (m === POINT) {
+      const cx = b.x - vB.w * this.rBy - a.x + vA.w * this.rAy + this.biasX;
+      const cy = b.y + vB.w * this.rBx - a.y - vA.w * this.rAx + this.biasY;
       const bx = this.k11 * cx + this.k12 * cy;
       const by = this.k12 * cx + this.k22 * cy;
       const impX = -this.massScale * bx - this.impulseScale * this.ix;
@@ -265,7 +278,7 @@ export class SoftSpringJoint extends Joint {
       this.apply(impX, impY);
       return;
     }
-    const cdot = this.ux * (vB.v.x - vA.v.x) + this.uy * (vB.v.y - vA.v.y) + this.a2 * vB.w - this.a1 * vA.w;
+    const cdot = this.ux * (b.x - a.x) + this.uy * (b.y - a.y) + this.a2 * vB.w - this.a1 * vA.w;
     const imp = -this.massScale * this.mass * (cdot + this.biasX) - this.impulseScale * this.ix;
     this.ix += imp;
     this.apply(imp, 0);
