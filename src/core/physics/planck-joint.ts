@@ -43,6 +43,8 @@ const MODE_CODE: Record<SoftMode, number> = { point: POINT, distance: DISTANCE, 
 
 export class SoftSpringJoint extends Joint {
   readonly mode: SoftMode;
+  /** No position correction (planck-island.ts leaves it out of the position iterations). */
+  readonly softOnly = true;
   hz: number;
   zeta: number;
   rest: number;

@@ -12,6 +12,7 @@ import { DEFAULT_POINT_RADIUS_PX, WorldBase, type BodyRecBase, type JointRecBase
 import { SoftSpringJoint } from './planck-joint';
 import { RigidPivot, RigidPrismatic } from './planck-rigid';
 import { installToiFirstPass } from './planck-toi';
+import { installIslandSolver } from './planck-island';
 import type { BodyId, JointId, PivotDef, PrismaticDef, Vec2, WorldOptions } from './types';
 
 interface PlanckBody extends BodyRecBase {
@@ -53,6 +54,7 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
     });
     keepSolverCapacity(this.world);
     installToiFirstPass(this.world);
+    installIslandSolver(this.world);
   }
 
   private v(x: number, y: number): PVec2 {

@@ -1,0 +1,270 @@
+/**
+ * planck's island solver (Solver.solveWorld / solveIsland) redone for worlds that never sleep,
+ * operation for operation in planck's order, so the results are the same to the last bit.
+ *
+ * What it saves: planck's loops call small methods per body and per joint (isAwake, isStatic,
+ * isActive, addBody, copyVec2, the SettingsInternal getters for the translation and rotation
+ * caps, twice per body per substep) and call solvePositionConstraints on soft springs, which do
+ * nothing and always report "solved". Here the flags and vectors are read directly, the caps
+ * are read once per island, and joints that declare `softOnly` (planck-joint.ts) are left out
+ * of the position iterations (leaving them out changes no result: they move nothing and report
+ * true). Worlds that allow sleeping keep planck's own solver.
+ */
+import { Settings, type TimeStep, type World } from 'planck';
+
+interface V {
+  x: number;
+  y: number;
+}
+interface BodyState {
+  m_type: string;
+  m_islandFlag: boolean;
+  m_awakeFlag: boolean;
+  m_activeFlag: boolean;
+  m_sweep: { c: V; a: number; c0: V; a0: number };
+  m_linearVelocity: V;
+  m_angularVelocity: number;
+  m_gravityScale: number;
+  m_invMass: number;
+  m_invI: number;
+  m_force: V;
+  m_torque: number;
+  m_linearDamping: number;
+  m_angularDamping: number;
+  c_position: { c: V; a: number };
+  c_velocity: { v: V; w: number };
+  m_contactList: ContactEdge | null;
+  m_jointList: JointEdge | null;
+  m_next: BodyState | null;
+  synchronizeTransform(): void;
+}
+interface ContactState {
+  m_islandFlag: boolean;
+  m_enabledFlag: boolean;
+  m_touchingFlag: boolean;
+  m_fixtureA: { m_isSensor: boolean };
+  m_fixtureB: { m_isSensor: boolean };
+  m_next: ContactState | null;
+  initConstraint(step: TimeStep): void;
+  initVelocityConstraint(step: TimeStep): void;
+  warmStartConstraint(step: TimeStep): void;
+  solveVelocityConstraint(step: TimeStep): void;
+  storeConstraintImpulses(step: TimeStep): void;
+  solvePositionConstraint(step: TimeStep): number;
+}
+interface JointState {
+  m_islandFlag: boolean;
+  m_next: JointState | null;
+  /** Set by joints whose solvePositionConstraints does nothing and returns true. */
+  softOnly?: boolean;
+  initVelocityConstraints(step: TimeStep): void;
+  solveVelocityConstraints(step: TimeStep): void;
+  solvePositionConstraints(step: TimeStep): boolean;
+}
+interface ContactEdge {
+  contact: ContactState;
+  other: BodyState;
+  next: ContactEdge | null;
+}
+interface JointEdge {
+  joint: JointState;
+  other: BodyState;
+  next: JointEdge | null;
+}
+interface SolverState {
+  m_world: WorldState;
+  m_stack: BodyState[];
+  m_bodies: BodyState[];
+  m_contacts: ContactState[];
+  m_joints: JointState[];
+  clear(): void;
+  postSolveIsland(): void;
+  solveWorld(step: TimeStep): void;
+}
+interface WorldState {
+  m_allowSleep: boolean;
+  m_gravity: V;
+  m_bodyList: BodyState | null;
+  m_contactList: ContactState | null;
+  m_jointList: JointState | null;
+  m_solver: SolverState;
+}
+
+/** planck's solveWorld: islands by depth-first search from each unvisited awake non-static body. */
+function solveWorld(solver: SolverState, step: TimeStep, soft: JointState[]): void {
+  const world = solver.m_world;
+  for (let b = world.m_bodyList; b; b = b.m_next) b.m_islandFlag = false;
+  for (let c = world.m_contactList; c; c = c.m_next) c.m_islandFlag = false;
+  for (let j = world.m_jointList; j; j = j.m_next) j.m_islandFlag = false;
+  const stack = solver.m_stack;
+  const bodies = solver.m_bodies, contacts = solver.m_contacts, joints = solver.m_joints;
+  for (let seed = world.m_bodyList; seed; seed = seed.m_next) {
+    if (seed.m_islandFlag) continue;
+    if (!seed.m_awakeFlag || !seed.m_activeFlag) continue;
+    if (seed.m_type === 'static') continue;
+    solver.clear();
+    stack.push(seed);
+    seed.m_islandFlag = true;
+    while (stack.length > 0) {
+      const b = stack.pop()!;
+      bodies.push(b);
+      b.m_awakeFlag = true;
+      if (b.m_type === 'static') continue;
+      for (let ce = b.m_contactList; ce; ce = ce.next) {
+        const contact = ce.contact;
+        if (contact.m_islandFlag) continue;
+        if (!contact.m_enabledFlag || !contact.m_touchingFlag) continue;
+        if (contact.m_fixtureA.m_isSensor || contact.m_fixtureB.m_isSensor) continue;
+        contacts.push(contact);
+        contact.m_islandFlag = true;
+        const other = ce.other;
+        if (other.m_islandFlag) continue;
+        stack.push(other);
+        other.m_islandFlag = true;
+      }
+      for (let je = b.m_jointList; je; je = je.next) {
+        if (je.joint.m_islandFlag) continue;
+        const other = je.other;
+        if (!other.m_activeFlag) continue;
+        joints.push(je.joint);
+        je.joint.m_islandFlag = true;
+        if (other.m_islandFlag) continue;
+        stack.push(other);
+        other.m_islandFlag = true;
+      }
+    }
+    solveIsland(solver, step, soft);
+    for (let i = 0; i < bodies.length; ++i) {
+      const b = bodies[i];
+      if (b.m_type === 'static') b.m_islandFlag = false;
+    }
+  }
+}
+
+/** The body's solver position (c, a) and velocity (v, w). */
+function setSolverState(body: BodyState, cx: number, cy: number, a: number, vx: number, vy: number, w: number): void {
+  const p = body.c_position, v = body.c_velocity;
+  p.c.x = cx;
+  p.c.y = cy;
+  p.a = a;
+  v.v.x = vx;
+  v.v.y = vy;
+  v.w = w;
+}
+
+/** planck's solveIsland without the sleep pass (the world never sleeps). `rigid`: scratch. */
+function solveIsland(solver: SolverState, step: TimeStep, rigid: JointState[]): void {
+  const gravity = solver.m_world.m_gravity;
+  const h = step.dt;
+  const bodies = solver.m_bodies, contacts = solver.m_contacts, joints = solver.m_joints;
+  for (let i = 0; i < bodies.length; ++i) {
+    const body = bodies[i];
+    const sweep = body.m_sweep;
+    let cx = sweep.c.x, cy = sweep.c.y;
+    const a = sweep.a;
+    let vx = body.m_linearVelocity.x, vy = body.m_linearVelocity.y;
+    let w = body.m_angularVelocity;
+    sweep.c0.x = sweep.c.x;
+    sweep.c0.y = sweep.c.y;
+    sweep.a0 = sweep.a;
+    if (body.m_type === 'dynamic') {
+      const g = h * body.m_gravityScale;
+      vx += g * gravity.x;
+      vy += g * gravity.y;
+      const im = h * body.m_invMass;
+      vx += im * body.m_force.x;
+      vy += im * body.m_force.y;
+      w += h * body.m_invI * body.m_torque;
+      const ld = 1 / (1 + h * body.m_linearDamping);
+      vx = ld * vx;
+      vy = ld * vy;
+      w *= 1 / (1 + h * body.m_angularDamping);
+    }
+    setSolverState(body, cx, cy, a, vx, vy, w);
+  }
+  for (let i = 0; i < contacts.length; ++i) contacts[i].initConstraint(step);
+  for (let i = 0; i < contacts.length; ++i) contacts[i].initVelocityConstraint(step);
+  if (step.warmStarting) {
+    for (let i = 0; i < contacts.length; ++i) contacts[i].warmStartConstraint(step);
+  }
+  for (let i = 0; i < joints.length; ++i) joints[i].initVelocityConstraints(step);
+  for (let i = 0; i < step.velocityIterations; ++i) {
+    for (let j = 0; j < joints.length; ++j) joints[j].solveVelocityConstraints(step);
+    for (let j = 0; j < contacts.length; ++j) contacts[j].solveVelocityConstraint(step);
+  }
+  for (let i = 0; i < contacts.length; ++i) contacts[i].storeConstraintImpulses(step);
+  // SettingsInternal's caps, as its getters compute them.
+  const L = Settings.lengthUnitsPerMeter;
+  const maxTranslation = Settings.maxTranslation * L;
+  const maxTranslationSquared = Settings.maxTranslation * L * Settings.maxTranslation * L;
+  const maxRotation = Settings.maxRotation;
+  const maxRotationSquared = Settings.maxRotation * Settings.maxRotation;
+  for (let i = 0; i < bodies.length; ++i) {
+    const body = bodies[i];
+    const p = body.c_position, v = body.c_velocity;
+    let cx = p.c.x, cy = p.c.y;
+    let a = p.a;
+    let vx = v.v.x, vy = v.v.y;
+    let w = v.w;
+    const tx = h * vx, ty = h * vy;
+    const tl = tx * tx + ty * ty;
+    if (tl > maxTranslationSquared) {
+      const ratio = maxTranslation / Math.sqrt(tl);
+      vx *= ratio;
+      vy *= ratio;
+    }
+    const rotation = h * w;
+    if (rotation * rotation > maxRotationSquared) {
+      const ratio = maxRotation / Math.abs(rotation);
+      w *= ratio;
+    }
+    cx += h * vx;
+    cy += h * vy;
+    a += h * w;
+    setSolverState(body, cx, cy, a, vx, vy, w);
+  }
+  // The joints whose position constraints do something, in island order.
+  rigid.length = 0;
+  for (let j = 0; j < joints.length; ++j) if (!joints[j].softOnly) rigid.push(joints[j]);
+  const linearSlop = Settings.linearSlop * L;
+  for (let i = 0; i < step.positionIterations; ++i) {
+    let minSeparation = 0;
+    for (let j = 0; j < contacts.length; ++j) {
+      const separation = contacts[j].solvePositionConstraint(step);
+      minSeparation = Math.min(minSeparation, separation);
+    }
+    const contactsOkay = minSeparation >= -3 * linearSlop;
+    let jointsOkay = true;
+    for (let j = 0; j < rigid.length; ++j) {
+      const jointOkay = rigid[j].solvePositionConstraints(step);
+      jointsOkay = jointsOkay && jointOkay;
+    }
+    if (contactsOkay && jointsOkay) break;
+  }
+  for (let i = 0; i < bodies.length; ++i) {
+    const body = bodies[i];
+    const p = body.c_position, v = body.c_velocity;
+    body.m_sweep.c.x = p.c.x;
+    body.m_sweep.c.y = p.c.y;
+    body.m_sweep.a = p.a;
+    body.m_linearVelocity.x = v.v.x;
+    body.m_linearVelocity.y = v.v.y;
+    body.m_angularVelocity = v.w;
+    body.synchronizeTransform();
+  }
+  solver.postSolveIsland();
+}
+
+/** Installs the solver on a world that never sleeps (else leaves planck's). */
+export function installIslandSolver(w: World): void {
+  const world = w as unknown as WorldState;
+  const solver = world.m_solver;
+  if (!solver || world.m_allowSleep !== false || !Array.isArray(solver.m_bodies) || typeof solver.postSolveIsland !== 'function') return;
+  const scratch: JointState[] = [];
+  const planckSolveWorld = solver.solveWorld;
+  solver.solveWorld = function (step: TimeStep): void {
+    // Sleeping switched on later: planck's own solver, with its sleep pass.
+    if (world.m_allowSleep) return planckSolveWorld.call(this, step);
+    solveWorld(solver, step, scratch);
+  };
+}
