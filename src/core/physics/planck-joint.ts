@@ -188,7 +188,7 @@ export class SoftSpringJoint extends Joint {
         let C: number;
         if (m === DISTANCE) {
           // b2Length's sqrt (Math.hypot is slower and allocates its result).
-          const len = Math.hypot(dx, dy);
+          const len = Math.sqrt(dx * dx + dy * dy);
           if (len < 1e-9) {
             this.active = false;
             this.ix = 0;
