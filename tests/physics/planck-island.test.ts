@@ -12,7 +12,7 @@ import { RigidPivot, RigidPrismatic } from '../../src/core/physics/planck-rigid'
 import { SoftSpringJoint } from '../../src/core/physics/planck-joint';
 import { Random } from '../../src/core/util/random';
 
-function build(ours: boolean, allowSleep = false): { world: World; driver: Body; forced: Body[] } {
+function build(ours: boolean, allowSleep = false, withLoose = true): { world: World; driver: Body; forced: Body[]; loose: Body[]; chain: Body[] } {
   const world = new World({ gravity: Vec2(0, 9.8), allowSleep, warmStarting: true, continuousPhysics: true, subStepping: false, blockSolve: true });
   if (ours) installIslandSolver(world);
   const r = new Random(5);
@@ -20,6 +20,8 @@ function build(ours: boolean, allowSleep = false): { world: World; driver: Body;
   const ground = world.createBody({ type: 'static', position: Vec2(0, 7) });
   ground.createFixture({ shape: new Box(14, 0.2), friction: 0.5 });
   const forced: Body[] = [];
+  const loose: Body[] = [];
+  const chain: Body[] = [];
   let prev = driver;
   const modes = ['point', 'distance', 'axis', 'angle'] as const;
   for (let i = 0; i < 10; i++) {
@@ -31,19 +33,43 @@ function build(ours: boolean, allowSleep = false): { world: World; driver: Body;
     const mode = modes[i % 4];
     world.createJoint(new SoftSpringJoint(prev, b, { mode, hz: 2 + i, zeta: 0.3, rest: mode === 'angle' ? 0.1 : 0.5, localAnchorA: Vec2(0.1, 0), localAnchorB: Vec2(-0.1, 0), localAxisA: Vec2(0.6, 0.8) }));
     if (i % 2 === 0) forced.push(b);
+    chain.push(b);
     prev = b;
   }
   // Loose bodies: their own islands until they land on the ground or the chain.
-  for (let i = 0; i < 14; i++) {
+  for (let i = 0; i < (withLoose ? 14 : 0); i++) {
     const b = world.createBody({ type: 'dynamic', position: Vec2(r.range(-3, 8), r.range(-4, 4)), angle: r.range(0, 3), angularVelocity: r.range(-4, 4) });
     b.createFixture({ shape: i % 2 ? new Circle(0.15) : new Box(0.2, 0.12), density: 1, friction: 0.4, restitution: 0.2 });
+    loose.push(b);
   }
-  return { world, driver, forced };
+  return { world, driver, forced, loose, chain };
 }
 
-function run(ours: boolean, allowSleep = false): number[] {
-  const { world, driver, forced } = build(ours, allowSleep);
+/** Steps on which the island search ran (planck's solver: every step). */
+let searches = 0;
+
+function run(ours: boolean, allowSleep = false, withLoose = true): number[] {
+  const { world, driver, forced, loose, chain } = build(ours, allowSleep, withLoose);
+  searches = 0;
+  const w = world as unknown as { m_jointList: unknown; m_solver: { m_stack: { push: (...a: unknown[]) => number } } };
+  const stack = w.m_solver.m_stack;
+  const push = stack.push;
+  let pushed = false;
+  stack.push = function (...a: unknown[]) {
+    pushed = true;
+    return push.apply(this, a);
+  };
   for (let step = 0; step < 480; step++) {
+    // Topology changes: a joint goes, a body comes, a body goes (the islands must follow).
+    if (step === 150) world.destroyJoint(world.getJointList()!);
+    if (step === 200) {
+      const b = world.createBody({ type: 'dynamic', position: Vec2(1, -2) });
+      b.createFixture({ shape: new Box(0.3, 0.3), density: 2 });
+      world.createJoint(new RigidPivot({}, chain[4], b, Vec2(1, -1)));
+    }
+    if (step === 260) world.destroyBody(withLoose ? loose[3] : chain[7]);
+    if (step === 320) world.createJoint(new SoftSpringJoint(chain[0], chain[5], { mode: 'point', hz: 4, zeta: 0.5, rest: 0 }));
+    pushed = false;
     const t = step / 120;
     driver.setLinearVelocity(Vec2(2 * Math.cos(3 * t), 1.5 * Math.sin(2 * t)));
     driver.setAngularVelocity(Math.sin(t));
@@ -52,6 +78,7 @@ function run(ours: boolean, allowSleep = false): number[] {
       b.applyTorque(0.01 * Math.cos(t), false);
     }
     world.step(1 / 120, 8, 3);
+    if (pushed) searches++;
   }
   const out: number[] = [];
   for (let b = world.getBodyList(); b; b = b.getNext()) out.push(b.getPosition().x, b.getPosition().y, b.getAngle(), b.getLinearVelocity().x, b.getLinearVelocity().y, b.getAngularVelocity());
@@ -60,12 +87,27 @@ function run(ours: boolean, allowSleep = false): number[] {
 
 describe('planck island solver', () => {
   it('matches planck solveWorld/solveIsland bit for bit', () => {
-    const a = run(false), b = run(true);
+    const a = run(false);
+    const planckSearches = searches;
+    const b = run(true);
+    // The kept islands are reused on most steps (the search reruns when contacts begin or end).
+    expect(planckSearches).toBe(480);
+    expect(searches).toBeGreaterThan(3);
+    expect(searches).toBeLessThan(480 * 0.8);
     expect(b.length).toBe(a.length);
     for (let i = 0; i < a.length; i++) expect(Object.is(b[i], a[i]), `value ${i}: ${b[i]} vs ${a[i]}`).toBe(true);
     // The scene really moves and lands (not a trivially equal rest state).
     expect(a.every(Number.isFinite)).toBe(true);
     expect(Math.max(...a.filter((_, i) => i % 6 === 1))).toBeGreaterThan(5);
+  });
+
+  it('follows joints and bodies made and removed on a rig without contacts', () => {
+    const a = run(false, false, false), b = run(true, false, false);
+    // Only the ground's contacts (and the topology changes) rerun the search here.
+    expect(searches).toBeGreaterThanOrEqual(5);
+    expect(searches).toBeLessThan(480 * 0.2);
+    expect(b.length).toBe(a.length);
+    for (let i = 0; i < a.length; i++) expect(Object.is(b[i], a[i]), `value ${i}`).toBe(true);
   });
 
   it('leaves a world that may sleep to planck', () => {

@@ -9,6 +9,14 @@
  * are read once per island, and joints that declare `softOnly` (planck-joint.ts) are left out
  * of the position iterations (leaving them out changes no result: they move nothing and report
  * true). Worlds that allow sleeping keep planck's own solver.
+ *
+ * The islands are also kept from one step to the next: the depth-first search walks every body,
+ * contact edge and joint edge of the world (linked lists, a cache miss per node), which cost as
+ * much as integrating the bodies on jointed rigs. An island changes only when a body or joint is
+ * created or destroyed, a contact starts or stops touching (planck reports both through
+ * beginContact / endContact, also when a touching contact is destroyed), or a body's type,
+ * activity or wakefulness changes (checked per step); any of these and the search runs again,
+ * giving the same islands in the same order as planck's.
  */
 import { Settings, type TimeStep, type World } from 'planck';
 
@@ -40,6 +48,7 @@ interface BodyState {
 }
 interface ContactState {
   m_islandFlag: boolean;
+  m_impulse: unknown;
   m_enabledFlag: boolean;
   m_touchingFlag: boolean;
   m_fixtureA: { m_isSensor: boolean };
@@ -83,6 +92,13 @@ interface SolverState {
 }
 interface WorldState {
   m_allowSleep: boolean;
+  createBody(...a: unknown[]): unknown;
+  destroyBody(...a: unknown[]): unknown;
+  createJoint(...a: unknown[]): unknown;
+  destroyJoint(...a: unknown[]): unknown;
+  beginContact(c: unknown): void;
+  endContact(c: unknown): void;
+  postSolve(c: unknown, impulse: unknown): void;
   m_gravity: V;
   m_bodyList: BodyState | null;
   m_contactList: ContactState | null;
@@ -90,9 +106,52 @@ interface WorldState {
   m_solver: SolverState;
 }
 
-/** planck's solveWorld: islands by depth-first search from each unvisited awake non-static body. */
-function solveWorld(solver: SolverState, step: TimeStep, soft: JointState[]): void {
+/** One island as planck's search builds it; `rigid`: its joints with position constraints. */
+interface Island {
+  bodies: BodyState[];
+  types: string[];
+  contacts: ContactState[];
+  joints: JointState[];
+  rigid: JointState[];
+}
+
+interface IslandCache {
+  valid: boolean;
+  islands: Island[];
+}
+
+/** Whether the kept islands still hold: every body of the same type, active and awake. */
+function stillValid(cache: IslandCache): boolean {
+  if (!cache.valid) return false;
+  for (const island of cache.islands) {
+    const bodies = island.bodies, types = island.types;
+    for (let i = 0; i < bodies.length; ++i) {
+      const b = bodies[i];
+      if (b.m_type !== types[i] || !b.m_activeFlag || (!b.m_awakeFlag && b.m_type !== 'static')) return false;
+    }
+  }
+  return true;
+}
+
+/**
+ * planck's solveWorld: islands by depth-first search from each unvisited awake non-static body,
+ * or the kept islands with the flags the search would have left.
+ */
+function solveWorld(solver: SolverState, step: TimeStep, cache: IslandCache): void {
   const world = solver.m_world;
+  if (stillValid(cache)) {
+    for (const island of cache.islands) {
+      const bodies = island.bodies;
+      for (let i = 0; i < bodies.length; ++i) {
+        const b = bodies[i];
+        b.m_awakeFlag = true;
+        b.m_islandFlag = b.m_type !== 'static';
+      }
+      solveIsland(world, step, bodies, island.contacts, island.joints, island.rigid);
+    }
+    return;
+  }
+  cache.islands.length = 0;
   for (let b = world.m_bodyList; b; b = b.m_next) b.m_islandFlag = false;
   for (let c = world.m_contactList; c; c = c.m_next) c.m_islandFlag = false;
   for (let j = world.m_jointList; j; j = j.m_next) j.m_islandFlag = false;
@@ -133,12 +192,15 @@ function solveWorld(solver: SolverState, step: TimeStep, soft: JointState[]): vo
         other.m_islandFlag = true;
       }
     }
-    solveIsland(solver, step, soft);
+    const island: Island = { bodies: bodies.slice(), types: bodies.map((b) => b.m_type), contacts: contacts.slice(), joints: joints.slice(), rigid: joints.filter((j) => !j.softOnly) };
+    cache.islands.push(island);
+    solveIsland(world, step, island.bodies, island.contacts, island.joints, island.rigid);
     for (let i = 0; i < bodies.length; ++i) {
       const b = bodies[i];
       if (b.m_type === 'static') b.m_islandFlag = false;
     }
   }
+  cache.valid = true;
 }
 
 /** The body's solver position (c, a) and velocity (v, w). */
@@ -152,11 +214,10 @@ function setSolverState(body: BodyState, cx: number, cy: number, a: number, vx: 
   v.w = w;
 }
 
-/** planck's solveIsland without the sleep pass (the world never sleeps). `rigid`: scratch. */
-function solveIsland(solver: SolverState, step: TimeStep, rigid: JointState[]): void {
-  const gravity = solver.m_world.m_gravity;
+/** planck's solveIsland without the sleep pass (the world never sleeps). */
+function solveIsland(world: WorldState, step: TimeStep, bodies: BodyState[], contacts: ContactState[], joints: JointState[], rigid: JointState[]): void {
+  const gravity = world.m_gravity;
   const h = step.dt;
-  const bodies = solver.m_bodies, contacts = solver.m_contacts, joints = solver.m_joints;
   for (let i = 0; i < bodies.length; ++i) {
     const body = bodies[i];
     const sweep = body.m_sweep;
@@ -223,9 +284,6 @@ function solveIsland(solver: SolverState, step: TimeStep, rigid: JointState[]): 
     a += h * w;
     setSolverState(body, cx, cy, a, vx, vy, w);
   }
-  // The joints whose position constraints do something, in island order.
-  rigid.length = 0;
-  for (let j = 0; j < joints.length; ++j) if (!joints[j].softOnly) rigid.push(joints[j]);
   const linearSlop = Settings.linearSlop * L;
   for (let i = 0; i < step.positionIterations; ++i) {
     let minSeparation = 0;
@@ -252,19 +310,31 @@ function solveIsland(solver: SolverState, step: TimeStep, rigid: JointState[]): 
     body.m_angularVelocity = v.w;
     body.synchronizeTransform();
   }
-  solver.postSolveIsland();
+  // planck's postSolveIsland.
+  for (let i = 0; i < contacts.length; ++i) world.postSolve(contacts[i], contacts[i].m_impulse);
 }
 
 /** Installs the solver on a world that never sleeps (else leaves planck's). */
 export function installIslandSolver(w: World): void {
   const world = w as unknown as WorldState;
   const solver = world.m_solver;
-  if (!solver || world.m_allowSleep !== false || !Array.isArray(solver.m_bodies) || typeof solver.postSolveIsland !== 'function') return;
-  const scratch: JointState[] = [];
+  if (!solver || world.m_allowSleep !== false || !Array.isArray(solver.m_bodies) || typeof world.beginContact !== 'function') return;
+  const cache: IslandCache = { valid: false, islands: [] };
   const planckSolveWorld = solver.solveWorld;
   solver.solveWorld = function (step: TimeStep): void {
     // Sleeping switched on later: planck's own solver, with its sleep pass.
-    if (world.m_allowSleep) return planckSolveWorld.call(this, step);
-    solveWorld(solver, step, scratch);
+    if (world.m_allowSleep) {
+      cache.valid = false;
+      return planckSolveWorld.call(this, step);
+    }
+    solveWorld(solver, step, cache);
   };
+  // What changes islands: bodies and joints made or removed, contacts starting or stopping to touch.
+  for (const name of ['createBody', 'destroyBody', 'createJoint', 'destroyJoint', 'beginContact', 'endContact'] as const) {
+    const planckMethod = world[name] as (...a: unknown[]) => unknown;
+    (world as unknown as Record<string, unknown>)[name] = function (this: unknown, ...a: unknown[]): unknown {
+      cache.valid = false;
+      return planckMethod.apply(this, a);
+    };
+  }
 }
