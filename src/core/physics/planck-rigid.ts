@@ -29,12 +29,6 @@ interface JointState {
   m_bodyB: BodyState;
   m_localAnchorA: V;
   m_localAnchorB: V;
-  m_localCenterA: V;
-  m_localCenterB: V;
-  m_invMassA: number;
-  m_invMassB: number;
-  m_invIA: number;
-  m_invIB: number;
   m_impulse: V3;
   m_motorImpulse: number;
   m_referenceAngle: number;
@@ -65,11 +59,11 @@ const linearSlop = (): number => Settings.linearSlop * Settings.lengthUnitsPerMe
  * run one joint at a time.
  */
 const arm = { sA: 0, cA: 0, sB: 0, cB: 0, rAx: 0, rAy: 0, rBx: 0, rBy: 0 };
-function arms(j: JointState, aA: number, aB: number): typeof arm {
+function arms(j: JointState, m: Masses, aA: number, aB: number): typeof arm {
   const sA = (arm.sA = Math.sin(aA)), cA = (arm.cA = Math.cos(aA));
   const sB = (arm.sB = Math.sin(aB)), cB = (arm.cB = Math.cos(aB));
-  const pax = j.m_localAnchorA.x - j.m_localCenterA.x, pay = j.m_localAnchorA.y - j.m_localCenterA.y;
-  const pbx = j.m_localAnchorB.x - j.m_localCenterB.x, pby = j.m_localAnchorB.y - j.m_localCenterB.y;
+  const pax = j.m_localAnchorA.x - m.lcA.x, pay = j.m_localAnchorA.y - m.lcA.y;
+  const pbx = j.m_localAnchorB.x - m.lcB.x, pby = j.m_localAnchorB.y - m.lcB.y;
   arm.rAx = cA * pax - sA * pay;
   arm.rAy = sA * pax + cA * pay;
   arm.rBx = cB * pbx - sB * pby;
@@ -99,41 +93,60 @@ function fillK(K: { ex: V3; ey: V3; ez: V3 }, mA: number, mB: number, iA: number
 
 /**
  * An impulse (Px, Py) with angular parts LA, LB on the solver velocities, as planck applies it:
- * vA.subMul(mA, P), wA -= iA·LA, vB.addMul(mB, P), wB += iB·LB.
+ * vA.subMul(mA, P), wA -= iA·LA, vB.addMul(mB, P), wB += iB·LB. push and shift stay two
+ * functions (and apart from planck-joint.ts's apply): one shared body would pick the fields
+ * (v/w or c/a) by name at run time, a keyed access per term on the hottest path.
  */
-function push(j: JointState, Px: number, Py: number, LA: number, LB: number): void {
+function push(j: JointState, m: Masses, Px: number, Py: number, LA: number, LB: number): void {
   const A = j.m_bodyA.c_velocity, B = j.m_bodyB.c_velocity;
-  A.v.x -= j.m_invMassA * Px;
-  A.v.y -= j.m_invMassA * Py;
-  A.w -= j.m_invIA * LA;
-  B.v.x += j.m_invMassB * Px;
-  B.v.y += j.m_invMassB * Py;
-  B.w += j.m_invIB * LB;
+  A.v.x -= m.mA * Px;
+  A.v.y -= m.mA * Py;
+  A.w -= m.iA * LA;
+  B.v.x += m.mB * Px;
+  B.v.y += m.mB * Py;
+  B.w += m.iB * LB;
 }
 
-/** The same on the solver positions (position correction). */
-function shift(j: JointState, Px: number, Py: number, LA: number, LB: number): void {
+/** The same on the solver positions (position correction; apart from push for the reason given there). */
+function shift(j: JointState, m: Masses, Px: number, Py: number, LA: number, LB: number): void {
   const A = j.m_bodyA.c_position, B = j.m_bodyB.c_position;
-  A.c.x -= j.m_invMassA * Px;
-  A.c.y -= j.m_invMassA * Py;
-  A.a -= j.m_invIA * LA;
-  B.c.x += j.m_invMassB * Px;
-  B.c.y += j.m_invMassB * Py;
-  B.a += j.m_invIB * LB;
+  A.c.x -= m.mA * Px;
+  A.c.y -= m.mA * Py;
+  A.a -= m.iA * LA;
+  B.c.x += m.mB * Px;
+  B.c.y += m.mB * Py;
+  B.a += m.iB * LB;
 }
 
-/** Copies the bodies' mass properties into the joint, as planck's initVelocityConstraints does. */
-function readMasses(j: JointState): void {
-  j.m_localCenterA = j.m_bodyA.m_sweep.localCenter;
-  j.m_localCenterB = j.m_bodyB.m_sweep.localCenter;
-  j.m_invMassA = j.m_bodyA.m_invMass;
-  j.m_invMassB = j.m_bodyB.m_invMass;
-  j.m_invIA = j.m_bodyA.m_invI;
-  j.m_invIB = j.m_bodyB.m_invI;
+/**
+ * The bodies' mass properties as planck's initVelocityConstraints copies them into the joint
+ * (m_localCenterA, m_invMassA, ...). Kept in a small object of the joint's own: written into
+ * planck's joint (some forty fields, these added late) every double stored allocated a new
+ * heap number, ~45 bytes per joint per substep.
+ */
+interface Masses {
+  lcA: V;
+  lcB: V;
+  mA: number;
+  mB: number;
+  iA: number;
+  iB: number;
+}
+
+const newMasses = (): Masses => ({ lcA: { x: 0, y: 0 }, lcB: { x: 0, y: 0 }, mA: 0.5, mB: 0.5, iA: 0.5, iB: 0.5 });
+
+function readMasses(j: JointState, m: Masses): void {
+  m.lcA = j.m_bodyA.m_sweep.localCenter;
+  m.lcB = j.m_bodyB.m_sweep.localCenter;
+  m.mA = j.m_bodyA.m_invMass;
+  m.mB = j.m_bodyB.m_invMass;
+  m.iA = j.m_bodyA.m_invI;
+  m.iB = j.m_bodyB.m_invI;
 }
 
 /** A pivot (revolute joint) without limit or motor. */
 export class RigidPivot extends RevoluteJoint {
+  private readonly ms = newMasses();
   private rAx = 0;
   private rAy = 0;
   private rBx = 0;
@@ -149,11 +162,11 @@ export class RigidPivot extends RevoluteJoint {
 
   override initVelocityConstraints(step: TimeStep): void {
     const j = this.st;
-    readMasses(j);
+    readMasses(j, this.ms);
     const A = j.m_bodyA, B = j.m_bodyB;
-    const r = arms(j, A.c_position.a, B.c_position.a);
+    const r = arms(j, this.ms, A.c_position.a, B.c_position.a);
     const rAx = (this.rAx = r.rAx), rAy = (this.rAy = r.rAy), rBx = (this.rBx = r.rBx), rBy = (this.rBy = r.rBy);
-    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    const ms = this.ms, mA = ms.mA, mB = ms.mB, iA = ms.iA, iB = ms.iB;
     this.k11 = mA + mB + rAy * rAy * iA + rBy * rBy * iB;
     this.k12 = -rAy * rAx * iA - rBy * rBx * iB;
     this.k22 = mA + mB + rAx * rAx * iA + rBx * rBx * iB;
@@ -165,7 +178,7 @@ export class RigidPivot extends RevoluteJoint {
       I.z *= step.dtRatio;
       j.m_motorImpulse *= step.dtRatio;
       const px = I.x, py = I.y;
-      push(j, px, py, rAx * py - rAy * px + j.m_motorImpulse + I.z, rBx * py - rBy * px + j.m_motorImpulse + I.z);
+      push(j, this.ms, px, py, rAx * py - rAy * px + j.m_motorImpulse + I.z, rBx * py - rBy * px + j.m_motorImpulse + I.z);
     } else {
       I.x = 0;
       I.y = 0;
@@ -194,14 +207,14 @@ export class RigidPivot extends RevoluteJoint {
     const iy = det * (a11 * vy - a21 * vx);
     j.m_impulse.x += ix;
     j.m_impulse.y += iy;
-    push(j, ix, iy, rAx * iy - rAy * ix, rBx * iy - rBy * ix);
+    push(j, this.ms, ix, iy, rAx * iy - rAy * ix, rBx * iy - rBy * ix);
   }
 
   override solvePositionConstraints(): boolean {
     const j = this.st;
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
-    const r = arms(j, A.c_position.a, B.c_position.a);
+    const r = arms(j, this.ms, A.c_position.a, B.c_position.a);
     const rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
     let Cx = 0, Cy = 0;
     Cx += 1 * cB.x + 1 * rBx;
@@ -209,7 +222,7 @@ export class RigidPivot extends RevoluteJoint {
     Cx -= 1 * cA.x + 1 * rAx;
     Cy -= 1 * cA.y + 1 * rAy;
     const positionError = Math.sqrt(Cx * Cx + Cy * Cy);
-    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    const ms = this.ms, mA = ms.mA, mB = ms.mB, iA = ms.iA, iB = ms.iB;
     // Mat22.solve of C, negated.
     const a = mA + mB + iA * rAy * rAy + iB * rBy * rBy;
     const c = -iA * rAx * rAy - iB * rBx * rBy;
@@ -219,7 +232,7 @@ export class RigidPivot extends RevoluteJoint {
     if (det !== 0) det = 1 / det;
     const ix = -(det * (d * Cx - b * Cy));
     const iy = -(det * (a * Cy - c * Cx));
-    shift(j, ix, iy, rAx * iy - rAy * ix, rBx * iy - rBy * ix);
+    shift(j, this.ms, ix, iy, rAx * iy - rAy * ix, rBx * iy - rBy * ix);
     return positionError <= linearSlop() && 0 <= Settings.angularSlop;
   }
 }
@@ -251,6 +264,7 @@ function solve33(K: { ex: V3; ey: V3; ez: V3 }, vx: number, vy: number, vz: numb
 
 /** A prismatic joint without motor (limits allowed). */
 export class RigidPrismatic extends PrismaticJoint {
+  private readonly ms = newMasses();
   /** Scratch for the 3x3 solves. */
   private readonly r3: V3 = { x: 0, y: 0, z: 0 };
   /** The position solve's own 3x3 matrix (planck builds a new one per call). */
@@ -262,18 +276,19 @@ export class RigidPrismatic extends PrismaticJoint {
 
   override initVelocityConstraints(step: TimeStep): void {
     const j = this.st;
+    // The position solve below reads the masses whichever velocity solver runs.
+    readMasses(j, this.ms);
     if (j.m_enableMotor) return super.initVelocityConstraints(step);
-    readMasses(j);
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
-    const r = arms(j, A.c_position.a, B.c_position.a);
+    const r = arms(j, this.ms, A.c_position.a, B.c_position.a);
     const sA = r.sA, qcA = r.cA, rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
     let dx = 0, dy = 0;
     dx += 1 * cB.x + 1 * rBx;
     dy += 1 * cB.y + 1 * rBy;
     dx -= 1 * cA.x + 1 * rAx;
     dy -= 1 * cA.y + 1 * rAy;
-    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
+    const ms = this.ms, mA = ms.mA, mB = ms.mB, iA = ms.iA, iB = ms.iB;
     const X = j.m_localXAxisA, Y = j.m_localYAxisA;
     const axx = qcA * X.x - sA * X.y, axy = sA * X.x + qcA * X.y;
     j.m_axis.x = axx;
@@ -321,7 +336,7 @@ export class RigidPrismatic extends PrismaticJoint {
       const Px = I.x * pxx + axial * axx, Py = I.x * pxy + axial * axy;
       const LA = I.x * s1 + I.y + axial * a1;
       const LB = I.x * s2 + I.y + axial * a2;
-      push(j, Px, Py, LA, LB);
+      push(j, this.ms, Px, Py, LA, LB);
     } else {
       I.x = 0;
       I.y = 0;
@@ -366,7 +381,7 @@ export class RigidPrismatic extends PrismaticJoint {
       const Px = dx * px + dz * j.m_axis.x, Py = dx * py + dz * j.m_axis.y;
       const LA = dx * s1 + dy + dz * j.m_a1;
       const LB = dx * s2 + dy + dz * j.m_a2;
-      push(j, Px, Py, LA, LB);
+      push(j, this.ms, Px, Py, LA, LB);
       return;
     }
     // Mat33.solve22 of -Cdot1.
@@ -381,7 +396,7 @@ export class RigidPrismatic extends PrismaticJoint {
     const Px = dfx * px, Py = dfx * py;
     const LA = dfx * s1 + dfy;
     const LB = dfx * s2 + dfy;
-    push(j, Px, Py, LA, LB);
+    push(j, this.ms, Px, Py, LA, LB);
   }
 
   override solvePositionConstraints(): boolean {
@@ -389,8 +404,8 @@ export class RigidPrismatic extends PrismaticJoint {
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
     const aA = A.c_position.a, aB = B.c_position.a;
-    const mA = j.m_invMassA, mB = j.m_invMassB, iA = j.m_invIA, iB = j.m_invIB;
-    const r = arms(j, aA, aB);
+    const ms = this.ms, mA = ms.mA, mB = ms.mB, iA = ms.iA, iB = ms.iB;
+    const r = arms(j, this.ms, aA, aB);
     const sA = r.sA, qcA = r.cA, rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
     const dx = cB.x + rBx - (cA.x + rAx), dy = cB.y + rBy - (cA.y + rAy);
     const X = j.m_localXAxisA, Y = j.m_localYAxisA;
@@ -445,7 +460,7 @@ export class RigidPrismatic extends PrismaticJoint {
     const Px = ix * pxx + iz * axx, Py = ix * pxy + iz * axy;
     const LA = ix * s1 + iy + iz * a1;
     const LB = ix * s2 + iy + iz * a2;
-    shift(j, Px, Py, LA, LB);
+    shift(j, this.ms, Px, Py, LA, LB);
     return linearError <= linearSlop() && angularError <= Settings.angularSlop;
   }
 }
