@@ -47,6 +47,11 @@ describe('planck TOI first pass', () => {
       const sa = randomShape(r), sb = randomShape(r);
       const spread = r() < 0.5 ? 1.5 : 3;
       const swA = randomSweep(r, spread), swB = randomSweep(r, spread);
+      if (r() < 0.4) {
+        // B rides on A: A's translation plus a little of its own (the relative bound's case).
+        const k = r() * 0.1;
+        swB.c.set(swB.c0.x + (swA.c.x - swA.c0.x) + (r() - 0.5) * k, swB.c0.y + (swA.c.y - swA.c0.y) + (r() - 0.5) * k);
+      }
       const contact = {
         m_fixtureA: { m_shape: sa, m_body: { m_sweep: swA } },
         m_fixtureB: { m_shape: sb, m_body: { m_sweep: swB } },

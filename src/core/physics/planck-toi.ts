@@ -183,7 +183,28 @@ export function surelyClear(c: ContactState, slop: number): boolean {
   const tolerance = 0.25 * slop;
   // Rounding in GJK and in these bounds is far below a thousandth of the slop.
   const margin = 1e-3 * slop;
-  return gap - travel(swA, sa) - travel(swB, sb) > target + tolerance + margin;
+  let move = travel(swA, sa) + travel(swB, sb);
+  if (sa.m_type === 'polygon' && sb.m_type === 'circle') move = Math.min(move, circleTravelOn(swA, swB, sb));
+  else if (sa.m_type === 'circle' && sb.m_type === 'polygon') move = Math.min(move, circleTravelOn(swB, swA, sa));
+  return gap - move > target + tolerance + margin;
+}
+
+/**
+ * How far a circle's centre (shape `c` on sweep swC) can move in the frame of a polygon's body
+ * (sweep swP) over the sweeps, which bounds how much the polygon–circle gap can close. With
+ * u(t) the vector from the polygon body's centre of mass to the circle's centre, the centre in
+ * the polygon's frame moves at most |u'| + |aP'|·|u| per unit t, where |u'| <= |Δ(cC - cP)| +
+ * |ΔaC|·|rC| and |u(t)| <= |u(0)| + that. Much less than the two travels when a drop rides on a
+ * moving part (both move together).
+ */
+function circleTravelOn(swP: SweepState, swC: SweepState, c: ShapeState): number {
+  const dcx = swC.c.x - swC.c0.x - (swP.c.x - swP.c0.x), dcy = swC.c.y - swC.c0.y - (swP.c.y - swP.c0.y);
+  const rx = c.m_p.x - swC.localCenter.x, ry = c.m_p.y - swC.localCenter.y;
+  const du = len(dcx, dcy) + Math.abs(swC.a - swC.a0) * len(rx, ry);
+  // u(0): the circle's centre at the sweep's start less the polygon body's centre of mass.
+  const ca = Math.cos(swC.a0), sa = Math.sin(swC.a0);
+  const ux = swC.c0.x + ca * rx - sa * ry - swP.c0.x, uy = swC.c0.y + sa * rx + ca * ry - swP.c0.y;
+  return du + Math.abs(swP.a - swP.a0) * (len(ux, uy) + du);
 }
 
 /**
