@@ -117,13 +117,38 @@ interface Island {
 
 interface IslandCache {
   valid: boolean;
+  /** islands[0, count) are the world's; the rest are spare (their arrays are reused). */
   islands: Island[];
+  count: number;
+}
+
+/** dst := src, element by element (keeps dst's storage: `length = 0` would drop it). */
+function copyInto<T>(dst: T[], src: readonly T[]): void {
+  for (let i = 0; i < src.length; i++) dst[i] = src[i];
+  while (dst.length > src.length) dst.pop();
+}
+
+/** Records the island just found as the cache's next one. */
+function keep(cache: IslandCache, bodies: BodyState[], contacts: ContactState[], joints: JointState[]): Island {
+  if (cache.count === cache.islands.length) cache.islands.push({ bodies: [], types: [], contacts: [], joints: [], rigid: [] });
+  const island = cache.islands[cache.count++];
+  copyInto(island.bodies, bodies);
+  copyInto(island.contacts, contacts);
+  copyInto(island.joints, joints);
+  const types = island.types, rigid = island.rigid;
+  for (let i = 0; i < bodies.length; i++) types[i] = bodies[i].m_type;
+  while (types.length > bodies.length) types.pop();
+  let n = 0;
+  for (let i = 0; i < joints.length; i++) if (!joints[i].softOnly) rigid[n++] = joints[i];
+  while (rigid.length > n) rigid.pop();
+  return island;
 }
 
 /** Whether the kept islands still hold: every body of the same type, active and awake. */
 function stillValid(cache: IslandCache): boolean {
   if (!cache.valid) return false;
-  for (const island of cache.islands) {
+  for (let k = 0; k < cache.count; k++) {
+    const island = cache.islands[k];
     const bodies = island.bodies, types = island.types;
     for (let i = 0; i < bodies.length; ++i) {
       const b = bodies[i];
@@ -140,7 +165,8 @@ function stillValid(cache: IslandCache): boolean {
 function solveWorld(solver: SolverState, step: TimeStep, cache: IslandCache): void {
   const world = solver.m_world;
   if (stillValid(cache)) {
-    for (const island of cache.islands) {
+    for (let k = 0; k < cache.count; k++) {
+      const island = cache.islands[k];
       const bodies = island.bodies;
       for (let i = 0; i < bodies.length; ++i) {
         const b = bodies[i];
@@ -151,7 +177,7 @@ function solveWorld(solver: SolverState, step: TimeStep, cache: IslandCache): vo
     }
     return;
   }
-  cache.islands.length = 0;
+  cache.count = 0;
   for (let b = world.m_bodyList; b; b = b.m_next) b.m_islandFlag = false;
   for (let c = world.m_contactList; c; c = c.m_next) c.m_islandFlag = false;
   for (let j = world.m_jointList; j; j = j.m_next) j.m_islandFlag = false;
@@ -192,8 +218,7 @@ function solveWorld(solver: SolverState, step: TimeStep, cache: IslandCache): vo
         other.m_islandFlag = true;
       }
     }
-    const island: Island = { bodies: bodies.slice(), types: bodies.map((b) => b.m_type), contacts: contacts.slice(), joints: joints.slice(), rigid: joints.filter((j) => !j.softOnly) };
-    cache.islands.push(island);
+    const island = keep(cache, bodies, contacts, joints);
     solveIsland(world, step, island.bodies, island.contacts, island.joints, island.rigid);
     for (let i = 0; i < bodies.length; ++i) {
       const b = bodies[i];
@@ -319,7 +344,7 @@ export function installIslandSolver(w: World): void {
   const world = w as unknown as WorldState;
   const solver = world.m_solver;
   if (!solver || world.m_allowSleep !== false || !Array.isArray(solver.m_bodies) || typeof world.beginContact !== 'function') return;
-  const cache: IslandCache = { valid: false, islands: [] };
+  const cache: IslandCache = { valid: false, islands: [], count: 0 };
   const planckSolveWorld = solver.solveWorld;
   solver.solveWorld = function (step: TimeStep): void {
     // Sleeping switched on later: planck's own solver, with its sleep pass.
