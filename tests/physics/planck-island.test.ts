@@ -50,6 +50,9 @@ let searches = 0;
 
 function run(ours: boolean, allowSleep = false, withLoose = true): number[] {
   const { world, driver, forced, loose, chain } = build(ours, allowSleep, withLoose);
+  // A lone static body far from everything (in no island until it is made dynamic).
+  const lone = world.createBody({ type: 'static', position: Vec2(40, -5) });
+  lone.createFixture({ shape: new Box(0.2, 0.2), density: 1 });
   searches = 0;
   const w = world as unknown as { m_jointList: unknown; m_solver: { m_stack: { push: (...a: unknown[]) => number } } };
   const stack = w.m_solver.m_stack;
@@ -68,6 +71,10 @@ function run(ours: boolean, allowSleep = false, withLoose = true): number[] {
       world.createJoint(new RigidPivot({}, chain[4], b, Vec2(1, -1)));
     }
     if (step === 260) world.destroyBody(withLoose ? loose[3] : chain[7]);
+    // Type and activity changes on bodies outside / inside the kept islands.
+    if (step === 100) lone.setType('dynamic');
+    if (step === 350) chain[2].setActive(false);
+    if (step === 400) chain[2].setActive(true);
     if (step === 320) world.createJoint(new SoftSpringJoint(chain[0], chain[5], { mode: 'point', hz: 4, zeta: 0.5, rest: 0 }));
     pushed = false;
     const t = step / 120;
@@ -103,7 +110,7 @@ describe('planck island solver', () => {
 
   it('follows joints and bodies made and removed on a rig without contacts', () => {
     const a = run(false, false, false), b = run(true, false, false);
-    // Only the ground's contacts (and the topology changes) rerun the search here.
+    // Only the ground's contacts (and the topology, type and activity changes) rerun the search here.
     expect(searches).toBeGreaterThanOrEqual(5);
     expect(searches).toBeLessThan(480 * 0.2);
     expect(b.length).toBe(a.length);

@@ -15,10 +15,11 @@
  * much as integrating the bodies on jointed rigs. An island changes only when a body or joint is
  * created or destroyed, a contact starts or stops touching (planck reports both through
  * beginContact / endContact, also when a touching contact is destroyed), or a body's type,
- * activity or wakefulness changes (checked per step); any of these and the search runs again,
- * giving the same islands in the same order as planck's.
+ * activity or wakefulness changes (Body's setType / setActive / setAwake report it, and the kept
+ * bodies are checked per step); any of these and the search runs again, giving the same islands
+ * in the same order as planck's.
  */
-import { Settings, type TimeStep, type World } from 'planck';
+import { Body, Settings, type TimeStep, type World } from 'planck';
 
 interface V {
   x: number;
@@ -339,12 +340,43 @@ function solveIsland(world: WorldState, step: TimeStep, bodies: BodyState[], con
   for (let i = 0; i < contacts.length; ++i) world.postSolve(contacts[i], contacts[i].m_impulse);
 }
 
+/** The islands kept per world, for the Body hooks below. */
+const caches = new WeakMap<object, IslandCache>();
+
+/**
+ * Once per module: Body's setType, setActive and setAwake mark their world's islands stale when
+ * they change the body's type or flags (a body outside every kept island, e.g. a lone static
+ * one made dynamic, is seen by no per-step check). planck calls setAwake(true) on awake bodies
+ * all the time; that changes nothing and keeps the islands.
+ */
+let bodyHooks = false;
+function hookBodies(): void {
+  if (bodyHooks) return;
+  bodyHooks = true;
+  const proto = Body.prototype as unknown as Record<string, (...a: unknown[]) => unknown>;
+  for (const name of ['setType', 'setActive', 'setAwake']) {
+    const planckMethod = proto[name];
+    if (typeof planckMethod !== 'function') continue;
+    proto[name] = function (this: BodyState & { m_world: object }, ...a: unknown[]): unknown {
+      const type = this.m_type, active = this.m_activeFlag, awake = this.m_awakeFlag;
+      const out = planckMethod.apply(this, a);
+      if (this.m_type !== type || this.m_activeFlag !== active || this.m_awakeFlag !== awake) {
+        const cache = caches.get(this.m_world);
+        if (cache) cache.valid = false;
+      }
+      return out;
+    };
+  }
+}
+
 /** Installs the solver on a world that never sleeps (else leaves planck's). */
 export function installIslandSolver(w: World): void {
   const world = w as unknown as WorldState;
   const solver = world.m_solver;
   if (!solver || world.m_allowSleep !== false || !Array.isArray(solver.m_bodies) || typeof world.beginContact !== 'function') return;
   const cache: IslandCache = { valid: false, islands: [], count: 0 };
+  caches.set(world, cache);
+  hookBodies();
   const planckSolveWorld = solver.solveWorld;
   solver.solveWorld = function (step: TimeStep): void {
     // Sleeping switched on later: planck's own solver, with its sleep pass.
