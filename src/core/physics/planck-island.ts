@@ -1,6 +1,9 @@
 /**
  * planck's island solver (Solver.solveWorld / solveIsland) redone for worlds that never sleep,
- * operation for operation in planck's order, so the results are the same to the last bit.
+ * operation for operation in planck's order, so the results are the same to the last bit. The
+ * algorithm is Box2D's (Erin Catto's sequential-impulse island solver, as planck.js, MIT, ports
+ * it); this is our own scalar code for it, checked bit for bit against planck's in
+ * tests/physics/planck-island.test.ts.
  *
  * What it saves: planck's loops call small methods per body and per joint (isAwake, isStatic,
  * isActive, addBody, copyVec2, the SettingsInternal getters for the translation and rotation
