@@ -10,7 +10,9 @@
  *   largest primary motion + 60 px;
  * - "sag" ropes hang well below their origins;
  * - 120 FPS within 5 % of 24 FPS on the same (frame-aligned) performance.
- * Cases that fail on the current code are in issue10.failing.test.ts.txt (not run).
+ * Four of the scenes failed some criterion when the reviewer wrote them (linked rings: drops
+ * pinched through, never settling after a teleport; pole-flag: 120 vs 24 FPS 13-14 %; a loose
+ * circling canopy leaking); they are fixed and run here with the rest.
  */
 import { describe, expect, it } from 'vitest';
 import { SCENES, type Scene } from './scenes';
@@ -18,10 +20,7 @@ import { BACKENDS, RATES, runScene, type Fps } from './run';
 import { jumpRule, nonFinite, particlesThrough, rateDifference, resetFrames, sagDrop, settling, teleportFrames } from './measure';
 import type { Trace } from '../../src/core/sim/trace';
 
-const PASSING = ['canopy-sweep', 'canopy-circle', 'canopy-circle-fast', 'cup-shake', 'ring-teleport', 'ring-teleport-dry', 'pole-flag', 'streamer', 'jelly-tray', 'jelly-tray-s80', 'tentacles', 'sag-ropes'];
-/** Criteria that fail on these scenes today: asserted in issue10.failing.test.ts.txt instead. */
-const FAILING_ELSEWHERE: Record<string, string[]> = { 'pole-flag': ['compare'] };
-const scenes = SCENES.map((s) => s()).filter((s) => PASSING.includes(s.name));
+const scenes = SCENES.map((s) => s());
 /** Least particle-frames at a barrier per run: the rain or the fill really met the rig. */
 const MIN_CONTACTS = 100;
 
@@ -59,7 +58,7 @@ describe.each(scenes.map((s) => [s.name, s] as const))('issue 10 on the unseen s
       const { trace, doc } = await runScene(scene, backend, fps);
       traces.set(fps, trace);
       assertRun(scene, trace, doc, fps);
-      if (fps === 120 && scene.checks.compare && !FAILING_ELSEWHERE[scene.name]?.includes('compare')) {
+      if (fps === 120 && scene.checks.compare) {
         const r = rateDifference(traces.get(24)!, trace, doc, scene.script.tracks[0].handle);
         expect(r.offset, `${scene.name}: secondary motion to compare`).toBeGreaterThan(20);
         expect(r.ratio, `${scene.name}: 120 vs 24 FPS, ${r.diff.toFixed(2)} px of ${r.offset.toFixed(1)} px at frame ${r.frame}`).toBeLessThanOrEqual(0.05);
