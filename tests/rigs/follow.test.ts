@@ -72,7 +72,7 @@ describe.each(BACKENDS)('follow rig on %s', (backend) => {
     expect(worst[100]).toBeGreaterThan(0.15);
   });
 
-  // Known problem: the follow springs switch off exactly at D/24 s (+1 frame) and the chain leaves
+  // Known problem: the follow springs switch off exactly at D/24 s and the chain leaves
   // the path for the rest pose, but the rope rest rig then takes > 10 s to settle within 3 px.
   it('leaves the path for the rest pose within the return duration', async () => {
     // Origin at the right end of a horizontal strip; it rises 240 px and stops, so the path hangs

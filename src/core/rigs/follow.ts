@@ -179,7 +179,12 @@ export class FollowRig implements RigRuntime {
     const before = this.strength;
     if (speed < STILL_SPEED) {
       this.stillSeconds += frame.dt;
-      if (duration !== null) this.strength = duration <= 0 ? 0 : Math.max(0, 1 - this.stillSeconds / (duration / 24));
+      // The sum of dt misses D/24 by a rounding error as often as not, which put the switch-off a
+      // frame late at some rates only: within 1e-9 of it counts as there.
+      if (duration !== null) {
+        const left = duration <= 0 ? 0 : 1 - this.stillSeconds / (duration / 24);
+        this.strength = left > 1e-9 ? left : 0;
+      }
     } else {
       if (this.stillSeconds > 0 && this.strength < 1e-3) this.restartPath(frame, true);
       this.stillSeconds = 0;
