@@ -15,7 +15,7 @@
  *   (BENCH_RUNS=5, BENCH_LATENCY=realtime to try that mode, BENCH_PAGE=1 for the page rows)
  */
 import { loadavg } from 'node:os';
-import { readFileSync } from 'node:fs';
+import { readFileSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { ensureBuild, launchBrowser, serve } from '../src/cli/perform';
 import { REPO_ROOT } from '../src/node/load';
@@ -41,8 +41,74 @@ function looped(script: { tracks: { keys: number[][] }[] }, seconds: number) {
   };
 }
 const PAGE = process.env.BENCH_PAGE === '1';
+
+/** Milliseconds since the epoch, on the clock the page's `wallClock` reads. */
+const now = () => performance.timeOrigin + performance.now();
+
+/** CPU seconds (user + system, all threads) of a process, from /proc; 0 once it is gone. */
+function processCpu(pid: number): number {
+  try {
+    const stat = readFileSync(`/proc/${pid}/stat`, 'utf8');
+    const f = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
+    return (Number(f[11]) + Number(f[12])) / 100;
+  } catch {
+    return 0;
+  }
+}
+
+/** This process's descendants (the browser and its renderer, GPU and utility processes). */
+function descendants(root: number): number[] {
+  const parent = new Map<number, number>();
+  for (const d of readdirSync('/proc')) {
+    if (!/^\d+$/.test(d)) continue;
+    try {
+      const stat = readFileSync(`/proc/${d}/stat`, 'utf8');
+      parent.set(Number(d), Number(stat.slice(stat.lastIndexOf(')') + 2).split(' ')[1]));
+    } catch {
+      // gone meanwhile
+    }
+  }
+  const out: number[] = [];
+  const walk = (p: number) => {
+    for (const [c, pp] of parent) if (pp === p) (out.push(c), walk(c));
+  };
+  walk(root);
+  return out;
+}
+
+/**
+ * The browser's CPU time (every process and thread under this one: workers, encoder threads,
+ * the page) sampled every few ms while a call runs, so the CPU seconds of a part of it timed on
+ * the page's clock can be read off (linear between samples; /proc counts in 10 ms ticks).
+ * Linux only: elsewhere CPU columns read NaN.
+ */
+async function sampledCpu<T>(call: () => Promise<T>): Promise<{ value: T; cpu: (from: number, to: number) => number }> {
+  const linux = process.platform === 'linux';
+  const pids = linux ? descendants(process.pid) : [];
+  const samples: [number, number][] = [];
+  const sample = () => samples.push([now(), pids.reduce((s, p) => s + processCpu(p), 0)]);
+  sample();
+  const timer = setInterval(sample, 5);
+  let value: T;
+  try {
+    value = await call();
+  } finally {
+    clearInterval(timer);
+    sample();
+  }
+  const at = (t: number) => {
+    let i = samples.findIndex(([ts]) => ts >= t);
+    if (i < 0) i = samples.length - 1;
+    if (i === 0) return samples[0][1];
+    const [t0, c0] = samples[i - 1], [t1, c1] = samples[i];
+    return t1 > t0 ? c0 + ((c1 - c0) * (t - t0)) / (t1 - t0) : c1;
+  };
+  return { value, cpu: (from, to) => (linux ? at(to) - at(from) : NaN) };
+}
 type Variant = { renderIn: 'worker' | 'page'; drawWith?: 'cpu' | 'webgl' };
-const VARIANTS: Variant[] = [{ renderIn: 'worker', drawWith: 'cpu' }, { renderIn: 'worker', drawWith: 'webgl' }, ...(PAGE ? [{ renderIn: 'page' } as const] : [])];
+/** BENCH_DRAW=cpu (or webgl): only the rows drawn that way in the workers. */
+const DRAW = process.env.BENCH_DRAW;
+const VARIANTS: Variant[] = [...(DRAW !== 'webgl' ? [{ renderIn: 'worker', drawWith: 'cpu' } as const] : []), ...(DRAW !== 'cpu' ? [{ renderIn: 'worker', drawWith: 'webgl' } as const] : []), ...(PAGE ? [{ renderIn: 'page' } as const] : [])];
 
 export async function run(): Promise<void> {
   const dist = await ensureBuild();
@@ -54,35 +120,41 @@ export async function run(): Promise<void> {
     const script = looped(JSON.parse(readFileSync(join(REPO_ROOT, 'public/examples/airplane/performance.json'), 'utf8')), SECONDS);
     const take = await page.evaluate(([s, n]) => window.__takes!.takeFromScript(s, n), [script, FRAMES] as const);
     const load0 = loadavg()[0];
-    const rows: (string | number)[][] = [['format', 'size', 'drawn in', 'by', 'workers', 'median s', 'x real time', 'bare encoder s', 'export / bare', 'setup ms', 'sim ms/f', 'draw ms/f', 'capture ms/f', 'encode wait ms/f']];
+    const rows: (string | number)[][] = [['format', 'size', 'drawn in', 'by', 'workers', 'median s', 'x real time', 'bare encoder s', 'export / bare', 'CPU s', 'bare CPU s', 'CPU / bare']];
+    const where: (string | number)[][] = [['format', 'size', 'by', 'prepare ms', 'setup ms', 'clone ms', 'replay ms', 'textures ms', 'seek ms', 'sim ms/f', 'draw ms/f', 'capture ms/f', 'encode wait ms/f', 'flush ms', 'return ms', 'mux ms']];
     for (const [w, h] of [[640, 480], [1280, 720]] as const) {
       for (const format of ['webm', 'mp4'] as const) {
         for (const { renderIn, drawWith } of VARIANTS) {
           const runs = [];
-          const bare: number[] = [];
+          const bare: { s: number; cpu: number }[] = [];
           const options = { format, width: w, height: h, fps: 24, renderIn, latencyMode: LATENCY, ...(drawWith ? { drawWith } : {}) };
           for (let i = 0; i <= RUNS; i++) {
-            const r = await page.evaluate(([t, o]) => window.__takes!.export(t, o).then(({ base64: _b, ...m }) => m), [take, options] as const);
+            const { value: r, cpu } = await sampledCpu(() => page.evaluate(([t, o]) => window.__takes!.export(t, o).then(({ base64: _b, ...m }) => m), [take, options] as const));
             if (r.frames !== FRAMES) throw new Error(`export gave ${r.frames} frames, expected ${FRAMES}`);
             if (renderIn === 'worker' && r.drawnWith !== drawWith) throw new Error(`export drew with ${r.drawnWith}, asked for ${drawWith}`);
             // The bare encoder right after each export, so both see the same machine load.
-            const b = await page.evaluate(([t, o]) => window.__takes!.bareEncoder(t, o), [take, options] as const);
+            const { value: b, cpu: bareCpu } = await sampledCpu(() => page.evaluate(([t, o]) => window.__takes!.bareEncoder(t, o), [take, options] as const));
             if (i > 0) {
-              runs.push(r);
-              bare.push(b.ms / 1000);
+              runs.push({ ...r, cpu: cpu(r.startedAt, r.startedAt + r.seconds * 1000) });
+              bare.push({ s: b.ms / 1000, cpu: bareCpu(b.startedAt, b.startedAt + b.ms) });
             }
           }
           const s = summarize(runs.map((r) => r.seconds));
-          const b = summarize(bare);
+          const b = summarize(bare.map((x) => x.s));
           const med = runs.find((r) => r.seconds === s.median)!;
           const video = FRAMES / 24;
-          rows.push([format, `${w}x${h}`, med.renderer ?? renderIn, med.drawnWith ?? 'webgl', med.workers ?? 1, s.median, video / s.median, b.median, s.median / b.median, med.timing.setupMs, med.timing.simulateMs / FRAMES, med.timing.drawMs / FRAMES, med.timing.captureMs / FRAMES, med.timing.encodeWaitMs / FRAMES]);
+          const cpu = summarize(runs.map((r) => r.cpu)).median, bareCpu = summarize(bare.map((x) => x.cpu)).median;
+          rows.push([format, `${w}x${h}`, med.renderer ?? renderIn, med.drawnWith ?? 'webgl', med.workers ?? 1, s.median, video / s.median, b.median, s.median / b.median, cpu, bareCpu, cpu / bareCpu]);
+          const t = med.timing;
+          where.push([format, `${w}x${h}`, med.drawnWith ?? 'webgl', t.prepareMs, t.setupMs, t.startMs, t.replayMs, t.texturesMs, t.seekMs, t.simulateMs / FRAMES, t.drawMs / FRAMES, t.captureMs / FRAMES, t.encodeWaitMs / FRAMES, t.flushMs, t.returnMs, t.muxMs]);
         }
       }
     }
     const load1 = loadavg()[0];
     console.log(`\n## export (headless Chromium, software WebGL, airplane take of ${FRAMES} frames at 24 FPS, latency mode ${LATENCY}; medians of ${RUNS}; 1-minute load average ${load0.toFixed(2)} at the start, ${load1.toFixed(2)} at the end)\n`);
     console.log(table(rows));
+    console.log('\nWhere the time went (the median run; wall ms: prepare, setup (the slowest range), return, mux; the rest summed over the workers):\n');
+    console.log(table(where));
   } finally {
     await browser.close();
     server.close();

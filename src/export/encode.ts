@@ -29,16 +29,31 @@ export interface CodecChoice {
   hardware: boolean;
 }
 
-/** Where the time of one range went, ms. */
+/**
+ * Where the time of one range went, ms. setupMs: from the request until the range could draw,
+ * made of startMs (the request reaching the worker: its structured clone), replayMs (building
+ * the replay), texturesMs (the layer images as pixels), seekMs (simulating up to the range's
+ * first frame) and the rest (the stage). Then per frame: simulateMs, drawMs, captureMs (making
+ * the VideoFrame), encodeWaitMs (waiting for the encoder's queue); flushMs: the encoder's flush
+ * at the end.
+ */
 export interface RangeTiming {
   setupMs: number;
+  startMs: number;
+  replayMs: number;
+  texturesMs: number;
+  seekMs: number;
   simulateMs: number;
   drawMs: number;
   captureMs: number;
   encodeWaitMs: number;
+  flushMs: number;
 }
 
-export const emptyTiming = (): RangeTiming => ({ setupMs: 0, simulateMs: 0, drawMs: 0, captureMs: 0, encodeWaitMs: 0 });
+export const emptyTiming = (): RangeTiming => ({ setupMs: 0, startMs: 0, replayMs: 0, texturesMs: 0, seekMs: 0, simulateMs: 0, drawMs: 0, captureMs: 0, encodeWaitMs: 0, flushMs: 0 });
+
+/** Milliseconds on a clock shared by the page and its workers. */
+export const wallClock = (): number => performance.timeOrigin + performance.now();
 
 /** One encoded frame: what mediabunny's EncodedPacket needs, in a form that crosses postMessage. */
 export interface Packet {
@@ -56,6 +71,8 @@ export interface EncodedRange {
   /** GIF: this range's bytes (the first range has the header, no range has the trailer). */
   gif: Uint8Array<ArrayBuffer> | null;
   timing: RangeTiming;
+  /** When the worker finished the range (wallClock), to time the result's way back. */
+  doneAt?: number;
 }
 
 /** Draws output frame k (simulating up to it first) and returns what shows it: a canvas, or the CPU raster. */
@@ -130,31 +147,45 @@ export interface VideoRangeJob {
   keyEvery: number;
 }
 
-/** Encodes output frames `range.from`..`range.to` into packets. `aborted()` is asked before every frame. */
-export async function encodeVideoRange<D>(job: VideoRangeJob, draw: DrawFrame<D>, capture: Capture<D>, aborted: () => boolean, onFrame: () => void): Promise<EncodedRange> {
-  const { choice, fps, range, keyEvery } = job;
-  const timing = emptyTiming();
-  const packets: Packet[] = [];
-  let decoder: VideoDecoderConfig | null = null;
-  let failure: Error | null = null;
-  const encoder = new VideoEncoder({
+/** A configured VideoEncoder collecting its packets (configuring starts the codec: a worker opens it before its setup, which then overlaps). */
+export interface OpenEncoder {
+  encoder: VideoEncoder;
+  packets: Packet[];
+  decoder: VideoDecoderConfig | null;
+  failure: Error | null;
+}
+
+export function openEncoder(choice: CodecChoice): OpenEncoder {
+  const open: OpenEncoder = { encoder: null as unknown as VideoEncoder, packets: [], decoder: null, failure: null };
+  open.encoder = new VideoEncoder({
     output: (chunk, meta) => {
       const data = new Uint8Array(chunk.byteLength);
       chunk.copyTo(data);
-      if (meta?.decoderConfig && !decoder) decoder = plainDecoderConfig(meta.decoderConfig);
-      packets.push({ data, key: chunk.type === 'key', timestamp: chunk.timestamp, duration: chunk.duration ?? 0 });
+      if (meta?.decoderConfig && !open.decoder) open.decoder = plainDecoderConfig(meta.decoderConfig);
+      open.packets.push({ data, key: chunk.type === 'key', timestamp: chunk.timestamp, duration: chunk.duration ?? 0 });
     },
     error: (e) => {
-      failure ??= new Error(`video encoder: ${e.message}`);
+      open.failure ??= new Error(`video encoder: ${e.message}`);
     },
   });
-  encoder.configure(choice.config);
+  open.encoder.configure(choice.config);
+  return open;
+}
+
+/**
+ * Encodes output frames `range.from`..`range.to` into packets, with `open` (default: an encoder
+ * opened now; it is closed at the end either way). `aborted()` is asked before every frame.
+ */
+export async function encodeVideoRange<D>(job: VideoRangeJob, draw: DrawFrame<D>, capture: Capture<D>, aborted: () => boolean, onFrame: () => void, open: OpenEncoder = openEncoder(job.choice)): Promise<EncodedRange> {
+  const { choice, fps, range, keyEvery } = job;
+  const timing = emptyTiming();
+  const { encoder, packets } = open;
   const frameUs = 1e6 / fps;
   try {
     for (let k = range.from; k < range.to; k++) {
       if (aborted()) return { packets: [], decoder: null, gif: null, timing };
       const drawn = await draw(k, timing);
-      if (failure) throw failure;
+      if (open.failure) throw open.failure;
       const c0 = performance.now();
       const frame = capture(drawn, { timestamp: Math.round(k * frameUs), duration: Math.round((k + 1) * frameUs) - Math.round(k * frameUs), alpha: choice.alpha ? 'keep' : 'discard' });
       const c1 = performance.now();
@@ -168,13 +199,13 @@ export async function encodeVideoRange<D>(job: VideoRangeJob, draw: DrawFrame<D>
     }
     const f0 = performance.now();
     await encoder.flush();
-    timing.encodeWaitMs += performance.now() - f0;
-    if (failure) throw failure;
+    timing.flushMs += performance.now() - f0;
+    if (open.failure) throw open.failure;
   } finally {
     if (encoder.state !== 'closed') encoder.close();
   }
   if (packets.length !== range.to - range.from) throw new Error(`the video encoder gave ${packets.length} packets for ${range.to - range.from} frames`);
-  return { packets, decoder, gif: null, timing };
+  return { packets, decoder: open.decoder, gif: null, timing };
 }
 
 export interface GifRangeJob {
@@ -215,12 +246,27 @@ export async function encodeGifRange<D>(job: GifRangeJob, draw: DrawFrame<D>, pi
   return { packets: [], decoder: null, gif: new Uint8Array(gif.bytesView()), timing };
 }
 
+/**
+ * A layer's image for an export worker: `key` names the image for as long as it exists (the
+ * same image, the same key), so a warm worker keeps what it made of it (its pixels) for the next
+ * export; `bitmap` is null when the worker holds that key already.
+ */
+export interface LayerImage {
+  /** Layer id, or alternativeKey of a swap set's image. */
+  id: string;
+  key: string;
+  bitmap: ImageBitmap | null;
+}
+
 /** What the main thread asks an export worker (src/worker/export.worker.ts) to do: one range. */
 export interface RangeRequest {
-  prepared: PreparedCharacter;
+  /** The character, or null when the worker holds it from its last range (under `preparedKey`). */
+  prepared: PreparedCharacter | null;
+  /** Names `prepared` for as long as that object exists (a prepared character is never changed in place). */
+  preparedKey: string;
   take: Take;
-  /** Layer id -> its image (cloned into the worker). */
-  images: [string, ImageBitmap][];
+  /** The layer images (an image the worker already holds from its last range comes without its bitmap). */
+  images: LayerImage[];
   width: number;
   height: number;
   background: Background;
@@ -228,6 +274,8 @@ export interface RangeRequest {
   /** Who draws the frames: the CPU rasteriser (raster.ts) or Pixi's WebGL on an OffscreenCanvas. */
   drawWith: DrawWith;
   job: { kind: 'video'; video: VideoRangeJob } | { kind: 'gif'; gif: GifRangeJob };
+  /** When the page sent the request (wallClock). */
+  sentAt: number;
 }
 
 /** Thrown (by name) when this browser's workers cannot draw WebGL; the exporter then draws on the page. */

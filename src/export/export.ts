@@ -20,7 +20,7 @@ import type { VideoCodec } from 'mediabunny';
 import type { PreparedCharacter } from '../core/sim/prepare';
 import { TakeReplay } from '../core/take/replay';
 import type { Take } from '../core/take/types';
-import { NO_WORKER_WEBGL, captureFor, type DrawWith, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
+import { NO_WORKER_WEBGL, captureFor, emptyTiming, wallClock, type DrawWith, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
 import { exportSchedule, keyFrameInterval, minRangeFrames, splitFrames, type FrameRange } from './plan';
 import { joinGif, muxVideo, rangesJoinable } from './mux';
 import { OffscreenStage, frameDrawer, type Background } from './offscreen';
@@ -51,7 +51,7 @@ export interface ExportOptions {
    * or missing, WebGL where there is a GPU.
    */
   drawWith?: DrawWith | 'auto';
-  /** Called after each frame with the frames done, the total and the estimated seconds left. */
+  /** Called as frames are done (at most every 100 ms, and at the last) with the frames done, the total and the estimated seconds left. */
   onProgress?: (done: number, total: number, etaSeconds?: number) => void;
   signal?: AbortSignal;
 }
@@ -68,11 +68,17 @@ export interface ExportResult {
   /** Whether the file keeps transparency. */
   transparent: boolean;
   seconds: number;
+  /** When the export started (wallClock, ms since the epoch): with `seconds`, its interval on the machine's clock. */
+  startedAt: number;
   /**
-   * Where the time went, ms. setupMs: wall time until the last range could draw; the others are
-   * summed over the ranges (so with several workers they can add up to more than `seconds`).
+   * Where the time went, ms. Wall times: prepareMs (from the call until the ranges are sent:
+   * codec choice, layer images), setupMs (until the last range could draw), returnMs (the
+   * slowest range's result on its way back), muxMs (joining the ranges into the file). Summed
+   * over the ranges (so with several workers they can add up to more than `seconds`): the
+   * ranges' setup parts (RangeTiming) and per-frame simulateMs, drawMs, captureMs,
+   * encodeWaitMs, flushMs; yieldMs: the page fallback yielding to the page.
    */
-  timing: { setupMs: number; simulateMs: number; drawMs: number; yieldMs: number; captureMs: number; encodeWaitMs: number };
+  timing: ExportTiming;
   /** Where the frames were drawn, and by how many workers at once. */
   renderer?: 'worker' | 'page';
   /** What drew them: the CPU rasteriser or WebGL (the page always draws with WebGL). */
@@ -81,6 +87,8 @@ export interface ExportResult {
   /** Whether the encoder was a hardware one. */
   hardware?: boolean;
 }
+
+export type ExportTiming = Omit<RangeTiming, 'setupMs'> & { setupMs: number; prepareMs: number; returnMs: number; muxMs: number; yieldMs: number };
 
 export const MAX_EXPORT_SIZE = 3840;
 
@@ -191,8 +199,12 @@ interface Plan {
   drawWith: DrawWith;
 }
 
+/** The shortest time between two progress reports, ms. */
+const PROGRESS_MS = 100;
+
 /**
- * Counts frames done over all ranges; reports progress with an estimate of the time left. The
+ * Counts frames done over all ranges; reports progress with an estimate of the time left (at
+ * most every PROGRESS_MS). The
  * workers' per-frame calls come over their own message ports, so some may arrive after a range's
  * result, or after a cancel: `finish()` reports the whole count once the ranges are in, `stop()`
  * ends an export that failed, and later calls are ignored either way (a late report would show
@@ -201,10 +213,15 @@ interface Plan {
 function progressCounter(total: number, t0: number, report?: ExportOptions['onProgress']): (() => void) & { finish(): void; stop(): void } {
   let done = 0;
   let finished = false;
+  let reportedAt = -Infinity;
   const tick = () => {
     if (finished || done >= total) return;
     done++;
-    const elapsed = (performance.now() - t0) / 1000;
+    const now = performance.now();
+    // At most every PROGRESS_MS (and the last frame): each report may redraw the page's UI, on the CPU the export uses.
+    if (done < total && now - reportedAt < PROGRESS_MS) return;
+    reportedAt = now;
+    const elapsed = (now - t0) / 1000;
     report?.(done, total, (elapsed / done) * (total - done));
   };
   return Object.assign(tick, {
@@ -220,21 +237,44 @@ function progressCounter(total: number, t0: number, report?: ExportOptions['onPr
   });
 }
 
-function sumTiming(ranges: EncodedRange[], yieldMs: number, wallSetupMs: number): ExportResult['timing'] {
-  const sum = (k: keyof RangeTiming) => ranges.reduce((s, r) => s + r.timing[k], 0);
-  return { setupMs: wallSetupMs, simulateMs: sum('simulateMs'), drawMs: sum('drawMs'), yieldMs, captureMs: sum('captureMs'), encodeWaitMs: sum('encodeWaitMs') };
+function sumTiming(ranges: EncodedRange[], wall: Pick<ExportTiming, 'prepareMs' | 'returnMs' | 'muxMs' | 'yieldMs'>): ExportTiming {
+  const out = { ...emptyTiming(), ...wall };
+  for (const r of ranges) for (const k of Object.keys(r.timing) as (keyof RangeTiming)[]) if (k !== 'setupMs') out[k] += r.timing[k];
+  out.setupMs = Math.max(...ranges.map((r) => r.timing.setupMs));
+  return out;
 }
 
-/** The layer images as ImageBitmaps (cloned into each worker). */
-async function layerImages(textures: Map<string, Texture>): Promise<[string, ImageBitmap][]> {
-  const out: [string, ImageBitmap][] = [];
+/** Keys of the characters workers have been sent (a PreparedCharacter is replaced, never changed in place). */
+const preparedKeys = new WeakMap<PreparedCharacter, string>();
+let preparedCount = 0;
+
+function preparedKey(p: PreparedCharacter): string {
+  let key = preparedKeys.get(p);
+  if (!key) preparedKeys.set(p, (key = `character${++preparedCount}`));
+  return key;
+}
+
+/** Keys of the images workers have been sent: an ImageBitmap never changes, so its key stands for its pixels. */
+const imageKeys = new WeakMap<ImageBitmap, string>();
+let imageCount = 0;
+
+/** The layer images as ImageBitmaps with their keys (an image of another kind is copied into a new bitmap, under a new key). */
+async function layerImages(textures: Map<string, Texture>): Promise<{ id: string; key: string; bitmap: ImageBitmap }[]> {
+  const out: { id: string; key: string; bitmap: ImageBitmap }[] = [];
   for (const [id, t] of textures) {
     const r: unknown = t.source.resource;
-    if (r instanceof ImageBitmap) out.push([id, r]);
-    else if (r && typeof r === 'object') out.push([id, await createImageBitmap(r as ImageBitmapSource)]);
+    let bitmap: ImageBitmap;
+    if (r instanceof ImageBitmap) bitmap = r;
+    else if (r && typeof r === 'object') bitmap = await createImageBitmap(r as ImageBitmapSource);
+    else continue;
+    let key = imageKeys.get(bitmap);
+    if (!key) imageKeys.set(bitmap, (key = `image${++imageCount}`));
+    out.push({ id, key, bitmap });
   }
   return out;
 }
+
+const rasterTextures = (images: { id: string; bitmap: ImageBitmap }[]) => new Map(images.map(({ id, bitmap }) => [id, rasterTexture(bitmap)]));
 
 function workersWanted(o: ExportOptions): number {
   const cores = typeof navigator !== 'undefined' && navigator.hardwareConcurrency ? navigator.hardwareConcurrency : 1;
@@ -245,6 +285,10 @@ function workersWanted(o: ExportOptions): number {
 interface PooledWorker {
   worker: Worker;
   api: Comlink.Remote<ExportWorkerApi>;
+  /** Keys of the images it holds (those of its last range). */
+  images: Set<string>;
+  /** Key of the character it holds (that of its last range). */
+  prepared: string | null;
 }
 
 /**
@@ -258,16 +302,18 @@ function takeWorkers(n: number): PooledWorker[] {
   const out = idleWorkers.splice(0, n);
   while (out.length < n) {
     const worker = new Worker(new URL('../worker/export.worker.ts', import.meta.url), { type: 'module', name: 'export' });
-    out.push({ worker, api: Comlink.wrap<ExportWorkerApi>(worker) });
+    out.push({ worker, api: Comlink.wrap<ExportWorkerApi>(worker), images: new Set(), prepared: null });
   }
   return out;
 }
 
 /** Renders and encodes `ranges` in one worker each; rejects with ExportCancelled on abort. */
-async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => void): Promise<EncodedRange[]> {
+async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => void, returned: { ms: number }, sent: { at: number }): Promise<EncodedRange[]> {
   const { options, schedule, fps, background, choice, drawWith } = plan;
   const images = await layerImages(plan.textures);
+  const character = preparedKey(plan.prepared);
   const workers = takeWorkers(ranges.length);
+  sent.at = performance.now();
   let finished = false;
   const signal = options.signal;
   let onAbort: () => void = () => {};
@@ -280,9 +326,10 @@ async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => voi
     const onFrame = Comlink.proxy(tick);
     const jobs = ranges.map((range, i) => {
       const req: RangeRequest = {
-        prepared: plan.prepared,
+        prepared: workers[i].prepared === character ? null : plan.prepared,
+        preparedKey: character,
         take: plan.take,
-        images,
+        images: images.map(({ id, key, bitmap }) => ({ id, key, bitmap: workers[i].images.has(key) ? null : bitmap })),
         width: options.width,
         height: options.height,
         background,
@@ -291,8 +338,14 @@ async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => voi
         job: choice
           ? { kind: 'video', video: { choice, fps, range, keyEvery: keyFrameInterval(fps) } }
           : { kind: 'gif', gif: { fps, range, transparent: background.kind === 'transparent', width: options.width, height: options.height } },
+        sentAt: wallClock(),
       };
-      return workers[i].api.encodeRange(req, onFrame);
+      return workers[i].api.encodeRange(req, onFrame).then((r) => {
+        if (r.doneAt !== undefined) returned.ms = Math.max(returned.ms, wallClock() - r.doneAt);
+        workers[i].images = new Set(images.map((m) => m.key));
+        workers[i].prepared = character;
+        return r;
+      });
     });
     const done = await Promise.race([Promise.all(jobs), aborted]);
     finished = !signal?.aborted;
@@ -342,6 +395,7 @@ const canUseWorkers = () => typeof Worker !== 'undefined' && typeof OffscreenCan
 export async function exportTake(prepared: PreparedCharacter, textures: Map<string, Texture>, take: Take, options: ExportOptions): Promise<ExportResult> {
   checkOptions(options);
   const t0 = performance.now();
+  const startedAt = wallClock();
   const fps = options.fps ?? 24;
   const background = options.background ?? { kind: 'document' };
   const { width, height, format } = options;
@@ -350,6 +404,8 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
   const drawWith = !options.drawWith || options.drawWith === 'auto' ? autoDrawWith() : options.drawWith;
   const plan: Plan = { prepared, textures, take, options, fps, background, schedule, choice, drawWith };
   const yieldMs = { ms: 0 };
+  const returned = { ms: 0 };
+  const sent = { at: t0 };
   let renderer: 'worker' | 'page' = options.renderIn ?? (canUseWorkers() ? 'worker' : 'page');
   let ranges: EncodedRange[] = [];
   let workers = 1;
@@ -360,13 +416,13 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
       let parts = splitFrames(schedule.length, workersWanted(options), minRangeFrames(fps));
       try {
         const progress = counter(progressCounter(schedule.length, t0, options.onProgress));
-        ranges = await encodeInWorkers(plan, parts, progress);
+        ranges = await encodeInWorkers(plan, parts, progress, returned, sent);
         // Parallel H.264 encoders may choose different parameter sets: then one range, one encoder.
         if (choice && !rangesJoinable(ranges) && parts.length > 1) {
           parts = [{ from: 0, to: schedule.length }];
           progress.stop();
           const again = counter(progressCounter(schedule.length, performance.now(), options.onProgress));
-          ranges = await encodeInWorkers(plan, parts, again);
+          ranges = await encodeInWorkers(plan, parts, again, returned, sent);
           again.finish();
         } else progress.finish();
         workers = parts.length;
@@ -378,6 +434,7 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
     }
     if (renderer === 'page') {
       const progress = counter(progressCounter(schedule.length, t0, options.onProgress));
+      sent.at = performance.now();
       ranges = await encodeOnPage(plan, progress, yieldMs);
       progress.finish();
     }
@@ -386,9 +443,9 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
     throw e;
   }
   if (options.signal?.aborted) throw new ExportCancelled();
-  const setupMs = Math.max(...ranges.map((r) => r.timing.setupMs));
-  const timing = sumTiming(ranges, yieldMs.ms, setupMs);
+  const m0 = performance.now();
   const blob = choice ? await muxVideo(format as 'webm' | 'mp4', choice, fps, ranges) : joinGif(ranges);
+  const timing = sumTiming(ranges, { prepareMs: sent.at - t0, returnMs: returned.ms, muxMs: performance.now() - m0, yieldMs: yieldMs.ms });
   return {
     blob,
     mime: blob.type,
@@ -399,12 +456,23 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
     height,
     transparent: choice ? choice.alpha : background.kind === 'transparent',
     seconds: (performance.now() - t0) / 1000,
+    startedAt,
     timing,
     renderer,
     drawnWith: renderer === 'worker' ? drawWith : 'webgl',
     workers,
     hardware: choice?.hardware ?? false,
   };
+}
+
+export interface BareEncoderResult {
+  /** Wall time from the start signal until the last worker was done. */
+  ms: number;
+  /** When the timed part started (wallClock, ms since the epoch). */
+  startedAt: number;
+  frames: number;
+  codec: string;
+  workers: number;
 }
 
 /**
@@ -414,7 +482,7 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
  * export uses, through the same encoding loop (encodeVideoRange with in-memory frames), all at
  * once. Returns the wall time from the start signal until the last worker is done, ms.
  */
-export async function bareEncoderMs(prepared: PreparedCharacter, textures: Map<string, Texture>, take: Take, options: ExportOptions): Promise<{ ms: number; frames: number; codec: string; workers: number }> {
+export async function bareEncoderMs(prepared: PreparedCharacter, textures: Map<string, Texture>, take: Take, options: ExportOptions): Promise<BareEncoderResult> {
   checkOptions(options);
   if (options.format === 'gif') throw new Error('the bare encoder is for video formats');
   const fps = options.fps ?? 24;
@@ -427,7 +495,7 @@ export async function bareEncoderMs(prepared: PreparedCharacter, textures: Map<s
   const frames: Uint8ClampedArray<ArrayBuffer>[] = [];
   try {
     const images = await layerImages(textures);
-    const stage = new RasterStage(replay.sim, new Map(images.map(([id, b]) => [id, rasterTexture(b)])), width, height, background, cssColour);
+    const stage = new RasterStage(replay.sim, rasterTextures(images), width, height, background, cssColour);
     stage.swaps = replay.swaps;
     for (const f of schedule) {
       replay.seek(f);
@@ -443,12 +511,13 @@ export async function bareEncoderMs(prepared: PreparedCharacter, textures: Map<s
       const mine = frames.slice(p.from, p.to);
       return apis[i].bareLoad(Comlink.transfer(mine, mine.map((f) => f.buffer)), width, height);
     }));
+    const startedAt = wallClock();
     const t0 = performance.now();
     const packets = await Promise.all(parts.map((range, i) => apis[i].bareEncode({ choice, fps, range, keyEvery: keyFrameInterval(fps) })));
     const ms = performance.now() - t0;
     const total = packets.reduce((a, b) => a + b, 0);
     if (total !== schedule.length) throw new Error(`bare encoder gave ${total} packets for ${schedule.length} frames`);
-    return { ms, frames: schedule.length, codec: choice.config.codec, workers: parts.length };
+    return { ms, startedAt, frames: schedule.length, codec: choice.config.codec, workers: parts.length };
   } finally {
     for (const w of workers) w.terminate();
   }
@@ -482,7 +551,7 @@ export async function rasterAgainstStage(prepared: PreparedCharacter, textures: 
   let pixi: OffscreenStage | null = null;
   try {
     const images = await layerImages(textures);
-    const cpu = new RasterStage(replay.sim, new Map(images.map(([id, b]) => [id, rasterTexture(b)])), width, height, background, cssColour);
+    const cpu = new RasterStage(replay.sim, rasterTextures(images), width, height, background, cssColour);
     cpu.swaps = replay.swaps;
     pixi = await OffscreenStage.create(replay.sim, textures, width, height, background);
     pixi.stage.swaps = replay.swaps;

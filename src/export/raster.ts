@@ -78,12 +78,121 @@ export function parseColour(colour: string | number): [number, number, number] {
   return [((n >> 16) & 255) / 255, ((n >> 8) & 255) / 255, (n & 255) / 255];
 }
 
+/** log2 of a dirty tile's side: 32 pixels. */
+const TILE_SHIFT = 5;
+
+/**
+ * The pixels a frame redraws (the rest keeps the previous frame's): square tiles of 32 pixels,
+ * marked by the boxes of what moved, read by the rasteriser as runs of whole pixels per band of
+ * tile rows.
+ */
+export class DirtyRegion {
+  readonly cols: number;
+  readonly rows: number;
+  private readonly tiles: Uint8Array;
+  /** Per band of rows: the marked runs as x0, x1 pixel pairs (x1 exclusive), `counts[band]` of them. */
+  readonly runs: Int32Array[];
+  readonly counts: Int32Array;
+  /** Pixel bounds of the marked tiles (x1, y1 exclusive); empty when x0 ≥ x1. */
+  x0 = 0;
+  y0 = 0;
+  x1 = 0;
+  y1 = 0;
+  /** Whether every tile is marked. */
+  whole = false;
+
+  constructor(
+    readonly width: number,
+    readonly height: number,
+  ) {
+    this.cols = (width + (1 << TILE_SHIFT) - 1) >> TILE_SHIFT;
+    this.rows = (height + (1 << TILE_SHIFT) - 1) >> TILE_SHIFT;
+    this.tiles = new Uint8Array(this.cols * this.rows);
+    this.runs = Array.from({ length: this.rows }, () => new Int32Array(this.cols + 1));
+    this.counts = new Int32Array(this.rows);
+  }
+
+  /** Nothing marked. */
+  reset(): void {
+    this.tiles.fill(0);
+    this.counts.fill(0);
+    this.x0 = this.y0 = this.x1 = this.y1 = 0;
+    this.whole = false;
+  }
+
+  get empty(): boolean {
+    return this.x0 >= this.x1;
+  }
+
+  /** How many pixels the runs hold (after `seal`). */
+  area(): number {
+    let n = 0;
+    for (let r = 0; r < this.rows; r++) {
+      const rowsIn = Math.min(this.height, (r + 1) << TILE_SHIFT) - (r << TILE_SHIFT);
+      for (let i = 0; i < this.counts[r]; i += 2) n += rowsIn * (this.runs[r][i + 1] - this.runs[r][i]);
+    }
+    return n;
+  }
+
+  markAll(): void {
+    this.tiles.fill(1);
+  }
+
+  /** Marks the tiles of pixels x0..x1, y0..y1 (inclusive, clamped to the frame; non-finite marks all). */
+  mark(x0: number, y0: number, x1: number, y1: number): void {
+    if (Number.isNaN(x0 + y0 + x1 + y1)) {
+      this.markAll();
+      return;
+    }
+    const W1 = this.width - 1, H1 = this.height - 1;
+    if (x0 > x1 || y0 > y1 || x1 < 0 || y1 < 0 || x0 >= this.width || y0 >= this.height) return;
+    // Clamped to the frame before the integer shift (coordinates far off the frame stay in range).
+    const c0 = Math.floor(Math.max(0, x0)) >> TILE_SHIFT, c1 = Math.floor(Math.min(W1, x1)) >> TILE_SHIFT;
+    const r0 = Math.floor(Math.max(0, y0)) >> TILE_SHIFT, r1 = Math.floor(Math.min(H1, y1)) >> TILE_SHIFT;
+    for (let r = r0; r <= r1; r++) this.tiles.fill(1, r * this.cols + c0, r * this.cols + c1 + 1);
+  }
+
+  /** Turns the marked tiles into runs and bounds (call after marking, before drawing). */
+  seal(): void {
+    const T = 1 << TILE_SHIFT;
+    let bx0 = this.width, bx1 = 0, by0 = this.height, by1 = 0, all = true;
+    for (let r = 0; r < this.rows; r++) {
+      const runs = this.runs[r];
+      let n = 0;
+      for (let c = 0; c < this.cols; c++) {
+        if (!this.tiles[r * this.cols + c]) {
+          all = false;
+          continue;
+        }
+        let e = c;
+        while (e + 1 < this.cols && this.tiles[r * this.cols + e + 1]) e++;
+        runs[n++] = c * T;
+        runs[n++] = Math.min(this.width, (e + 1) * T);
+        c = e;
+      }
+      this.counts[r] = n;
+      if (n) {
+        bx0 = Math.min(bx0, runs[0]);
+        bx1 = Math.max(bx1, runs[n - 1]);
+        by0 = Math.min(by0, r * T);
+        by1 = Math.min(this.height, (r + 1) * T);
+      }
+    }
+    [this.x0, this.y0, this.x1, this.y1] = bx0 < bx1 ? [bx0, by0, bx1, by1] : [0, 0, 0, 0];
+    this.whole = all;
+  }
+}
+
 export class Raster {
   /** Premultiplied RGBA, rows top first. */
   readonly data: Uint8ClampedArray<ArrayBuffer>;
   private readonly words: Uint32Array;
   /** Scratch: a mesh's vertices in fixed point. */
   private fixed = new Float64Array(0);
+  /** While set, drawing changes only the pixels of this region (sealed, of this raster's size). */
+  clip: DirtyRegion | null = null;
+  /** Scratch: the runs of one row when nothing clips. */
+  private readonly wholeRow = new Int32Array(2);
 
   constructor(
     readonly width: number,
@@ -101,9 +210,33 @@ export class Raster {
     return new Uint32Array(px.buffer)[0];
   }
 
-  /** Every pixel to transparent. */
+  /** The runs of whole pixels (x0, x1 pairs, x1 exclusive) of row y that drawing may change; `rowRunCount(y)` numbers of it. */
+  private rowRuns(y: number): Int32Array {
+    const c = this.clip;
+    if (!c) {
+      this.wholeRow[0] = 0;
+      this.wholeRow[1] = this.width;
+      return this.wholeRow;
+    }
+    return c.runs[y >> TILE_SHIFT];
+  }
+
+  private rowRunCount(y: number): number {
+    return this.clip ? this.clip.counts[y >> TILE_SHIFT] : 2;
+  }
+
+  /** Every pixel (of the clip, when one is set) to transparent. */
   clear(): void {
-    this.words.fill(0);
+    const c = this.clip;
+    if (!c) {
+      this.words.fill(0);
+      return;
+    }
+    const W = this.width;
+    for (let y = c.y0; y < c.y1; y++) {
+      const runs = c.runs[y >> TILE_SHIFT], n = c.counts[y >> TILE_SHIFT];
+      for (let i = 0; i < n; i += 2) this.words.fill(0, y * W + runs[i], y * W + runs[i + 1]);
+    }
   }
 
   /**
@@ -118,19 +251,21 @@ export class Raster {
     const cover = (p: number, lo: number, hi: number) => Math.max(0, Math.min(p + 1, hi) - Math.max(p, lo));
     const a255 = Math.round(alpha * 255);
     const solid = a255 === 255 ? Raster.word(Math.round(colour[0] * 255), Math.round(colour[1] * 255), Math.round(colour[2] * 255), 255) : -1;
+    // The columns every pixel of which the rectangle covers whole.
+    const fx0 = Math.max(px0, Math.ceil(x0)), fx1 = Math.max(fx0, Math.min(px1, Math.floor(x1)));
     for (let y = py0; y < py1; y++) {
       const cy = cover(y, y0, y1);
-      for (let x = px0; x < px1; x++) {
-        const c = cy * cover(x, x0, x1);
-        if (c >= 1 && solid !== -1) {
-          // A whole row of full coverage at once.
-          let xe = x;
-          while (xe + 1 < px1 && cover(xe + 1, x0, x1) >= 1) xe++;
-          this.words.fill(solid, y * W + x, y * W + xe + 1);
-          x = xe;
-          continue;
-        }
-        this.blendSolid(y * W + x, colour, alpha * c);
+      const runs = this.rowRuns(y), n = this.rowRunCount(y);
+      for (let i = 0; i < n; i += 2) {
+        const a = Math.max(px0, runs[i]), b = Math.min(px1, runs[i + 1]);
+        if (a >= b) continue;
+        if (cy >= 1 && solid !== -1) {
+          // Whole pixels at once; the fractional columns at the edges blended.
+          const m0 = Math.min(b, Math.max(a, fx0)), m1 = Math.max(m0, Math.min(b, fx1));
+          for (let x = a; x < m0; x++) this.blendSolid(y * W + x, colour, alpha * (cy * cover(x, x0, x1)));
+          this.words.fill(solid, y * W + m0, y * W + m1);
+          for (let x = m1; x < b; x++) this.blendSolid(y * W + x, colour, alpha * (cy * cover(x, x0, x1)));
+        } else for (let x = a; x < b; x++) this.blendSolid(y * W + x, colour, alpha * (cy * cover(x, x0, x1)));
       }
     }
   }
@@ -143,10 +278,14 @@ export class Raster {
     const y0 = Math.max(0, Math.floor(cy - r - 1)), y1 = Math.min(H - 1, Math.ceil(cy + r + 1));
     for (let y = y0; y <= y1; y++) {
       const dy = y + 0.5 - cy;
-      for (let x = x0; x <= x1; x++) {
-        const dx = x + 0.5 - cx;
-        const c = Math.min(1, r + 0.5 - Math.sqrt(dx * dx + dy * dy));
-        if (c > 0) this.blendSolid(y * W + x, colour, alpha * c);
+      const runs = this.rowRuns(y), n = this.rowRunCount(y);
+      for (let i = 0; i < n; i += 2) {
+        const a = Math.max(x0, runs[i]), b = Math.min(x1, runs[i + 1] - 1);
+        for (let x = a; x <= b; x++) {
+          const dx = x + 0.5 - cx;
+          const c = Math.min(1, r + 0.5 - Math.sqrt(dx * dx + dy * dy));
+          if (c > 0) this.blendSolid(y * W + x, colour, alpha * c);
+        }
       }
     }
   }
@@ -190,6 +329,7 @@ export class Raster {
       F[i] = Math.round(Math.max(-limit * one, Math.min(limit * one, c)));
     }
     const mode = BLEND_CODE[blend];
+    const clip = this.clip;
     const W = this.width, H = this.height;
     const tw = tex.width, th = tex.height, tw1 = tw - 1, th1 = th - 1, D = this.data, D32 = this.words;
     const T32 = tex.data.byteOffset % 4 === 0 ? new Uint32Array(tex.data.buffer, tex.data.byteOffset, tw * th) : new Uint32Array(new Uint8Array(tex.data.subarray(0, tw * th * 4)).buffer);
@@ -209,6 +349,7 @@ export class Raster {
       const minY = Math.max(0, Math.ceil((Math.min(ay, by, cy) - half) / one));
       const maxY = Math.min(H - 1, Math.floor((Math.max(ay, by, cy) - half) / one));
       if (minX > maxX || minY > maxY) continue;
+      if (clip && (maxX < clip.x0 || minX >= clip.x1 || maxY < clip.y0 || minY >= clip.y1)) continue;
       // Edge functions E(p) = (end - start) × (p - start); weight of the vertex opposite each edge.
       // Per pixel step in x: -dy·one; the top-left rule: ties (E = 0) count on top and left edges only.
       const e0dx = cx - bx, e0dy = cy - by; // edge b→c, weight of a
@@ -225,6 +366,8 @@ export class Raster {
       const dUdx = (A0 * ua + A1 * ub + A2 * uc) / area, dVdx = (A0 * va + A1 * vb + A2 * vc) / area;
       const px0 = minX * one + half;
       for (let y = minY; y <= maxY; y++) {
+        const runs = clip ? clip.runs[y >> TILE_SHIFT] : null, nRuns = clip ? clip.counts[y >> TILE_SHIFT] : 2;
+        if (nRuns === 0) continue;
         const py = y * one + half;
         const w0 = e0dx * (py - by) - e0dy * (px0 - bx);
         const w1 = e1dx * (py - cy) - e1dy * (px0 - cx);
@@ -243,71 +386,76 @@ export class Raster {
         if (s < 0) continue;
         lo = s & 0xffff;
         hi = s >>> 16;
-        let U = (w0 * ua + w1 * ub + w2 * uc) / area + dUdx * lo;
-        let V = (w0 * va + w1 * vb + w2 * vc) / area + dVdx * lo;
-        let o = (y * W + minX + lo) * 4;
-        for (let x = lo; x <= hi; x++, U += dUdx, V += dVdx, o += 4) {
-          // Bilinear, clamp to edge, 8-bit weights; texels as little-endian words (r | g << 8 | b << 16 | a << 24).
-          const fu = Math.floor(U), fv = Math.floor(V);
-          let p00: number, p10: number, p01: number, p11: number;
-          if (fu >= 0 && fv >= 0 && fu < tw1 && fv < th1) {
-            // Inside the texture (nearly every pixel): no clamping.
-            const i = fv * tw + fu;
-            p00 = T32[i];
-            p10 = T32[i + 1];
-            p01 = T32[i + tw];
-            p11 = T32[i + tw + 1];
-          } else {
-            const x0 = fu < 0 ? 0 : fu >= tw ? tw - 1 : fu;
-            const x1 = fu + 1 < 0 ? 0 : fu + 1 >= tw ? tw - 1 : fu + 1;
-            const r0 = (fv < 0 ? 0 : fv >= th ? th - 1 : fv) * tw;
-            const r1 = (fv + 1 < 0 ? 0 : fv + 1 >= th ? th - 1 : fv + 1) * tw;
-            p00 = T32[r0 + x0];
-            p10 = T32[r0 + x1];
-            p01 = T32[r1 + x0];
-            p11 = T32[r1 + x1];
-          }
-          let sr: number, sg: number, sb: number, sa: number;
-          if (p00 === p10 && p00 === p01 && p00 === p11) {
-            // A flat patch (most of a cartoon's pixels): no weighting needed.
-            if (p00 === 0) continue;
-            if (p00 >>> 24 === 255 && op === 256 && mode === 0) {
-              D32[o >> 2] = p00;
-              continue;
-            }
-            sr = p00 & 255;
-            sg = (p00 >>> 8) & 255;
-            sb = (p00 >>> 16) & 255;
-            sa = p00 >>> 24;
-          } else {
-            const wx = ((U - fu) * 256 + 0.5) | 0, wy = ((V - fv) * 256 + 0.5) | 0;
-            const k00 = (256 - wx) * (256 - wy), k10 = wx * (256 - wy), k01 = (256 - wx) * wy, k11 = wx * wy;
-            sa = ((p00 >>> 24) * k00 + (p10 >>> 24) * k10 + (p01 >>> 24) * k01 + (p11 >>> 24) * k11 + 32768) >> 16;
-            if (sa === 0) continue;
-            sr = ((p00 & 255) * k00 + (p10 & 255) * k10 + (p01 & 255) * k01 + (p11 & 255) * k11 + 32768) >> 16;
-            sg = (((p00 >>> 8) & 255) * k00 + ((p10 >>> 8) & 255) * k10 + ((p01 >>> 8) & 255) * k01 + ((p11 >>> 8) & 255) * k11 + 32768) >> 16;
-            sb = (((p00 >>> 16) & 255) * k00 + ((p10 >>> 16) & 255) * k10 + ((p01 >>> 16) & 255) * k01 + ((p11 >>> 16) & 255) * k11 + 32768) >> 16;
-          }
-          if (op !== 256) {
-            sa = (sa * op + 128) >> 8;
-            sr = (sr * op + 128) >> 8;
-            sg = (sg * op + 128) >> 8;
-            sb = (sb * op + 128) >> 8;
-          }
-          if (mode === 0) {
-            if (sa === 255) {
-              D[o] = sr;
-              D[o + 1] = sg;
-              D[o + 2] = sb;
-              D[o + 3] = 255;
+        // U, V at offset x from minX: U0 + dUdx·x, the same wherever a run starts (clipped or not).
+        const U0 = (w0 * ua + w1 * ub + w2 * uc) / area, V0 = (w0 * va + w1 * vb + w2 * vc) / area;
+        const row = (y * W + minX) * 4;
+        for (let ri = 0; ri < nRuns; ri += 2) {
+          const from = runs ? Math.max(lo, runs[ri] - minX) : lo, to = runs ? Math.min(hi, runs[ri + 1] - 1 - minX) : hi;
+          let o = row + from * 4;
+          for (let x = from; x <= to; x++, o += 4) {
+            const U = U0 + dUdx * x, V = V0 + dVdx * x;
+            // Bilinear, clamp to edge, 8-bit weights; texels as little-endian words (r | g << 8 | b << 16 | a << 24).
+            const fu = Math.floor(U), fv = Math.floor(V);
+            let p00: number, p10: number, p01: number, p11: number;
+            if (fu >= 0 && fv >= 0 && fu < tw1 && fv < th1) {
+              // Inside the texture (nearly every pixel): no clamping.
+              const i = fv * tw + fu;
+              p00 = T32[i];
+              p10 = T32[i + 1];
+              p01 = T32[i + tw];
+              p11 = T32[i + tw + 1];
             } else {
-              const inv = 255 - sa;
-              D[o] = sr + div255(D[o] * inv);
-              D[o + 1] = sg + div255(D[o + 1] * inv);
-              D[o + 2] = sb + div255(D[o + 2] * inv);
-              D[o + 3] = sa + div255(D[o + 3] * inv);
+              const x0 = fu < 0 ? 0 : fu >= tw ? tw - 1 : fu;
+              const x1 = fu + 1 < 0 ? 0 : fu + 1 >= tw ? tw - 1 : fu + 1;
+              const r0 = (fv < 0 ? 0 : fv >= th ? th - 1 : fv) * tw;
+              const r1 = (fv + 1 < 0 ? 0 : fv + 1 >= th ? th - 1 : fv + 1) * tw;
+              p00 = T32[r0 + x0];
+              p10 = T32[r0 + x1];
+              p01 = T32[r1 + x0];
+              p11 = T32[r1 + x1];
             }
-          } else blendOther(D, o, sr, sg, sb, sa, mode);
+            let sr: number, sg: number, sb: number, sa: number;
+            if (p00 === p10 && p00 === p01 && p00 === p11) {
+              // A flat patch (most of a cartoon's pixels): no weighting needed.
+              if (p00 === 0) continue;
+              if (p00 >>> 24 === 255 && op === 256 && mode === 0) {
+                D32[o >> 2] = p00;
+                continue;
+              }
+              sr = p00 & 255;
+              sg = (p00 >>> 8) & 255;
+              sb = (p00 >>> 16) & 255;
+              sa = p00 >>> 24;
+            } else {
+              const wx = ((U - fu) * 256 + 0.5) | 0, wy = ((V - fv) * 256 + 0.5) | 0;
+              const k00 = (256 - wx) * (256 - wy), k10 = wx * (256 - wy), k01 = (256 - wx) * wy, k11 = wx * wy;
+              sa = ((p00 >>> 24) * k00 + (p10 >>> 24) * k10 + (p01 >>> 24) * k01 + (p11 >>> 24) * k11 + 32768) >> 16;
+              if (sa === 0) continue;
+              sr = ((p00 & 255) * k00 + (p10 & 255) * k10 + (p01 & 255) * k01 + (p11 & 255) * k11 + 32768) >> 16;
+              sg = (((p00 >>> 8) & 255) * k00 + ((p10 >>> 8) & 255) * k10 + ((p01 >>> 8) & 255) * k01 + ((p11 >>> 8) & 255) * k11 + 32768) >> 16;
+              sb = (((p00 >>> 16) & 255) * k00 + ((p10 >>> 16) & 255) * k10 + ((p01 >>> 16) & 255) * k01 + ((p11 >>> 16) & 255) * k11 + 32768) >> 16;
+            }
+            if (op !== 256) {
+              sa = (sa * op + 128) >> 8;
+              sr = (sr * op + 128) >> 8;
+              sg = (sg * op + 128) >> 8;
+              sb = (sb * op + 128) >> 8;
+            }
+            if (mode === 0) {
+              if (sa === 255) {
+                D[o] = sr;
+                D[o + 1] = sg;
+                D[o + 2] = sb;
+                D[o + 3] = 255;
+              } else {
+                const inv = 255 - sa;
+                D[o] = sr + div255(D[o] * inv);
+                D[o + 1] = sg + div255(D[o + 1] * inv);
+                D[o + 2] = sb + div255(D[o + 2] * inv);
+                D[o + 3] = sa + div255(D[o + 3] * inv);
+              }
+            } else blendOther(D, o, sr, sg, sb, sa, mode);
+          }
         }
       }
     }

@@ -21,7 +21,7 @@ import { TakeReplay, replayHashes } from '../core/take/replay';
 import { captureFrame, type Trace } from '../core/sim/trace';
 import { parseTake } from '../core/take/validate';
 import type { Take } from '../core/take/types';
-import { bareEncoderMs, rasterAgainstStage, type ExportOptions, type ExportResult, type FrameComparison } from '../export/export';
+import { bareEncoderMs, rasterAgainstStage, type BareEncoderResult, type ExportOptions, type ExportResult, type FrameComparison } from '../export/export';
 import { decodeShare, embedImages, encodeShare, shareUrl } from '../io/share';
 import { decodeBase64, encodeBase64 } from '../core/util/base64';
 import type { CharacterDocument } from '../core/format/types';
@@ -48,7 +48,7 @@ export interface TakesAutomation {
   resimulate(take: Take, changes: Resimulation): Take;
   export(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<ExportedFile>;
   /** The benchmark's yardstick: ms one bare encoder takes for the export's frames (src/export/export.ts). */
-  bareEncoder(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<{ ms: number; frames: number; codec: string; workers: number }>;
+  bareEncoder(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<BareEncoderResult>;
   /** Export frames `ks` drawn by the CPU rasteriser against the Pixi stage's (src/export/export.ts). */
   rasterAgainstStage(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>, ks: number[]): Promise<FrameComparison>;
   /** Demuxes a file with mediabunny: codec, size and packet (frame) count of its video track. */
@@ -141,7 +141,15 @@ function RenderPage() {
         const { blob: _blob, ...meta } = r;
         return { ...meta, base64: encodeBase64(bytes), bytes: bytes.length };
       },
-      bareEncoder: (take, options) => bareEncoderMs(state!.loaded.prepared, state!.loaded.textures, parseTake(take), options),
+      bareEncoder: async (take, options) => {
+        // As during an export (TakesController.export), the live stage does not draw meanwhile.
+        state!.player.stop();
+        try {
+          return await bareEncoderMs(state!.loaded.prepared, state!.loaded.textures, parseTake(take), options);
+        } finally {
+          state!.player.start();
+        }
+      },
       rasterAgainstStage: (take, options, ks) => rasterAgainstStage(state!.loaded.prepared, state!.loaded.textures, parseTake(take), options, ks),
       probe: async (b64) => {
         const input = new Input({ source: new BufferSource(decodeBase64(b64)), formats: ALL_FORMATS });

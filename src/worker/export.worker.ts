@@ -8,11 +8,12 @@
  */
 import * as Comlink from 'comlink';
 import { TakeReplay } from '../core/take/replay';
-import { encodeGifRange, encodeVideoRange, rasterCapture, type EncodedRange, type ExportWorkerApi, type PixelFrame, type RangeRequest, type VideoRangeJob } from '../export/encode';
+import type { PreparedCharacter } from '../core/sim/prepare';
+import { encodeGifRange, encodeVideoRange, openEncoder, rasterCapture, type OpenEncoder, type EncodedRange, type ExportWorkerApi, type PixelFrame, type RangeRequest, type RangeTiming, type VideoRangeJob, wallClock } from '../export/encode';
 import { frameDrawer } from '../export/frames';
 import { cssColour, rasterTexture } from '../export/pixels';
 import { RasterStage } from '../export/rasterStage';
-import type { Raster } from '../export/raster';
+import type { Raster, RasterTexture } from '../export/raster';
 
 function transferOut(result: EncodedRange): EncodedRange {
   const transfer: Transferable[] = result.packets.map((p) => p.data.buffer);
@@ -20,13 +21,47 @@ function transferOut(result: EncodedRange): EncodedRange {
   return Comlink.transfer(result, transfer);
 }
 
+/**
+ * The images of this worker's last range by key, with their pixels once the rasteriser has read
+ * them: a warm worker's next range names the images it holds and gets no bitmap for them.
+ */
+const heldImages = new Map<string, { bitmap: ImageBitmap; pixels?: RasterTexture }>();
+
+/** This range's images by layer id; the held ones are kept, the others dropped. */
+function takeImages(req: RangeRequest): Map<string, { bitmap: ImageBitmap; pixels?: RasterTexture }> {
+  const byId = new Map<string, { bitmap: ImageBitmap; pixels?: RasterTexture }>();
+  const keep = new Map<string, { bitmap: ImageBitmap; pixels?: RasterTexture }>();
+  for (const { id, key, bitmap } of req.images) {
+    const entry = bitmap ? (keep.get(key) ?? { bitmap }) : (keep.get(key) ?? heldImages.get(key));
+    if (!entry) throw new Error(`export worker: the image "${key}" of layer "${id}" was neither sent nor held`);
+    keep.set(key, entry);
+    byId.set(id, entry);
+  }
+  heldImages.clear();
+  for (const [k, v] of keep) heldImages.set(k, v);
+  return byId;
+}
+
+/** The character of this worker's last range, for the next range of a warm worker. */
+let heldCharacter: { key: string; prepared: PreparedCharacter } | null = null;
+
+function takeCharacter(req: RangeRequest): PreparedCharacter {
+  if (req.prepared) heldCharacter = { key: req.preparedKey, prepared: req.prepared };
+  else if (heldCharacter?.key !== req.preparedKey) throw new Error(`export worker: the character "${req.preparedKey}" was neither sent nor held`);
+  return heldCharacter.prepared;
+}
+
 /** The range drawn by the CPU rasteriser. */
-async function rangeOnCpu(req: RangeRequest, replay: TakeReplay, t0: number, onFrame: () => void): Promise<EncodedRange> {
+async function rangeOnCpu(req: RangeRequest, replay: TakeReplay, t0: number, onFrame: () => void, setup: Partial<RangeTiming>, encoder: OpenEncoder | null): Promise<EncodedRange> {
   const range = req.job.kind === 'video' ? req.job.video.range : req.job.gif.range;
-  const textures = new Map(req.images.map(([id, bitmap]) => [id, rasterTexture(bitmap)]));
+  const x0 = performance.now();
+  const textures = new Map([...takeImages(req)].map(([id, image]) => [id, (image.pixels ??= rasterTexture(image.bitmap))]));
+  const x1 = performance.now();
   const stage = new RasterStage(replay.sim, textures, req.width, req.height, req.background, cssColour);
   stage.swaps = replay.swaps;
   replay.seek(req.schedule[range.from]);
+  setup.texturesMs = x1 - x0;
+  setup.seekMs = performance.now() - x1;
   // An output frame showing the same take frame as the one before (exporting above the take's
   // rate) is the same picture: not drawn again.
   let shown = -1;
@@ -36,9 +71,9 @@ async function rangeOnCpu(req: RangeRequest, replay: TakeReplay, t0: number, onF
   let straight: Uint8ClampedArray<ArrayBuffer> | null = null;
   const result =
     req.job.kind === 'video'
-      ? await encodeVideoRange(req.job.video, draw, rasterCapture(req.job.video.choice.alpha), () => false, tick)
+      ? await encodeVideoRange(req.job.video, draw, rasterCapture(req.job.video.choice.alpha), () => false, tick, encoder ?? undefined)
       : await encodeGifRange(req.job.gif, draw, () => (straight = stage.raster.straight(straight ?? undefined)), () => false, tick);
-  result.timing.setupMs = setupMs;
+  Object.assign(result.timing, setup, { setupMs });
   return result;
 }
 
@@ -46,14 +81,26 @@ let held: { frames: Uint8ClampedArray<ArrayBuffer>[]; width: number; height: num
 
 const api: ExportWorkerApi = {
   async encodeRange(req: RangeRequest, onFrame: () => void): Promise<EncodedRange> {
-    const t0 = performance.now();
-    const replay = await TakeReplay.create(req.prepared, req.take, { transparent: req.background.kind !== 'document' });
+    const startMs = Math.max(0, wallClock() - req.sentAt);
+    const t0 = performance.now() - startMs;
+    // The codec starts while the replay and the stage are built.
+    const encoder = req.job.kind === 'video' ? openEncoder(req.job.video.choice) : null;
+    let replay: TakeReplay | null = null;
     try {
+      const r0 = performance.now();
+      replay = await TakeReplay.create(takeCharacter(req), req.take, { transparent: req.background.kind !== 'document' });
+      const setup: Partial<RangeTiming> = { startMs, replayMs: performance.now() - r0 };
       // Pixi and the WebGL stage load only when a range is drawn with them.
-      const draw = req.drawWith === 'cpu' ? rangeOnCpu : (await import('../export/webglRange')).rangeOnWebgl;
-      return transferOut(await draw(req, replay, t0, onFrame));
+      const result =
+        req.drawWith === 'cpu'
+          ? await rangeOnCpu(req, replay, t0, onFrame, setup, encoder)
+          : await (await import('../export/webglRange')).rangeOnWebgl(req, new Map([...takeImages(req)].map(([id, image]) => [id, image.bitmap])), replay, t0, onFrame, setup, encoder);
+      result.doneAt = wallClock();
+      return transferOut(result);
     } finally {
-      replay.destroy();
+      // Closed by the range when it got that far; here when setup failed.
+      if (encoder && encoder.encoder.state !== 'closed') encoder.encoder.close();
+      replay?.destroy();
     }
   },
 
