@@ -52,6 +52,9 @@ export interface RangeTiming {
 
 export const emptyTiming = (): RangeTiming => ({ setupMs: 0, startMs: 0, replayMs: 0, texturesMs: 0, seekMs: 0, simulateMs: 0, drawMs: 0, captureMs: 0, encodeWaitMs: 0, flushMs: 0 });
 
+/** The shortest time between two progress reports (from a worker, and to the exporter's caller), ms. */
+export const PROGRESS_MS = 100;
+
 /** Milliseconds on a clock shared by the page and its workers. */
 export const wallClock = (): number => performance.timeOrigin + performance.now();
 
@@ -284,7 +287,8 @@ export const NO_WORKER_WEBGL = 'ExportNoWorkerWebGL';
 
 /** The export worker's protocol (src/worker/export.worker.ts implements it; export.ts calls it through Comlink). */
 export interface ExportWorkerApi {
-  encodeRange(req: RangeRequest, onFrame: () => void): Promise<EncodedRange>;
+  /** Encodes one range; `onFrames(n)`: n more frames are done (told at most every PROGRESS_MS, and all by the end). */
+  encodeRange(req: RangeRequest, onFrames: (n: number) => void): Promise<EncodedRange>;
   /** The benchmark's bare encoder: holds these frames (premultiplied RGBA, opaque) for `bareEncode`. */
   bareLoad(frames: Uint8ClampedArray<ArrayBuffer>[], width: number, height: number): Promise<void>;
   /** Encodes the held frames as `job` (frame `range.from + i` is the i-th held one); resolves with the packet count. */

@@ -20,9 +20,9 @@ import type { VideoCodec } from 'mediabunny';
 import type { PreparedCharacter } from '../core/sim/prepare';
 import { TakeReplay } from '../core/take/replay';
 import type { Take } from '../core/take/types';
-import { NO_WORKER_WEBGL, captureFor, emptyTiming, wallClock, type DrawWith, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
-import { exportSchedule, keyFrameInterval, minRangeFrames, splitFrames, type FrameRange } from './plan';
-import { joinGif, muxVideo, rangesJoinable } from './mux';
+import { NO_WORKER_WEBGL, PROGRESS_MS, captureFor, emptyTiming, wallClock, type DrawWith, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
+import { SEEK_COST, exportSchedule, keyFrameInterval, minRangeFrames, splitFrames, type FrameRange } from './plan';
+import { VideoMuxer, joinGif, rangesJoinable } from './mux';
 import { OffscreenStage, frameDrawer, type Background } from './offscreen';
 import { cssColour, rasterTexture } from './pixels';
 import { RasterStage } from './rasterStage';
@@ -199,9 +199,6 @@ interface Plan {
   drawWith: DrawWith;
 }
 
-/** The shortest time between two progress reports, ms. */
-const PROGRESS_MS = 100;
-
 /**
  * Counts frames done over all ranges; reports progress with an estimate of the time left (at
  * most every PROGRESS_MS). The
@@ -210,13 +207,13 @@ const PROGRESS_MS = 100;
  * ends an export that failed, and later calls are ignored either way (a late report would show
  * an export in progress that has ended).
  */
-function progressCounter(total: number, t0: number, report?: ExportOptions['onProgress']): (() => void) & { finish(): void; stop(): void } {
+function progressCounter(total: number, t0: number, report?: ExportOptions['onProgress']): ((frames?: number) => void) & { finish(): void; stop(): void } {
   let done = 0;
   let finished = false;
   let reportedAt = -Infinity;
-  const tick = () => {
+  const tick = (frames = 1) => {
     if (finished || done >= total) return;
-    done++;
+    done = Math.min(total, done + frames);
     const now = performance.now();
     // At most every PROGRESS_MS (and the last frame): each report may redraw the page's UI, on the CPU the export uses.
     if (done < total && now - reportedAt < PROGRESS_MS) return;
@@ -281,6 +278,9 @@ function workersWanted(o: ExportOptions): number {
   return o.workers ?? Math.max(1, Math.min(8, cores));
 }
 
+/** The ranges an export's workers encode (the bare encoder splits its frames the same way). */
+const exportRanges = (frames: number, o: ExportOptions, fps: number) => splitFrames(frames, workersWanted(o), minRangeFrames(fps), SEEK_COST);
+
 /** An export worker with its one Comlink proxy (kept: dropping it would release the worker's endpoint). */
 interface PooledWorker {
   worker: Worker;
@@ -308,7 +308,7 @@ function takeWorkers(n: number): PooledWorker[] {
 }
 
 /** Renders and encodes `ranges` in one worker each; rejects with ExportCancelled on abort. */
-async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => void, returned: { ms: number }, sent: { at: number }): Promise<EncodedRange[]> {
+async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: (frames: number) => void, returned: { ms: number }, sent: { at: number }, onRange: (r: EncodedRange) => void = () => {}): Promise<EncodedRange[]> {
   const { options, schedule, fps, background, choice, drawWith } = plan;
   const images = await layerImages(plan.textures);
   const character = preparedKey(plan.prepared);
@@ -324,6 +324,13 @@ async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => voi
   try {
     if (signal?.aborted) throw new ExportCancelled();
     const onFrame = Comlink.proxy(tick);
+    // Each range handed on in order as soon as it and those before it are in.
+    const arrived: (EncodedRange | undefined)[] = [];
+    let next = 0;
+    const inOrder = (i: number, r: EncodedRange) => {
+      arrived[i] = r;
+      for (; next < ranges.length && arrived[next]; next++) onRange(arrived[next]!);
+    };
     const jobs = ranges.map((range, i) => {
       const req: RangeRequest = {
         prepared: workers[i].prepared === character ? null : plan.prepared,
@@ -344,6 +351,7 @@ async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => voi
         if (r.doneAt !== undefined) returned.ms = Math.max(returned.ms, wallClock() - r.doneAt);
         workers[i].images = new Set(images.map((m) => m.key));
         workers[i].prepared = character;
+        if (!signal?.aborted) inOrder(i, r);
         return r;
       });
     });
@@ -361,7 +369,7 @@ async function encodeInWorkers(plan: Plan, ranges: FrameRange[], tick: () => voi
 }
 
 /** The page fallback: one range drawn on a hidden stage, yielding to the page between frames. */
-async function encodeOnPage(plan: Plan, tick: () => void, yieldMs: { ms: number }): Promise<EncodedRange[]> {
+async function encodeOnPage(plan: Plan, tick: (frames?: number) => void, yieldMs: { ms: number }): Promise<EncodedRange[]> {
   const { options, fps, background, choice, schedule } = plan;
   const replay = await TakeReplay.create(plan.prepared, plan.take, { transparent: background.kind !== 'document' });
   let out: OffscreenStage | null = null;
@@ -408,21 +416,29 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
   const sent = { at: t0 };
   let renderer: 'worker' | 'page' = options.renderIn ?? (canUseWorkers() ? 'worker' : 'page');
   let ranges: EncodedRange[] = [];
+  // Video ranges are muxed as they arrive, while later ones still encode.
+  let muxer: VideoMuxer | null = null;
+  const newMuxer = () => {
+    void muxer?.cancel();
+    muxer = choice ? new VideoMuxer(format as 'webm' | 'mp4', choice, fps) : null;
+    const m = muxer;
+    return (r: EncodedRange) => void m?.add(r);
+  };
   let workers = 1;
   const counters: ReturnType<typeof progressCounter>[] = [];
   const counter = (c: ReturnType<typeof progressCounter>) => (counters.push(c), c);
   try {
     if (renderer === 'worker') {
-      let parts = splitFrames(schedule.length, workersWanted(options), minRangeFrames(fps));
+      let parts = exportRanges(schedule.length, options, fps);
       try {
         const progress = counter(progressCounter(schedule.length, t0, options.onProgress));
-        ranges = await encodeInWorkers(plan, parts, progress, returned, sent);
+        ranges = await encodeInWorkers(plan, parts, progress, returned, sent, newMuxer());
         // Parallel H.264 encoders may choose different parameter sets: then one range, one encoder.
         if (choice && !rangesJoinable(ranges) && parts.length > 1) {
           parts = [{ from: 0, to: schedule.length }];
           progress.stop();
           const again = counter(progressCounter(schedule.length, performance.now(), options.onProgress));
-          ranges = await encodeInWorkers(plan, parts, again, returned, sent);
+          ranges = await encodeInWorkers(plan, parts, again, returned, sent, newMuxer());
           again.finish();
         } else progress.finish();
         workers = parts.length;
@@ -430,21 +446,29 @@ export async function exportTake(prepared: PreparedCharacter, textures: Map<stri
         if ((e as Error).name !== NO_WORKER_WEBGL) throw e;
         for (const c of counters) c.stop();
         renderer = 'page';
+        newMuxer();
       }
     }
     if (renderer === 'page') {
       const progress = counter(progressCounter(schedule.length, t0, options.onProgress));
       sent.at = performance.now();
       ranges = await encodeOnPage(plan, progress, yieldMs);
+      const add = newMuxer();
+      for (const r of ranges) add(r);
       progress.finish();
     }
   } catch (e) {
     for (const c of counters) c.stop();
+    void (muxer as VideoMuxer | null)?.cancel();
     throw e;
   }
-  if (options.signal?.aborted) throw new ExportCancelled();
+  if (options.signal?.aborted) {
+    void (muxer as VideoMuxer | null)?.cancel();
+    throw new ExportCancelled();
+  }
   const m0 = performance.now();
-  const blob = choice ? await muxVideo(format as 'webm' | 'mp4', choice, fps, ranges) : joinGif(ranges);
+  const done = muxer as VideoMuxer | null;
+  const blob = done ? await done.finish() : joinGif(ranges);
   const timing = sumTiming(ranges, { prepareMs: sent.at - t0, returnMs: returned.ms, muxMs: performance.now() - m0, yieldMs: yieldMs.ms });
   return {
     blob,
@@ -490,7 +514,7 @@ export async function bareEncoderMs(prepared: PreparedCharacter, textures: Map<s
   const background = options.background ?? { kind: 'document' };
   const schedule = exportSchedule(take, fps);
   const choice = await chooseCodec(options.format, width, height, fps, defaultBitrate(options, fps), false, options.latencyMode);
-  const parts = splitFrames(schedule.length, workersWanted(options), minRangeFrames(fps));
+  const parts = exportRanges(schedule.length, options, fps);
   const replay = await TakeReplay.create(prepared, take, { transparent: background.kind !== 'document' });
   const frames: Uint8ClampedArray<ArrayBuffer>[] = [];
   try {

@@ -21,27 +21,73 @@ export function rangesJoinable(ranges: EncodedRange[]): boolean {
   return ranges.every((r) => !!r.decoder && !!first && r.decoder.codec === first.codec && sameBytes(r.decoder.description, first.description));
 }
 
-export async function muxVideo(format: 'webm' | 'mp4', choice: CodecChoice, fps: number, ranges: EncodedRange[]): Promise<Blob> {
-  if (!rangesJoinable(ranges)) throw new Error('the export pieces were encoded with different decoder configurations and cannot be joined');
-  const output = new Output({ format: format === 'webm' ? new WebMOutputFormat() : new Mp4OutputFormat({ fastStart: 'in-memory' }), target: new BufferTarget() });
-  const source = new EncodedVideoPacketSource(choice.muxCodec);
-  output.addVideoTrack(source, { frameRate: fps });
-  try {
-    await output.start();
-    let first = true;
-    for (const r of ranges) {
-      for (const p of r.packets) {
+/**
+ * Joins video ranges into a file as they come, in order: each range's packets are muxed when it
+ * arrives (while later ranges still encode), the file is written by `finish`. A range whose
+ * decoder configuration differs from the first's is refused (`add` returns false; the muxer
+ * is then of no use: `cancel` it).
+ */
+export class VideoMuxer {
+  private readonly output: Output<WebMOutputFormat | Mp4OutputFormat, BufferTarget>;
+  private readonly source: EncodedVideoPacketSource;
+  private first: EncodedRange | null = null;
+  /** The packets added so far, in order (a chain of adds). */
+  private queue: Promise<void>;
+  private failed = false;
+
+  constructor(
+    private readonly format: 'webm' | 'mp4',
+    choice: CodecChoice,
+    fps: number,
+  ) {
+    this.output = new Output({ format: format === 'webm' ? new WebMOutputFormat() : new Mp4OutputFormat({ fastStart: 'in-memory' }), target: new BufferTarget() });
+    this.source = new EncodedVideoPacketSource(choice.muxCodec);
+    this.output.addVideoTrack(this.source, { frameRate: fps });
+    this.queue = this.output.start();
+    this.queue.catch(() => {});
+  }
+
+  /** Appends the next range; false (nothing added) when it cannot be joined to the first. */
+  add(range: EncodedRange): boolean {
+    if (this.failed) return false;
+    if (this.first && !rangesJoinable([this.first, range])) {
+      this.failed = true;
+      return false;
+    }
+    const isFirst = !this.first;
+    this.first ??= range;
+    const config = range.decoder;
+    this.queue = this.queue.then(async () => {
+      let first = isFirst;
+      for (const p of range.packets) {
         const packet = new EncodedPacket(p.data, p.key ? 'key' : 'delta', p.timestamp / 1e6, p.duration / 1e6);
-        await source.add(packet, first ? { decoderConfig: ranges[0].decoder! } : undefined);
+        await this.source.add(packet, first && config ? { decoderConfig: config } : undefined);
         first = false;
       }
-    }
-    await output.finalize();
-  } catch (e) {
-    if (output.state !== 'finalized') await output.cancel().catch(() => {});
-    throw e;
+    });
+    // A failure surfaces in finish(), not as an unhandled rejection meanwhile.
+    this.queue.catch(() => {});
+    return true;
   }
-  return new Blob([output.target.buffer!], { type: format === 'webm' ? 'video/webm' : 'video/mp4' });
+
+  /** The file of the ranges added. */
+  async finish(): Promise<Blob> {
+    if (this.failed) throw new Error('the export pieces were encoded with different decoder configurations and cannot be joined');
+    try {
+      await this.queue;
+      await this.output.finalize();
+    } catch (e) {
+      await this.cancel();
+      throw e;
+    }
+    return new Blob([this.output.target.buffer!], { type: this.format === 'webm' ? 'video/webm' : 'video/mp4' });
+  }
+
+  async cancel(): Promise<void> {
+    this.failed = true;
+    await this.queue.catch(() => {});
+    if (this.output.state !== 'finalized' && this.output.state !== 'canceled') await this.output.cancel().catch(() => {});
+  }
 }
 
 /** The GIF ranges joined, with the trailer. */

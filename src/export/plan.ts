@@ -30,15 +30,34 @@ export function isKeyFrame(k: number, from: number, every: number): boolean {
 }
 
 /**
- * Splits `count` frames into at most `parts` consecutive ranges of nearly equal length, none
- * shorter than `minFrames` (a range is a key frame plus the frames that depend on it, so very
- * short ones would waste bits on key frames). Always at least one range; ranges cover 0..count.
+ * Splits `count` frames into at most `parts` consecutive ranges, none shorter than `minFrames`
+ * (a range is a key frame plus the frames that depend on it, so very short ones would waste bits
+ * on key frames). Always at least one range; ranges cover 0..count. `seekCost`: what simulating
+ * a frame costs a worker beside drawing and encoding one (a range starting at frame a first
+ * simulates frames 0..a-1); the ranges then have equal costs a·seekCost + length, later ones
+ * shorter. 0: equal lengths.
  */
-export function splitFrames(count: number, parts: number, minFrames: number): FrameRange[] {
+export function splitFrames(count: number, parts: number, minFrames: number, seekCost = 0): FrameRange[] {
   if (!Number.isInteger(count) || count < 1) throw new Error(`an export needs at least one frame, got ${count}`);
   const n = Math.max(1, Math.min(Math.floor(parts), Math.floor(count / Math.max(1, minFrames))));
-  return Array.from({ length: n }, (_, i) => ({ from: Math.round((i * count) / n), to: Math.round(((i + 1) * count) / n) }));
+  const r = Math.min(0.5, Math.max(0, seekCost));
+  // Range i starts at a_i with a_{i+1} = T + (1 - r)·a_i: the same cost T for every range.
+  const starts = [0];
+  const T = (count * r) / (1 - (1 - r) ** n);
+  for (let i = 1; i < n; i++) starts.push(r > 0 ? T + (1 - r) * starts[i - 1] : (i * count) / n);
+  const cut = starts.map((a) => Math.round(a));
+  cut.push(count);
+  // Every range at least minFrames long (n·minFrames ≤ count; the first range is the longest).
+  for (let i = n - 1; i >= 1; i--) cut[i] = Math.min(cut[i], cut[i + 1] - minFrames);
+  return Array.from({ length: n }, (_, i) => ({ from: cut[i], to: cut[i + 1] }));
 }
+
+/**
+ * What simulating a frame costs an export worker beside drawing and encoding one: a rough
+ * figure (the characters' simulation takes about a tenth of a frame's time here), used to give
+ * later ranges, which first simulate up to their start, a little less to encode.
+ */
+export const SEEK_COST = 0.1;
 
 /** The shortest range worth its own worker: half a second of video, at least 8 frames. */
 export function minRangeFrames(fps: number): number {

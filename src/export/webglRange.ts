@@ -10,7 +10,7 @@ import { clearedBackgroundRenderer, dressExportStage, frameDrawer, pixelReader }
 
 DOMAdapter.set(WebWorkerAdapter);
 
-export async function rangeOnWebgl(req: RangeRequest, images: Map<string, ImageBitmap>, replay: TakeReplay, t0: number, onFrame: () => void, setup: Partial<RangeTiming>, encoder: OpenEncoder | null): Promise<EncodedRange> {
+export async function rangeOnWebgl(req: RangeRequest, images: Map<string, ImageBitmap>, replay: TakeReplay, t0: number, tick: () => void, setup: Partial<RangeTiming>, encoder: OpenEncoder | null): Promise<EncodedRange> {
   const range = req.job.kind === 'video' ? req.job.video.range : req.job.gif.range;
   const canvas = new OffscreenCanvas(req.width, req.height);
   let stage: Stage;
@@ -37,7 +37,6 @@ export async function rangeOnWebgl(req: RangeRequest, images: Map<string, ImageB
       return canvas;
     });
     const setupMs = performance.now() - t0;
-    const tick = () => void onFrame();
     const result = req.job.kind === 'video' ? await encodeVideoRange(req.job.video, draw, captureFor(req.job.video.choice, canvas, req.width, req.height), () => false, tick, encoder ?? undefined) : await encodeGifRange(req.job.gif, draw, pixelReader(canvas, req.width, req.height), () => false, tick);
     Object.assign(result.timing, setup, { setupMs });
     return result;

@@ -9,7 +9,7 @@
 import * as Comlink from 'comlink';
 import { TakeReplay } from '../core/take/replay';
 import type { PreparedCharacter } from '../core/sim/prepare';
-import { encodeGifRange, encodeVideoRange, openEncoder, rasterCapture, type OpenEncoder, type EncodedRange, type ExportWorkerApi, type PixelFrame, type RangeRequest, type RangeTiming, type VideoRangeJob, wallClock } from '../export/encode';
+import { encodeGifRange, encodeVideoRange, openEncoder, rasterCapture, type OpenEncoder, type EncodedRange, type ExportWorkerApi, type PixelFrame, type RangeRequest, type RangeTiming, type VideoRangeJob, PROGRESS_MS, wallClock } from '../export/encode';
 import { frameDrawer } from '../export/frames';
 import { cssColour, rasterTexture } from '../export/pixels';
 import { RasterStage } from '../export/rasterStage';
@@ -42,6 +42,27 @@ function takeImages(req: RangeRequest): Map<string, { bitmap: ImageBitmap; pixel
   return byId;
 }
 
+/**
+ * Frames done, told to the page at most every PROGRESS_MS and when the range is done (`flush`):
+ * a message per frame would cost the page and this thread a little of the CPU the export uses.
+ */
+function batchedProgress(onFrames: (n: number) => void): { tick: () => void; flush: () => void } {
+  let pending = 0;
+  let sentAt = performance.now();
+  const flush = () => {
+    if (pending) void onFrames(pending);
+    pending = 0;
+    sentAt = performance.now();
+  };
+  return {
+    tick: () => {
+      pending++;
+      if (performance.now() - sentAt >= PROGRESS_MS) flush();
+    },
+    flush,
+  };
+}
+
 /** The character of this worker's last range, for the next range of a warm worker. */
 let heldCharacter: { key: string; prepared: PreparedCharacter } | null = null;
 
@@ -52,7 +73,7 @@ function takeCharacter(req: RangeRequest): PreparedCharacter {
 }
 
 /** The range drawn by the CPU rasteriser. */
-async function rangeOnCpu(req: RangeRequest, replay: TakeReplay, t0: number, onFrame: () => void, setup: Partial<RangeTiming>, encoder: OpenEncoder | null): Promise<EncodedRange> {
+async function rangeOnCpu(req: RangeRequest, replay: TakeReplay, t0: number, tick: () => void, setup: Partial<RangeTiming>, encoder: OpenEncoder | null): Promise<EncodedRange> {
   const range = req.job.kind === 'video' ? req.job.video.range : req.job.gif.range;
   const x0 = performance.now();
   const textures = new Map([...takeImages(req)].map(([id, image]) => [id, (image.pixels ??= rasterTexture(image.bitmap))]));
@@ -67,7 +88,6 @@ async function rangeOnCpu(req: RangeRequest, replay: TakeReplay, t0: number, onF
   let shown = -1;
   const draw = frameDrawer<Raster>(replay, req.schedule, (f) => (f === shown ? stage.raster : ((shown = f), stage.draw())));
   const setupMs = performance.now() - t0;
-  const tick = () => void onFrame();
   let straight: Uint8ClampedArray<ArrayBuffer> | null = null;
   const result =
     req.job.kind === 'video'
@@ -80,12 +100,13 @@ async function rangeOnCpu(req: RangeRequest, replay: TakeReplay, t0: number, onF
 let held: { frames: Uint8ClampedArray<ArrayBuffer>[]; width: number; height: number } | null = null;
 
 const api: ExportWorkerApi = {
-  async encodeRange(req: RangeRequest, onFrame: () => void): Promise<EncodedRange> {
+  async encodeRange(req: RangeRequest, onFrames: (n: number) => void): Promise<EncodedRange> {
     const startMs = Math.max(0, wallClock() - req.sentAt);
     const t0 = performance.now() - startMs;
     // The codec starts while the replay and the stage are built.
     const encoder = req.job.kind === 'video' ? openEncoder(req.job.video.choice) : null;
     let replay: TakeReplay | null = null;
+    const progress = batchedProgress(onFrames);
     try {
       const r0 = performance.now();
       replay = await TakeReplay.create(takeCharacter(req), req.take, { transparent: req.background.kind !== 'document' });
@@ -93,8 +114,9 @@ const api: ExportWorkerApi = {
       // Pixi and the WebGL stage load only when a range is drawn with them.
       const result =
         req.drawWith === 'cpu'
-          ? await rangeOnCpu(req, replay, t0, onFrame, setup, encoder)
-          : await (await import('../export/webglRange')).rangeOnWebgl(req, new Map([...takeImages(req)].map(([id, image]) => [id, image.bitmap])), replay, t0, onFrame, setup, encoder);
+          ? await rangeOnCpu(req, replay, t0, progress.tick, setup, encoder)
+          : await (await import('../export/webglRange')).rangeOnWebgl(req, new Map([...takeImages(req)].map(([id, image]) => [id, image.bitmap])), replay, t0, progress.tick, setup, encoder);
+      progress.flush();
       result.doneAt = wallClock();
       return transferOut(result);
     } finally {

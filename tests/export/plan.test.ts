@@ -4,7 +4,7 @@
  * one encoder writes.
  */
 import { describe, expect, it } from 'vitest';
-import { exportSchedule, isKeyFrame, keyFrameInterval, minRangeFrames, splitFrames } from '../../src/export/plan';
+import { SEEK_COST, exportSchedule, isKeyFrame, keyFrameInterval, minRangeFrames, splitFrames } from '../../src/export/plan';
 import { emptyTiming, encodeGifRange } from '../../src/export/encode';
 import { joinGif } from '../../src/export/mux';
 import type { Take } from '../../src/core/take/types';
@@ -42,6 +42,26 @@ describe('splitFrames', () => {
     expect(splitFrames(48, 2, 12)).toEqual([{ from: 0, to: 24 }, { from: 24, to: 48 }]);
     expect(splitFrames(20, 4, 12)).toEqual([{ from: 0, to: 20 }]);
     expect(() => splitFrames(0, 2, 12)).toThrow(/at least one frame/);
+  });
+
+  it('with a seek cost, gives later ranges fewer frames so that simulating up to the start and encoding cost the same', () => {
+    for (const count of [48, 240, 1001]) {
+      for (const parts of [2, 3, 8]) {
+        const r = splitFrames(count, parts, minRangeFrames(24), SEEK_COST);
+        expect(r[0].from).toBe(0);
+        expect(r.at(-1)!.to).toBe(count);
+        for (let i = 1; i < r.length; i++) expect(r[i].from).toBe(r[i - 1].to);
+        for (const x of r) expect(x.to - x.from).toBeGreaterThanOrEqual(minRangeFrames(24));
+        // Balanced (each cut rounded to a whole frame) where no range is held at the minimum.
+        const costs = r.map((x) => x.from * SEEK_COST + (x.to - x.from));
+        if (r.every((x) => x.to - x.from > minRangeFrames(24))) expect(Math.max(...costs) - Math.min(...costs), `${count} in ${parts}`).toBeLessThanOrEqual(2);
+        if (r.length > 1) expect(r[0].to - r[0].from).toBeGreaterThanOrEqual(r.at(-1)!.to - r.at(-1)!.from);
+        if (count >= 240) expect(r[0].to - r[0].from).toBeGreaterThan(r.at(-1)!.to - r.at(-1)!.from);
+      }
+    }
+    expect(splitFrames(48, 2, 12, 0.1)).toEqual([{ from: 0, to: 25 }, { from: 25, to: 48 }]);
+    // Too short to shift: both ranges keep the minimum.
+    expect(splitFrames(24, 2, 12, 0.1)).toEqual([{ from: 0, to: 12 }, { from: 12, to: 24 }]);
   });
 
   it('puts a key frame at every range start and then every two seconds', () => {
