@@ -7,12 +7,16 @@
  * in memory, split into the same ranges and encoded by as many export workers at once as the
  * export uses, each a VideoEncoder with the export's configuration through the same encoding
  * loop (export.ts `bareEncoderMs`), timed from the start signal to the last worker done, right
- * after each export so both see the same load. Columns: median seconds, multiple of real time
- * (video seconds per wall-clock second; above 1 is faster than real time), export time / bare
- * encoder time (goal ≤ 1.3), and where the time went (summed over the workers). Medians of RUNS
- * after one warm-up; the load average is printed with the table.
+ * after each export so both see the same load (the live stage stopped for both). Columns: median
+ * seconds, multiple of real time (video seconds per wall-clock second; above 1 is faster than
+ * real time), export time / bare encoder time (goal ≤ 1.3), the CPU seconds of each (every
+ * thread of the browser over the timed interval, from /proc: what the machine's load inflates
+ * least), and in a second table where the export's time went (wall ms of the page's parts and
+ * of the slowest range's setup; the rest summed over the workers). Medians of RUNS after one
+ * warm-up; the load average is printed with the table.
  *   npx tsx bench/export.ts   or   npm run bench -- export
- *   (BENCH_RUNS=5, BENCH_LATENCY=realtime to try that mode, BENCH_PAGE=1 for the page rows)
+ *   (BENCH_RUNS=5, BENCH_LATENCY=realtime to try that mode, BENCH_PAGE=1 for the page rows,
+ *   BENCH_DRAW=cpu or webgl for only those rows, BENCH_SECONDS=10 for a longer take)
  */
 import { loadavg } from 'node:os';
 import { readFileSync, readdirSync } from 'node:fs';
@@ -78,7 +82,7 @@ function descendants(root: number): number[] {
 
 /**
  * The browser's CPU time (every process and thread under this one: workers, encoder threads,
- * the page) sampled every few ms while a call runs, so the CPU seconds of a part of it timed on
+ * the page) sampled every 5 ms while a call runs, so the CPU seconds of a part of it timed on
  * the page's clock can be read off (linear between samples; /proc counts in 10 ms ticks).
  * Linux only: elsewhere CPU columns read NaN.
  */
