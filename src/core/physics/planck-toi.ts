@@ -74,98 +74,127 @@ interface WorldState {
   m_solver: { solveWorldTOI: (step: unknown) => void };
 }
 
-/** A body's pose at the start of its sweep: rotation (c, s) and origin (x, y). */
-interface Pose {
-  c: number;
-  s: number;
-  x: number;
-  y: number;
-}
-const poseA: Pose = { c: 1, s: 0, x: 0, y: 0 };
-const poseB: Pose = { c: 1, s: 0, x: 0, y: 0 };
+/**
+ * Scratch for the bounds below. Every intermediate double lives here or in a local: a double
+ * returned from, passed to or stored by a function V8 does not inline is boxed into a new heap
+ * number, and on the rain scene those boxes (some 60 queries per substep) were a third of the
+ * rig step's garbage and the minor collections that follow. The helpers take objects and slot
+ * indices (small integers, never boxed) and write their results into S.
+ */
+const S = new Float64Array(16);
+/** A body's pose at the start of its sweep: rotation (c, s) and origin (x, y), at PA or PB. */
+const PA = 0, PB = 4;
+/** The world point pointGap measures, its result, the travels, the slop. */
+const PX = 8, PY = 9, GAP = 10, TA = 11, TB = 12, TC = 13, SLOP = 14;
 
-function startPose(sw: SweepState, out: Pose): void {
+function startPose(sw: SweepState, o: number): void {
   const c = Math.cos(sw.a0), s = Math.sin(sw.a0);
-  out.c = c;
-  out.s = s;
-  out.x = sw.c0.x - (c * sw.localCenter.x - s * sw.localCenter.y);
-  out.y = sw.c0.y - (s * sw.localCenter.x + c * sw.localCenter.y);
+  S[o] = c;
+  S[o + 1] = s;
+  S[o + 2] = sw.c0.x - (c * sw.localCenter.x - s * sw.localCenter.y);
+  S[o + 3] = sw.c0.y - (s * sw.localCenter.x + c * sw.localCenter.y);
 }
 
-/** |(x, y)| (Math.hypot is several times slower; these are bounds with a margin). */
-function len(x: number, y: number): number {
-  return Math.sqrt(x * x + y * y);
-}
-
-/** The largest distance from the centre of mass to a core point of the shape (local frame). */
-function reach(sh: ShapeState, lc: V): number {
-  if (sh.m_type === 'circle') return len(sh.m_p.x - lc.x, sh.m_p.y - lc.y);
-  let r = 0;
-  for (let i = 0; i < sh.m_count; i++) {
-    const v = sh.m_vertices[i];
-    const d = len(v.x - lc.x, v.y - lc.y);
-    if (d > r) r = d;
-  }
-  return r;
-}
-
-/** How far any core point of the shape can move over the body's sweep. */
-function travel(sw: SweepState, sh: ShapeState): number {
-  const dc = len(sw.c.x - sw.c0.x, sw.c.y - sw.c0.y);
+/**
+ * How far any core point of the shape can move over the body's sweep, into S[k]: the centre's
+ * travel plus the turn times the largest distance from the centre of mass to a core point.
+ * (Lengths by Math.sqrt: Math.hypot is several times slower; these are bounds with a margin.)
+ */
+function travel(sw: SweepState, sh: ShapeState, k: number): void {
+  const ddx = sw.c.x - sw.c0.x, ddy = sw.c.y - sw.c0.y;
+  const dc = Math.sqrt(ddx * ddx + ddy * ddy);
   const da = Math.abs(sw.a - sw.a0);
-  return da === 0 ? dc : dc + da * reach(sh, sw.localCenter);
+  if (da === 0) {
+    S[k] = dc;
+    return;
+  }
+  const lc = sw.localCenter;
+  let r = 0;
+  if (sh.m_type === 'circle') {
+    const x = sh.m_p.x - lc.x, y = sh.m_p.y - lc.y;
+    r = Math.sqrt(x * x + y * y);
+  } else {
+    for (let i = 0; i < sh.m_count; i++) {
+      const v = sh.m_vertices[i];
+      const x = v.x - lc.x, y = v.y - lc.y;
+      const d = Math.sqrt(x * x + y * y);
+      if (d > r) r = d;
+    }
+  }
+  S[k] = dc + da * r;
 }
 
-/** Largest face separation of world point (px, py) from polygon `p` at pose P. */
-function pointGap(p: ShapeState, P: Pose, px: number, py: number): number {
+/** Largest face separation of the world point (S[PX], S[PY]) from polygon `p` at pose S[o..], into S[GAP]. */
+function pointGap(p: ShapeState, o: number): void {
+  const c = S[o], s = S[o + 1];
   // The point in p's local frame.
-  const dx = px - P.x, dy = py - P.y;
-  const lx = P.c * dx + P.s * dy, ly = -P.s * dx + P.c * dy;
+  const dx = S[PX] - S[o + 2], dy = S[PY] - S[o + 3];
+  const lx = c * dx + s * dy, ly = -s * dx + c * dy;
   let best = -Infinity;
   for (let i = 0; i < p.m_count; i++) {
     const n = p.m_normals[i], v = p.m_vertices[i];
     const g = n.x * (lx - v.x) + n.y * (ly - v.y);
     if (g > best) best = g;
   }
-  return best;
+  S[GAP] = best;
 }
 
-/** Largest gap along p's face normals between polygon p (pose P) and polygon q (pose Q). */
-function faceGap(p: ShapeState, P: Pose, q: ShapeState, Q: Pose): number {
+/** The world centre of circle `sh` at pose S[o..] into (S[PX], S[PY]). */
+function circleCentre(sh: ShapeState, o: number): void {
+  const c = S[o], s = S[o + 1];
+  S[PX] = S[o + 2] + c * sh.m_p.x - s * sh.m_p.y;
+  S[PY] = S[o + 3] + s * sh.m_p.x + c * sh.m_p.y;
+}
+
+/** Largest gap along p's face normals between polygon p (pose S[oP..]) and polygon q (pose S[oQ..]), into S[k]. */
+function faceGap(p: ShapeState, oP: number, q: ShapeState, oQ: number, k: number): void {
+  const Pc = S[oP], Ps = S[oP + 1], Px = S[oP + 2], Py = S[oP + 3];
+  const Qc = S[oQ], Qs = S[oQ + 1], Qx = S[oQ + 2], Qy = S[oQ + 3];
   let best = -Infinity;
   for (let i = 0; i < p.m_count; i++) {
     const n = p.m_normals[i], v = p.m_vertices[i];
     // The normal and vertex in world coordinates.
-    const nx = P.c * n.x - P.s * n.y, ny = P.s * n.x + P.c * n.y;
-    const vx = P.x + P.c * v.x - P.s * v.y, vy = P.y + P.s * v.x + P.c * v.y;
+    const nx = Pc * n.x - Ps * n.y, ny = Ps * n.x + Pc * n.y;
+    const vx = Px + Pc * v.x - Ps * v.y, vy = Py + Ps * v.x + Pc * v.y;
     let min = Infinity;
     for (let j = 0; j < q.m_count; j++) {
       const w = q.m_vertices[j];
-      const wx = Q.x + Q.c * w.x - Q.s * w.y, wy = Q.y + Q.s * w.x + Q.c * w.y;
+      const wx = Qx + Qc * w.x - Qs * w.y, wy = Qy + Qs * w.x + Qc * w.y;
       const g = nx * (wx - vx) + ny * (wy - vy);
       if (g < min) min = g;
     }
     if (min > best) best = min;
   }
-  return best;
+  S[k] = best;
 }
 
-/** A lower bound on the distance between the two core shapes at the start of the sweeps, or NaN. */
-function coreGap(sa: ShapeState, A: Pose, sb: ShapeState, B: Pose): number {
+/**
+ * A lower bound on the distance between the two core shapes at the start of the sweeps (poses
+ * S[PA..], S[PB..]) into S[GAP], NaN for shapes it does not bound: circle–circle the centre
+ * distance; polygon–circle the largest face separation of the centre; polygon–polygon the
+ * largest separating-axis gap over both polygons' face normals.
+ */
+function coreGap(sa: ShapeState, sb: ShapeState): void {
   const ta = sa.m_type, tb = sb.m_type;
   if (ta === 'circle' && tb === 'circle') {
-    const ax = A.x + A.c * sa.m_p.x - A.s * sa.m_p.y, ay = A.y + A.s * sa.m_p.x + A.c * sa.m_p.y;
-    const bx = B.x + B.c * sb.m_p.x - B.s * sb.m_p.y, by = B.y + B.s * sb.m_p.x + B.c * sb.m_p.y;
-    return len(bx - ax, by - ay);
+    circleCentre(sa, PA);
+    const ax = S[PX], ay = S[PY];
+    circleCentre(sb, PB);
+    const dx = S[PX] - ax, dy = S[PY] - ay;
+    S[GAP] = Math.sqrt(dx * dx + dy * dy);
+  } else if (ta === 'polygon' && tb === 'circle') {
+    circleCentre(sb, PB);
+    pointGap(sa, PA);
+  } else if (ta === 'circle' && tb === 'polygon') {
+    circleCentre(sa, PA);
+    pointGap(sb, PB);
+  } else if (ta === 'polygon' && tb === 'polygon') {
+    faceGap(sa, PA, sb, PB, TA);
+    faceGap(sb, PB, sa, PA, TB);
+    S[GAP] = Math.max(S[TA], S[TB]);
+  } else {
+    S[GAP] = NaN;
   }
-  if (ta === 'polygon' && tb === 'circle') {
-    return pointGap(sa, A, B.x + B.c * sb.m_p.x - B.s * sb.m_p.y, B.y + B.s * sb.m_p.x + B.c * sb.m_p.y);
-  }
-  if (ta === 'circle' && tb === 'polygon') {
-    return pointGap(sb, B, A.x + A.c * sa.m_p.x - A.s * sa.m_p.y, A.y + A.s * sa.m_p.x + A.c * sa.m_p.y);
-  }
-  if (ta === 'polygon' && tb === 'polygon') return Math.max(faceGap(sa, A, sb, B), faceGap(sb, B, sa, A));
-  return NaN;
 }
 
 /**
@@ -173,38 +202,53 @@ function coreGap(sa: ShapeState, A: Pose, sb: ShapeState, B: Pose): number {
  * sweeps (from c0/a0 to c/a). Exported for the tests.
  */
 export function surelyClear(c: ContactState, slop: number): boolean {
+  S[SLOP] = slop;
+  return clear(c);
+}
+
+/** surelyClear with the slop in S[SLOP]. */
+function clear(c: ContactState): boolean {
   const sa = c.m_fixtureA.m_shape, sb = c.m_fixtureB.m_shape;
   const swA = c.m_fixtureA.m_body.m_sweep, swB = c.m_fixtureB.m_body.m_sweep;
-  startPose(swA, poseA);
-  startPose(swB, poseB);
-  const gap = coreGap(sa, poseA, sb, poseB);
+  startPose(swA, PA);
+  startPose(swB, PB);
+  coreGap(sa, sb);
+  const gap = S[GAP];
   if (!(gap > 0)) return false;
+  const slop = S[SLOP];
   const target = Math.max(slop, sa.m_radius + sb.m_radius - 3 * slop);
   const tolerance = 0.25 * slop;
   // Rounding in GJK and in these bounds is far below a thousandth of the slop.
   const margin = 1e-3 * slop;
-  let move = travel(swA, sa) + travel(swB, sb);
-  if (sa.m_type === 'polygon' && sb.m_type === 'circle') move = Math.min(move, circleTravelOn(swA, swB, sb));
-  else if (sa.m_type === 'circle' && sb.m_type === 'polygon') move = Math.min(move, circleTravelOn(swB, swA, sa));
+  travel(swA, sa, TA);
+  travel(swB, sb, TB);
+  let move = S[TA] + S[TB];
+  if (sa.m_type === 'polygon' && sb.m_type === 'circle') {
+    circleTravelOn(swA, swB, sb);
+    move = Math.min(move, S[TC]);
+  } else if (sa.m_type === 'circle' && sb.m_type === 'polygon') {
+    circleTravelOn(swB, swA, sa);
+    move = Math.min(move, S[TC]);
+  }
   return gap - move > target + tolerance + margin;
 }
 
 /**
  * How far a circle's centre (shape `c` on sweep swC) can move in the frame of a polygon's body
- * (sweep swP) over the sweeps, which bounds how much the polygon–circle gap can close. With
- * u(t) the vector from the polygon body's centre of mass to the circle's centre, the centre in
- * the polygon's frame moves at most |u'| + |aP'|·|u| per unit t, where |u'| <= |Δ(cC - cP)| +
- * |ΔaC|·|rC| and |u(t)| <= |u(0)| + that. Much less than the two travels when a drop rides on a
- * moving part (both move together).
+ * (sweep swP) over the sweeps, into S[TC], which bounds how much the polygon–circle gap can
+ * close. With u(t) the vector from the polygon body's centre of mass to the circle's centre,
+ * the centre in the polygon's frame moves at most |u'| + |aP'|·|u| per unit t, where
+ * |u'| <= |Δ(cC - cP)| + |ΔaC|·|rC| and |u(t)| <= |u(0)| + that. Much less than the two
+ * travels when a drop rides on a moving part (both move together).
  */
-function circleTravelOn(swP: SweepState, swC: SweepState, c: ShapeState): number {
+function circleTravelOn(swP: SweepState, swC: SweepState, c: ShapeState): void {
   const dcx = swC.c.x - swC.c0.x - (swP.c.x - swP.c0.x), dcy = swC.c.y - swC.c0.y - (swP.c.y - swP.c0.y);
   const rx = c.m_p.x - swC.localCenter.x, ry = c.m_p.y - swC.localCenter.y;
-  const du = len(dcx, dcy) + Math.abs(swC.a - swC.a0) * len(rx, ry);
+  const du = Math.sqrt(dcx * dcx + dcy * dcy) + Math.abs(swC.a - swC.a0) * Math.sqrt(rx * rx + ry * ry);
   // u(0): the circle's centre at the sweep's start less the polygon body's centre of mass.
   const ca = Math.cos(swC.a0), sa = Math.sin(swC.a0);
   const ux = swC.c0.x + ca * rx - sa * ry - swP.c0.x, uy = swC.c0.y + sa * rx + ca * ry - swP.c0.y;
-  return du + Math.abs(swP.a - swP.a0) * (len(ux, uy) + du);
+  S[TC] = du + Math.abs(swP.a - swP.a0) * (Math.sqrt(ux * ux + uy * uy) + du);
 }
 
 /**
@@ -213,7 +257,7 @@ function circleTravelOn(swP: SweepState, swC: SweepState, c: ShapeState): number
  * "no impact". Run only at the start of a step's TOI phase, when every sweep starts at alpha 0.
  */
 function settleClearContacts(world: WorldState): void {
-  const slop = Settings.linearSlop * Settings.lengthUnitsPerMeter;
+  S[SLOP] = Settings.linearSlop * Settings.lengthUnitsPerMeter;
   for (let c = world.m_contactList; c; c = c.m_next) {
     if (!c.m_enabledFlag || c.m_toiFlag) continue;
     const fA = c.m_fixtureA, fB = c.m_fixtureB;
@@ -225,7 +269,7 @@ function settleClearContacts(world: WorldState): void {
     const collideA = bA.m_bulletFlag || bA.m_type !== 'dynamic';
     const collideB = bB.m_bulletFlag || bB.m_type !== 'dynamic';
     if (!collideA && !collideB) continue;
-    if (surelyClear(c, slop)) {
+    if (clear(c)) {
       c.m_toi = 1;
       c.m_toiFlag = true;
     }
