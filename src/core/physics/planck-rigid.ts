@@ -51,28 +51,43 @@ interface PrismaticState extends JointState {
   m_upperTranslation: number;
 }
 
-const linearSlop = (): number => Settings.linearSlop * Settings.lengthUnitsPerMeter;
+/**
+ * Scratch shared by the helpers below (the solvers run one joint at a time). A double passed to,
+ * returned from or stored by a function V8 does not inline is boxed into a new heap number; the
+ * helpers take objects only and pass their numbers through here, so the solver steps allocate
+ * nothing of their own.
+ */
+const R = new Float64Array(20);
+/** An impulse for push / shift: linear (R_PX, R_PY), angular parts R_LA, R_LB. */
+const R_PX = 0, R_PY = 1, R_LA = 2, R_LB = 3;
+/** arms' results. */
+const R_SA = 4, R_CA = 5, R_SB = 6, R_CB = 7, R_RAX = 8, R_RAY = 9, R_RBX = 10, R_RBY = 11;
+/** fillK's arguments. */
+const R_S1 = 12, R_S2 = 13, R_A1 = 14, R_A2 = 15;
+/** solve33's right-hand side; its result goes to its `out`. */
+const R_VX = 16, R_VY = 17, R_VZ = 18;
 
 /**
  * The bodies' rotations and the anchors relative to their centres of mass, rotated (planck:
- * Rot.neo(a) and Rot.mulVec2(q, localAnchor - localCenter)). One scratch object: the solvers
- * run one joint at a time.
+ * Rot.neo(a) and Rot.mulVec2(q, localAnchor - localCenter)), at the solver positions' angles,
+ * into R[R_SA..R_RBY].
  */
-const arm = { sA: 0, cA: 0, sB: 0, cB: 0, rAx: 0, rAy: 0, rBx: 0, rBy: 0 };
-function arms(j: JointState, m: Masses, aA: number, aB: number): typeof arm {
-  const sA = (arm.sA = Math.sin(aA)), cA = (arm.cA = Math.cos(aA));
-  const sB = (arm.sB = Math.sin(aB)), cB = (arm.cB = Math.cos(aB));
+function arms(j: JointState, m: Masses): void {
+  const aA = j.m_bodyA.c_position.a, aB = j.m_bodyB.c_position.a;
+  const sA = (R[R_SA] = Math.sin(aA)), cA = (R[R_CA] = Math.cos(aA));
+  const sB = (R[R_SB] = Math.sin(aB)), cB = (R[R_CB] = Math.cos(aB));
   const pax = j.m_localAnchorA.x - m.lcA.x, pay = j.m_localAnchorA.y - m.lcA.y;
   const pbx = j.m_localAnchorB.x - m.lcB.x, pby = j.m_localAnchorB.y - m.lcB.y;
-  arm.rAx = cA * pax - sA * pay;
-  arm.rAy = sA * pax + cA * pay;
-  arm.rBx = cB * pbx - sB * pby;
-  arm.rBy = sB * pbx + cB * pby;
-  return arm;
+  R[R_RAX] = cA * pax - sA * pay;
+  R[R_RAY] = sA * pax + cA * pay;
+  R[R_RBX] = cB * pbx - sB * pby;
+  R[R_RBY] = sB * pbx + cB * pby;
 }
 
-/** The prismatic joint's 3x3 mass matrix (planck's m_K, built the same way) into K. */
-function fillK(K: { ex: V3; ey: V3; ez: V3 }, mA: number, mB: number, iA: number, iB: number, s1: number, s2: number, a1: number, a2: number): void {
+/** The prismatic joint's 3x3 mass matrix (planck's m_K, built the same way) into K, from m and R[R_S1..R_A2]. */
+function fillK(K: { ex: V3; ey: V3; ez: V3 }, m: Masses): void {
+  const mA = m.mA, mB = m.mB, iA = m.iA, iB = m.iB;
+  const s1 = R[R_S1], s2 = R[R_S2], a1 = R[R_A1], a2 = R[R_A2];
   const k11 = mA + mB + iA * s1 * s1 + iB * s2 * s2;
   const k12 = iA * s1 + iB * s2;
   const k13 = iA * s1 * a1 + iB * s2 * a2;
@@ -92,30 +107,32 @@ function fillK(K: { ex: V3; ey: V3; ez: V3 }, mA: number, mB: number, iA: number
 }
 
 /**
- * An impulse (Px, Py) with angular parts LA, LB on the solver velocities, as planck applies it:
+ * The impulse in R (linear R_PX, R_PY, angular parts R_LA, R_LB) on the solver velocities, as planck applies it:
  * vA.subMul(mA, P), wA -= iA·LA, vB.addMul(mB, P), wB += iB·LB. push and shift stay two
  * functions (and apart from planck-joint.ts's apply): one shared body would pick the fields
  * (v/w or c/a) by name at run time, a keyed access per term on the hottest path.
  */
-function push(j: JointState, m: Masses, Px: number, Py: number, LA: number, LB: number): void {
+function push(j: JointState, m: Masses): void {
   const A = j.m_bodyA.c_velocity, B = j.m_bodyB.c_velocity;
+  const Px = R[R_PX], Py = R[R_PY];
   A.v.x -= m.mA * Px;
   A.v.y -= m.mA * Py;
-  A.w -= m.iA * LA;
+  A.w -= m.iA * R[R_LA];
   B.v.x += m.mB * Px;
   B.v.y += m.mB * Py;
-  B.w += m.iB * LB;
+  B.w += m.iB * R[R_LB];
 }
 
 /** The same on the solver positions (position correction; apart from push for the reason given there). */
-function shift(j: JointState, m: Masses, Px: number, Py: number, LA: number, LB: number): void {
+function shift(j: JointState, m: Masses): void {
   const A = j.m_bodyA.c_position, B = j.m_bodyB.c_position;
+  const Px = R[R_PX], Py = R[R_PY];
   A.c.x -= m.mA * Px;
   A.c.y -= m.mA * Py;
-  A.a -= m.iA * LA;
+  A.a -= m.iA * R[R_LA];
   B.c.x += m.mB * Px;
   B.c.y += m.mB * Py;
-  B.a += m.iB * LB;
+  B.a += m.iB * R[R_LB];
 }
 
 /**
@@ -164,8 +181,8 @@ export class RigidPivot extends RevoluteJoint {
     const j = this.st;
     readMasses(j, this.ms);
     const A = j.m_bodyA, B = j.m_bodyB;
-    const r = arms(j, this.ms, A.c_position.a, B.c_position.a);
-    const rAx = (this.rAx = r.rAx), rAy = (this.rAy = r.rAy), rBx = (this.rBx = r.rBx), rBy = (this.rBy = r.rBy);
+    arms(j, this.ms);
+    const rAx = (this.rAx = R[R_RAX]), rAy = (this.rAy = R[R_RAY]), rBx = (this.rBx = R[R_RBX]), rBy = (this.rBy = R[R_RBY]);
     const ms = this.ms, mA = ms.mA, mB = ms.mB, iA = ms.iA, iB = ms.iB;
     this.k11 = mA + mB + rAy * rAy * iA + rBy * rBy * iB;
     this.k12 = -rAy * rAx * iA - rBy * rBx * iB;
@@ -178,7 +195,11 @@ export class RigidPivot extends RevoluteJoint {
       I.z *= step.dtRatio;
       j.m_motorImpulse *= step.dtRatio;
       const px = I.x, py = I.y;
-      push(j, this.ms, px, py, rAx * py - rAy * px + j.m_motorImpulse + I.z, rBx * py - rBy * px + j.m_motorImpulse + I.z);
+      R[R_PX] = px;
+      R[R_PY] = py;
+      R[R_LA] = rAx * py - rAy * px + j.m_motorImpulse + I.z;
+      R[R_LB] = rBx * py - rBy * px + j.m_motorImpulse + I.z;
+      push(j, this.ms);
     } else {
       I.x = 0;
       I.y = 0;
@@ -207,15 +228,19 @@ export class RigidPivot extends RevoluteJoint {
     const iy = det * (a11 * vy - a21 * vx);
     j.m_impulse.x += ix;
     j.m_impulse.y += iy;
-    push(j, this.ms, ix, iy, rAx * iy - rAy * ix, rBx * iy - rBy * ix);
+    R[R_PX] = ix;
+    R[R_PY] = iy;
+    R[R_LA] = rAx * iy - rAy * ix;
+    R[R_LB] = rBx * iy - rBy * ix;
+    push(j, this.ms);
   }
 
   override solvePositionConstraints(): boolean {
     const j = this.st;
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
-    const r = arms(j, this.ms, A.c_position.a, B.c_position.a);
-    const rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
+    arms(j, this.ms);
+    const rAx = R[R_RAX], rAy = R[R_RAY], rBx = R[R_RBX], rBy = R[R_RBY];
     let Cx = 0, Cy = 0;
     Cx += 1 * cB.x + 1 * rBx;
     Cy += 1 * cB.y + 1 * rBy;
@@ -232,19 +257,21 @@ export class RigidPivot extends RevoluteJoint {
     if (det !== 0) det = 1 / det;
     const ix = -(det * (d * Cx - b * Cy));
     const iy = -(det * (a * Cy - c * Cx));
-    shift(j, this.ms, ix, iy, rAx * iy - rAy * ix, rBx * iy - rBy * ix);
-    return positionError <= linearSlop() && 0 <= Settings.angularSlop;
+    R[R_PX] = ix;
+    R[R_PY] = iy;
+    R[R_LA] = rAx * iy - rAy * ix;
+    R[R_LB] = rBx * iy - rBy * ix;
+    shift(j, this.ms);
+    return positionError <= Settings.linearSlop * Settings.lengthUnitsPerMeter && 0 <= Settings.angularSlop;
   }
 }
 
 const INACTIVE = 0, AT_LOWER = 1, AT_UPPER = 2, EQUAL = 3;
 
-function clamp(x: number, lo: number, hi: number): number {
-  return x < lo ? lo : x > hi ? hi : x;
-}
 
-/** planck's Mat33.solve33 of (vx, vy, vz), into `out` (same operations, same order). */
-function solve33(K: { ex: V3; ey: V3; ez: V3 }, vx: number, vy: number, vz: number, out: V3): void {
+/** planck's Mat33.solve33 of (R[R_VX], R[R_VY], R[R_VZ]), into `out` (same operations, same order). */
+function solve33(K: { ex: V3; ey: V3; ez: V3 }, out: V3): void {
+  const vx = R[R_VX], vy = R[R_VY], vz = R[R_VZ];
   const ex = K.ex, ey = K.ey, ez = K.ez;
   let cx = ey.y * ez.z - ey.z * ez.y;
   let cy = ey.z * ez.x - ey.x * ez.z;
@@ -281,8 +308,8 @@ export class RigidPrismatic extends PrismaticJoint {
     if (j.m_enableMotor) return super.initVelocityConstraints(step);
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
-    const r = arms(j, this.ms, A.c_position.a, B.c_position.a);
-    const sA = r.sA, qcA = r.cA, rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
+    arms(j, this.ms);
+    const sA = R[R_SA], qcA = R[R_CA], rAx = R[R_RAX], rAy = R[R_RAY], rBx = R[R_RBX], rBy = R[R_RBY];
     let dx = 0, dy = 0;
     dx += 1 * cB.x + 1 * rBx;
     dy += 1 * cB.y + 1 * rBy;
@@ -302,11 +329,15 @@ export class RigidPrismatic extends PrismaticJoint {
     j.m_perp.y = pxy;
     const s1 = (j.m_s1 = (dx + rAx) * pxy - (dy + rAy) * pxx);
     const s2 = (j.m_s2 = rBx * pxy - rBy * pxx);
-    fillK(j.m_K, mA, mB, iA, iB, s1, s2, a1, a2);
+    R[R_S1] = s1;
+    R[R_S2] = s2;
+    R[R_A1] = a1;
+    R[R_A2] = a2;
+    fillK(j.m_K, ms);
     const I = j.m_impulse;
     if (j.m_enableLimit) {
       const jointTranslation = axx * dx + axy * dy;
-      if (Math.abs(j.m_upperTranslation - j.m_lowerTranslation) < 2 * linearSlop()) {
+      if (Math.abs(j.m_upperTranslation - j.m_lowerTranslation) < 2 * (Settings.linearSlop * Settings.lengthUnitsPerMeter)) {
         j.m_limitState = EQUAL;
       } else if (jointTranslation <= j.m_lowerTranslation) {
         if (j.m_limitState != AT_LOWER) {
@@ -336,7 +367,11 @@ export class RigidPrismatic extends PrismaticJoint {
       const Px = I.x * pxx + axial * axx, Py = I.x * pxy + axial * axy;
       const LA = I.x * s1 + I.y + axial * a1;
       const LB = I.x * s2 + I.y + axial * a2;
-      push(j, this.ms, Px, Py, LA, LB);
+      R[R_PX] = Px;
+      R[R_PY] = Py;
+      R[R_LA] = LA;
+      R[R_LB] = LB;
+      push(j, this.ms);
     } else {
       I.x = 0;
       I.y = 0;
@@ -364,7 +399,10 @@ export class RigidPrismatic extends PrismaticJoint {
       const I = j.m_impulse;
       const f1x = I.x, f1y = I.y, f1z = I.z;
       const df = this.r3;
-      solve33(K, -c1x, -c1y, -cdot2, df);
+      R[R_VX] = -c1x;
+      R[R_VY] = -c1y;
+      R[R_VZ] = -cdot2;
+      solve33(K, df);
       I.x += df.x;
       I.y += df.y;
       I.z += df.z;
@@ -381,7 +419,11 @@ export class RigidPrismatic extends PrismaticJoint {
       const Px = dx * px + dz * j.m_axis.x, Py = dx * py + dz * j.m_axis.y;
       const LA = dx * s1 + dy + dz * j.m_a1;
       const LB = dx * s2 + dy + dz * j.m_a2;
-      push(j, this.ms, Px, Py, LA, LB);
+      R[R_PX] = Px;
+      R[R_PY] = Py;
+      R[R_LA] = LA;
+      R[R_LB] = LB;
+      push(j, this.ms);
       return;
     }
     // Mat33.solve22 of -Cdot1.
@@ -396,7 +438,11 @@ export class RigidPrismatic extends PrismaticJoint {
     const Px = dfx * px, Py = dfx * py;
     const LA = dfx * s1 + dfy;
     const LB = dfx * s2 + dfy;
-    push(j, this.ms, Px, Py, LA, LB);
+    R[R_PX] = Px;
+    R[R_PY] = Py;
+    R[R_LA] = LA;
+    R[R_LB] = LB;
+    push(j, this.ms);
   }
 
   override solvePositionConstraints(): boolean {
@@ -405,8 +451,8 @@ export class RigidPrismatic extends PrismaticJoint {
     const cA = A.c_position.c, cB = B.c_position.c;
     const aA = A.c_position.a, aB = B.c_position.a;
     const ms = this.ms, mA = ms.mA, mB = ms.mB, iA = ms.iA, iB = ms.iB;
-    const r = arms(j, this.ms, aA, aB);
-    const sA = r.sA, qcA = r.cA, rAx = r.rAx, rAy = r.rAy, rBx = r.rBx, rBy = r.rBy;
+    arms(j, this.ms);
+    const sA = R[R_SA], qcA = R[R_CA], rAx = R[R_RAX], rAy = R[R_RAY], rBx = R[R_RBX], rBy = R[R_RBY];
     const dx = cB.x + rBx - (cA.x + rAx), dy = cB.y + rBy - (cA.y + rAy);
     const X = j.m_localXAxisA, Y = j.m_localYAxisA;
     const axx = qcA * X.x - sA * X.y, axy = sA * X.x + qcA * X.y;
@@ -423,27 +469,36 @@ export class RigidPrismatic extends PrismaticJoint {
     let C2 = 0;
     if (j.m_enableLimit) {
       const t = axx * dx + axy * dy;
-      const slop = linearSlop(), maxCorrection = Settings.maxLinearCorrection * Settings.lengthUnitsPerMeter;
+      const slop = Settings.linearSlop * Settings.lengthUnitsPerMeter, maxCorrection = Settings.maxLinearCorrection * Settings.lengthUnitsPerMeter;
       if (Math.abs(j.m_upperTranslation - j.m_lowerTranslation) < 2 * slop) {
-        C2 = clamp(t, -maxCorrection, maxCorrection);
+        C2 = t < -maxCorrection ? -maxCorrection : t > maxCorrection ? maxCorrection : t;
         linearError = Math.max(linearError, Math.abs(t));
         active = true;
       } else if (t <= j.m_lowerTranslation) {
-        C2 = clamp(t - j.m_lowerTranslation + slop, -maxCorrection, 0);
+        const x = t - j.m_lowerTranslation + slop;
+        C2 = x < -maxCorrection ? -maxCorrection : x > 0 ? 0 : x;
         linearError = Math.max(linearError, j.m_lowerTranslation - t);
         active = true;
       } else if (t >= j.m_upperTranslation) {
-        C2 = clamp(t - j.m_upperTranslation - slop, 0, maxCorrection);
+        const x = t - j.m_upperTranslation - slop;
+        C2 = x < 0 ? 0 : x > maxCorrection ? maxCorrection : x;
         linearError = Math.max(linearError, t - j.m_upperTranslation);
         active = true;
       }
     }
     let ix: number, iy: number, iz: number;
     const K = this.K3;
-    fillK(K, mA, mB, iA, iB, s1, s2, a1, a2);
+    R[R_S1] = s1;
+    R[R_S2] = s2;
+    R[R_A1] = a1;
+    R[R_A2] = a2;
+    fillK(K, ms);
     if (active) {
       const r3 = this.r3;
-      solve33(K, -C1x, -C1y, -C2, r3);
+      R[R_VX] = -C1x;
+      R[R_VY] = -C1y;
+      R[R_VZ] = -C2;
+      solve33(K, r3);
       ix = r3.x;
       iy = r3.y;
       iz = r3.z;
@@ -460,7 +515,11 @@ export class RigidPrismatic extends PrismaticJoint {
     const Px = ix * pxx + iz * axx, Py = ix * pxy + iz * axy;
     const LA = ix * s1 + iy + iz * a1;
     const LB = ix * s2 + iy + iz * a2;
-    shift(j, this.ms, Px, Py, LA, LB);
-    return linearError <= linearSlop() && angularError <= Settings.angularSlop;
+    R[R_PX] = Px;
+    R[R_PY] = Py;
+    R[R_LA] = LA;
+    R[R_LB] = LB;
+    shift(j, this.ms);
+    return linearError <= Settings.linearSlop * Settings.lengthUnitsPerMeter && angularError <= Settings.angularSlop;
   }
 }
