@@ -232,17 +232,6 @@ function solveWorld(solver: SolverState, step: TimeStep, cache: IslandCache): vo
   cache.valid = true;
 }
 
-/** The body's solver position (c, a) and velocity (v, w). */
-function setSolverState(body: BodyState, cx: number, cy: number, a: number, vx: number, vy: number, w: number): void {
-  const p = body.c_position, v = body.c_velocity;
-  p.c.x = cx;
-  p.c.y = cy;
-  p.a = a;
-  v.v.x = vx;
-  v.v.y = vy;
-  v.w = w;
-}
-
 /** planck's solveIsland without the sleep pass (the world never sleeps). */
 function solveIsland(world: WorldState, step: TimeStep, bodies: BodyState[], contacts: ContactState[], joints: JointState[], rigid: JointState[]): void {
   const gravity = world.m_gravity;
@@ -270,7 +259,15 @@ function solveIsland(world: WorldState, step: TimeStep, bodies: BodyState[], con
       vy = ld * vy;
       w *= 1 / (1 + h * body.m_angularDamping);
     }
-    setSolverState(body, cx, cy, a, vx, vy, w);
+    // The body's solver position (c, a) and velocity (v, w), written here: a helper taking the
+    // six doubles as arguments boxed each one whenever V8 did not inline it.
+    const p = body.c_position, v = body.c_velocity;
+    p.c.x = cx;
+    p.c.y = cy;
+    p.a = a;
+    v.v.x = vx;
+    v.v.y = vy;
+    v.w = w;
   }
   for (let i = 0; i < contacts.length; ++i) contacts[i].initConstraint(step);
   for (let i = 0; i < contacts.length; ++i) contacts[i].initVelocityConstraint(step);
@@ -311,7 +308,12 @@ function solveIsland(world: WorldState, step: TimeStep, bodies: BodyState[], con
     cx += h * vx;
     cy += h * vy;
     a += h * w;
-    setSolverState(body, cx, cy, a, vx, vy, w);
+    p.c.x = cx;
+    p.c.y = cy;
+    p.a = a;
+    v.v.x = vx;
+    v.v.y = vy;
+    v.w = w;
   }
   const linearSlop = Settings.linearSlop * L;
   for (let i = 0; i < step.positionIterations; ++i) {

@@ -43,7 +43,6 @@ interface PrismaticState extends JointState {
   m_s1: number;
   m_s2: number;
   m_motorMass: number;
-  m_K: { ex: V3; ey: V3; ez: V3 };
   m_enableLimit: boolean;
   m_enableMotor: boolean;
   m_limitState: number;
@@ -57,15 +56,15 @@ interface PrismaticState extends JointState {
  * helpers take objects only and pass their numbers through here, so the solver steps allocate
  * nothing of their own.
  */
-const R = new Float64Array(20);
+const R = new Float64Array(22);
 /** An impulse for push / shift: linear (R_PX, R_PY), angular parts R_LA, R_LB. */
 const R_PX = 0, R_PY = 1, R_LA = 2, R_LB = 3;
 /** arms' results. */
 const R_SA = 4, R_CA = 5, R_SB = 6, R_CB = 7, R_RAX = 8, R_RAY = 9, R_RBX = 10, R_RBY = 11;
 /** fillK's arguments. */
 const R_S1 = 12, R_S2 = 13, R_A1 = 14, R_A2 = 15;
-/** solve33's right-hand side; its result goes to its `out`. */
-const R_VX = 16, R_VY = 17, R_VZ = 18;
+/** solve33's right-hand side and result. */
+const R_VX = 16, R_VY = 17, R_VZ = 18, R_OX = 19, R_OY = 20, R_OZ = 21;
 
 /**
  * The bodies' rotations and the anchors relative to their centres of mass, rotated (planck:
@@ -84,8 +83,16 @@ function arms(j: JointState, m: Masses): void {
   R[R_RBY] = sB * pbx + cB * pby;
 }
 
+/**
+ * A 3x3 matrix by columns, planck's Mat33 ex, ey, ez: K[0..2] = ex.x, ex.y, ex.z, and so on.
+ * In a Float64Array of the joint's own: stored into planck's Mat33 (Vec3 columns) or into a
+ * {x, y, z} literal (a hidden class the whole program shares), a double could be boxed anew.
+ */
+type M33 = Float64Array;
+const EXX = 0, EXY = 1, EXZ = 2, EYX = 3, EYY = 4, EYZ = 5, EZX = 6, EZY = 7, EZZ = 8;
+
 /** The prismatic joint's 3x3 mass matrix (planck's m_K, built the same way) into K, from m and R[R_S1..R_A2]. */
-function fillK(K: { ex: V3; ey: V3; ez: V3 }, m: Masses): void {
+function fillK(K: M33, m: Masses): void {
   const mA = m.mA, mB = m.mB, iA = m.iA, iB = m.iB;
   const s1 = R[R_S1], s2 = R[R_S2], a1 = R[R_A1], a2 = R[R_A2];
   const k11 = mA + mB + iA * s1 * s1 + iB * s2 * s2;
@@ -95,15 +102,15 @@ function fillK(K: { ex: V3; ey: V3; ez: V3 }, m: Masses): void {
   if (k22 == 0) k22 = 1;
   const k23 = iA * a1 + iB * a2;
   const k33 = mA + mB + iA * a1 * a1 + iB * a2 * a2;
-  K.ex.x = k11;
-  K.ex.y = k12;
-  K.ex.z = k13;
-  K.ey.x = k12;
-  K.ey.y = k22;
-  K.ey.z = k23;
-  K.ez.x = k13;
-  K.ez.y = k23;
-  K.ez.z = k33;
+  K[EXX] = k11;
+  K[EXY] = k12;
+  K[EXZ] = k13;
+  K[EYX] = k12;
+  K[EYY] = k22;
+  K[EYZ] = k23;
+  K[EZX] = k13;
+  K[EZY] = k23;
+  K[EZZ] = k33;
 }
 
 /**
@@ -269,33 +276,36 @@ export class RigidPivot extends RevoluteJoint {
 const INACTIVE = 0, AT_LOWER = 1, AT_UPPER = 2, EQUAL = 3;
 
 
-/** planck's Mat33.solve33 of (R[R_VX], R[R_VY], R[R_VZ]), into `out` (same operations, same order). */
-function solve33(K: { ex: V3; ey: V3; ez: V3 }, out: V3): void {
+/** planck's Mat33.solve33 of (R[R_VX], R[R_VY], R[R_VZ]), into R[R_OX..R_OZ] (same operations, same order). */
+function solve33(K: M33): void {
   const vx = R[R_VX], vy = R[R_VY], vz = R[R_VZ];
-  const ex = K.ex, ey = K.ey, ez = K.ez;
-  let cx = ey.y * ez.z - ey.z * ez.y;
-  let cy = ey.z * ez.x - ey.x * ez.z;
-  let cz = ey.x * ez.y - ey.y * ez.x;
-  let det = ex.x * cx + ex.y * cy + ex.z * cz;
+  let cx = K[EYY] * K[EZZ] - K[EYZ] * K[EZY];
+  let cy = K[EYZ] * K[EZX] - K[EYX] * K[EZZ];
+  let cz = K[EYX] * K[EZY] - K[EYY] * K[EZX];
+  let det = K[EXX] * cx + K[EXY] * cy + K[EXZ] * cz;
   if (det !== 0) det = 1 / det;
-  out.x = det * (vx * cx + vy * cy + vz * cz);
-  cx = vy * ez.z - vz * ez.y;
-  cy = vz * ez.x - vx * ez.z;
-  cz = vx * ez.y - vy * ez.x;
-  out.y = det * (ex.x * cx + ex.y * cy + ex.z * cz);
-  cx = ey.y * vz - ey.z * vy;
-  cy = ey.z * vx - ey.x * vz;
-  cz = ey.x * vy - ey.y * vx;
-  out.z = det * (ex.x * cx + ex.y * cy + ex.z * cz);
+  R[R_OX] = det * (vx * cx + vy * cy + vz * cz);
+  cx = vy * K[EZZ] - vz * K[EZY];
+  cy = vz * K[EZX] - vx * K[EZZ];
+  cz = vx * K[EZY] - vy * K[EZX];
+  R[R_OY] = det * (K[EXX] * cx + K[EXY] * cy + K[EXZ] * cz);
+  cx = K[EYY] * vz - K[EYZ] * vy;
+  cy = K[EYZ] * vx - K[EYX] * vz;
+  cz = K[EYX] * vy - K[EYY] * vx;
+  R[R_OZ] = det * (K[EXX] * cx + K[EXY] * cy + K[EXZ] * cz);
 }
 
 /** A prismatic joint without motor (limits allowed). */
 export class RigidPrismatic extends PrismaticJoint {
   private readonly ms = newMasses();
-  /** Scratch for the 3x3 solves. */
-  private readonly r3: V3 = { x: 0, y: 0, z: 0 };
+  /**
+   * The velocity solve's 3x3 mass matrix, planck's m_K kept here instead (planck's own solver,
+   * which reads m_K, runs only with the motor on, and then its own initVelocityConstraints
+   * builds m_K).
+   */
+  private readonly K: M33 = new Float64Array(9);
   /** The position solve's own 3x3 matrix (planck builds a new one per call). */
-  private readonly K3 = { ex: { x: 0, y: 0, z: 0 }, ey: { x: 0, y: 0, z: 0 }, ez: { x: 0, y: 0, z: 0 } };
+  private readonly K3: M33 = new Float64Array(9);
 
   private get st(): PrismaticState {
     return this as unknown as PrismaticState;
@@ -333,7 +343,7 @@ export class RigidPrismatic extends PrismaticJoint {
     R[R_S2] = s2;
     R[R_A1] = a1;
     R[R_A2] = a2;
-    fillK(j.m_K, ms);
+    fillK(this.K, ms);
     const I = j.m_impulse;
     if (j.m_enableLimit) {
       const jointTranslation = axx * dx + axy * dy;
@@ -391,26 +401,25 @@ export class RigidPrismatic extends PrismaticJoint {
     c1x += px * vB.x + py * vB.y + s2 * wB;
     c1x -= px * vA.x + py * vA.y + s1 * wA;
     const c1y = wB - wA;
-    const K = j.m_K;
+    const K = this.K;
     if (j.m_enableLimit && j.m_limitState != INACTIVE) {
       let cdot2 = 0;
       cdot2 += j.m_axis.x * vB.x + j.m_axis.y * vB.y + j.m_a2 * wB;
       cdot2 -= j.m_axis.x * vA.x + j.m_axis.y * vA.y + j.m_a1 * wA;
       const I = j.m_impulse;
       const f1x = I.x, f1y = I.y, f1z = I.z;
-      const df = this.r3;
       R[R_VX] = -c1x;
       R[R_VY] = -c1y;
       R[R_VZ] = -cdot2;
-      solve33(K, df);
-      I.x += df.x;
-      I.y += df.y;
-      I.z += df.z;
+      solve33(K);
+      I.x += R[R_OX];
+      I.y += R[R_OY];
+      I.z += R[R_OZ];
       if (j.m_limitState == AT_LOWER) I.z = Math.max(I.z, 0);
       else if (j.m_limitState == AT_UPPER) I.z = Math.min(I.z, 0);
       const b = -(I.z - f1z);
-      const bx = -1 * c1x + b * K.ez.x, by = -1 * c1y + b * K.ez.y;
-      const a11 = K.ex.x, a12 = K.ey.x, a21 = K.ex.y, a22 = K.ey.y;
+      const bx = -1 * c1x + b * K[EZX], by = -1 * c1y + b * K[EZY];
+      const a11 = K[EXX], a12 = K[EYX], a21 = K[EXY], a22 = K[EYY];
       let det = a11 * a22 - a12 * a21;
       if (det !== 0) det = 1 / det;
       I.x = det * (a22 * bx - a12 * by) + f1x;
@@ -427,7 +436,7 @@ export class RigidPrismatic extends PrismaticJoint {
       return;
     }
     // Mat33.solve22 of -Cdot1.
-    const a11 = K.ex.x, a12 = K.ey.x, a21 = K.ex.y, a22 = K.ey.y;
+    const a11 = K[EXX], a12 = K[EYX], a21 = K[EXY], a22 = K[EYY];
     let det = a11 * a22 - a12 * a21;
     if (det !== 0) det = 1 / det;
     const vx = -c1x, vy = -c1y;
@@ -494,17 +503,16 @@ export class RigidPrismatic extends PrismaticJoint {
     R[R_A2] = a2;
     fillK(K, ms);
     if (active) {
-      const r3 = this.r3;
       R[R_VX] = -C1x;
       R[R_VY] = -C1y;
       R[R_VZ] = -C2;
-      solve33(K, r3);
-      ix = r3.x;
-      iy = r3.y;
-      iz = r3.z;
+      solve33(K);
+      ix = R[R_OX];
+      iy = R[R_OY];
+      iz = R[R_OZ];
     } else {
       // Mat22.solve of -C1 (ex = (k11, k12), ey = (k12, k22)).
-      const a = K.ex.x, b = K.ex.y, c = K.ex.y, d = K.ey.y;
+      const a = K[EXX], b = K[EXY], c = K[EXY], d = K[EYY];
       let det = a * d - b * c;
       if (det !== 0) det = 1 / det;
       const vx = -C1x, vy = -C1y;
