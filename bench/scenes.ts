@@ -4,7 +4,8 @@
  * deformation = the rest of Simulation.step (primary pose, LBS of every layer). Printed beside
  * the paper's times (24 FPS, 2.5 GHz laptop, JavaScript Box2D): simulation 1.03 ms (ghost) to
  * 5.97 ms (frog), animation 4.83 ms (snowman) to 17.16 ms (swinging girl).
- *   npx tsx bench/scenes.ts      (or npm run bench -- scenes; BENCH_SCENES=rain,frog BENCH_BACKENDS=planck to narrow);
+ *   npx tsx bench/scenes.ts      (or npm run bench -- scenes; BENCH_SCENES=rain,frog BENCH_BACKENDS=planck to narrow;
+ *   BENCH_WARMUP=0 to time the first play only);
  *   in Chromium: npm run bench -- scenes-browser
  */
 import { readFileSync } from 'node:fs';
@@ -86,20 +87,25 @@ async function allocations(prepared: Parameters<typeof timeScene>[0], script: Pa
 }
 
 export async function run(): Promise<void> {
-  const rows: (string | number)[][] = [sceneHeader(['sim cpu median ms', 'sim cpu p95 ms', 'sim alloc median B/frame', 'sim alloc mean B/frame', 'GCs minor/major'])];
+  const rows: (string | number)[][] = [sceneHeader(['sim cpu median ms', 'sim cpu p95 ms', 'cold sim median ms', 'cold sim p95 ms', 'sim alloc median B/frame', 'sim alloc mean B/frame', 'GCs minor/major'])];
+  // Each scene and backend is played once untimed first (as the browser bench does), so the timed
+  // run is the steady state a performer meets after the first seconds of a session; the cold
+  // columns are that first play (V8 still compiling the scene's paths). BENCH_WARMUP=0 skips it.
+  const warm = process.env.BENCH_WARMUP !== '0';
   // BENCH_SCENES=rain,frog and BENCH_BACKENDS=planck narrow the run (as in scenes-browser).
   const only = process.env.BENCH_SCENES?.split(',').filter(Boolean);
   const backends = process.env.BENCH_BACKENDS?.split(',').filter(Boolean) ?? BACKEND_NAMES;
   for (const { name, prepared, script } of loadScenes().filter((s) => !only || only.includes(s.name))) {
     for (const backend of BACKEND_NAMES.filter((b) => backends.includes(b))) {
+      const cold = warm ? summarize((await timeScene(prepared, script, backend, undefined, undefined, cpuMs)).sim) : null;
       const r = await timeScene(prepared, script, backend, undefined, undefined, cpuMs);
       const s = summarize(r.sim), d = summarize(r.deform), c = summarize(r.simCpu);
       const a = await allocations(prepared, script, backend);
-      rows.push([name, backend, s.median, s.p95, goalMet(s.median, s.p95), d.median, d.p95, c.median, c.p95, Math.round(a.median), Math.round(a.mean), `${a.minor}/${a.major}`, PAPER[name]?.sim ?? '', PAPER[name]?.anim ?? '']);
+      rows.push([name, backend, s.median, s.p95, goalMet(s.median, s.p95), d.median, d.p95, c.median, c.p95, cold?.median ?? '', cold?.p95 ?? '', Math.round(a.median), Math.round(a.mean), `${a.minor}/${a.major}`, PAPER[name]?.sim ?? '', PAPER[name]?.anim ?? '']);
     }
   }
   console.log(`(load average ${(await import('node:os')).loadavg().map((x) => x.toFixed(1)).join(' ')} on ${(await import('node:os')).cpus().length} CPUs: wall-time p95s include time other processes held the CPU; the cpu columns do not)`);
-  console.log(`\n## Scenes (Node): per frame over ${SCENE_FRAMES} frames of each performance; goal sim median <= 1 ms, p95 <= 3 ms (paper: sim 1.03 ghost .. 5.97 frog; animation 4.83 snowman .. 17.16 swinging girl). Render: see scenes-browser. Allocation: bytes the rig step allocates per frame (JS heap; WASM memory not included), GCs over the whole run.`);
+  console.log(`\n## Scenes (Node): per frame over ${SCENE_FRAMES} frames of each performance, after one untimed play of it (cold = that first play); goal sim median <= 1 ms, p95 <= 3 ms (paper: sim 1.03 ghost .. 5.97 frog; animation 4.83 snowman .. 17.16 swinging girl). Render: see scenes-browser. Allocation: bytes the rig step allocates per frame (JS heap; WASM memory not included), GCs over the whole run.`);
   console.log(table(rows));
 }
 
