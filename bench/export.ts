@@ -16,7 +16,8 @@
  * warm-up; the load average is printed with the table.
  *   npx tsx bench/export.ts   or   npm run bench -- export
  *   (BENCH_RUNS=5, BENCH_LATENCY=realtime to try that mode, BENCH_PAGE=1 for the page rows,
- *   BENCH_DRAW=cpu or webgl for only those rows, BENCH_SECONDS=10 for a longer take)
+ *   BENCH_DRAW=cpu or webgl for only those rows, BENCH_SECONDS=10 for a longer take,
+ *   BENCH_WORKERS=n for at most n workers, export and bare encoder alike)
  */
 import { loadavg } from 'node:os';
 import { readFileSync, readdirSync } from 'node:fs';
@@ -45,6 +46,8 @@ function looped(script: { tracks: { keys: number[][] }[] }, seconds: number) {
   };
 }
 const PAGE = process.env.BENCH_PAGE === '1';
+/** BENCH_WORKERS=n: at most that many export workers (the bare encoder then uses as many); default: the export's own choice. */
+const WORKERS = process.env.BENCH_WORKERS ? Number(process.env.BENCH_WORKERS) : undefined;
 
 /** Milliseconds since the epoch, on the clock the page's `wallClock` reads. */
 const now = () => performance.timeOrigin + performance.now();
@@ -131,7 +134,7 @@ export async function run(): Promise<void> {
         for (const { renderIn, drawWith } of VARIANTS) {
           const runs = [];
           const bare: { s: number; cpu: number }[] = [];
-          const options = { format, width: w, height: h, fps: 24, renderIn, latencyMode: LATENCY, ...(drawWith ? { drawWith } : {}) };
+          const options = { format, width: w, height: h, fps: 24, renderIn, latencyMode: LATENCY, ...(WORKERS ? { workers: WORKERS } : {}), ...(drawWith ? { drawWith } : {}) };
           for (let i = 0; i <= RUNS; i++) {
             const { value: r, cpu } = await sampledCpu(() => page.evaluate(([t, o]) => window.__takes!.export(t, o).then(({ base64: _b, ...m }) => m), [take, options] as const));
             if (r.frames !== FRAMES) throw new Error(`export gave ${r.frames} frames, expected ${FRAMES}`);
