@@ -64,7 +64,6 @@ test('the CPU rasteriser draws the Pixi stage’s frames: mean difference ≤ 0.
 test('workers and the page export the same pixels; parallel ranges join frame-exactly', async ({ page }) => {
   const errors = watchErrors(page);
   const take = await scriptedTake(page, 48);
-  const cores = await page.evaluate(() => navigator.hardwareConcurrency);
   const dir = mkdtempSync(join(tmpdir(), 'export-'));
   // The document's background (letterboxed: its edges fall inside pixels) and a chosen colour;
   // workers drawing with the CPU rasteriser, and with WebGL (Pixi, as the page: same pixels).
@@ -75,11 +74,12 @@ test('workers and the page export the same pixels; parallel ranges join frame-ex
     ['gif', { kind: 'document' }, 'webgl'],
   ] as const;
   for (const [format, background, drawWith] of cases) {
-    const inWorkers = await exportInPage(page, take, { format, width: W, height: H, fps: 24, background, drawWith });
+    // Two workers asked for (the default on 2 cores is one), so the ranges are joined.
+    const inWorkers = await exportInPage(page, take, { format, width: W, height: H, fps: 24, background, drawWith, workers: 2 });
     const onPage = await exportInPage(page, take, { format, width: W, height: H, fps: 24, background, renderIn: 'page' });
     expect(inWorkers.renderer).toBe('worker');
     expect(inWorkers.drawnWith).toBe(drawWith);
-    expect(inWorkers.workers).toBe(cores >= 2 ? 2 : 1);
+    expect(inWorkers.workers).toBe(2);
     expect(onPage.renderer).toBe('page');
     const paths = [inWorkers, onPage].map((f, i) => {
       const p = join(dir, `${i}-${background.kind}-${drawWith}.${format}`);
@@ -101,10 +101,10 @@ test('workers and the page export the same pixels; parallel ranges join frame-ex
 
 test('MP4 from parallel workers: H.264 with exactly duration × FPS frames, progress reaches the total', async ({ page }) => {
   const take = await scriptedTake(page, 40);
-  const file = await exportInPage(page, take, { format: 'mp4', width: W, height: H, fps: 30 });
+  const file = await exportInPage(page, take, { format: 'mp4', width: W, height: H, fps: 30, workers: 2 });
   expect(file.frames).toBe(50);
   // Two H.264 encoders with one configuration write the same parameter sets, so the ranges join.
-  expect(file.workers).toBe((await page.evaluate(() => navigator.hardwareConcurrency)) >= 2 ? 2 : 1);
+  expect(file.workers).toBe(2);
   const path = join(mkdtempSync(join(tmpdir(), 'export-')), 'take.mp4');
   writeFileSync(path, file.data);
   expect(await probeMedia(path)).toEqual({ codec: 'h264', width: W, height: H, frames: 50 });

@@ -21,7 +21,7 @@ import type { PreparedCharacter } from '../core/sim/prepare';
 import { TakeReplay } from '../core/take/replay';
 import type { Take } from '../core/take/types';
 import { NO_WORKER_WEBGL, PROGRESS_MS, captureFor, emptyTiming, wallClock, type DrawWith, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
-import { SEEK_COST, exportSchedule, keyFrameInterval, minRangeFrames, splitFrames, type FrameRange } from './plan';
+import { SEEK_COST, defaultWorkers, exportSchedule, keyFrameInterval, minRangeFrames, splitFrames, type FrameRange } from './plan';
 import { VideoMuxer, joinGif, rangesJoinable } from './mux';
 import { OffscreenStage, frameDrawer, type Background } from './offscreen';
 import { cssColour, rasterTexture } from './pixels';
@@ -43,7 +43,7 @@ export interface ExportOptions {
   latencyMode?: LatencyMode;
   /** Where frames are drawn: export workers (default where the browser can) or the page. */
   renderIn?: 'worker' | 'page';
-  /** At most this many workers (default: navigator.hardwareConcurrency, at most 8). */
+  /** At most this many workers (default: one per two cores, 1 to 8: plan.ts `defaultWorkers`). */
   workers?: number;
   /**
    * What draws the frames in the workers: 'cpu' (the rasteriser), 'webgl' (Pixi), or 'auto'
@@ -275,7 +275,7 @@ const rasterTextures = (images: { id: string; bitmap: ImageBitmap }[]) => new Ma
 
 function workersWanted(o: ExportOptions): number {
   const cores = typeof navigator !== 'undefined' && navigator.hardwareConcurrency ? navigator.hardwareConcurrency : 1;
-  return o.workers ?? Math.max(1, Math.min(8, cores));
+  return o.workers ?? defaultWorkers(cores);
 }
 
 /** The ranges an export's workers encode (the bare encoder splits its frames the same way). */

@@ -63,3 +63,14 @@ export const SEEK_COST = 0.1;
 export function minRangeFrames(fps: number): number {
   return Math.max(8, Math.round(fps / 2));
 }
+
+/**
+ * How many export workers to run at once on a machine with `cores` logical cores: one per two
+ * cores, 1 to 8. A software encoder (libvpx, OpenH264) runs threads of its own at these sizes
+ * and each worker draws on one more, so one worker per core oversubscribes: on 2 cores one
+ * worker beat two, and one bare encoder beat two bare encoders on the same frames
+ * (docs/takes.md, Export). Measured on 2 cores only.
+ */
+export function defaultWorkers(cores: number): number {
+  return Number.isFinite(cores) && cores >= 1 ? Math.max(1, Math.min(8, Math.floor(cores / 2))) : 1;
+}

@@ -4,7 +4,7 @@
  * one encoder writes.
  */
 import { describe, expect, it } from 'vitest';
-import { SEEK_COST, exportSchedule, isKeyFrame, keyFrameInterval, minRangeFrames, splitFrames } from '../../src/export/plan';
+import { SEEK_COST, defaultWorkers, exportSchedule, isKeyFrame, keyFrameInterval, minRangeFrames, splitFrames } from '../../src/export/plan';
 import { emptyTiming, encodeGifRange } from '../../src/export/encode';
 import { joinGif } from '../../src/export/mux';
 import type { Take } from '../../src/core/take/types';
@@ -101,5 +101,12 @@ describe('GIF ranges', () => {
     expect(String.fromCharCode(...a.subarray(0, 6))).toBe('GIF89a');
     expect(a.at(-1)).toBe(0x3b);
     expect(emptyTiming().drawMs).toBe(0);
+  });
+});
+
+describe('defaultWorkers', () => {
+  it('runs one worker per two cores, from 1 to 8', () => {
+    expect([1, 2, 3, 4, 5, 8, 16, 64].map(defaultWorkers)).toEqual([1, 1, 1, 2, 2, 4, 8, 8]);
+    expect([0, NaN, -3, Infinity].map(defaultWorkers)).toEqual([1, 1, 1, 1]);
   });
 });
