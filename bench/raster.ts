@@ -15,7 +15,7 @@ import { loadCharacter, resolveCharacterPath } from '../src/node/load';
 import { TakeReplay } from '../src/core/take/replay';
 import { takeFromScript } from '../src/core/take/record';
 import { RasterStage } from '../src/export/rasterStage';
-import { documentTextures } from '../src/export/nodeTextures';
+import { documentTextures } from '../src/node/textures';
 import { summarize, table } from './stats';
 
 const FRAMES = 48;

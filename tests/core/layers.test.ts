@@ -11,7 +11,8 @@
  *                                                   prepare worker's client and protocol, loading a character file
  *   render       core                               the Pixi stage and its overlays (reads a simulation and a document)
  *   export       core, render                       frame-exact export of takes (draws with the stage)
- *   node         core, editor, io                   Node-side loading of characters (CLI, benchmarks, tests) and the
+ *   node         core, editor, io, export           Node-side loading of characters (CLI, benchmarks, tests), their
+ *                                                   images as export's raster textures (node/textures.ts), and the
  *                                                   fuzz suite (which builds share links with io/share, pure code)
  *   worker       core, host, render, export         the workers' entries (prepare; export draws with the stage and
  *                                                   encodes with export's encoders; started by URL, not imported)
@@ -44,7 +45,7 @@ const LAYERS: Record<string, readonly string[]> = {
   host: ['core', 'editor', 'io'],
   render: ['core'],
   export: ['core', 'render'],
-  node: ['core', 'editor', 'io'],
+  node: ['core', 'editor', 'io', 'export'],
   worker: ['core', 'host', 'render', 'export'],
   face: ['core', 'editor'],
   live: ['core', 'host', 'render'],

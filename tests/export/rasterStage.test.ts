@@ -14,7 +14,7 @@ import { takeFromScript } from '../../src/core/take/record';
 import type { Take } from '../../src/core/take/types';
 import { RasterStage } from '../../src/export/rasterStage';
 import { DirtyRegion, Raster, premultiply } from '../../src/export/raster';
-import { documentTextures } from '../../src/export/nodeTextures';
+import { documentTextures } from '../../src/node/textures';
 
 async function stages(name: string, frames: number, w: number, h: number, edit?: (t: Take) => Take) {
   const c = loadCharacter(name);

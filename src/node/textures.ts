@@ -8,7 +8,7 @@ import { join } from 'node:path';
 import { decode } from 'fast-png';
 import type { CharacterDocument } from '../core/format/types';
 import { alternativeKey } from '../core/sim/swaps';
-import { premultiply, type RasterTexture } from './raster';
+import { premultiply, type RasterTexture } from '../export/raster';
 
 /** A PNG's pixels as premultiplied RGBA (8-bit RGBA, RGB, grey and grey+alpha). */
 export function pngTexture(path: string): RasterTexture {
