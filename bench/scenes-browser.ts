@@ -146,7 +146,7 @@ export async function run(): Promise<void> {
           const result = await job();
           rows.push({ name, backend, result });
           const s = summarize(result.samples.sim), d = summarize(result.samples.deform), g = summarize(result.samples.draw);
-          console.log(`scenes-browser: ${what}: sim ${ms(s.median)} / ${ms(s.p95)} ms (${goalMet(s.median, s.p95)}), deform ${ms(d.median)} / ${ms(d.p95)} ms, render ${ms(g.median)} / ${ms(g.p95)} ms (median / p95); run ${(result.runMs / 1000).toFixed(1)} s; WASM heap ${result.wasmAllocated} B allocated, JS heap ${(result.jsHeapUsed / 1e6).toFixed(1)} MB`);
+          console.log(`scenes-browser: ${what}: sim ${ms(s.median)} / ${ms(s.p95)} ms (${goalMet(s.median, s.p95)}), deform ${ms(d.median)} / ${ms(d.p95)} ms, render ${ms(g.median)} / ${ms(g.p95)} ms (median / p95); run ${(result.runMs / 1000).toFixed(1)} s; step allocates ${Math.round(result.alloc.median)} B/frame (median); WASM heap ${result.wasmAllocated} B allocated, JS heap ${(result.jsHeapUsed / 1e6).toFixed(1)} MB`);
         } catch (e) {
           const failure = (e as Error).message.split('\n')[0];
           rows.push({ name, backend, failure });
@@ -162,17 +162,17 @@ export async function run(): Promise<void> {
   }
   if (errors.length) console.log(`scenes-browser: page errors: ${[...new Set(errors)].join('; ')}`);
 
-  const header = sceneHeader(['render median ms', 'render p95 ms', 'frame median ms', 'frame p95 ms']);
+  const header = sceneHeader(['render median ms', 'render p95 ms', 'frame median ms', 'frame p95 ms', 'sim alloc median B/frame', 'sim alloc mean B/frame']);
   const out: (string | number)[][] = [header];
   for (const r of rows) {
     const paper = [PAPER[r.name]?.sim ?? '', PAPER[r.name]?.anim ?? ''];
     if (!r.result) {
-      out.push([r.name, r.backend, '-', '-', 'FAILED', '-', '-', '-', '-', '-', '-', ...paper]);
+      out.push([r.name, r.backend, '-', '-', 'FAILED', '-', '-', '-', '-', '-', '-', '-', '-', ...paper]);
       continue;
     }
     const { sim, deform, draw } = r.result.samples;
     const s = summarize(sim), d = summarize(deform), g = summarize(draw), f = summarize(sim.map((t, i) => t + deform[i] + draw[i]));
-    out.push([r.name, r.backend, s.median, s.p95, goalMet(s.median, s.p95), d.median, d.p95, g.median, g.p95, f.median, f.p95, ...paper]);
+    out.push([r.name, r.backend, s.median, s.p95, goalMet(s.median, s.p95), d.median, d.p95, g.median, g.p95, f.median, f.p95, Math.round(r.result.alloc.median), Math.round(r.result.alloc.mean), ...paper]);
   }
   const load = loadavg().map((x) => x.toFixed(1)).join(' ');
   console.log(`\n## Scenes (headless Chromium ${browser.version()}): per frame over ${SCENE_FRAMES} frames of each performance (the first ${SCENE_WARMUP} dropped); goal sim median <= ${GOAL.median} ms, p95 <= ${GOAL.p95} ms; frame = sim + deform + render; load average ${load}; ${((Date.now() - started) / 1000).toFixed(0)} s`);

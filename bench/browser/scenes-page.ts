@@ -13,6 +13,7 @@ import { loadBox2D3 } from '../../src/core/physics/box2d3';
 import { Stage } from '../../src/render/stage';
 import { timeScene, type SceneSamples } from '../sceneRun';
 import { decode } from './transfer';
+import { summarize } from '../stats';
 
 interface Job {
   name: string;
@@ -40,6 +41,13 @@ export interface PageResult {
   jsHeapUsed: number;
   /** Wall time of the whole run in the page (setup, frames, teardown), ms. */
   runMs: number;
+  /**
+   * Bytes of JS heap the rig step allocates per frame (median and mean over the frames without a
+   * garbage collection), from a second, undrawn run with the page's heap size as the step's
+   * "clock" (Chromium's performance.memory, precise with --enable-precise-memory-info); -1 when
+   * the page has no performance.memory.
+   */
+  alloc: { median: number; mean: number };
 }
 
 declare global {
@@ -77,6 +85,28 @@ window.sceneBenchInfo = () => {
   return { crossOriginIsolated: globalThis.crossOriginIsolated === true, timerResolutionMs: timerResolution(), box2d3Build: simd && globalThis.crossOriginIsolated ? 'deluxe' : 'compat', userAgent: navigator.userAgent };
 };
 
+const memoryInfo = () => (performance as unknown as { memory?: { usedJSHeapSize: number } }).memory;
+
+/**
+ * What the rig step allocates per frame in this page, as the Node bench measures it: the heap's
+ * size before and after each step (less what reading it costs, measured alongside); frames whose
+ * heap shrank (a collection ran) are left out.
+ */
+async function allocations(job: Job, backend: BackendName): Promise<{ median: number; mean: number }> {
+  if (!memoryInfo()) return { median: -1, mean: -1 };
+  const heap = () => memoryInfo()!.usedJSHeapSize;
+  const probe: number[] = [];
+  for (let i = 0; i < 64; i++) {
+    const a = heap();
+    probe.push(heap() - a);
+  }
+  const overhead = summarize(probe.filter((x) => x >= 0)).median;
+  const prepared = assembleCharacter(structuredClone(job.doc), job.geometries);
+  const r = await timeScene(prepared, job.script, backend, undefined, undefined, heap);
+  const bytes = r.simCpu.filter((x) => x >= 0).map((x) => Math.max(0, x - overhead));
+  return { median: summarize(bytes).median, mean: bytes.reduce((a, b) => a + b, 0) / Math.max(1, bytes.length) };
+}
+
 window.sceneBench = async (payload, backend) => {
   const t0 = performance.now();
   const job = decode(payload) as Job;
@@ -93,8 +123,11 @@ window.sceneBench = async (payload, backend) => {
   const samples = await timeScene(prepared, job.script, backend, draw);
   window.sceneBenchProgress = `${job.name} ${backend}: done`;
   out.textContent = `${job.name} ${backend} done`;
-  const memory = (performance as unknown as { memory?: { usedJSHeapSize: number } }).memory;
-  return { name: job.name, backend, samples, wasmAllocated: box2d.GetMemoryStats().allocatedSpace, jsHeapUsed: memory ? memory.usedJSHeapSize : -1, runMs: performance.now() - t0 };
+  const runMs = performance.now() - t0;
+  window.sceneBenchProgress = `${job.name} ${backend}: allocation run`;
+  const alloc = await allocations(job, backend);
+  window.sceneBenchProgress = `${job.name} ${backend}: done`;
+  return { name: job.name, backend, samples, wasmAllocated: box2d.GetMemoryStats().allocatedSpace, jsHeapUsed: memoryInfo()?.usedJSHeapSize ?? -1, runMs, alloc };
 };
 window.sceneBenchProgress = 'idle';
 window.sceneBenchReady = true;
