@@ -26,6 +26,7 @@
  * config sends COOP/COEP); elsewhere pass box2d3.factory (e.g. the compat build).
  */
 import Box2DFactory from 'box2d3-wasm';
+import { HeapView, ptrOf, rawCallsFrom, withLoadHooks, type LoadCapture, type RawCalls, type RawName } from './box2d3-direct';
 import { wrapAngle } from './soft';
 import type { NormalizedBody, NormalizedFilter } from './validate';
 import { DEFAULT_POINT_RADIUS_PX, WorldBase, type BodyRecBase, type JointRecBase, type NormalizedSpring } from './worldBase';
@@ -52,49 +53,42 @@ const OFF_HZ = 1e-9;
 const hzOf = (hz: number): number => (hz > 0 ? hz : OFF_HZ);
 
 let cached: Promise<Box2DModule> | null = null;
+/** What the load hooks saw of each module loaded here (box2d3-direct.ts). */
+const captures = new WeakMap<Box2DModule, LoadCapture>();
 
-/** Load (once) the Box2D v3 WASM module. Later calls return the first module whatever the options. */
+/**
+ * Load (once) the Box2D v3 WASM module. Later calls return the first module whatever the options.
+ * The module is instantiated with Box2D's profiling clock made allocation-free (box2d3-direct.ts).
+ */
 export function loadBox2D3(options: Box2D3LoadOptions = {}): Promise<Box2DModule> {
   if (!cached) {
     const moduleOptions: Record<string, unknown> = { pthreadCount: 0 };
     if (options.locateFile) moduleOptions.locateFile = options.locateFile;
     if (options.wasmBinary) moduleOptions.wasmBinary = options.wasmBinary;
     const factory = options.factory ?? (Box2DFactory as unknown as (o: Record<string, unknown>) => Promise<unknown>);
-    cached = (factory(moduleOptions) as Promise<Box2DModule>).catch((err: unknown) => {
-      cached = null; // allow a retry with other options
-      throw err instanceof Error ? err : new Error(`physics: box2d3-wasm failed to load: ${String(err)}`);
-    });
+    cached = withLoadHooks(() => factory(moduleOptions) as Promise<Box2DModule>).then(
+      ({ module, capture }) => {
+        if (capture) captures.set(module, capture);
+        return module;
+      },
+      (err: unknown) => {
+        cached = null; // allow a retry with other options
+        throw err instanceof Error ? err : new Error(`physics: box2d3-wasm failed to load: ${String(err)}`);
+      },
+    );
   }
   return cached;
 }
 
+/** How this module was instantiated: the monotonic clock replaced ('wasm', 'js') or not (null); raw calls in use. */
+export function box2d3LoadInfo(B: Box2DModule): { clock: 'wasm' | 'js' | null; raw: boolean } {
+  return { clock: captures.get(B)?.clock ?? null, raw: rawFor(B) !== null };
+}
+
+/** The per-frame binding calls the world makes, either the binding's own or RawCalls. */
+type HotCalls = Pick<Box2DModule, RawName>;
+
 // ---------------------------------------------------------------- the WASM heap
-
-/** The embind handle's pointer into the WASM heap (0 when the binding does not expose it). */
-function ptrOf(handle: unknown): number {
-  const rec = (handle as { $$?: { ptr?: unknown } }).$$;
-  return rec && typeof rec.ptr === 'number' ? rec.ptr : 0;
-}
-
-/** Typed-array views of the module's heap, renewed when the memory grows (the module replaces HEAPU8). */
-class HeapView {
-  private src: Uint8Array | null = null;
-  f32: Float32Array<ArrayBufferLike> = new Float32Array(0);
-  i32: Int32Array<ArrayBufferLike> = new Int32Array(0);
-  u16: Uint16Array<ArrayBufferLike> = new Uint16Array(0);
-  /** Velocities can be read from the world's body states (the probe found and checked them). */
-  states = false;
-  constructor(private readonly B: Box2DModule) {}
-  /** Call before reading or writing through the views (any binding call may have grown the heap). */
-  sync(): void {
-    const u8 = (this.B as unknown as { HEAPU8: Uint8Array }).HEAPU8;
-    if (u8 === this.src) return;
-    this.src = u8;
-    this.f32 = new Float32Array(u8.buffer);
-    this.i32 = new Int32Array(u8.buffer);
-    this.u16 = new Uint16Array(u8.buffer);
-  }
-}
 
 /**
  * b2BodyMoveEvent (Box2D's public types.h) in wasm32, in 4-byte words: userData, transform
@@ -159,7 +153,7 @@ const heaps = new WeakMap<Box2DModule, HeapView | null>();
 function heapFor(B: Box2DModule): HeapView | null {
   let h = heaps.get(B);
   if (h === undefined) {
-    h = new HeapView(B);
+    h = new HeapView(B as unknown as { HEAPU8: Uint8Array }, captures.get(B)?.memory ?? null);
     try {
       if (!probeHeap(B, h)) h = null;
     } catch {
@@ -168,6 +162,119 @@ function heapFor(B: Box2DModule): HeapView | null {
     heaps.set(B, h);
   }
   return h;
+}
+
+/** Raw calls per module when the load hooks found the binding's invokers and the probe passed, else null. */
+const raws = new WeakMap<Box2DModule, RawCalls | null>();
+
+function rawFor(B: Box2DModule): RawCalls | null {
+  let r = raws.get(B);
+  if (r === undefined) {
+    const cap = captures.get(B);
+    r = null;
+    try {
+      const candidate = cap ? rawCallsFrom(B as unknown as Parameters<typeof rawCallsFrom>[0], cap) : null;
+      if (candidate && probeRaw(B, candidate)) r = candidate;
+    } catch {
+      r = null;
+    }
+    raws.set(B, r);
+  }
+  return r;
+}
+
+/**
+ * Checks the raw calls against the binding's: two identical probe worlds, one driven through the
+ * binding and one through the raw calls (body, joint and world ids, vectors, transforms, floats
+ * and bools), must end in the same state bit for bit, and the raw writes must read back through
+ * the binding's getters.
+ */
+function probeRaw(B: Box2DModule, raw: RawCalls): boolean {
+  const v = new B.b2Vec2(0, 0);
+  const v2 = new B.b2Vec2(0, 0);
+  const q = B.b2MakeRot(0.3);
+  const xf = new B.b2Transform();
+  const worlds: B2WorldId[] = [];
+  try {
+    const states: number[][] = [];
+    for (const calls of [B as HotCalls, raw as HotCalls]) {
+      const wd = B.b2DefaultWorldDef();
+      wd.enableSleep = false;
+      const wid = B.b2CreateWorld(wd);
+      wd.delete();
+      worlds.push(wid);
+      const ids: B2BodyId[] = [];
+      for (let i = 0; i < 3; i++) {
+        const bd = B.b2DefaultBodyDef();
+        bd.type = i === 0 ? B.b2BodyType.b2_kinematicBody : B.b2BodyType.b2_dynamicBody;
+        v.x = i;
+        v.y = 0.5 * i;
+        bd.position = v;
+        bd.enableSleep = false;
+        ids.push(B.b2CreateBody(wid, bd));
+        bd.delete();
+        if (i > 0) {
+          const sd = B.b2DefaultShapeDef();
+          const c = new B.b2Circle();
+          c.radius = 0.25;
+          B.b2CreateCircleShape(ids[i], sd, c);
+          c.delete();
+          sd.delete();
+        }
+      }
+      const jd = B.b2DefaultDistanceJointDef();
+      jd.base.bodyIdA = ids[1];
+      jd.base.bodyIdB = ids[2];
+      jd.length = 1;
+      jd.enableSpring = true;
+      jd.hertz = 2;
+      const jid = B.b2CreateDistanceJoint(wid, jd);
+      jd.delete();
+      const out: number[] = [];
+      for (let f = 0; f < 4; f++) {
+        v.x = 0.5 + f;
+        v.y = -0.25;
+        xf.p = v;
+        xf.q = q;
+        calls.b2Body_SetTargetTransform(ids[0], xf, 1 / 30);
+        calls.b2Body_SetAngularVelocity(ids[0], 0.7);
+        v.x = 3;
+        v.y = -1 - f;
+        v2.x = 1.25;
+        v2.y = 0.5;
+        calls.b2Body_ApplyForce(ids[1], v, v2, true);
+        calls.b2Body_ApplyForceToCenter(ids[2], v2, true);
+        calls.b2Body_ApplyTorque(ids[2], 0.125 * f, true);
+        calls.b2DistanceJoint_SetLength(jid, 1 + 0.1 * f);
+        calls.b2DistanceJoint_SetSpringHertz(jid, 2 + f);
+        calls.b2World_Step(wid, 1 / 30, 3);
+        if (f === 2) {
+          calls.b2Body_SetLinearVelocity(ids[2], v2);
+          calls.b2Body_SetTransform(ids[1], v, q);
+          const lv = B.b2Body_GetLinearVelocity(ids[2]);
+          const ok = lv.x === v2.x && lv.y === v2.y && B.b2DistanceJoint_GetLength(jid) === Math.fround(1.2);
+          lv.delete();
+          if (!ok) return false;
+        }
+      }
+      for (const id of ids) {
+        const p = B.b2Body_GetPosition(id);
+        const r = B.b2Body_GetRotation(id);
+        out.push(p.x, p.y, r.c, r.s, B.b2Body_GetAngularVelocity(id), calls.b2Body_GetAngularVelocity(id));
+        p.delete();
+        r.delete();
+      }
+      states.push(out);
+    }
+    const [a, b] = states;
+    return a.length === b.length && a.every((x, i) => Object.is(x, b[i])) && a.some((x) => x !== 0);
+  } finally {
+    for (const wid of worlds) B.b2DestroyWorld(wid);
+    v.delete();
+    v2.delete();
+    q.delete();
+    xf.delete();
+  }
 }
 
 /**
@@ -265,6 +372,8 @@ interface B2Joint extends JointRecBase {
 export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   readonly backend = 'box2d3' as const;
   private readonly B: Box2DModule;
+  /** The per-frame calls: raw (box2d3-direct.ts) where the binding's invokers were found and probed, else the binding. */
+  private readonly c: HotCalls;
   private readonly wid: B2WorldId;
   private readonly s: number;
   private readonly tv: B2Vec2;
@@ -290,6 +399,7 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   constructor(B: Box2DModule, options: WorldOptions = {}) {
     super(options.gravity, options.pixelsPerMeter);
     this.B = B;
+    this.c = rawFor(B) ?? B;
     this.s = this.pixelsPerMeter;
     this.tv = new B.b2Vec2(0, 0);
     this.tv2 = new B.b2Vec2(0, 0);
@@ -564,33 +674,33 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
    * sleep is off for every body.
    */
   protected updateSpring(rec: B2Joint): void {
-    const B = this.B;
+    const c = this.c;
     const hz = rec.hz !== rec.sentHz;
     const zeta = rec.zeta !== rec.sentZeta;
     rec.sentHz = rec.hz;
     rec.sentZeta = rec.zeta;
     switch (rec.kind) {
       case 'pointSpring':
-        if (hz) B.b2MotorJoint_SetLinearHertz(rec.jid, hzOf(rec.hz));
-        if (zeta) B.b2MotorJoint_SetLinearDampingRatio(rec.jid, rec.zeta);
+        if (hz) c.b2MotorJoint_SetLinearHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) c.b2MotorJoint_SetLinearDampingRatio(rec.jid, rec.zeta);
         break;
       case 'spring':
-        if (hz) B.b2DistanceJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
-        if (zeta) B.b2DistanceJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
+        if (hz) c.b2DistanceJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) c.b2DistanceJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
         if (Math.abs(rec.restLength - rec.sentLength) > 1e-6 * rec.sentLength) {
-          B.b2DistanceJoint_SetLength(rec.jid, rec.restLength / this.s);
+          c.b2DistanceJoint_SetLength(rec.jid, rec.restLength / this.s);
           rec.sentLength = rec.restLength;
         }
         break;
       case 'angularSpring':
-        if (hz) B.b2MotorJoint_SetAngularHertz(rec.jid, hzOf(rec.hz));
-        if (zeta) B.b2MotorJoint_SetAngularDampingRatio(rec.jid, rec.zeta);
-        if (rec.referenceAngle !== rec.sentRef) B.b2Joint_SetLocalFrameA(rec.jid, this.xf(0, 0, rec.referenceAngle));
+        if (hz) c.b2MotorJoint_SetAngularHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) c.b2MotorJoint_SetAngularDampingRatio(rec.jid, rec.zeta);
+        if (rec.referenceAngle !== rec.sentRef) c.b2Joint_SetLocalFrameA(rec.jid, this.xf(0, 0, rec.referenceAngle));
         rec.sentRef = rec.referenceAngle;
         break;
       case 'prismatic':
-        if (hz) B.b2PrismaticJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
-        if (zeta) B.b2PrismaticJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
+        if (hz) c.b2PrismaticJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) c.b2PrismaticJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
         break;
       default:
         break;
@@ -650,49 +760,49 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     return [rec.vx * this.s, rec.vy * this.s];
   }
   protected angularVelocity(rec: B2Body): number {
-    return this.B.b2Body_GetAngularVelocity(rec.bid);
+    return this.c.b2Body_GetAngularVelocity(rec.bid);
   }
   protected teleport(rec: B2Body, x: number, y: number, angle: number): void {
     rec.angle = angle;
     rec.poseAt = -1;
-    this.B.b2Body_SetTransform(rec.bid, this.vec(x, y), this.rot(angle));
+    this.c.b2Body_SetTransform(rec.bid, this.vec(x, y), this.rot(angle));
   }
   protected writeVelocity(rec: B2Body, vx: number, vy: number): void {
     rec.velAt = -1;
-    this.B.b2Body_SetLinearVelocity(rec.bid, this.vec(vx, vy));
+    this.c.b2Body_SetLinearVelocity(rec.bid, this.vec(vx, vy));
   }
   protected writeAngularVelocity(rec: B2Body, w: number): void {
-    this.B.b2Body_SetAngularVelocity(rec.bid, w);
+    this.c.b2Body_SetAngularVelocity(rec.bid, w);
   }
   protected writeLinearDamping(rec: B2Body, d: number): void {
-    this.B.b2Body_SetLinearDamping(rec.bid, d);
+    this.c.b2Body_SetLinearDamping(rec.bid, d);
   }
   protected writeGravityScale(rec: B2Body, s: number): void {
-    this.B.b2Body_SetGravityScale(rec.bid, s);
+    this.c.b2Body_SetGravityScale(rec.bid, s);
   }
   protected addForce(rec: B2Body, fx: number, fy: number, point: Vec2 | undefined): void {
     // Box2D v3 keeps forces for the whole b2World_Step (all substeps), then clears them.
-    if (point) this.B.b2Body_ApplyForce(rec.bid, this.vec(fx, fy), this.vec(point[0], point[1], this.tv2), true);
-    else this.B.b2Body_ApplyForceToCenter(rec.bid, this.vec(fx, fy), true);
+    if (point) this.c.b2Body_ApplyForce(rec.bid, this.vec(fx, fy), this.vec(point[0], point[1], this.tv2), true);
+    else this.c.b2Body_ApplyForceToCenter(rec.bid, this.vec(fx, fy), true);
   }
   protected addTorque(rec: B2Body, t: number): void {
-    this.B.b2Body_ApplyTorque(rec.bid, t / (this.s * this.s), true);
+    this.c.b2Body_ApplyTorque(rec.bid, t / (this.s * this.s), true);
   }
 
   protected driveKinematic(rec: B2Body, target: [number, number, number] | null, dt: number, substeps: number): void {
     rec.velAt = -1;
     if (!target) {
-      this.B.b2Body_SetLinearVelocity(rec.bid, this.vec(0, 0));
-      this.B.b2Body_SetAngularVelocity(rec.bid, 0);
+      this.c.b2Body_SetLinearVelocity(rec.bid, this.vec(0, 0));
+      this.c.b2Body_SetAngularVelocity(rec.bid, 0);
       return;
     }
-    this.B.b2Body_SetTargetTransform(rec.bid, this.xf(target[0], target[1], target[2]), dt);
+    this.c.b2Body_SetTargetTransform(rec.bid, this.xf(target[0], target[1], target[2]), dt);
     // Box2D integrates rotation as normalize(q + h·ω·q⊥), i.e. atan(h·ω) per substep; pick ω so
     // the n substeps add up to the exact angle change (SetTargetTransform assumes h·ω).
     const delta = wrapAngle(target[2] - rec.angle);
     if (delta !== 0) {
       const h = dt / substeps;
-      if (Math.abs(delta / substeps) < 1.5) this.B.b2Body_SetAngularVelocity(rec.bid, Math.tan(delta / substeps) / h);
+      if (Math.abs(delta / substeps) < 1.5) this.c.b2Body_SetAngularVelocity(rec.bid, Math.tan(delta / substeps) / h);
     }
     rec.angle = target[2];
   }
@@ -702,7 +812,7 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   }
 
   protected advance(dt: number, substeps: number): void {
-    this.B.b2World_Step(this.wid, dt, substeps);
+    this.c.b2World_Step(this.wid, dt, substeps);
     this.steps++;
     if (this.heap) this.takeMoves(this.heap);
   }
@@ -791,7 +901,7 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     for (const rec of this.bodies.values()) {
       if (rec.kind !== 'dynamic') continue;
       this.vel(rec);
-      const w = this.B.b2Body_GetAngularVelocity(rec.bid);
+      const w = this.c.b2Body_GetAngularVelocity(rec.bid);
       e += 0.5 * rec.mass * (rec.vx * rec.vx + rec.vy * rec.vy) * s * s + 0.5 * rec.inertia * w * w;
     }
     return e;
