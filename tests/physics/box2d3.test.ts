@@ -50,7 +50,7 @@ function scene(w: Box2D3World) {
   const drivers = [0, 1, 2].map((i) => w.createBody({ kind: 'kinematic', position: [-150 + 150 * i, 0] }));
   const masses: BodyId[] = [];
   for (let i = 0; i < 12; i++) {
-    const m = w.createBody({ kind: 'dynamic', position: [-200 + 35 * i, 60 + 7 * (i % 3)], angle: 0.1 * i, shapes: [{ type: i % 2 ? 'circle' : 'box', radius: 8, halfWidth: 8, halfHeight: 5, density: 0.01, restitution: 0.2 } as never] });
+    const m = w.createBody({ kind: 'dynamic', position: [-200 + 35 * i, 60 + 7 * (i % 3)], angle: 0.1 * i, velocity: [3.7 * i, -1.3], shapes: [{ type: i % 2 ? 'circle' : 'box', radius: 8, halfWidth: 8, halfHeight: 5, density: 0.01, restitution: 0.2 } as never] });
     w.createSpring({ bodyA: drivers[i % 3], bodyB: m, restLength: i % 4 === 0 ? 0 : 40, frequencyHz: 2 + (i % 5), dampingRatio: 0.1 });
     masses.push(m);
   }
@@ -88,12 +88,15 @@ describe('box2d3 batched reads', () => {
       });
       compared += ids.length;
     };
+    // Bodies just created (kinematic, rotated, with velocities) read what Box2D stored.
+    check([...drivers, ...masses, ...links], 'created');
     for (let f = 0; f < 120; f++) {
       drivers.forEach((d, i) => w.setKinematicTarget(d, [-150 + 150 * i + 60 * Math.sin(f / 9 + i), 30 * Math.cos(f / 7)], 0.2 * Math.sin(f / 11)));
       w.applyForce(masses[f % masses.length], [300, -200]);
       // A particle a frame; the oldest goes after 10, so Box2D hands the freed indices out again.
       particles.push(w.createBody({ kind: 'dynamic', position: [-100 + (f % 20) * 10, -40], velocity: [20, 50], bullet: true, fixedRotation: true, shapes: [{ type: 'circle', radius: 3, density: 0.02 }] }));
       if (particles.length > 10) w.destroyBody(particles.shift()!);
+      check([particles[particles.length - 1]], `created, frame ${f}`);
       if (f % 17 === 5) {
         w.setTransform(masses[3], [10, 10], 0.5);
         w.setVelocity(links[2], [-40, 15]);

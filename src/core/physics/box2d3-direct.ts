@@ -129,7 +129,7 @@ function clockModuleBytes(shared: boolean): Uint8Array {
 }
 
 /** The WebAssembly replacement of `original` for this memory, or null where it cannot be built. */
-function wasmClock(memory: WebAssembly.Memory, original: Fn): Fn | null {
+export function wasmClock(memory: WebAssembly.Memory, original: Fn): Fn | null {
   try {
     const shared = typeof SharedArrayBuffer !== 'undefined' && memory.buffer instanceof SharedArrayBuffer;
     const mod = new WebAssembly.Module(clockModuleBytes(shared) as Uint8Array<ArrayBuffer>);

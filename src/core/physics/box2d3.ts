@@ -358,6 +358,8 @@ interface B2Body extends BodyRecBase {
   vx: number;
   vy: number;
   velAt: number;
+  /** The filter applyFilter last gave all shapes (null: never, shapes have their creation filters). */
+  filter: { category: number; mask: number; group: number } | null;
 }
 
 interface B2Joint extends JointRecBase {
@@ -534,7 +536,32 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
       md.delete();
       if (d.fixedRotation) inertia = 0;
     }
-    const rec: B2Body = { id, kind: d.kind, mass, inertia, joints: new Set(), target: null, moving: false, bid, shapes, angle: d.angle, px: 0, py: 0, qc: 1, qs: 0, poseAt: -1, vx: 0, vy: 0, velAt: -1 };
+    // b2CreateBody stores the def's position, rotation and (awake set: every non-static body, sleep
+    // is off) linear velocity as given, float32; b2Body_SetMassData leaves the origin. The getters
+    // return these until the next step.
+    const f = Math.fround;
+    const awake = d.kind !== 'static';
+    const rec: B2Body = {
+      id,
+      kind: d.kind,
+      mass,
+      inertia,
+      joints: new Set(),
+      target: null,
+      moving: false,
+      bid,
+      shapes,
+      angle: d.angle,
+      px: f(d.x / s),
+      py: f(d.y / s),
+      qc: f(Math.cos(d.angle)),
+      qs: f(Math.sin(d.angle)),
+      poseAt: this.steps,
+      vx: awake ? f(d.vx / s) : 0,
+      vy: awake ? f(d.vy / s) : 0,
+      velAt: this.steps,
+      filter: null,
+    };
     this.byIndex[bid.index1] = rec;
     return rec;
   }
@@ -711,7 +738,15 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     this.B.b2DestroyJoint(rec.jid, true);
   }
 
+  /**
+   * Box2D's b2Shape_SetFilter returns at once when the filter equals the shape's, so a filter
+   * equal to the one this call last gave all of the body's shapes is not sent again (rigs toggle
+   * pass-through every frame; each send costs a getter, a value object and a setter).
+   */
   protected applyFilter(rec: B2Body, f: NormalizedFilter): void {
+    const last = rec.filter;
+    if (last && last.category === f.category && last.mask === f.mask && last.group === f.group) return;
+    rec.filter = { category: f.category, mask: f.mask, group: f.group };
     for (const sid of rec.shapes) {
       const filter = this.B.b2Shape_GetFilter(sid);
       filter.categoryBits = f.category;
@@ -762,14 +797,39 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   protected angularVelocity(rec: B2Body): number {
     return this.c.b2Body_GetAngularVelocity(rec.bid);
   }
+  /** b2Body_SetTransform stores the position and rotation given (float32), which the getters return. */
   protected teleport(rec: B2Body, x: number, y: number, angle: number): void {
     rec.angle = angle;
-    rec.poseAt = -1;
-    this.c.b2Body_SetTransform(rec.bid, this.vec(x, y), this.rot(angle));
+    const p = this.vec(x, y), q = this.rot(angle);
+    this.c.b2Body_SetTransform(rec.bid, p, q);
+    this.storedPose(rec);
   }
+  /** b2Body_SetLinearVelocity stores the velocity given in the (awake: sleep is off) body's state. */
   protected writeVelocity(rec: B2Body, vx: number, vy: number): void {
-    rec.velAt = -1;
     this.c.b2Body_SetLinearVelocity(rec.bid, this.vec(vx, vy));
+    this.storedVelocity(rec);
+  }
+  /** rec's pose := the float32 values in the scratch vector and rotation (what vec() and rot() last wrote), current until the next step. */
+  private storedPose(rec: B2Body): void {
+    const h = this.heap;
+    if (h) {
+      h.sync();
+      rec.px = h.f32[this.tvAt];
+      rec.py = h.f32[this.tvAt + 1];
+      rec.qc = h.f32[this.trAt];
+      rec.qs = h.f32[this.trAt + 1];
+      rec.poseAt = this.steps;
+    } else rec.poseAt = -1; // the getters then
+  }
+  /** rec's velocity := the float32 values in the scratch vector. */
+  private storedVelocity(rec: B2Body): void {
+    const h = this.heap;
+    if (h) {
+      h.sync();
+      rec.vx = h.f32[this.tvAt];
+      rec.vy = h.f32[this.tvAt + 1];
+      rec.velAt = this.steps;
+    } else rec.velAt = -1;
   }
   protected writeAngularVelocity(rec: B2Body, w: number): void {
     this.c.b2Body_SetAngularVelocity(rec.bid, w);
