@@ -83,8 +83,10 @@ interface Registration {
 /** What the hooks saw of one module's instantiation. */
 export interface LoadCapture {
   registrations: Registration[];
-  /** embind type id → C-string pointer of its name (classes, value objects, primitives). */
-  typeNames: Map<number, number>;
+  /** embind type id → its name: C-string pointer, and the prefix/suffix of a class's pointer types ('const ', '*'). */
+  typeNames: Map<number, [number, string, string]>;
+  /** embind type id of a class or value object → table index of its raw destructor (C++ delete). */
+  destructors: Map<number, number>;
   instance: WebAssembly.Instance | null;
   memory: WebAssembly.Memory | null;
   /** How the monotonic clock was replaced: 'wasm' (no JS on the path), 'js' (a JS function, the BigInt argument still made), or not. */
@@ -206,7 +208,17 @@ function hookImports(imports: Record<string, unknown>, ns: ImportNamespace, cap:
     } else if (fname in TYPE_NAME_ARG) {
       const [typeAt, nameAt] = TYPE_NAME_ARG[fname];
       hooked[key] = (...args: unknown[]) => {
-        cap.typeNames.set(args[typeAt] as number, args[nameAt] as number);
+        const name = args[nameAt] as number;
+        cap.typeNames.set(args[typeAt] as number, [name, '', '']);
+        if (fname === '__embind_register_class') {
+          // (rawType, rawPointerType, rawConstPointerType, …, name, destructorSignature, rawDestructor)
+          cap.typeNames.set(args[1] as number, [name, '', '*']);
+          cap.typeNames.set(args[2] as number, [name, 'const ', '*']);
+          cap.destructors.set(args[0] as number, args[12] as number);
+        } else if (fname === '__embind_register_value_object') {
+          // (rawType, name, constructorSignature, rawConstructor, destructorSignature, rawDestructor)
+          cap.destructors.set(args[0] as number, args[5] as number);
+        }
         return (original as (...a: unknown[]) => unknown)(...args);
       };
     }
@@ -241,7 +253,7 @@ export async function withLoadHooks<T>(load: () => Promise<T>): Promise<{ module
     function (this: unknown, source: unknown, imports?: Record<string, unknown>): unknown {
       const ns = capture ? null : glueNamespace(imports);
       if (!ns || !imports) return (fn as (...a: unknown[]) => unknown).call(WebAssembly, source, imports);
-      const cap: LoadCapture = { registrations: [], typeNames: new Map(), instance: null, memory: null, clock: null };
+      const cap: LoadCapture = { registrations: [], typeNames: new Map(), destructors: new Map(), instance: null, memory: null, clock: null };
       capture = cap;
       restore(); // one module only
       const pending = (fn as (...a: unknown[]) => Promise<unknown>).call(WebAssembly, source, hookImports(imports, ns, cap));
@@ -267,6 +279,11 @@ export async function withLoadHooks<T>(load: () => Promise<T>): Promise<{ module
 /** The binding functions called every frame, with their embind argument types (return type first) and wasm invoker signatures. */
 const RAW_SPECS = {
   b2World_Step: ['vppfi', 'void', 'b2WorldId', 'float', 'int'],
+  b2CreateBody: ['pppp', 'b2BodyId', 'b2WorldId', 'const b2BodyDef*'],
+  b2DestroyBody: ['vpp', 'void', 'b2BodyId'],
+  b2CreateCircleShape: ['ppppp', 'b2ShapeId', 'b2BodyId', 'const b2ShapeDef*', 'const b2Circle*'],
+  b2Body_GetMassData: ['ppp', 'b2MassData', 'b2BodyId'],
+  b2Body_SetMassData: ['vppp', 'void', 'b2BodyId', 'b2MassData'],
   b2Body_SetTransform: ['vpppp', 'void', 'b2BodyId', 'b2Vec2', 'b2Rot'],
   b2Body_SetTargetTransform: ['vpppf', 'void', 'b2BodyId', 'b2Transform', 'float'],
   b2Body_SetLinearVelocity: ['vppp', 'void', 'b2BodyId', 'b2Vec2'],
@@ -322,12 +339,14 @@ export interface RawHost extends HeapSource {
  */
 export class RawCalls {
   private readonly inv: Record<RawName, Invoker>;
+  private readonly free: Destructors;
   private readonly heap: HeapView;
   /** Byte address of the scratch id (8 bytes, 8-aligned). */
   private readonly id: number;
 
-  constructor(host: RawHost, memory: WebAssembly.Memory | null, inv: Record<RawName, Invoker>) {
+  constructor(host: RawHost, memory: WebAssembly.Memory | null, inv: Record<RawName, Invoker>, free: Destructors) {
     this.inv = inv;
+    this.free = free;
     this.heap = new HeapView(host, memory);
     this.id = host._malloc(16);
     if (!(this.id > 0) || (this.id & 7) !== 0) throw new Error('physics: box2d3 scratch id not allocated');
@@ -349,6 +368,42 @@ export class RawCalls {
     h.u16[at >> 1] = w.index1;
     h.u16[(at + 2) >> 1] = w.generation;
     return at;
+  }
+
+  /** An id the invoker returned (a C++ copy at `at`) as a plain object, the copy freed. */
+  private takeId(at: number, free: (at: number) => void): BodyIdLike {
+    const h = this.heap;
+    h.sync();
+    const id = { index1: h.i32[at >> 2], world0: h.u16[(at + 4) >> 1], generation: h.u16[(at + 6) >> 1] };
+    free(at);
+    return id;
+  }
+
+  b2CreateBody(w: WorldIdLike, def: unknown): BodyIdLike {
+    const f = this.inv.b2CreateBody;
+    return this.takeId(f.run(f.fn, this.world(w), ptrOf(def)), this.free.b2BodyId);
+  }
+  b2DestroyBody(b: BodyIdLike): void {
+    const f = this.inv.b2DestroyBody;
+    f.run(f.fn, this.body(b));
+  }
+  b2CreateCircleShape(b: BodyIdLike, def: unknown, circle: unknown): BodyIdLike {
+    const f = this.inv.b2CreateCircleShape;
+    return this.takeId(f.run(f.fn, this.body(b), ptrOf(def), ptrOf(circle)), this.free.b2ShapeId);
+  }
+  /** b2Body_GetMassData copied into the b2MassData handle `into` (no handle made). */
+  massDataInto(b: BodyIdLike, into: unknown): void {
+    const f = this.inv.b2Body_GetMassData;
+    const at = f.run(f.fn, this.body(b));
+    const h = this.heap;
+    h.sync();
+    const dst = ptrOf(into) >> 2, src = at >> 2;
+    for (let k = 0; k < MASS_DATA_WORDS; k++) h.i32[dst + k] = h.i32[src + k];
+    this.free.b2MassData(at);
+  }
+  b2Body_SetMassData(b: BodyIdLike, md: unknown): void {
+    const f = this.inv.b2Body_SetMassData;
+    f.run(f.fn, this.body(b), ptrOf(md));
   }
 
   b2World_Step(w: WorldIdLike, dt: number, substeps: number): void {
@@ -431,6 +486,16 @@ export class RawCalls {
   }
 }
 
+/** b2MassData (Box2D's public math_functions.h / types.h): mass, center (x, y), rotationalInertia, all float. */
+const MASS_DATA_WORDS = 4;
+
+/** The raw destructors (C++ delete) of the types the raw calls return by value. */
+interface Destructors {
+  b2BodyId: (at: number) => void;
+  b2ShapeId: (at: number) => void;
+  b2MassData: (at: number) => void;
+}
+
 /** A NUL-terminated ASCII string at `at` in the heap. */
 function cString(u8: Uint8Array<ArrayBufferLike>, at: number): string {
   let s = '';
@@ -461,12 +526,20 @@ export function rawCallsFrom(host: RawHost, cap: LoadCapture): RawCalls | null {
     const r = byName.get(name);
     if (!r || r.argCount !== types.length || cString(u8, r.signature) !== sig) return null;
     for (let i = 0; i < types.length; i++) {
-      const nameAt = cap.typeNames.get(u32[(r.argTypes >> 2) + i]);
-      if (nameAt === undefined || cString(u8, nameAt) !== types[i]) return null;
+      const t = cap.typeNames.get(u32[(r.argTypes >> 2) + i]);
+      if (t === undefined || t[1] + cString(u8, t[0]) + t[2] !== types[i]) return null;
     }
     const call = table.get(r.invoker) as unknown;
     if (typeof call !== 'function') return null;
     inv[name] = { run: call as Invoker['run'], fn: r.fn };
   }
-  return new RawCalls(host, cap.memory, inv);
+  const free = {} as Destructors;
+  for (const want of ['b2BodyId', 'b2ShapeId', 'b2MassData'] as const) {
+    let index = -1;
+    for (const [id, [at, pre, suf]] of cap.typeNames) if (pre === '' && suf === '' && cString(u8, at) === want) index = cap.destructors.get(id) ?? -1;
+    const fn = index >= 0 ? (table.get(index) as unknown) : null;
+    if (typeof fn !== 'function') return null;
+    free[want] = fn as (at: number) => void;
+  }
+  return new RawCalls(host, cap.memory, inv, free);
 }

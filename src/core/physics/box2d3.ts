@@ -41,6 +41,39 @@ type B2Vec2 = InstanceType<Box2DModule['b2Vec2']>;
 type B2Rot = ReturnType<Box2DModule['b2MakeRot']>;
 type B2Transform = InstanceType<Box2DModule['b2Transform']>;
 type B2JointDefBase = InstanceType<Box2DModule['b2JointDef']>;
+type B2BodyDef = ReturnType<Box2DModule['b2DefaultBodyDef']>;
+type B2ShapeDef = ReturnType<Box2DModule['b2DefaultShapeDef']>;
+type B2Circle = InstanceType<Box2DModule['b2Circle']>;
+type B2MassData = ReturnType<Box2DModule['b2Body_GetMassData']>;
+
+/**
+ * Word offsets in b2BodyDef (Box2D's public types.h, wasm32): type, position (x, y), rotation
+ * (c, s), linearVelocity (x, y), angularVelocity; in b2MassData: mass, center (x, y),
+ * rotationalInertia. Checked once per module against the binding's property setters.
+ */
+const BD_POS = 1, BD_ROT = 3, BD_VEL = 5, BD_W = 7;
+const MD_MASS = 0, MD_CX = 1, MD_CY = 2, MD_I = 3;
+
+/** The values last written into a world's reused body and shape defs and circle, so unchanged ones are not sent again. */
+interface DefValues {
+  type: unknown;
+  linearDamping: number;
+  angularDamping: number;
+  gravityScale: number;
+  bullet: boolean | null;
+  lockRotation: boolean | null;
+  density: number;
+  friction: number;
+  restitution: number;
+  category: number;
+  mask: number;
+  group: number;
+  radius: number;
+  cx: number;
+  cy: number;
+}
+
+const sameValue = Object.is;
 
 /** A force/torque limit that never binds. */
 const HUGE = 1e30;
@@ -86,7 +119,7 @@ export function box2d3LoadInfo(B: Box2DModule): { clock: 'wasm' | 'js' | null; r
 }
 
 /** The per-frame binding calls the world makes, either the binding's own or RawCalls. */
-type HotCalls = Pick<Box2DModule, RawName>;
+type HotCalls = Pick<Box2DModule, Exclude<RawName, 'b2Body_GetMassData'>>;
 
 // ---------------------------------------------------------------- the WASM heap
 
@@ -343,6 +376,36 @@ function probeHeap(B: Box2DModule, h: HeapView): boolean {
   }
 }
 
+/** Do the binding's b2BodyDef and b2MassData setters write the words BD_* and MD_* name? */
+function defLayoutOk(B: Box2DModule, h: HeapView, bd: B2BodyDef, md: B2MassData): boolean {
+  const v = new B.b2Vec2(1.5, -2.25);
+  const q = B.b2MakeRot(0.7);
+  try {
+    bd.position = v;
+    bd.rotation = q;
+    v.x = 3.5;
+    v.y = 4.75;
+    bd.linearVelocity = v;
+    bd.angularVelocity = 0.375;
+    md.mass = 2.5;
+    v.x = -0.125;
+    v.y = 0.0625;
+    md.center = v;
+    md.rotationalInertia = 7.25;
+    h.sync();
+    const f = h.f32, b = ptrOf(bd) >> 2, m = ptrOf(md) >> 2;
+    return (
+      b > 0 && m > 0 &&
+      f[b + BD_POS] === 1.5 && f[b + BD_POS + 1] === -2.25 && f[b + BD_ROT] === q.c && f[b + BD_ROT + 1] === q.s &&
+      f[b + BD_VEL] === 3.5 && f[b + BD_VEL + 1] === 4.75 && f[b + BD_W] === 0.375 &&
+      f[m + MD_MASS] === 2.5 && f[m + MD_CX] === -0.125 && f[m + MD_CY] === 0.0625 && f[m + MD_I] === 7.25
+    );
+  } finally {
+    v.delete();
+    q.delete();
+  }
+}
+
 interface B2Body extends BodyRecBase {
   bid: B2BodyId;
   shapes: B2ShapeId[];
@@ -382,6 +445,17 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   private readonly tv2: B2Vec2;
   private readonly tr: B2Rot;
   private readonly txf: B2Transform;
+  /** RawCalls when in use (mass data is read through it), else null. */
+  private readonly raw: RawCalls | null;
+  /** A body def, shape def, circle and mass data reused by every makeBody (only changed fields are sent). */
+  private readonly bd: B2BodyDef;
+  private readonly sd: B2ShapeDef;
+  private readonly circle: B2Circle;
+  private readonly md: B2MassData;
+  private readonly defs: DefValues = { type: null, linearDamping: NaN, angularDamping: NaN, gravityScale: NaN, bullet: null, lockRotation: null, density: NaN, friction: NaN, restitution: NaN, category: NaN, mask: NaN, group: NaN, radius: NaN, cx: NaN, cy: NaN };
+  /** Word addresses of bd and md when their layout checked out (writes go straight into the heap), else 0. */
+  private readonly bdAt: number;
+  private readonly mdAt: number;
   /** Heap views when the layout probe passed, else null (getters only). */
   private readonly heap: HeapView | null;
   /** Word offsets of the scratch objects in the heap (tv, tv2: x, y; tr: c, s; txf: p.x, p.y, q.c, q.s). */
@@ -401,13 +475,22 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   constructor(B: Box2DModule, options: WorldOptions = {}) {
     super(options.gravity, options.pixelsPerMeter);
     this.B = B;
-    this.c = rawFor(B) ?? B;
+    this.raw = rawFor(B);
+    this.c = this.raw ?? B;
     this.s = this.pixelsPerMeter;
     this.tv = new B.b2Vec2(0, 0);
     this.tv2 = new B.b2Vec2(0, 0);
     this.tr = B.b2MakeRot(0);
     this.txf = new B.b2Transform();
+    this.bd = B.b2DefaultBodyDef();
+    this.bd.enableSleep = false;
+    this.sd = B.b2DefaultShapeDef();
+    this.circle = new B.b2Circle();
+    this.md = new B.b2MassData();
     this.heap = heapFor(B);
+    const inHeap = this.heap !== null && defLayoutOk(B, this.heap, this.bd, this.md);
+    this.bdAt = inHeap ? ptrOf(this.bd) >> 2 : 0;
+    this.mdAt = inHeap ? ptrOf(this.md) >> 2 : 0;
     this.tvAt = ptrOf(this.tv) >> 2;
     this.tv2At = ptrOf(this.tv2) >> 2;
     this.trAt = ptrOf(this.tr) >> 2;
@@ -467,80 +550,123 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   protected makeBody(id: BodyId, d: NormalizedBody): B2Body {
     const B = this.B;
     const s = this.s;
-    const bd = B.b2DefaultBodyDef();
-    bd.type = d.kind === 'dynamic' ? B.b2BodyType.b2_dynamicBody : d.kind === 'kinematic' ? B.b2BodyType.b2_kinematicBody : B.b2BodyType.b2_staticBody;
-    bd.position = this.vec(d.x, d.y);
-    bd.rotation = this.rot(d.angle);
-    if (d.kind !== 'static') {
-      bd.linearVelocity = this.vec(d.vx, d.vy);
-      bd.angularVelocity = d.w;
+    const bd = this.bd, last = this.defs;
+    const awake = d.kind !== 'static';
+    const type = d.kind === 'dynamic' ? B.b2BodyType.b2_dynamicBody : d.kind === 'kinematic' ? B.b2BodyType.b2_kinematicBody : B.b2BodyType.b2_staticBody;
+    if (type !== last.type) bd.type = last.type = type;
+    // Position, rotation and velocities every time (a static body's velocities are 0 as by default).
+    const vx = awake ? d.vx : 0, vy = awake ? d.vy : 0, w = awake ? d.w : 0;
+    const at = this.bdAt;
+    if (at > 0) {
+      const h = this.heap!;
+      h.sync();
+      const f = h.f32;
+      f[at + BD_POS] = d.x / s;
+      f[at + BD_POS + 1] = d.y / s;
+      f[at + BD_ROT] = Math.cos(d.angle);
+      f[at + BD_ROT + 1] = Math.sin(d.angle);
+      f[at + BD_VEL] = vx / s;
+      f[at + BD_VEL + 1] = vy / s;
+      f[at + BD_W] = w;
+    } else {
+      bd.position = this.vec(d.x, d.y);
+      bd.rotation = this.rot(d.angle);
+      bd.linearVelocity = this.vec(vx, vy);
+      bd.angularVelocity = w;
     }
-    bd.linearDamping = d.linearDamping;
-    bd.angularDamping = d.angularDamping;
-    bd.gravityScale = d.gravityScale;
-    bd.isBullet = d.bullet;
-    bd.enableSleep = false;
-    if (d.fixedRotation) {
+    if (!sameValue(d.linearDamping, last.linearDamping)) bd.linearDamping = last.linearDamping = d.linearDamping;
+    if (!sameValue(d.angularDamping, last.angularDamping)) bd.angularDamping = last.angularDamping = d.angularDamping;
+    if (!sameValue(d.gravityScale, last.gravityScale)) bd.gravityScale = last.gravityScale = d.gravityScale;
+    if (d.bullet !== last.bullet) bd.isBullet = last.bullet = d.bullet;
+    if (d.fixedRotation !== last.lockRotation) {
       const locks = bd.motionLocks;
-      locks.angularZ = true;
+      locks.angularZ = last.lockRotation = d.fixedRotation;
       bd.motionLocks = locks;
     }
-    const bid = B.b2CreateBody(this.wid, bd);
-    bd.delete();
+    const bid = this.c.b2CreateBody(this.wid, bd);
 
     const shapes: B2ShapeId[] = [];
     let dense = false;
+    const sd = this.sd;
     for (const sh of d.shapes) {
-      const sd = B.b2DefaultShapeDef();
-      sd.density = sh.density * s * s;
-      const mat = sd.material;
-      mat.friction = sh.friction;
-      mat.restitution = sh.restitution;
-      sd.material = mat;
-      const f = sd.filter;
-      f.categoryBits = sh.filter.category;
-      f.maskBits = sh.filter.mask;
-      f.groupIndex = sh.filter.group;
-      sd.filter = f;
+      const density = sh.density * s * s;
+      if (!sameValue(density, last.density)) sd.density = last.density = density;
+      if (!sameValue(sh.friction, last.friction) || !sameValue(sh.restitution, last.restitution)) {
+        const mat = sd.material;
+        mat.friction = last.friction = sh.friction;
+        mat.restitution = last.restitution = sh.restitution;
+        sd.material = mat;
+      }
+      const fl = sh.filter;
+      if (!sameValue(fl.category, last.category) || !sameValue(fl.mask, last.mask) || !sameValue(fl.group, last.group)) {
+        const f = sd.filter;
+        f.categoryBits = last.category = fl.category;
+        f.maskBits = last.mask = fl.mask;
+        f.groupIndex = last.group = fl.group;
+        sd.filter = f;
+      }
       if (sh.type === 'box') {
         const poly = B.b2MakeOffsetBox(sh.hx / s, sh.hy / s, this.vec(sh.ox, sh.oy), this.rot(sh.angle));
         shapes.push(B.b2CreatePolygonShape(bid, sd, poly));
         poly.delete();
       } else {
-        const c = new B.b2Circle();
-        c.center = this.vec(sh.ox, sh.oy);
-        c.radius = sh.hx / s;
-        shapes.push(B.b2CreateCircleShape(bid, sd, c));
-        c.delete();
+        const c = this.circle;
+        if (!sameValue(sh.ox, last.cx) || !sameValue(sh.oy, last.cy)) {
+          c.center = this.vec(sh.ox, sh.oy);
+          last.cx = sh.ox;
+          last.cy = sh.oy;
+        }
+        const r = sh.hx / s;
+        if (!sameValue(r, last.radius)) c.radius = last.radius = r;
+        shapes.push(this.c.b2CreateCircleShape(bid, sd, c));
       }
-      sd.delete();
       if (sh.density > 0) dense = true;
     }
 
     let mass = 0;
     let inertia = 0;
     if (d.kind === 'dynamic') {
-      const md = B.b2Body_GetMassData(bid);
+      // Through the reused b2MassData in the heap where the raw calls and its layout check out.
+      const at = this.mdAt;
+      const reuse = this.raw !== null && at > 0;
+      let md = this.md, shapeMass: number, shapeInertia: number;
+      if (reuse) {
+        this.raw!.massDataInto(bid, md);
+        const h = this.heap!;
+        h.sync();
+        shapeMass = h.f32[at + MD_MASS];
+        shapeInertia = h.f32[at + MD_I];
+      } else {
+        md = B.b2Body_GetMassData(bid);
+        shapeMass = md.mass;
+        shapeInertia = md.rotationalInertia;
+      }
       if (dense) {
-        const shapeMass = md.mass;
         mass = d.mass ?? shapeMass;
-        inertia = md.rotationalInertia * (mass / shapeMass) * s * s;
+        inertia = shapeInertia * (mass / shapeMass) * s * s;
       } else {
         mass = d.mass ?? 1;
         inertia = d.inertia ?? 0.5 * mass * DEFAULT_POINT_RADIUS_PX * DEFAULT_POINT_RADIUS_PX;
-        md.center = this.vec(0, 0);
       }
-      md.mass = mass;
-      md.rotationalInertia = inertia / (s * s);
-      B.b2Body_SetMassData(bid, md);
-      md.delete();
+      if (reuse) {
+        const h = this.heap!;
+        h.sync();
+        h.f32[at + MD_MASS] = mass;
+        h.f32[at + MD_I] = inertia / (s * s);
+        if (!dense) h.f32[at + MD_CX] = h.f32[at + MD_CY] = 0;
+      } else {
+        md.mass = mass;
+        md.rotationalInertia = inertia / (s * s);
+        if (!dense) md.center = this.vec(0, 0);
+      }
+      this.c.b2Body_SetMassData(bid, md);
+      if (!reuse) md.delete();
       if (d.fixedRotation) inertia = 0;
     }
     // b2CreateBody stores the def's position, rotation and (awake set: every non-static body, sleep
     // is off) linear velocity as given, float32; b2Body_SetMassData leaves the origin. The getters
     // return these until the next step.
     const f = Math.fround;
-    const awake = d.kind !== 'static';
     const rec: B2Body = {
       id,
       kind: d.kind,
@@ -568,7 +694,7 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
 
   protected freeBody(rec: B2Body): void {
     if (this.byIndex[rec.bid.index1] === rec) this.byIndex[rec.bid.index1] = undefined;
-    this.B.b2DestroyBody(rec.bid);
+    this.c.b2DestroyBody(rec.bid);
   }
 
   /** Fill a joint def's base (bodies, local frames in px/rad, collideConnected). */
@@ -970,6 +1096,10 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   protected freeWorld(): void {
     this.B.b2DestroyWorld(this.wid);
     this.tv.delete();
+    this.bd.delete();
+    this.sd.delete();
+    this.circle.delete();
+    this.md.delete();
     this.tv2.delete();
     this.tr.delete();
     this.txf.delete();
