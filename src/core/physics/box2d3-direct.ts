@@ -29,6 +29,26 @@
  * before.
  */
 
+// ---------------------------------------------------------------- the WebAssembly API
+
+/** The parts of the WebAssembly JS API used here (the core is type-checked without the DOM library). */
+export interface WasmMemory {
+  readonly buffer: ArrayBufferLike;
+}
+interface WasmInstance {
+  readonly exports: Record<string, unknown>;
+}
+interface WasmTable {
+  get(index: number): unknown;
+}
+interface WasmApi {
+  Memory: abstract new (...args: never[]) => WasmMemory;
+  Table: abstract new (...args: never[]) => WasmTable;
+  Instance: new (module: unknown, imports: Record<string, Record<string, unknown>>) => WasmInstance;
+  Module: new (bytes: Uint8Array) => unknown;
+}
+const WA = (globalThis as unknown as { WebAssembly: WasmApi }).WebAssembly;
+
 // ---------------------------------------------------------------- the WASM heap
 
 /** The embind handle's pointer into the WASM heap (0 when the binding does not expose it). */
@@ -51,10 +71,10 @@ export class HeapView {
   u8: Uint8Array<ArrayBufferLike> = new Uint8Array(0);
   /** Velocities can be read from the world's body states (the probe found and checked them). */
   states = false;
-  /** `memory`: the module's WebAssembly.Memory when known (its buffer is current even before the glue renews HEAPU8). */
+  /** `memory`: the module's WasmMemory when known (its buffer is current even before the glue renews HEAPU8). */
   constructor(
     private readonly B: HeapSource,
-    private readonly memory: WebAssembly.Memory | null = null,
+    private readonly memory: WasmMemory | null = null,
   ) {}
   /** Call before reading or writing through the views (any binding call may have grown the heap). */
   sync(): void {
@@ -87,8 +107,8 @@ export interface LoadCapture {
   typeNames: Map<number, [number, string, string]>;
   /** embind type id of a class or value object → table index of its raw destructor (C++ delete). */
   destructors: Map<number, number>;
-  instance: WebAssembly.Instance | null;
-  memory: WebAssembly.Memory | null;
+  instance: WasmInstance | null;
+  memory: WasmMemory | null;
   /** How the monotonic clock was replaced: 'wasm' (no JS on the path), 'js' (a JS function, the BigInt argument still made), or not. */
   clock: 'wasm' | 'js' | null;
 }
@@ -131,11 +151,11 @@ function clockModuleBytes(shared: boolean): Uint8Array {
 }
 
 /** The WebAssembly replacement of `original` for this memory, or null where it cannot be built. */
-export function wasmClock(memory: WebAssembly.Memory, original: Fn): Fn | null {
+export function wasmClock(memory: WasmMemory, original: Fn): Fn | null {
   try {
     const shared = typeof SharedArrayBuffer !== 'undefined' && memory.buffer instanceof SharedArrayBuffer;
-    const mod = new WebAssembly.Module(clockModuleBytes(shared) as Uint8Array<ArrayBuffer>);
-    const inst = new WebAssembly.Instance(mod, { m: { memory, fallback: original } });
+    const mod = new WA.Module(clockModuleBytes(shared));
+    const inst = new WA.Instance(mod, { m: { memory, fallback: original } });
     const f = inst.exports.clock_time_get;
     return typeof f === 'function' ? (f as Fn) : null;
   } catch {
@@ -190,7 +210,7 @@ function glueNamespace(imports: unknown): ImportNamespace | null {
 /** A copy of `imports` with the clock replaced and embind's registrations recorded into `cap`. */
 function hookImports(imports: Record<string, unknown>, ns: ImportNamespace, cap: LoadCapture): Record<string, unknown> {
   const hooked: ImportNamespace = { ...ns };
-  const memory = Object.values(ns).find((v): v is WebAssembly.Memory => v instanceof WebAssembly.Memory) ?? null;
+  const memory = Object.values(ns).find((v): v is WasmMemory => v instanceof WA.Memory) ?? null;
   cap.memory = memory;
   for (const [key, v] of Object.entries(ns)) {
     if (typeof v !== 'function') continue;
@@ -229,10 +249,10 @@ function hookImports(imports: Record<string, unknown>, ns: ImportNamespace, cap:
 }
 
 function takeInstance(cap: LoadCapture, result: unknown): void {
-  const inst = result instanceof WebAssembly.Instance ? result : (result as { instance?: unknown } | null)?.instance;
-  if (!(inst instanceof WebAssembly.Instance)) return;
+  const inst = result instanceof WA.Instance ? result : (result as { instance?: unknown } | null)?.instance;
+  if (!(inst instanceof WA.Instance)) return;
   cap.instance = inst;
-  if (!cap.memory) cap.memory = Object.values(inst.exports).find((v): v is WebAssembly.Memory => v instanceof WebAssembly.Memory) ?? null;
+  if (!cap.memory) cap.memory = Object.values(inst.exports).find((v): v is WasmMemory => v instanceof WA.Memory) ?? null;
 }
 
 /**
@@ -242,21 +262,21 @@ function takeInstance(cap: LoadCapture, result: unknown): void {
  * instantiated, e.g. a custom factory that instantiates otherwise).
  */
 export async function withLoadHooks<T>(load: () => Promise<T>): Promise<{ module: T; capture: LoadCapture | null }> {
-  const WA = WebAssembly as unknown as Record<string, unknown>;
-  const original = { instantiate: WA.instantiate as Fn, instantiateStreaming: WA.instantiateStreaming as Fn | undefined };
+  const api = WA as unknown as Record<string, unknown>;
+  const original = { instantiate: api.instantiate as Fn, instantiateStreaming: api.instantiateStreaming as Fn | undefined };
   let capture: LoadCapture | null = null;
   const restore = () => {
-    if (WA.instantiate === hookedInstantiate) WA.instantiate = original.instantiate;
-    if (original.instantiateStreaming && WA.instantiateStreaming === hookedStreaming) WA.instantiateStreaming = original.instantiateStreaming;
+    if (api.instantiate === hookedInstantiate) api.instantiate = original.instantiate;
+    if (original.instantiateStreaming && api.instantiateStreaming === hookedStreaming) api.instantiateStreaming = original.instantiateStreaming;
   };
   const wrap = (fn: Fn) =>
     function (this: unknown, source: unknown, imports?: Record<string, unknown>): unknown {
       const ns = capture ? null : glueNamespace(imports);
-      if (!ns || !imports) return (fn as (...a: unknown[]) => unknown).call(WebAssembly, source, imports);
+      if (!ns || !imports) return (fn as (...a: unknown[]) => unknown).call(WA, source, imports);
       const cap: LoadCapture = { registrations: [], typeNames: new Map(), destructors: new Map(), instance: null, memory: null, clock: null };
       capture = cap;
       restore(); // one module only
-      const pending = (fn as (...a: unknown[]) => Promise<unknown>).call(WebAssembly, source, hookImports(imports, ns, cap));
+      const pending = (fn as (...a: unknown[]) => Promise<unknown>).call(WA, source, hookImports(imports, ns, cap));
       return pending.then((r) => {
         takeInstance(cap, r);
         return r;
@@ -264,8 +284,8 @@ export async function withLoadHooks<T>(load: () => Promise<T>): Promise<{ module
     };
   const hookedInstantiate = wrap(original.instantiate);
   const hookedStreaming = original.instantiateStreaming ? wrap(original.instantiateStreaming) : undefined;
-  WA.instantiate = hookedInstantiate;
-  if (hookedStreaming) WA.instantiateStreaming = hookedStreaming;
+  api.instantiate = hookedInstantiate;
+  if (hookedStreaming) api.instantiateStreaming = hookedStreaming;
   try {
     const module = await load();
     return { module, capture };
@@ -344,7 +364,7 @@ export class RawCalls {
   /** Byte address of the scratch id (8 bytes, 8-aligned). */
   private readonly id: number;
 
-  constructor(host: RawHost, memory: WebAssembly.Memory | null, inv: Record<RawName, Invoker>, free: Destructors) {
+  constructor(host: RawHost, memory: WasmMemory | null, inv: Record<RawName, Invoker>, free: Destructors) {
     this.inv = inv;
     this.free = free;
     this.heap = new HeapView(host, memory);
@@ -510,7 +530,7 @@ function cString(u8: Uint8Array<ArrayBufferLike>, at: number): string {
 export function rawCallsFrom(host: RawHost, cap: LoadCapture): RawCalls | null {
   const inst = cap.instance;
   if (!inst) return null;
-  const table = Object.values(inst.exports).find((v): v is WebAssembly.Table => v instanceof WebAssembly.Table);
+  const table = Object.values(inst.exports).find((v): v is WasmTable => v instanceof WA.Table);
   if (!table) return null;
   const h = new HeapView(host, cap.memory);
   h.sync();

@@ -12,11 +12,14 @@
  * Box2D's public types.h: all our non-static bodies, sleep is off) for its transform, and the
  * awake solver set's body states beside them for its velocity (Box2D's internal layout, found
  * once per world and checked every step against the move events). Each body keeps that state
- * until the next step or a write to it, so getPosition, getAngle, getVelocity and the batched
- * reads make no binding call; a body created or written since the step is read through the
- * getters once. Scratch vectors and transforms passed to setters are written into the heap
- * directly, and joint parameters are only sent when they change. The layout is probed once per
- * module against the getters; where it does not match, reads fall back to the getters.
+ * until the next step, and a write or a creation sets it to what Box2D stores, so getPosition,
+ * getAngle, getVelocity and the batched reads make no binding call. Scratch vectors and
+ * transforms passed to setters are written into the heap directly, and joint parameters are only
+ * sent when they change. The layout is probed once per module against the getters; where it does
+ * not match, reads fall back to the getters. The per-frame calls themselves (setters, step, body
+ * creation) go through embind's invokers without embind's per-call garbage, and Box2D's profiling
+ * clock is replaced at instantiation (box2d3-direct.ts), so the setters and the step allocate
+ * nothing on the JS heap here.
  *
  * Loading: the module is created once per page/worker/process (cached). In Node the package
  * finds its .wasm next to its .mjs; in a Vite build `new URL('Box2D.deluxe.wasm',
