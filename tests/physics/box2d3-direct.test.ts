@@ -5,10 +5,13 @@
  * backend makes; the clock replacement must store 0 for the monotonic clock only and leave
  * Box2D's profile at 0; the load hooks must leave WebAssembly as they found it.
  */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import Box2DFactory from 'box2d3-wasm';
 import { describe, expect, it } from 'vitest';
 import { Box2D3World, box2d3LoadInfo, loadBox2D3, type Box2DModule } from '../../src/core/physics/box2d3';
-import { wasmClock, withLoadHooks } from '../../src/core/physics/box2d3-direct';
+import { findImportSlots, wasmClock, withLoadHooks } from '../../src/core/physics/box2d3-direct';
 import type { BodyId, JointId } from '../../src/core/physics/types';
 
 const PPM = 64;
@@ -147,5 +150,24 @@ describe('box2d3 direct calls', () => {
     await expect(withLoadHooks(async () => Promise.reject(new Error('no wasm')))).rejects.toThrow('no wasm');
     expect(WebAssembly.instantiate).toBe(inst);
     expect(WebAssembly.instantiateStreaming).toBe(streaming);
+  });
+
+  it('finds the clock and the registration import in both builds by their wasm types alone', () => {
+    const dir = fileURLToPath(new URL('../../node_modules/box2d3-wasm/build/dist/es', import.meta.url));
+    const seen = new Set<string>();
+    for (const build of ['deluxe', 'compat']) {
+      const bytes = new Uint8Array(readFileSync(join(dir, build, `Box2D.${build}.wasm`)));
+      const slots = findImportSlots(bytes);
+      expect(slots, build).not.toBeNull();
+      // The glue's import objects hold these keys as its clock and embind registration (its names, unminified).
+      const glue = readFileSync(join(dir, build, `Box2D.${build}.mjs`), 'utf8');
+      expect(glue).toContain(`/** @export */ ${slots!.clock.name}: _clock_time_get,`);
+      expect(glue).toContain(`/** @export */ ${slots!.register.name}: __embind_register_function,`);
+      seen.add(`${slots!.clock.name}/${slots!.register.name}`);
+    }
+    expect(seen.size, 'the minified keys differ between the builds').toBe(2);
+    // Not Emscripten: no such imports, or not a wasm binary.
+    expect(findImportSlots(new Uint8Array([0x00, 0x61, 0x73, 0x6d, 1, 0, 0, 0]))).toBeNull();
+    expect(findImportSlots(new Uint8Array([1, 2, 3]))).toBeNull();
   });
 });

@@ -21,12 +21,13 @@
  *
  * Both need the module's imports before it is instantiated. The Emscripten glue builds them
  * itself and hands them to WebAssembly.instantiate / instantiateStreaming, so `withLoadHooks`
- * wraps those two functions while the factory runs (one module: the first whose imports carry
- * both Emscripten's clock_time_get and embind's function registration, found by the glue's
- * function names) and restores them after. The raw calls are used only where each registered
- * function's wasm signature and embind argument type names are exactly those expected, and
- * after a probe against the embind calls (`probeRawCalls`); otherwise the binding is called as
- * before.
+ * wraps those two functions while the factory runs and restores them after: the first module
+ * whose import section has exactly one import of clock_time_get's wasm type and one of embind's
+ * _embind_register_function's (the glue's own names do not survive a bundler's minifier) is
+ * instantiated from its bytes with those two imports hooked. The raw calls are used only where
+ * each registered function's wasm signature and argument types (their RTTI names) are exactly
+ * those expected, and after a probe against the embind calls (box2d3.ts `probeRaw`); otherwise
+ * the binding is called as before.
  */
 
 // ---------------------------------------------------------------- the WebAssembly API
@@ -103,10 +104,6 @@ interface Registration {
 /** What the hooks saw of one module's instantiation. */
 export interface LoadCapture {
   registrations: Registration[];
-  /** embind type id → its name: C-string pointer, and the prefix/suffix of a class's pointer types ('const ', '*'). */
-  typeNames: Map<number, [number, string, string]>;
-  /** embind type id of a class or value object → table index of its raw destructor (C++ delete). */
-  destructors: Map<number, number>;
   instance: WasmInstance | null;
   memory: WasmMemory | null;
   /** How the monotonic clock was replaced: 'wasm' (no JS on the path), 'js' (a JS function, the BigInt argument still made), or not. */
@@ -181,71 +178,115 @@ function jsClock(cap: LoadCapture, original: Fn): Fn {
   }) as Fn;
 }
 
-/** Argument positions of the type id and name in embind's type registrations (the glue's signatures). */
-const TYPE_NAME_ARG: Record<string, [number, number]> = {
-  __embind_register_class: [0, 10],
-  __embind_register_value_object: [0, 1],
-  __embind_register_float: [0, 1],
-  __embind_register_void: [0, 1],
-  __embind_register_bool: [0, 1],
-  __embind_register_integer: [0, 1],
-};
+/** The import (namespace, key) of a module's function imports with a given wasm type. */
+interface ImportSlot {
+  module: string;
+  name: string;
+}
 
-/** The namespace of `imports` holding both Emscripten's clock and embind's function registration, or null. */
-function glueNamespace(imports: unknown): ImportNamespace | null {
-  if (!imports || typeof imports !== 'object') return null;
-  for (const ns of Object.values(imports as Record<string, unknown>)) {
-    if (!ns || typeof ns !== 'object') continue;
-    let clock = false, embind = false;
-    for (const v of Object.values(ns as ImportNamespace)) {
-      if (typeof v !== 'function') continue;
-      if (v.name === '_clock_time_get') clock = true;
-      else if (v.name === '__embind_register_function') embind = true;
+/**
+ * The two imports the hooks replace, found by their wasm function types in the binary's import
+ * section (the glue's names do not survive a bundler's minifier): WASI clock_time_get, the one
+ * import of type (i32, i64, i32) -> i32, and embind's _embind_register_function, the one of type
+ * (i32 × 8) -> (). Null when the module has not exactly one of each (not Emscripten with embind).
+ */
+export function findImportSlots(bytes: Uint8Array): { clock: ImportSlot; register: ImportSlot } | null {
+  let p = 8;
+  const leb = (): number => {
+    let r = 0, shift = 0, x: number;
+    do {
+      x = bytes[p++];
+      r += (x & 0x7f) * 2 ** shift;
+      shift += 7;
+    } while (x & 0x80 && p < bytes.length);
+    return r;
+  };
+  const name = (): string => {
+    const n = leb();
+    let out = '';
+    for (let i = 0; i < n; i++) out += String.fromCharCode(bytes[p + i]);
+    p += n;
+    return out;
+  };
+  const limits = () => {
+    const flags = bytes[p++];
+    leb();
+    if (flags & 1) leb();
+  };
+  if (bytes.length < 8 || bytes[0] !== 0x00 || bytes[1] !== 0x61 || bytes[2] !== 0x73 || bytes[3] !== 0x6d) return null;
+  const types: string[] = [];
+  const clocks: ImportSlot[] = [], registers: ImportSlot[] = [];
+  while (p < bytes.length) {
+    const id = bytes[p++];
+    const size = leb();
+    const end = p + size;
+    if (id === 1) {
+      for (let n = leb(), i = 0; i < n; i++) {
+        if (bytes[p++] !== 0x60) return null; // only plain function types expected
+        const params = leb();
+        let t = '';
+        for (let k = 0; k < params; k++) t += bytes[p++].toString(16);
+        t += '>';
+        for (let results = leb(), k = 0; k < results; k++) t += bytes[p++].toString(16);
+        types.push(t);
+      }
+    } else if (id === 2) {
+      for (let n = leb(), i = 0; i < n; i++) {
+        const slot = { module: name(), name: name() };
+        const kind = bytes[p++];
+        if (kind === 0) {
+          const t = types[leb()];
+          if (t === '7f7e7f>7f') clocks.push(slot);
+          else if (t === '7f'.repeat(8) + '>') registers.push(slot);
+        } else if (kind === 1) {
+          p++; // reftype
+          limits();
+        } else if (kind === 2) limits();
+        else if (kind === 3) p += 2; // valtype, mutability
+        else return null;
+      }
+      break; // the import section comes before everything the hooks need to see
     }
-    if (clock && embind) return ns as ImportNamespace;
+    p = end;
   }
+  return clocks.length === 1 && registers.length === 1 ? { clock: clocks[0], register: registers[0] } : null;
+}
+
+/** A copy of `imports` with the clock replaced and embind's function registrations recorded into `cap`. */
+function hookImports(imports: Record<string, unknown>, slots: { clock: ImportSlot; register: ImportSlot }, cap: LoadCapture): Record<string, unknown> | null {
+  const clockNs = imports[slots.clock.module] as ImportNamespace | undefined;
+  const regNs = imports[slots.register.module] as ImportNamespace | undefined;
+  const clock = clockNs?.[slots.clock.name], register = regNs?.[slots.register.name];
+  if (typeof clock !== 'function' || typeof register !== 'function') return null;
+  const out: Record<string, unknown> = { ...imports };
+  const copy = (m: string): ImportNamespace => (out[m] = out[m] === imports[m] ? { ...(imports[m] as ImportNamespace) } : out[m]) as ImportNamespace;
+  const memory = Object.values(clockNs!).find((v): v is WasmMemory => v instanceof WA.Memory) ?? null;
+  cap.memory = memory;
+  const w = memory ? wasmClock(memory, clock as Fn) : null;
+  copy(slots.clock.module)[slots.clock.name] = w ?? jsClock(cap, clock as Fn);
+  cap.clock = w ? 'wasm' : 'js';
+  const original = register as (...a: unknown[]) => unknown;
+  copy(slots.register.module)[slots.register.name] = (name: number, argCount: number, argTypes: number, signature: number, invoker: number, fn: number, ...rest: unknown[]) => {
+    cap.registrations.push({ name, argCount, argTypes, signature, invoker, fn });
+    return original(name, argCount, argTypes, signature, invoker, fn, ...rest);
+  };
+  return out;
+}
+
+/** The bytes of a BufferSource, or null for anything else (a compiled WebAssembly.Module). */
+function bytesOf(source: unknown): Uint8Array | null {
+  if (source instanceof ArrayBuffer) return new Uint8Array(source);
+  if (ArrayBuffer.isView(source)) return new Uint8Array(source.buffer, source.byteOffset, source.byteLength);
   return null;
 }
 
-/** A copy of `imports` with the clock replaced and embind's registrations recorded into `cap`. */
-function hookImports(imports: Record<string, unknown>, ns: ImportNamespace, cap: LoadCapture): Record<string, unknown> {
-  const hooked: ImportNamespace = { ...ns };
-  const memory = Object.values(ns).find((v): v is WasmMemory => v instanceof WA.Memory) ?? null;
-  cap.memory = memory;
-  for (const [key, v] of Object.entries(ns)) {
-    if (typeof v !== 'function') continue;
-    const original = v as Fn;
-    const fname = original.name;
-    if (fname === '_clock_time_get') {
-      const w = memory ? wasmClock(memory, original) : null;
-      hooked[key] = w ?? jsClock(cap, original);
-      cap.clock = w ? 'wasm' : 'js';
-    } else if (fname === '__embind_register_function') {
-      hooked[key] = (name: number, argCount: number, argTypes: number, signature: number, invoker: number, fn: number, ...rest: unknown[]) => {
-        cap.registrations.push({ name, argCount, argTypes, signature, invoker, fn });
-        return (original as (...a: unknown[]) => unknown)(name, argCount, argTypes, signature, invoker, fn, ...rest);
-      };
-    } else if (fname in TYPE_NAME_ARG) {
-      const [typeAt, nameAt] = TYPE_NAME_ARG[fname];
-      hooked[key] = (...args: unknown[]) => {
-        const name = args[nameAt] as number;
-        cap.typeNames.set(args[typeAt] as number, [name, '', '']);
-        if (fname === '__embind_register_class') {
-          // (rawType, rawPointerType, rawConstPointerType, …, name, destructorSignature, rawDestructor)
-          cap.typeNames.set(args[1] as number, [name, '', '*']);
-          cap.typeNames.set(args[2] as number, [name, 'const ', '*']);
-          cap.destructors.set(args[0] as number, args[12] as number);
-        } else if (fname === '__embind_register_value_object') {
-          // (rawType, name, constructorSignature, rawConstructor, destructorSignature, rawDestructor)
-          cap.destructors.set(args[0] as number, args[5] as number);
-        }
-        return (original as (...a: unknown[]) => unknown)(...args);
-      };
-    }
+/** Does `imports` look like an Emscripten module's (a namespace of many functions)? Only those are read and parsed. */
+function manyFunctions(imports: unknown): boolean {
+  if (!imports || typeof imports !== 'object') return false;
+  for (const ns of Object.values(imports as Record<string, unknown>)) {
+    if (ns && typeof ns === 'object' && Object.values(ns as ImportNamespace).filter((v) => typeof v === 'function').length >= 16) return true;
   }
-  const out: Record<string, unknown> = { ...imports };
-  for (const [k, v] of Object.entries(imports)) if (v === ns) out[k] = hooked;
-  return out;
+  return false;
 }
 
 function takeInstance(cap: LoadCapture, result: unknown): void {
@@ -269,21 +310,31 @@ export async function withLoadHooks<T>(load: () => Promise<T>): Promise<{ module
     if (api.instantiate === hookedInstantiate) api.instantiate = original.instantiate;
     if (original.instantiateStreaming && api.instantiateStreaming === hookedStreaming) api.instantiateStreaming = original.instantiateStreaming;
   };
-  const wrap = (fn: Fn) =>
-    function (this: unknown, source: unknown, imports?: Record<string, unknown>): unknown {
-      const ns = capture ? null : glueNamespace(imports);
-      if (!ns || !imports) return (fn as (...a: unknown[]) => unknown).call(WA, source, imports);
-      const cap: LoadCapture = { registrations: [], typeNames: new Map(), destructors: new Map(), instance: null, memory: null, clock: null };
+  /**
+   * The hooked instantiate: a module with Emscripten-like imports is read into bytes (a streamed
+   * Response too), its import section parsed, and instantiated from the bytes with the hooked
+   * imports; anything else goes to the original function unchanged.
+   */
+  const hooked = async (source: unknown, imports: Record<string, unknown>, streaming: boolean): Promise<unknown> => {
+    const bytes = streaming ? new Uint8Array(await ((await source) as { arrayBuffer(): Promise<ArrayBuffer> }).arrayBuffer()) : bytesOf(source)!;
+    const slots = capture ? null : findImportSlots(bytes);
+    const cap: LoadCapture = { registrations: [], instance: null, memory: null, clock: null };
+    const hookedImports = slots ? hookImports(imports, slots, cap) : null;
+    if (hookedImports) {
       capture = cap;
       restore(); // one module only
-      const pending = (fn as (...a: unknown[]) => Promise<unknown>).call(WA, source, hookImports(imports, ns, cap));
-      return pending.then((r) => {
-        takeInstance(cap, r);
-        return r;
-      });
+    }
+    const r = await (original.instantiate as (...a: unknown[]) => Promise<unknown>).call(WA, bytes, hookedImports ?? imports);
+    if (hookedImports) takeInstance(cap, r);
+    return r;
+  };
+  const wrap = (fn: Fn, streaming: boolean) =>
+    function (this: unknown, source: unknown, imports?: Record<string, unknown>): unknown {
+      if (capture || !imports || !manyFunctions(imports) || (!streaming && !bytesOf(source))) return (fn as (...a: unknown[]) => unknown).call(WA, source, imports);
+      return hooked(source, imports, streaming);
     };
-  const hookedInstantiate = wrap(original.instantiate);
-  const hookedStreaming = original.instantiateStreaming ? wrap(original.instantiateStreaming) : undefined;
+  const hookedInstantiate = wrap(original.instantiate, false);
+  const hookedStreaming = original.instantiateStreaming ? wrap(original.instantiateStreaming, true) : undefined;
   api.instantiate = hookedInstantiate;
   if (hookedStreaming) api.instantiateStreaming = hookedStreaming;
   try {
@@ -348,6 +399,7 @@ export interface WorldIdLike {
 /** The module's parts RawCalls needs. */
 export interface RawHost extends HeapSource {
   _malloc(size: number): number;
+  _free(at: number): void;
 }
 
 /**
@@ -509,11 +561,22 @@ export class RawCalls {
 /** b2MassData (Box2D's public math_functions.h / types.h): mass, center (x, y), rotationalInertia, all float. */
 const MASS_DATA_WORDS = 4;
 
-/** The raw destructors (C++ delete) of the types the raw calls return by value. */
+/**
+ * Frees of the copies the invokers return by value (embind's `new T(result)`: b2BodyId,
+ * b2ShapeId, b2MassData, trivially destructible, so C++ delete is the allocator's free).
+ */
 interface Destructors {
   b2BodyId: (at: number) => void;
   b2ShapeId: (at: number) => void;
   b2MassData: (at: number) => void;
+}
+
+/** The Itanium-ABI mangled name embind's type ids carry (std::type_info: vtable, then the name): 'v', 'f', '8b2BodyId', 'PK9b2BodyDef'. */
+function mangled(type: string): string {
+  const builtin: Record<string, string> = { void: 'v', float: 'f', int: 'i', bool: 'b' };
+  if (type in builtin) return builtin[type];
+  const m = /^const (\w+)\*$/.exec(type);
+  return m ? `PK${m[1].length}${m[1]}` : `${type.length}${type}`;
 }
 
 /** A NUL-terminated ASCII string at `at` in the heap. */
@@ -546,20 +609,15 @@ export function rawCallsFrom(host: RawHost, cap: LoadCapture): RawCalls | null {
     const r = byName.get(name);
     if (!r || r.argCount !== types.length || cString(u8, r.signature) !== sig) return null;
     for (let i = 0; i < types.length; i++) {
-      const t = cap.typeNames.get(u32[(r.argTypes >> 2) + i]);
-      if (t === undefined || t[1] + cString(u8, t[0]) + t[2] !== types[i]) return null;
+      // An embind type id is the address of the type's std::type_info (RTTI), its name pointer the word after the vtable.
+      const typeInfo = u32[(r.argTypes >> 2) + i];
+      if (!(typeInfo > 0) || cString(u8, u32[(typeInfo >> 2) + 1]) !== mangled(types[i])) return null;
     }
     const call = table.get(r.invoker) as unknown;
     if (typeof call !== 'function') return null;
     inv[name] = { run: call as Invoker['run'], fn: r.fn };
   }
-  const free = {} as Destructors;
-  for (const want of ['b2BodyId', 'b2ShapeId', 'b2MassData'] as const) {
-    let index = -1;
-    for (const [id, [at, pre, suf]] of cap.typeNames) if (pre === '' && suf === '' && cString(u8, at) === want) index = cap.destructors.get(id) ?? -1;
-    const fn = index >= 0 ? (table.get(index) as unknown) : null;
-    if (typeof fn !== 'function') return null;
-    free[want] = fn as (at: number) => void;
-  }
-  return new RawCalls(host, cap.memory, inv, free);
+  if (typeof host._free !== 'function') return null;
+  const release = (at: number) => host._free(at);
+  return new RawCalls(host, cap.memory, inv, { b2BodyId: release, b2ShapeId: release, b2MassData: release });
 }
