@@ -12,11 +12,14 @@
  * Box2D's public types.h: all our non-static bodies, sleep is off) for its transform, and the
  * awake solver set's body states beside them for its velocity (Box2D's internal layout, found
  * once per world and checked every step against the move events). Each body keeps that state
- * until the next step or a write to it, so getPosition, getAngle, getVelocity and the batched
- * reads make no binding call; a body created or written since the step is read through the
- * getters once. Scratch vectors and transforms passed to setters are written into the heap
- * directly, and joint parameters are only sent when they change. The layout is probed once per
- * module against the getters; where it does not match, reads fall back to the getters.
+ * until the next step, and a write or a creation sets it to what Box2D stores, so getPosition,
+ * getAngle, getVelocity and the batched reads make no binding call. Scratch vectors and
+ * transforms passed to setters are written into the heap directly, and joint parameters are only
+ * sent when they change. The layout is probed once per module against the getters; where it does
+ * not match, reads fall back to the getters. The per-frame calls themselves (setters, step, body
+ * creation) go through embind's invokers without embind's per-call garbage, and Box2D's profiling
+ * clock is replaced at instantiation (box2d3-direct.ts), so the setters and the step allocate
+ * nothing on the JS heap here.
  *
  * Loading: the module is created once per page/worker/process (cached). In Node the package
  * finds its .wasm next to its .mjs; in a Vite build `new URL('Box2D.deluxe.wasm',
@@ -26,6 +29,7 @@
  * config sends COOP/COEP); elsewhere pass box2d3.factory (e.g. the compat build).
  */
 import Box2DFactory from 'box2d3-wasm';
+import { HeapView, ptrOf, rawCallsFrom, withLoadHooks, type LoadCapture, type RawCalls, type RawName } from './box2d3-direct';
 import { wrapAngle } from './soft';
 import type { NormalizedBody, NormalizedFilter } from './validate';
 import { DEFAULT_POINT_RADIUS_PX, WorldBase, type BodyRecBase, type JointRecBase, type NormalizedSpring } from './worldBase';
@@ -40,6 +44,39 @@ type B2Vec2 = InstanceType<Box2DModule['b2Vec2']>;
 type B2Rot = ReturnType<Box2DModule['b2MakeRot']>;
 type B2Transform = InstanceType<Box2DModule['b2Transform']>;
 type B2JointDefBase = InstanceType<Box2DModule['b2JointDef']>;
+type B2BodyDef = ReturnType<Box2DModule['b2DefaultBodyDef']>;
+type B2ShapeDef = ReturnType<Box2DModule['b2DefaultShapeDef']>;
+type B2Circle = InstanceType<Box2DModule['b2Circle']>;
+type B2MassData = ReturnType<Box2DModule['b2Body_GetMassData']>;
+
+/**
+ * Word offsets in b2BodyDef (Box2D's public types.h, wasm32): type, position (x, y), rotation
+ * (c, s), linearVelocity (x, y), angularVelocity; in b2MassData: mass, center (x, y),
+ * rotationalInertia. Checked once per module against the binding's property setters.
+ */
+const BD_POS = 1, BD_ROT = 3, BD_VEL = 5, BD_W = 7;
+const MD_MASS = 0, MD_CX = 1, MD_CY = 2, MD_I = 3;
+
+/** The values last written into a world's reused body and shape defs and circle, so unchanged ones are not sent again. */
+interface DefValues {
+  type: unknown;
+  linearDamping: number;
+  angularDamping: number;
+  gravityScale: number;
+  bullet: boolean | null;
+  lockRotation: boolean | null;
+  density: number;
+  friction: number;
+  restitution: number;
+  category: number;
+  mask: number;
+  group: number;
+  radius: number;
+  cx: number;
+  cy: number;
+}
+
+const sameValue = Object.is;
 
 /** A force/torque limit that never binds. */
 const HUGE = 1e30;
@@ -52,49 +89,42 @@ const OFF_HZ = 1e-9;
 const hzOf = (hz: number): number => (hz > 0 ? hz : OFF_HZ);
 
 let cached: Promise<Box2DModule> | null = null;
+/** What the load hooks saw of each module loaded here (box2d3-direct.ts). */
+const captures = new WeakMap<Box2DModule, LoadCapture>();
 
-/** Load (once) the Box2D v3 WASM module. Later calls return the first module whatever the options. */
+/**
+ * Load (once) the Box2D v3 WASM module. Later calls return the first module whatever the options.
+ * The module is instantiated with Box2D's profiling clock made allocation-free (box2d3-direct.ts).
+ */
 export function loadBox2D3(options: Box2D3LoadOptions = {}): Promise<Box2DModule> {
   if (!cached) {
     const moduleOptions: Record<string, unknown> = { pthreadCount: 0 };
     if (options.locateFile) moduleOptions.locateFile = options.locateFile;
     if (options.wasmBinary) moduleOptions.wasmBinary = options.wasmBinary;
     const factory = options.factory ?? (Box2DFactory as unknown as (o: Record<string, unknown>) => Promise<unknown>);
-    cached = (factory(moduleOptions) as Promise<Box2DModule>).catch((err: unknown) => {
-      cached = null; // allow a retry with other options
-      throw err instanceof Error ? err : new Error(`physics: box2d3-wasm failed to load: ${String(err)}`);
-    });
+    cached = withLoadHooks(() => factory(moduleOptions) as Promise<Box2DModule>).then(
+      ({ module, capture }) => {
+        if (capture) captures.set(module, capture);
+        return module;
+      },
+      (err: unknown) => {
+        cached = null; // allow a retry with other options
+        throw err instanceof Error ? err : new Error(`physics: box2d3-wasm failed to load: ${String(err)}`);
+      },
+    );
   }
   return cached;
 }
 
+/** How this module was instantiated: the monotonic clock replaced ('wasm', 'js') or not (null); raw calls in use. */
+export function box2d3LoadInfo(B: Box2DModule): { clock: 'wasm' | 'js' | null; raw: boolean } {
+  return { clock: captures.get(B)?.clock ?? null, raw: rawFor(B) !== null };
+}
+
+/** The per-frame binding calls the world makes, either the binding's own or RawCalls. */
+type HotCalls = Pick<Box2DModule, Exclude<RawName, 'b2Body_GetMassData'>>;
+
 // ---------------------------------------------------------------- the WASM heap
-
-/** The embind handle's pointer into the WASM heap (0 when the binding does not expose it). */
-function ptrOf(handle: unknown): number {
-  const rec = (handle as { $$?: { ptr?: unknown } }).$$;
-  return rec && typeof rec.ptr === 'number' ? rec.ptr : 0;
-}
-
-/** Typed-array views of the module's heap, renewed when the memory grows (the module replaces HEAPU8). */
-class HeapView {
-  private src: Uint8Array | null = null;
-  f32: Float32Array<ArrayBufferLike> = new Float32Array(0);
-  i32: Int32Array<ArrayBufferLike> = new Int32Array(0);
-  u16: Uint16Array<ArrayBufferLike> = new Uint16Array(0);
-  /** Velocities can be read from the world's body states (the probe found and checked them). */
-  states = false;
-  constructor(private readonly B: Box2DModule) {}
-  /** Call before reading or writing through the views (any binding call may have grown the heap). */
-  sync(): void {
-    const u8 = (this.B as unknown as { HEAPU8: Uint8Array }).HEAPU8;
-    if (u8 === this.src) return;
-    this.src = u8;
-    this.f32 = new Float32Array(u8.buffer);
-    this.i32 = new Int32Array(u8.buffer);
-    this.u16 = new Uint16Array(u8.buffer);
-  }
-}
 
 /**
  * b2BodyMoveEvent (Box2D's public types.h) in wasm32, in 4-byte words: userData, transform
@@ -159,7 +189,7 @@ const heaps = new WeakMap<Box2DModule, HeapView | null>();
 function heapFor(B: Box2DModule): HeapView | null {
   let h = heaps.get(B);
   if (h === undefined) {
-    h = new HeapView(B);
+    h = new HeapView(B as unknown as { HEAPU8: Uint8Array }, captures.get(B)?.memory ?? null);
     try {
       if (!probeHeap(B, h)) h = null;
     } catch {
@@ -168,6 +198,119 @@ function heapFor(B: Box2DModule): HeapView | null {
     heaps.set(B, h);
   }
   return h;
+}
+
+/** Raw calls per module when the load hooks found the binding's invokers and the probe passed, else null. */
+const raws = new WeakMap<Box2DModule, RawCalls | null>();
+
+function rawFor(B: Box2DModule): RawCalls | null {
+  let r = raws.get(B);
+  if (r === undefined) {
+    const cap = captures.get(B);
+    r = null;
+    try {
+      const candidate = cap ? rawCallsFrom(B as unknown as Parameters<typeof rawCallsFrom>[0], cap) : null;
+      if (candidate && probeRaw(B, candidate)) r = candidate;
+    } catch {
+      r = null;
+    }
+    raws.set(B, r);
+  }
+  return r;
+}
+
+/**
+ * Checks the raw calls against the binding's: two identical probe worlds, one driven through the
+ * binding and one through the raw calls (body, joint and world ids, vectors, transforms, floats
+ * and bools), must end in the same state bit for bit, and the raw writes must read back through
+ * the binding's getters.
+ */
+function probeRaw(B: Box2DModule, raw: RawCalls): boolean {
+  const v = new B.b2Vec2(0, 0);
+  const v2 = new B.b2Vec2(0, 0);
+  const q = B.b2MakeRot(0.3);
+  const xf = new B.b2Transform();
+  const worlds: B2WorldId[] = [];
+  try {
+    const states: number[][] = [];
+    for (const calls of [B as HotCalls, raw as HotCalls]) {
+      const wd = B.b2DefaultWorldDef();
+      wd.enableSleep = false;
+      const wid = B.b2CreateWorld(wd);
+      wd.delete();
+      worlds.push(wid);
+      const ids: B2BodyId[] = [];
+      for (let i = 0; i < 3; i++) {
+        const bd = B.b2DefaultBodyDef();
+        bd.type = i === 0 ? B.b2BodyType.b2_kinematicBody : B.b2BodyType.b2_dynamicBody;
+        v.x = i;
+        v.y = 0.5 * i;
+        bd.position = v;
+        bd.enableSleep = false;
+        ids.push(B.b2CreateBody(wid, bd));
+        bd.delete();
+        if (i > 0) {
+          const sd = B.b2DefaultShapeDef();
+          const c = new B.b2Circle();
+          c.radius = 0.25;
+          B.b2CreateCircleShape(ids[i], sd, c);
+          c.delete();
+          sd.delete();
+        }
+      }
+      const jd = B.b2DefaultDistanceJointDef();
+      jd.base.bodyIdA = ids[1];
+      jd.base.bodyIdB = ids[2];
+      jd.length = 1;
+      jd.enableSpring = true;
+      jd.hertz = 2;
+      const jid = B.b2CreateDistanceJoint(wid, jd);
+      jd.delete();
+      const out: number[] = [];
+      for (let f = 0; f < 4; f++) {
+        v.x = 0.5 + f;
+        v.y = -0.25;
+        xf.p = v;
+        xf.q = q;
+        calls.b2Body_SetTargetTransform(ids[0], xf, 1 / 30);
+        calls.b2Body_SetAngularVelocity(ids[0], 0.7);
+        v.x = 3;
+        v.y = -1 - f;
+        v2.x = 1.25;
+        v2.y = 0.5;
+        calls.b2Body_ApplyForce(ids[1], v, v2, true);
+        calls.b2Body_ApplyForceToCenter(ids[2], v2, true);
+        calls.b2Body_ApplyTorque(ids[2], 0.125 * f, true);
+        calls.b2DistanceJoint_SetLength(jid, 1 + 0.1 * f);
+        calls.b2DistanceJoint_SetSpringHertz(jid, 2 + f);
+        calls.b2World_Step(wid, 1 / 30, 3);
+        if (f === 2) {
+          calls.b2Body_SetLinearVelocity(ids[2], v2);
+          calls.b2Body_SetTransform(ids[1], v, q);
+          const lv = B.b2Body_GetLinearVelocity(ids[2]);
+          const ok = lv.x === v2.x && lv.y === v2.y && B.b2DistanceJoint_GetLength(jid) === Math.fround(1.2);
+          lv.delete();
+          if (!ok) return false;
+        }
+      }
+      for (const id of ids) {
+        const p = B.b2Body_GetPosition(id);
+        const r = B.b2Body_GetRotation(id);
+        out.push(p.x, p.y, r.c, r.s, B.b2Body_GetAngularVelocity(id), calls.b2Body_GetAngularVelocity(id));
+        p.delete();
+        r.delete();
+      }
+      states.push(out);
+    }
+    const [a, b] = states;
+    return a.length === b.length && a.every((x, i) => Object.is(x, b[i])) && a.some((x) => x !== 0);
+  } finally {
+    for (const wid of worlds) B.b2DestroyWorld(wid);
+    v.delete();
+    v2.delete();
+    q.delete();
+    xf.delete();
+  }
 }
 
 /**
@@ -236,6 +379,36 @@ function probeHeap(B: Box2DModule, h: HeapView): boolean {
   }
 }
 
+/** Do the binding's b2BodyDef and b2MassData setters write the words BD_* and MD_* name? */
+function defLayoutOk(B: Box2DModule, h: HeapView, bd: B2BodyDef, md: B2MassData): boolean {
+  const v = new B.b2Vec2(1.5, -2.25);
+  const q = B.b2MakeRot(0.7);
+  try {
+    bd.position = v;
+    bd.rotation = q;
+    v.x = 3.5;
+    v.y = 4.75;
+    bd.linearVelocity = v;
+    bd.angularVelocity = 0.375;
+    md.mass = 2.5;
+    v.x = -0.125;
+    v.y = 0.0625;
+    md.center = v;
+    md.rotationalInertia = 7.25;
+    h.sync();
+    const f = h.f32, b = ptrOf(bd) >> 2, m = ptrOf(md) >> 2;
+    return (
+      b > 0 && m > 0 &&
+      f[b + BD_POS] === 1.5 && f[b + BD_POS + 1] === -2.25 && f[b + BD_ROT] === q.c && f[b + BD_ROT + 1] === q.s &&
+      f[b + BD_VEL] === 3.5 && f[b + BD_VEL + 1] === 4.75 && f[b + BD_W] === 0.375 &&
+      f[m + MD_MASS] === 2.5 && f[m + MD_CX] === -0.125 && f[m + MD_CY] === 0.0625 && f[m + MD_I] === 7.25
+    );
+  } finally {
+    v.delete();
+    q.delete();
+  }
+}
+
 interface B2Body extends BodyRecBase {
   bid: B2BodyId;
   shapes: B2ShapeId[];
@@ -251,6 +424,8 @@ interface B2Body extends BodyRecBase {
   vx: number;
   vy: number;
   velAt: number;
+  /** The filter applyFilter last gave all shapes (null: never, shapes have their creation filters). */
+  filter: { category: number; mask: number; group: number } | null;
 }
 
 interface B2Joint extends JointRecBase {
@@ -265,12 +440,25 @@ interface B2Joint extends JointRecBase {
 export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   readonly backend = 'box2d3' as const;
   private readonly B: Box2DModule;
+  /** The per-frame calls: raw (box2d3-direct.ts) where the binding's invokers were found and probed, else the binding. */
+  private readonly c: HotCalls;
   private readonly wid: B2WorldId;
   private readonly s: number;
   private readonly tv: B2Vec2;
   private readonly tv2: B2Vec2;
   private readonly tr: B2Rot;
   private readonly txf: B2Transform;
+  /** RawCalls when in use (mass data is read through it), else null. */
+  private readonly raw: RawCalls | null;
+  /** A body def, shape def, circle and mass data reused by every makeBody (only changed fields are sent). */
+  private readonly bd: B2BodyDef;
+  private readonly sd: B2ShapeDef;
+  private readonly circle: B2Circle;
+  private readonly md: B2MassData;
+  private readonly defs: DefValues = { type: null, linearDamping: NaN, angularDamping: NaN, gravityScale: NaN, bullet: null, lockRotation: null, density: NaN, friction: NaN, restitution: NaN, category: NaN, mask: NaN, group: NaN, radius: NaN, cx: NaN, cy: NaN };
+  /** Word addresses of bd and md when their layout checked out (writes go straight into the heap), else 0. */
+  private readonly bdAt: number;
+  private readonly mdAt: number;
   /** Heap views when the layout probe passed, else null (getters only). */
   private readonly heap: HeapView | null;
   /** Word offsets of the scratch objects in the heap (tv, tv2: x, y; tr: c, s; txf: p.x, p.y, q.c, q.s). */
@@ -290,12 +478,22 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   constructor(B: Box2DModule, options: WorldOptions = {}) {
     super(options.gravity, options.pixelsPerMeter);
     this.B = B;
+    this.raw = rawFor(B);
+    this.c = this.raw ?? B;
     this.s = this.pixelsPerMeter;
     this.tv = new B.b2Vec2(0, 0);
     this.tv2 = new B.b2Vec2(0, 0);
     this.tr = B.b2MakeRot(0);
     this.txf = new B.b2Transform();
+    this.bd = B.b2DefaultBodyDef();
+    this.bd.enableSleep = false;
+    this.sd = B.b2DefaultShapeDef();
+    this.circle = new B.b2Circle();
+    this.md = new B.b2MassData();
     this.heap = heapFor(B);
+    const inHeap = this.heap !== null && defLayoutOk(B, this.heap, this.bd, this.md);
+    this.bdAt = inHeap ? ptrOf(this.bd) >> 2 : 0;
+    this.mdAt = inHeap ? ptrOf(this.md) >> 2 : 0;
     this.tvAt = ptrOf(this.tv) >> 2;
     this.tv2At = ptrOf(this.tv2) >> 2;
     this.trAt = ptrOf(this.tr) >> 2;
@@ -355,83 +553,151 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   protected makeBody(id: BodyId, d: NormalizedBody): B2Body {
     const B = this.B;
     const s = this.s;
-    const bd = B.b2DefaultBodyDef();
-    bd.type = d.kind === 'dynamic' ? B.b2BodyType.b2_dynamicBody : d.kind === 'kinematic' ? B.b2BodyType.b2_kinematicBody : B.b2BodyType.b2_staticBody;
-    bd.position = this.vec(d.x, d.y);
-    bd.rotation = this.rot(d.angle);
-    if (d.kind !== 'static') {
-      bd.linearVelocity = this.vec(d.vx, d.vy);
-      bd.angularVelocity = d.w;
+    const bd = this.bd, last = this.defs;
+    const awake = d.kind !== 'static';
+    const type = d.kind === 'dynamic' ? B.b2BodyType.b2_dynamicBody : d.kind === 'kinematic' ? B.b2BodyType.b2_kinematicBody : B.b2BodyType.b2_staticBody;
+    if (type !== last.type) bd.type = last.type = type;
+    // Position, rotation and velocities every time (a static body's velocities are 0 as by default).
+    const vx = awake ? d.vx : 0, vy = awake ? d.vy : 0, w = awake ? d.w : 0;
+    const at = this.bdAt;
+    if (at > 0) {
+      const h = this.heap!;
+      h.sync();
+      const f = h.f32;
+      f[at + BD_POS] = d.x / s;
+      f[at + BD_POS + 1] = d.y / s;
+      f[at + BD_ROT] = Math.cos(d.angle);
+      f[at + BD_ROT + 1] = Math.sin(d.angle);
+      f[at + BD_VEL] = vx / s;
+      f[at + BD_VEL + 1] = vy / s;
+      f[at + BD_W] = w;
+    } else {
+      bd.position = this.vec(d.x, d.y);
+      bd.rotation = this.rot(d.angle);
+      bd.linearVelocity = this.vec(vx, vy);
+      bd.angularVelocity = w;
     }
-    bd.linearDamping = d.linearDamping;
-    bd.angularDamping = d.angularDamping;
-    bd.gravityScale = d.gravityScale;
-    bd.isBullet = d.bullet;
-    bd.enableSleep = false;
-    if (d.fixedRotation) {
+    if (!sameValue(d.linearDamping, last.linearDamping)) bd.linearDamping = last.linearDamping = d.linearDamping;
+    if (!sameValue(d.angularDamping, last.angularDamping)) bd.angularDamping = last.angularDamping = d.angularDamping;
+    if (!sameValue(d.gravityScale, last.gravityScale)) bd.gravityScale = last.gravityScale = d.gravityScale;
+    if (d.bullet !== last.bullet) bd.isBullet = last.bullet = d.bullet;
+    if (d.fixedRotation !== last.lockRotation) {
       const locks = bd.motionLocks;
-      locks.angularZ = true;
+      locks.angularZ = last.lockRotation = d.fixedRotation;
       bd.motionLocks = locks;
     }
-    const bid = B.b2CreateBody(this.wid, bd);
-    bd.delete();
+    const bid = this.c.b2CreateBody(this.wid, bd);
 
     const shapes: B2ShapeId[] = [];
     let dense = false;
+    const sd = this.sd;
     for (const sh of d.shapes) {
-      const sd = B.b2DefaultShapeDef();
-      sd.density = sh.density * s * s;
-      const mat = sd.material;
-      mat.friction = sh.friction;
-      mat.restitution = sh.restitution;
-      sd.material = mat;
-      const f = sd.filter;
-      f.categoryBits = sh.filter.category;
-      f.maskBits = sh.filter.mask;
-      f.groupIndex = sh.filter.group;
-      sd.filter = f;
+      const density = sh.density * s * s;
+      if (!sameValue(density, last.density)) sd.density = last.density = density;
+      if (!sameValue(sh.friction, last.friction) || !sameValue(sh.restitution, last.restitution)) {
+        const mat = sd.material;
+        mat.friction = last.friction = sh.friction;
+        mat.restitution = last.restitution = sh.restitution;
+        sd.material = mat;
+      }
+      const fl = sh.filter;
+      if (!sameValue(fl.category, last.category) || !sameValue(fl.mask, last.mask) || !sameValue(fl.group, last.group)) {
+        const f = sd.filter;
+        f.categoryBits = last.category = fl.category;
+        f.maskBits = last.mask = fl.mask;
+        f.groupIndex = last.group = fl.group;
+        sd.filter = f;
+      }
       if (sh.type === 'box') {
         const poly = B.b2MakeOffsetBox(sh.hx / s, sh.hy / s, this.vec(sh.ox, sh.oy), this.rot(sh.angle));
         shapes.push(B.b2CreatePolygonShape(bid, sd, poly));
         poly.delete();
       } else {
-        const c = new B.b2Circle();
-        c.center = this.vec(sh.ox, sh.oy);
-        c.radius = sh.hx / s;
-        shapes.push(B.b2CreateCircleShape(bid, sd, c));
-        c.delete();
+        const c = this.circle;
+        if (!sameValue(sh.ox, last.cx) || !sameValue(sh.oy, last.cy)) {
+          c.center = this.vec(sh.ox, sh.oy);
+          last.cx = sh.ox;
+          last.cy = sh.oy;
+        }
+        const r = sh.hx / s;
+        if (!sameValue(r, last.radius)) c.radius = last.radius = r;
+        shapes.push(this.c.b2CreateCircleShape(bid, sd, c));
       }
-      sd.delete();
       if (sh.density > 0) dense = true;
     }
 
     let mass = 0;
     let inertia = 0;
     if (d.kind === 'dynamic') {
-      const md = B.b2Body_GetMassData(bid);
+      // Through the reused b2MassData in the heap where the raw calls and its layout check out.
+      const at = this.mdAt;
+      const reuse = this.raw !== null && at > 0;
+      let md = this.md, shapeMass: number, shapeInertia: number;
+      if (reuse) {
+        this.raw!.massDataInto(bid, md);
+        const h = this.heap!;
+        h.sync();
+        shapeMass = h.f32[at + MD_MASS];
+        shapeInertia = h.f32[at + MD_I];
+      } else {
+        md = B.b2Body_GetMassData(bid);
+        shapeMass = md.mass;
+        shapeInertia = md.rotationalInertia;
+      }
       if (dense) {
-        const shapeMass = md.mass;
         mass = d.mass ?? shapeMass;
-        inertia = md.rotationalInertia * (mass / shapeMass) * s * s;
+        inertia = shapeInertia * (mass / shapeMass) * s * s;
       } else {
         mass = d.mass ?? 1;
         inertia = d.inertia ?? 0.5 * mass * DEFAULT_POINT_RADIUS_PX * DEFAULT_POINT_RADIUS_PX;
-        md.center = this.vec(0, 0);
       }
-      md.mass = mass;
-      md.rotationalInertia = inertia / (s * s);
-      B.b2Body_SetMassData(bid, md);
-      md.delete();
+      if (reuse) {
+        const h = this.heap!;
+        h.sync();
+        h.f32[at + MD_MASS] = mass;
+        h.f32[at + MD_I] = inertia / (s * s);
+        if (!dense) h.f32[at + MD_CX] = h.f32[at + MD_CY] = 0;
+      } else {
+        md.mass = mass;
+        md.rotationalInertia = inertia / (s * s);
+        if (!dense) md.center = this.vec(0, 0);
+      }
+      this.c.b2Body_SetMassData(bid, md);
+      if (!reuse) md.delete();
       if (d.fixedRotation) inertia = 0;
     }
-    const rec: B2Body = { id, kind: d.kind, mass, inertia, joints: new Set(), target: null, moving: false, bid, shapes, angle: d.angle, px: 0, py: 0, qc: 1, qs: 0, poseAt: -1, vx: 0, vy: 0, velAt: -1 };
+    // b2CreateBody stores the def's position, rotation and (awake set: every non-static body, sleep
+    // is off) linear velocity as given, float32; b2Body_SetMassData leaves the origin. The getters
+    // return these until the next step.
+    const f = Math.fround;
+    const rec: B2Body = {
+      id,
+      kind: d.kind,
+      mass,
+      inertia,
+      joints: new Set(),
+      target: null,
+      moving: false,
+      bid,
+      shapes,
+      angle: d.angle,
+      px: f(d.x / s),
+      py: f(d.y / s),
+      qc: f(Math.cos(d.angle)),
+      qs: f(Math.sin(d.angle)),
+      poseAt: this.steps,
+      vx: awake ? f(d.vx / s) : 0,
+      vy: awake ? f(d.vy / s) : 0,
+      velAt: this.steps,
+      filter: null,
+    };
     this.byIndex[bid.index1] = rec;
     return rec;
   }
 
   protected freeBody(rec: B2Body): void {
     if (this.byIndex[rec.bid.index1] === rec) this.byIndex[rec.bid.index1] = undefined;
-    this.B.b2DestroyBody(rec.bid);
+    this.c.b2DestroyBody(rec.bid);
   }
 
   /** Fill a joint def's base (bodies, local frames in px/rad, collideConnected). */
@@ -564,33 +830,33 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
    * sleep is off for every body.
    */
   protected updateSpring(rec: B2Joint): void {
-    const B = this.B;
+    const c = this.c;
     const hz = rec.hz !== rec.sentHz;
     const zeta = rec.zeta !== rec.sentZeta;
     rec.sentHz = rec.hz;
     rec.sentZeta = rec.zeta;
     switch (rec.kind) {
       case 'pointSpring':
-        if (hz) B.b2MotorJoint_SetLinearHertz(rec.jid, hzOf(rec.hz));
-        if (zeta) B.b2MotorJoint_SetLinearDampingRatio(rec.jid, rec.zeta);
+        if (hz) c.b2MotorJoint_SetLinearHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) c.b2MotorJoint_SetLinearDampingRatio(rec.jid, rec.zeta);
         break;
       case 'spring':
-        if (hz) B.b2DistanceJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
-        if (zeta) B.b2DistanceJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
+        if (hz) c.b2DistanceJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) c.b2DistanceJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
         if (Math.abs(rec.restLength - rec.sentLength) > 1e-6 * rec.sentLength) {
-          B.b2DistanceJoint_SetLength(rec.jid, rec.restLength / this.s);
+          c.b2DistanceJoint_SetLength(rec.jid, rec.restLength / this.s);
           rec.sentLength = rec.restLength;
         }
         break;
       case 'angularSpring':
-        if (hz) B.b2MotorJoint_SetAngularHertz(rec.jid, hzOf(rec.hz));
-        if (zeta) B.b2MotorJoint_SetAngularDampingRatio(rec.jid, rec.zeta);
-        if (rec.referenceAngle !== rec.sentRef) B.b2Joint_SetLocalFrameA(rec.jid, this.xf(0, 0, rec.referenceAngle));
+        if (hz) c.b2MotorJoint_SetAngularHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) c.b2MotorJoint_SetAngularDampingRatio(rec.jid, rec.zeta);
+        if (rec.referenceAngle !== rec.sentRef) c.b2Joint_SetLocalFrameA(rec.jid, this.xf(0, 0, rec.referenceAngle));
         rec.sentRef = rec.referenceAngle;
         break;
       case 'prismatic':
-        if (hz) B.b2PrismaticJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
-        if (zeta) B.b2PrismaticJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
+        if (hz) c.b2PrismaticJoint_SetSpringHertz(rec.jid, hzOf(rec.hz));
+        if (zeta) c.b2PrismaticJoint_SetSpringDampingRatio(rec.jid, rec.zeta);
         break;
       default:
         break;
@@ -601,7 +867,15 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     this.B.b2DestroyJoint(rec.jid, true);
   }
 
+  /**
+   * Box2D's b2Shape_SetFilter returns at once when the filter equals the shape's, so a filter
+   * equal to the one this call last gave all of the body's shapes is not sent again (rigs toggle
+   * pass-through every frame; each send costs a getter, a value object and a setter).
+   */
   protected applyFilter(rec: B2Body, f: NormalizedFilter): void {
+    const last = rec.filter;
+    if (last && last.category === f.category && last.mask === f.mask && last.group === f.group) return;
+    rec.filter = { category: f.category, mask: f.mask, group: f.group };
     for (const sid of rec.shapes) {
       const filter = this.B.b2Shape_GetFilter(sid);
       filter.categoryBits = f.category;
@@ -650,49 +924,74 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     return [rec.vx * this.s, rec.vy * this.s];
   }
   protected angularVelocity(rec: B2Body): number {
-    return this.B.b2Body_GetAngularVelocity(rec.bid);
+    return this.c.b2Body_GetAngularVelocity(rec.bid);
   }
+  /** b2Body_SetTransform stores the position and rotation given (float32), which the getters return. */
   protected teleport(rec: B2Body, x: number, y: number, angle: number): void {
     rec.angle = angle;
-    rec.poseAt = -1;
-    this.B.b2Body_SetTransform(rec.bid, this.vec(x, y), this.rot(angle));
+    const p = this.vec(x, y), q = this.rot(angle);
+    this.c.b2Body_SetTransform(rec.bid, p, q);
+    this.storedPose(rec);
   }
+  /** b2Body_SetLinearVelocity stores the velocity given in the (awake: sleep is off) body's state. */
   protected writeVelocity(rec: B2Body, vx: number, vy: number): void {
-    rec.velAt = -1;
-    this.B.b2Body_SetLinearVelocity(rec.bid, this.vec(vx, vy));
+    this.c.b2Body_SetLinearVelocity(rec.bid, this.vec(vx, vy));
+    this.storedVelocity(rec);
+  }
+  /** rec's pose := the float32 values in the scratch vector and rotation (what vec() and rot() last wrote), current until the next step. */
+  private storedPose(rec: B2Body): void {
+    const h = this.heap;
+    if (h) {
+      h.sync();
+      rec.px = h.f32[this.tvAt];
+      rec.py = h.f32[this.tvAt + 1];
+      rec.qc = h.f32[this.trAt];
+      rec.qs = h.f32[this.trAt + 1];
+      rec.poseAt = this.steps;
+    } else rec.poseAt = -1; // the getters then
+  }
+  /** rec's velocity := the float32 values in the scratch vector. */
+  private storedVelocity(rec: B2Body): void {
+    const h = this.heap;
+    if (h) {
+      h.sync();
+      rec.vx = h.f32[this.tvAt];
+      rec.vy = h.f32[this.tvAt + 1];
+      rec.velAt = this.steps;
+    } else rec.velAt = -1;
   }
   protected writeAngularVelocity(rec: B2Body, w: number): void {
-    this.B.b2Body_SetAngularVelocity(rec.bid, w);
+    this.c.b2Body_SetAngularVelocity(rec.bid, w);
   }
   protected writeLinearDamping(rec: B2Body, d: number): void {
-    this.B.b2Body_SetLinearDamping(rec.bid, d);
+    this.c.b2Body_SetLinearDamping(rec.bid, d);
   }
   protected writeGravityScale(rec: B2Body, s: number): void {
-    this.B.b2Body_SetGravityScale(rec.bid, s);
+    this.c.b2Body_SetGravityScale(rec.bid, s);
   }
   protected addForce(rec: B2Body, fx: number, fy: number, point: Vec2 | undefined): void {
     // Box2D v3 keeps forces for the whole b2World_Step (all substeps), then clears them.
-    if (point) this.B.b2Body_ApplyForce(rec.bid, this.vec(fx, fy), this.vec(point[0], point[1], this.tv2), true);
-    else this.B.b2Body_ApplyForceToCenter(rec.bid, this.vec(fx, fy), true);
+    if (point) this.c.b2Body_ApplyForce(rec.bid, this.vec(fx, fy), this.vec(point[0], point[1], this.tv2), true);
+    else this.c.b2Body_ApplyForceToCenter(rec.bid, this.vec(fx, fy), true);
   }
   protected addTorque(rec: B2Body, t: number): void {
-    this.B.b2Body_ApplyTorque(rec.bid, t / (this.s * this.s), true);
+    this.c.b2Body_ApplyTorque(rec.bid, t / (this.s * this.s), true);
   }
 
   protected driveKinematic(rec: B2Body, target: [number, number, number] | null, dt: number, substeps: number): void {
     rec.velAt = -1;
     if (!target) {
-      this.B.b2Body_SetLinearVelocity(rec.bid, this.vec(0, 0));
-      this.B.b2Body_SetAngularVelocity(rec.bid, 0);
+      this.c.b2Body_SetLinearVelocity(rec.bid, this.vec(0, 0));
+      this.c.b2Body_SetAngularVelocity(rec.bid, 0);
       return;
     }
-    this.B.b2Body_SetTargetTransform(rec.bid, this.xf(target[0], target[1], target[2]), dt);
+    this.c.b2Body_SetTargetTransform(rec.bid, this.xf(target[0], target[1], target[2]), dt);
     // Box2D integrates rotation as normalize(q + h·ω·q⊥), i.e. atan(h·ω) per substep; pick ω so
     // the n substeps add up to the exact angle change (SetTargetTransform assumes h·ω).
     const delta = wrapAngle(target[2] - rec.angle);
     if (delta !== 0) {
       const h = dt / substeps;
-      if (Math.abs(delta / substeps) < 1.5) this.B.b2Body_SetAngularVelocity(rec.bid, Math.tan(delta / substeps) / h);
+      if (Math.abs(delta / substeps) < 1.5) this.c.b2Body_SetAngularVelocity(rec.bid, Math.tan(delta / substeps) / h);
     }
     rec.angle = target[2];
   }
@@ -702,7 +1001,7 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   }
 
   protected advance(dt: number, substeps: number): void {
-    this.B.b2World_Step(this.wid, dt, substeps);
+    this.c.b2World_Step(this.wid, dt, substeps);
     this.steps++;
     if (this.heap) this.takeMoves(this.heap);
   }
@@ -791,7 +1090,7 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
     for (const rec of this.bodies.values()) {
       if (rec.kind !== 'dynamic') continue;
       this.vel(rec);
-      const w = this.B.b2Body_GetAngularVelocity(rec.bid);
+      const w = this.c.b2Body_GetAngularVelocity(rec.bid);
       e += 0.5 * rec.mass * (rec.vx * rec.vx + rec.vy * rec.vy) * s * s + 0.5 * rec.inertia * w * w;
     }
     return e;
@@ -800,6 +1099,10 @@ export class Box2D3World extends WorldBase<B2Body, B2Joint> {
   protected freeWorld(): void {
     this.B.b2DestroyWorld(this.wid);
     this.tv.delete();
+    this.bd.delete();
+    this.sd.delete();
+    this.circle.delete();
+    this.md.delete();
     this.tv2.delete();
     this.tr.delete();
     this.txf.delete();
