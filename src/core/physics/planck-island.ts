@@ -23,6 +23,8 @@
  * in the same order as planck's.
  */
 import { Body, Settings, type TimeStep, type World } from 'planck';
+import { TRIG, addBodySlots, trigOfSweepEnd } from './planck-trig';
+import { flatReady, flatSolver, indexIsland, solveVelocitiesFlat, type FlatIsland } from './planck-flat';
 
 interface V {
   x: number;
@@ -33,7 +35,8 @@ interface BodyState {
   m_islandFlag: boolean;
   m_awakeFlag: boolean;
   m_activeFlag: boolean;
-  m_sweep: { c: V; a: number; c0: V; a0: number };
+  m_sweep: { c: V; a: number; c0: V; a0: number; localCenter: V };
+  m_xf: { p: V; q: { c: number; s: number } };
   m_linearVelocity: V;
   m_angularVelocity: number;
   m_gravityScale: number;
@@ -110,13 +113,19 @@ interface WorldState {
   m_solver: SolverState;
 }
 
-/** One island as planck's search builds it; `rigid`: its joints with position constraints. */
+/**
+ * One island as planck's search builds it; `rigid`: its joints with position constraints;
+ * jointBodies / contactBodies and `flat`: planck-flat.ts's body offsets and whether it can run.
+ */
 interface Island {
   bodies: BodyState[];
   types: string[];
   contacts: ContactState[];
   joints: JointState[];
   rigid: JointState[];
+  jointBodies: number[];
+  contactBodies: number[];
+  flat: boolean;
 }
 
 interface IslandCache {
@@ -134,7 +143,7 @@ function copyInto<T>(dst: T[], src: readonly T[]): void {
 
 /** Records the island just found as the cache's next one. */
 function keep(cache: IslandCache, bodies: BodyState[], contacts: ContactState[], joints: JointState[]): Island {
-  if (cache.count === cache.islands.length) cache.islands.push({ bodies: [], types: [], contacts: [], joints: [], rigid: [] });
+  if (cache.count === cache.islands.length) cache.islands.push({ bodies: [], types: [], contacts: [], joints: [], rigid: [], jointBodies: [], contactBodies: [], flat: false });
   const island = cache.islands[cache.count++];
   copyInto(island.bodies, bodies);
   copyInto(island.contacts, contacts);
@@ -145,6 +154,9 @@ function keep(cache: IslandCache, bodies: BodyState[], contacts: ContactState[],
   let n = 0;
   for (let i = 0; i < joints.length; i++) if (!joints[i].softOnly) rigid[n++] = joints[i];
   while (rigid.length > n) rigid.pop();
+  const flat = island as unknown as FlatIsland;
+  indexIsland(flat);
+  island.flat = flatReady(flat);
   return island;
 }
 
@@ -177,7 +189,7 @@ function solveWorld(solver: SolverState, step: TimeStep, cache: IslandCache): vo
         b.m_awakeFlag = true;
         b.m_islandFlag = b.m_type !== 'static';
       }
-      solveIsland(world, step, bodies, island.contacts, island.joints, island.rigid);
+      solveIsland(world, step, island);
     }
     return;
   }
@@ -223,7 +235,7 @@ function solveWorld(solver: SolverState, step: TimeStep, cache: IslandCache): vo
       }
     }
     const island = keep(cache, bodies, contacts, joints);
-    solveIsland(world, step, island.bodies, island.contacts, island.joints, island.rigid);
+    solveIsland(world, step, island);
     for (let i = 0; i < bodies.length; ++i) {
       const b = bodies[i];
       if (b.m_type === 'static') b.m_islandFlag = false;
@@ -233,7 +245,8 @@ function solveWorld(solver: SolverState, step: TimeStep, cache: IslandCache): vo
 }
 
 /** planck's solveIsland without the sleep pass (the world never sleeps). */
-function solveIsland(world: WorldState, step: TimeStep, bodies: BodyState[], contacts: ContactState[], joints: JointState[], rigid: JointState[]): void {
+function solveIsland(world: WorldState, step: TimeStep, island: Island): void {
+  const bodies = island.bodies, contacts = island.contacts, joints = island.joints, rigid = island.rigid;
   const gravity = world.m_gravity;
   const h = step.dt;
   for (let i = 0; i < bodies.length; ++i) {
@@ -275,9 +288,12 @@ function solveIsland(world: WorldState, step: TimeStep, bodies: BodyState[], con
     for (let i = 0; i < contacts.length; ++i) contacts[i].warmStartConstraint(step);
   }
   for (let i = 0; i < joints.length; ++i) joints[i].initVelocityConstraints(step);
-  for (let i = 0; i < step.velocityIterations; ++i) {
-    for (let j = 0; j < joints.length; ++j) joints[j].solveVelocityConstraints(step);
-    for (let j = 0; j < contacts.length; ++j) contacts[j].solveVelocityConstraint(step);
+  if (island.flat && flatSolver.enabled && joints.length + contacts.length > 0) solveVelocitiesFlat(step, island as unknown as FlatIsland);
+  else {
+    for (let i = 0; i < step.velocityIterations; ++i) {
+      for (let j = 0; j < joints.length; ++j) joints[j].solveVelocityConstraints(step);
+      for (let j = 0; j < contacts.length; ++j) contacts[j].solveVelocityConstraint(step);
+    }
   }
   for (let i = 0; i < contacts.length; ++i) contacts[i].storeConstraintImpulses(step);
   // SettingsInternal's caps, as its getters compute them.
@@ -339,7 +355,19 @@ function solveIsland(world: WorldState, step: TimeStep, bodies: BodyState[], con
     body.m_linearVelocity.x = v.v.x;
     body.m_linearVelocity.y = v.v.y;
     body.m_angularVelocity = v.w;
-    body.synchronizeTransform();
+    // body.synchronizeTransform() (Sweep.getTransform(m_xf, 1)), with the angle's sin and cos
+    // kept for the next substep's joints (planck-trig.ts).
+    trigOfSweepEnd(body);
+    const s = TRIG[0], c = TRIG[1];
+    const xf = body.m_xf, sw = body.m_sweep, lc = sw.localCenter;
+    xf.q.c = c;
+    xf.q.s = s;
+    let px = (1 - 1) * sw.c0.x + 1 * sw.c.x;
+    let py = (1 - 1) * sw.c0.y + 1 * sw.c.y;
+    px -= c * lc.x - s * lc.y;
+    py -= s * lc.x + c * lc.y;
+    xf.p.x = px;
+    xf.p.y = py;
   }
   // planck's postSolveIsland.
   for (let i = 0; i < contacts.length; ++i) world.postSolve(contacts[i], contacts[i].m_impulse);
@@ -372,6 +400,15 @@ function hookBodies(): void {
       return out;
     };
   }
+  // World.step synchronises every moved body's fixtures with the broad-phase; for a body without
+  // fixtures planck still computes its start-of-step transform (a sin and a cos) into a scratch
+  // transform nothing else reads. Rig handles and references have no fixtures.
+  const synchronizeFixtures = proto.synchronizeFixtures;
+  if (typeof synchronizeFixtures === 'function') {
+    proto.synchronizeFixtures = function (this: { m_fixtureList: unknown }): void {
+      if (this.m_fixtureList !== null) synchronizeFixtures.call(this);
+    };
+  }
 }
 
 /** Installs the solver on a world that never sleeps (else leaves planck's). */
@@ -396,7 +433,10 @@ export function installIslandSolver(w: World): void {
     const planckMethod = world[name] as (...a: unknown[]) => unknown;
     (world as unknown as Record<string, unknown>)[name] = function (this: unknown, ...a: unknown[]): unknown {
       cache.valid = false;
-      return planckMethod.apply(this, a);
+      const out = planckMethod.apply(this, a);
+      // Every body of the world gets its sin/cos slots at once (one hidden class for all).
+      if (name === 'createBody' && out) addBodySlots(out);
+      return out;
     };
   }
 }

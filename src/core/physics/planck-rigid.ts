@@ -8,6 +8,8 @@
  * fields these keep up to date.
  */
 import { PrismaticJoint, RevoluteJoint, Settings, type TimeStep } from 'planck';
+import { IX, IY, K_OWN, K_PIVOT, K_PRISMATIC, inverseDeterminant } from './planck-flat';
+import { TRIG, trigOfPosition } from './planck-trig';
 
 interface V {
   x: number;
@@ -73,8 +75,30 @@ const R_VX = 16, R_VY = 17, R_VZ = 18, R_OX = 19, R_OY = 20, R_OZ = 21;
  */
 function arms(j: JointState, m: Masses): void {
   const aA = j.m_bodyA.c_position.a, aB = j.m_bodyB.c_position.a;
-  const sA = (R[R_SA] = Math.sin(aA)), cA = (R[R_CA] = Math.cos(aA));
-  const sB = (R[R_SB] = Math.sin(aB)), cB = (R[R_CB] = Math.cos(aB));
+  R[R_SA] = Math.sin(aA);
+  R[R_CA] = Math.cos(aA);
+  R[R_SB] = Math.sin(aB);
+  R[R_CB] = Math.cos(aB);
+  armsFrom(j, m);
+}
+
+/**
+ * arms at the start of a substep (initVelocityConstraints): the angles' sin and cos as
+ * planck-trig.ts remembers them (every joint of a body asks for the same angle then).
+ */
+function armsInit(j: JointState, m: Masses): void {
+  trigOfPosition(j.m_bodyA);
+  R[R_SA] = TRIG[0];
+  R[R_CA] = TRIG[1];
+  trigOfPosition(j.m_bodyB);
+  R[R_SB] = TRIG[0];
+  R[R_CB] = TRIG[1];
+  armsFrom(j, m);
+}
+
+/** The rest of arms, from the rotations in R[R_SA..R_CB]. */
+function armsFrom(j: JointState, m: Masses): void {
+  const sA = R[R_SA], cA = R[R_CA], sB = R[R_SB], cB = R[R_CB];
   const pax = j.m_localAnchorA.x - m.lcA.x, pay = j.m_localAnchorA.y - m.lcA.y;
   const pbx = j.m_localAnchorB.x - m.lcB.x, pby = j.m_localAnchorB.y - m.lcB.y;
   R[R_RAX] = cA * pax - sA * pay;
@@ -168,6 +192,12 @@ function readMasses(j: JointState, m: Masses): void {
   m.iB = j.m_bodyB.m_invI;
 }
 
+/** The accumulated impulse (x, y) of a rigid joint back from planck-flat.ts's F at o. */
+function storeImpulse(j: JointState, F: Float64Array, o: number): void {
+  j.m_impulse.x = F[o + IX];
+  j.m_impulse.y = F[o + IY];
+}
+
 /** A pivot (revolute joint) without limit or motor. */
 export class RigidPivot extends RevoluteJoint {
   private readonly ms = newMasses();
@@ -188,7 +218,7 @@ export class RigidPivot extends RevoluteJoint {
     const j = this.st;
     readMasses(j, this.ms);
     const A = j.m_bodyA, B = j.m_bodyB;
-    arms(j, this.ms);
+    armsInit(j, this.ms);
     const rAx = (this.rAx = R[R_RAX]), rAy = (this.rAy = R[R_RAY]), rBx = (this.rBx = R[R_RBX]), rBy = (this.rBy = R[R_RBY]);
     const ms = this.ms, mA = ms.mA, mB = ms.mB, iA = ms.iA, iB = ms.iB;
     this.k11 = mA + mB + rAy * rAy * iA + rBy * rBy * iB;
@@ -240,6 +270,33 @@ export class RigidPivot extends RevoluteJoint {
     R[R_LA] = rAx * iy - rAy * ix;
     R[R_LB] = rBx * iy - rBy * ix;
     push(j, this.ms);
+  }
+
+  /** This substep's solver constants for planck-flat.ts (after initVelocityConstraints). */
+  loadFlat(F: Float64Array, o: number): number {
+    const ms = this.ms;
+    F[o] = ms.mA;
+    F[o + 1] = ms.mB;
+    F[o + 2] = ms.iA;
+    F[o + 3] = ms.iB;
+    F[o + 4] = this.rAx;
+    F[o + 5] = this.rAy;
+    F[o + 6] = this.rBx;
+    F[o + 7] = this.rBy;
+    F[o + 8] = this.k11;
+    F[o + 9] = this.k12;
+    F[o + 10] = this.k12;
+    F[o + 11] = this.k22;
+    inverseDeterminant(F, o);
+    const I = this.st.m_impulse;
+    F[o + IX] = I.x;
+    F[o + IY] = I.y;
+    return K_PIVOT;
+  }
+
+  /** The accumulated impulse back from planck-flat.ts. */
+  storeFlat(F: Float64Array, o: number): void {
+    storeImpulse(this.st, F, o);
   }
 
   override solvePositionConstraints(): boolean {
@@ -318,7 +375,7 @@ export class RigidPrismatic extends PrismaticJoint {
     if (j.m_enableMotor) return super.initVelocityConstraints(step);
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
-    arms(j, this.ms);
+    armsInit(j, this.ms);
     const sA = R[R_SA], qcA = R[R_CA], rAx = R[R_RAX], rAy = R[R_RAY], rBx = R[R_RBX], rBy = R[R_RBY];
     let dx = 0, dy = 0;
     dx += 1 * cB.x + 1 * rBx;
@@ -452,6 +509,38 @@ export class RigidPrismatic extends PrismaticJoint {
     R[R_LA] = LA;
     R[R_LB] = LB;
     push(j, this.ms);
+  }
+
+  /**
+   * This substep's solver constants for planck-flat.ts (after initVelocityConstraints), or
+   * K_OWN where the velocity solve takes another path (motor, active limit).
+   */
+  loadFlat(F: Float64Array, o: number): number {
+    const j = this.st;
+    if (j.m_enableMotor || (j.m_enableLimit && j.m_limitState != INACTIVE)) return K_OWN;
+    const ms = this.ms;
+    F[o] = ms.mA;
+    F[o + 1] = ms.mB;
+    F[o + 2] = ms.iA;
+    F[o + 3] = ms.iB;
+    F[o + 4] = j.m_perp.x;
+    F[o + 5] = j.m_perp.y;
+    F[o + 6] = j.m_s1;
+    F[o + 7] = j.m_s2;
+    const K = this.K;
+    F[o + 8] = K[EXX];
+    F[o + 9] = K[EYX];
+    F[o + 10] = K[EXY];
+    F[o + 11] = K[EYY];
+    inverseDeterminant(F, o);
+    F[o + IX] = j.m_impulse.x;
+    F[o + IY] = j.m_impulse.y;
+    return K_PRISMATIC;
+  }
+
+  /** The accumulated impulse back from planck-flat.ts. */
+  storeFlat(F: Float64Array, o: number): void {
+    storeImpulse(this.st, F, o);
   }
 
   override solvePositionConstraints(): boolean {

@@ -1,0 +1,200 @@
+/**
+ * planck-flat.ts runs an island's velocity iterations over flat arrays; with it switched off the
+ * same islands run through the joints' and contacts' own methods (planck-island.ts's object
+ * path, itself checked against planck in planck-island.test.ts). The two must agree to the last
+ * bit: (1) a busy world with every kernel (soft springs of all modes, pivots, prismatic joints
+ * with and without an active limit, planck's own limited revolute joint and a prismatic motor
+ * solved in place by their own methods, one- and two-point contacts) hashed after every step;
+ * (2) every example scene in public/examples played on planck, all bodies, contact impulses and
+ * joint impulses hashed after every substep.
+ */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { afterEach, describe, expect, it } from 'vitest';
+import { Box, Circle, RevoluteJoint, Vec2, World, type Body } from 'planck';
+import { installIslandSolver } from '../../src/core/physics/planck-island';
+import { flatSolver, K_ANGLE, K_OWN, K_PIVOT, K_POINT, K_PRISMATIC, K_SCALAR, STRIDE } from '../../src/core/physics/planck-flat';
+import { RigidPivot, RigidPrismatic } from '../../src/core/physics/planck-rigid';
+import { SoftSpringJoint } from '../../src/core/physics/planck-joint';
+import { Random } from '../../src/core/util/random';
+import { EXAMPLES_DIR, loadCharacter, loadPerformance } from '../../src/node/load';
+import { Simulation } from '../../src/core/sim/simulation';
+import { applyScript } from '../../src/core/sim/trace';
+import { createSecondaryMotion } from '../../src/core/rigs/index';
+
+/** FNV-1a over the bits of every double given. */
+class Hash {
+  private readonly f = new Float64Array(1);
+  private readonly u = new Uint32Array(this.f.buffer);
+  h = 0x811c9dc5;
+  nonFinite = 0;
+  add(x: number): void {
+    if (!Number.isFinite(x)) this.nonFinite++;
+    this.f[0] = x;
+    this.h = Math.imul(this.h ^ this.u[0], 16777619) >>> 0;
+    this.h = Math.imul(this.h ^ this.u[1], 16777619) >>> 0;
+  }
+}
+
+interface WorldInternals {
+  m_bodyList: BodyInternals | null;
+  m_contactList: { m_next: unknown; m_touchingFlag: boolean; m_manifold: { pointCount: number; points: { normalImpulse: number; tangentImpulse: number }[] } } | null;
+  m_jointList: { m_next: unknown; m_impulse?: { x: number; y: number; z?: number } | number; ix?: number; iy?: number } | null;
+}
+interface BodyInternals {
+  m_next: BodyInternals | null;
+  m_sweep: { c: { x: number; y: number }; a: number };
+  m_linearVelocity: { x: number; y: number };
+  m_angularVelocity: number;
+}
+
+/** Every body's state, every contact's and joint's accumulated impulses. */
+function hashWorld(world: World, h: Hash): { touching1: number; touching2: number } {
+  const w = world as unknown as WorldInternals;
+  for (let b = w.m_bodyList; b; b = b.m_next) {
+    h.add(b.m_sweep.c.x);
+    h.add(b.m_sweep.c.y);
+    h.add(b.m_sweep.a);
+    h.add(b.m_linearVelocity.x);
+    h.add(b.m_linearVelocity.y);
+    h.add(b.m_angularVelocity);
+  }
+  let touching1 = 0, touching2 = 0;
+  for (let c = w.m_contactList; c; c = c.m_next as typeof c) {
+    const m = c.m_manifold;
+    if (c.m_touchingFlag && m.pointCount === 1) touching1++;
+    if (c.m_touchingFlag && m.pointCount === 2) touching2++;
+    for (let i = 0; i < m.pointCount; i++) {
+      h.add(m.points[i].normalImpulse);
+      h.add(m.points[i].tangentImpulse);
+    }
+  }
+  for (let j = w.m_jointList; j; j = j.m_next as typeof j) {
+    const I = j.m_impulse;
+    if (typeof I === 'number') h.add(I);
+    else if (I) {
+      h.add(I.x);
+      h.add(I.y);
+      h.add(I.z ?? 0);
+    }
+    if (typeof j.ix === 'number') {
+      h.add(j.ix);
+      h.add(j.iy ?? 0);
+    }
+  }
+  return { touching1, touching2 };
+}
+
+afterEach(() => {
+  flatSolver.enabled = true;
+});
+
+/** A kinematic driver swinging a jointed chain over static ground, loose boxes and circles landing on it. */
+function run(flat: boolean): { hashes: number[]; kinds: Set<number>; touching1: number; touching2: number; nonFinite: number } {
+  flatSolver.enabled = flat;
+  const world = new World({ gravity: Vec2(0, 9.8), allowSleep: false, warmStarting: true, continuousPhysics: true, subStepping: false, blockSolve: true });
+  installIslandSolver(world);
+  const r = new Random(11);
+  const driver = world.createBody({ type: 'kinematic', position: Vec2(0, 0) });
+  const ground = world.createBody({ type: 'static', position: Vec2(0, 6) });
+  ground.createFixture({ shape: new Box(16, 0.2), friction: 0.6 });
+  const modes = ['point', 'distance', 'axis', 'angle'] as const;
+  const chain: Body[] = [];
+  let prev = driver;
+  for (let i = 0; i < 12; i++) {
+    const b = world.createBody({ type: 'dynamic', position: Vec2(0.6 * (i + 1), 0.1 * i), angularDamping: 0.1 });
+    b.createFixture({ shape: new Box(0.25, 0.08), density: 1, friction: 0.3, filterGroupIndex: -1 });
+    const anchor = Vec2(0.6 * i + 0.3, 0.05 * i);
+    if (i % 4 === 0) world.createJoint(new RigidPivot({}, prev, b, anchor));
+    else if (i % 4 === 1) world.createJoint(new RigidPrismatic({ enableLimit: true, lowerTranslation: -0.04, upperTranslation: 0.06 }, prev, b, anchor, Vec2(1, 0.3)));
+    else if (i % 4 === 2) world.createJoint(new RevoluteJoint({ enableLimit: true, lowerAngle: -0.3, upperAngle: 0.4 }, prev, b, anchor));
+    else world.createJoint(new RigidPrismatic({ enableMotor: i === 7, motorSpeed: 0.2, maxMotorForce: 3 }, prev, b, anchor, Vec2(0.2, 1)));
+    const mode = modes[i % 4];
+    world.createJoint(new SoftSpringJoint(prev, b, { mode, hz: 2 + i, zeta: 0.3, rest: mode === 'angle' ? 0.1 : 0.4, localAnchorA: Vec2(0.1, 0), localAnchorB: Vec2(-0.1, 0.02), localAxisA: Vec2(0.6, 0.8) }));
+    chain.push(b);
+    prev = b;
+  }
+  for (let i = 0; i < 24; i++) {
+    const b = world.createBody({ type: 'dynamic', position: Vec2(r.range(-4, 9), r.range(-5, 3)), angle: r.range(0, 3), angularVelocity: r.range(-4, 4) });
+    b.createFixture({ shape: i % 2 ? new Circle(0.15) : new Box(0.22, 0.12), density: 1, friction: 0.4, restitution: i % 3 ? 0 : 0.3 });
+  }
+  const hashes: number[] = [];
+  const kinds = new Set<number>();
+  const F = new Float64Array(STRIDE);
+  let touching1 = 0, touching2 = 0, nonFinite = 0;
+  for (let step = 0; step < 400; step++) {
+    const t = step / 120;
+    driver.setLinearVelocity(Vec2(2 * Math.cos(3 * t), 1.5 * Math.sin(2 * t)));
+    driver.setAngularVelocity(Math.sin(t));
+    chain[5].applyForceToCenter(Vec2(0.4 * Math.sin(5 * t), -0.3), false);
+    world.step(1 / 120, 8, 3);
+    const h = new Hash();
+    const n = hashWorld(world, h);
+    touching1 += n.touching1;
+    touching2 += n.touching2;
+    nonFinite += h.nonFinite;
+    hashes.push(h.h);
+    for (let j = world.getJointList(); j; j = j.getNext()) {
+      const fj = j as unknown as { loadFlat?: (F: Float64Array, o: number) => number };
+      kinds.add(fj.loadFlat ? fj.loadFlat(F, 0) : K_OWN);
+    }
+  }
+  return { hashes, kinds, touching1, touching2, nonFinite };
+}
+
+describe('planck flat velocity solver', () => {
+  it('matches the object path bit for bit, every kernel and the in-place fallbacks exercised', () => {
+    const objects = run(false);
+    const flat = run(true);
+    expect(flat.hashes).toEqual(objects.hashes);
+    expect(flat.nonFinite).toBe(0);
+    for (const k of [K_POINT, K_SCALAR, K_ANGLE, K_PIVOT, K_PRISMATIC, K_OWN]) expect(flat.kinds.has(k), `kernel ${k}`).toBe(true);
+    // One-point (circles) and two-point (boxes, block solver) contacts touched on many steps.
+    expect(flat.touching1).toBeGreaterThan(400);
+    expect(flat.touching2).toBeGreaterThan(400);
+  });
+
+  it('plays every example scene the same as the object path, substep for substep', async () => {
+    const examples = JSON.parse(readFileSync(join(EXAMPLES_DIR, 'index.json'), 'utf8')) as { name: string }[];
+    const step = World.prototype.step;
+    let h = new Hash();
+    let contacts1 = 0, contacts2 = 0;
+    World.prototype.step = function (this: World, ...a: Parameters<World['step']>) {
+      const out = step.apply(this, a);
+      const n = hashWorld(this, h);
+      contacts1 += n.touching1;
+      contacts2 += n.touching2;
+      return out;
+    };
+    try {
+      for (const { name } of examples) {
+        const loaded = loadCharacter(name);
+        loaded.doc.simulation.backend = 'planck';
+        const perf = loadPerformance(join(EXAMPLES_DIR, name, 'performance.json'), loaded.doc);
+        const play = async (flat: boolean): Promise<{ hash: number; nonFinite: number }> => {
+          flatSolver.enabled = flat;
+          h = new Hash();
+          const secondary = await createSecondaryMotion(loaded.prepared, { backend: 'planck' });
+          const sim = new Simulation(loaded.prepared, { secondary });
+          sim.reset();
+          for (let f = 0; f < 160; f++) {
+            applyScript(sim, perf, f);
+            if (f === 0) sim.reset(true);
+            else sim.step();
+          }
+          sim.destroy();
+          return { hash: h.h, nonFinite: h.nonFinite };
+        };
+        const a = await play(false);
+        const b = await play(true);
+        expect(b.hash, name).toBe(a.hash);
+        expect(b.nonFinite, name).toBe(0);
+      }
+    } finally {
+      World.prototype.step = step;
+    }
+    // The examples have both kinds of contact (rain's drops on the umbrella: one point).
+    expect(contacts1).toBeGreaterThan(1000);
+    expect(contacts2).toBeGreaterThan(0);
+  }, 240_000);
+});
