@@ -23,8 +23,8 @@
  * in the same order as planck's.
  */
 import { Body, Settings, type TimeStep, type World } from 'planck';
-import { TRIG, addBodySlots, trigOfSweepEnd } from './planck-trig';
-import { flatReady, flatSolver, indexIsland, solveVelocitiesFlat, type FlatIsland } from './planck-flat';
+import { TRIG, addTrigSlots, trigOfSweepEnd } from './planck-trig';
+import { contactSolver, solveVelocities, type ContactState as SolverContact } from './planck-contact';
 
 interface V {
   x: number;
@@ -113,19 +113,13 @@ interface WorldState {
   m_solver: SolverState;
 }
 
-/**
- * One island as planck's search builds it; `rigid`: its joints with position constraints;
- * jointBodies / contactBodies and `flat`: planck-flat.ts's body offsets and whether it can run.
- */
+/** One island as planck's search builds it; `rigid`: its joints with position constraints. */
 interface Island {
   bodies: BodyState[];
   types: string[];
   contacts: ContactState[];
   joints: JointState[];
   rigid: JointState[];
-  jointBodies: number[];
-  contactBodies: number[];
-  flat: boolean;
 }
 
 interface IslandCache {
@@ -143,7 +137,7 @@ function copyInto<T>(dst: T[], src: readonly T[]): void {
 
 /** Records the island just found as the cache's next one. */
 function keep(cache: IslandCache, bodies: BodyState[], contacts: ContactState[], joints: JointState[]): Island {
-  if (cache.count === cache.islands.length) cache.islands.push({ bodies: [], types: [], contacts: [], joints: [], rigid: [], jointBodies: [], contactBodies: [], flat: false });
+  if (cache.count === cache.islands.length) cache.islands.push({ bodies: [], types: [], contacts: [], joints: [], rigid: [] });
   const island = cache.islands[cache.count++];
   copyInto(island.bodies, bodies);
   copyInto(island.contacts, contacts);
@@ -154,9 +148,6 @@ function keep(cache: IslandCache, bodies: BodyState[], contacts: ContactState[],
   let n = 0;
   for (let i = 0; i < joints.length; i++) if (!joints[i].softOnly) rigid[n++] = joints[i];
   while (rigid.length > n) rigid.pop();
-  const flat = island as unknown as FlatIsland;
-  indexIsland(flat);
-  island.flat = flatReady(flat);
   return island;
 }
 
@@ -288,7 +279,7 @@ function solveIsland(world: WorldState, step: TimeStep, island: Island): void {
     for (let i = 0; i < contacts.length; ++i) contacts[i].warmStartConstraint(step);
   }
   for (let i = 0; i < joints.length; ++i) joints[i].initVelocityConstraints(step);
-  if (island.flat && flatSolver.enabled && joints.length + contacts.length > 0) solveVelocitiesFlat(step, island as unknown as FlatIsland);
+  if (contacts.length > 0 && contactSolver.enabled) solveVelocities(step, joints, contacts as unknown as SolverContact[]);
   else {
     for (let i = 0; i < step.velocityIterations; ++i) {
       for (let j = 0; j < joints.length; ++j) joints[j].solveVelocityConstraints(step);
@@ -435,7 +426,7 @@ export function installIslandSolver(w: World): void {
       cache.valid = false;
       const out = planckMethod.apply(this, a);
       // Every body of the world gets its sin/cos slots at once (one hidden class for all).
-      if (name === 'createBody' && out) addBodySlots(out);
+      if (name === 'createBody' && out) addTrigSlots(out);
       return out;
     };
   }

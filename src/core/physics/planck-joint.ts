@@ -11,7 +11,6 @@
  */
 import { Joint, Vec2 as PVec2, type Body, type TimeStep } from 'planck';
 import { softInto, wrapAngle } from './soft';
-import { IX, IY, K_ANGLE, K_NONE, K_POINT, K_SCALAR } from './planck-flat';
 import { TRIG, trigOfPosition } from './planck-trig';
 
 export type SoftMode = 'point' | 'distance' | 'axis' | 'angle';
@@ -293,49 +292,5 @@ export class SoftSpringJoint extends Joint {
 
   solvePositionConstraints(): boolean {
     return true; // springs are soft: no position projection
-  }
-
-  /** This substep's solver constants for planck-flat.ts (after initVelocityConstraints). */
-  loadFlat(F: Float64Array, o: number): number {
-    if (!this.active) return K_NONE;
-    F[o] = this.mA;
-    F[o + 1] = this.mB;
-    F[o + 2] = this.iA;
-    F[o + 3] = this.iB;
-    F[o + 13] = this.massScale;
-    F[o + 14] = this.impulseScale;
-    F[o + IX] = this.ix;
-    F[o + IY] = this.iy;
-    const m = this.m;
-    if (m === ANGLE) {
-      F[o + 8] = this.mass;
-      F[o + 11] = this.biasX;
-      return K_ANGLE;
-    }
-    if (m === POINT) {
-      F[o + 4] = this.rAx;
-      F[o + 5] = this.rAy;
-      F[o + 6] = this.rBx;
-      F[o + 7] = this.rBy;
-      F[o + 8] = this.k11;
-      F[o + 9] = this.k12;
-      F[o + 10] = this.k22;
-      F[o + 11] = this.biasX;
-      F[o + 12] = this.biasY;
-      return K_POINT;
-    }
-    F[o + 4] = this.ux;
-    F[o + 5] = this.uy;
-    F[o + 6] = this.a1;
-    F[o + 7] = this.a2;
-    F[o + 8] = this.mass;
-    F[o + 11] = this.biasX;
-    return K_SCALAR;
-  }
-
-  /** The accumulated impulse back from planck-flat.ts. */
-  storeFlat(F: Float64Array, o: number): void {
-    this.ix = F[o + IX];
-    this.iy = F[o + IY];
   }
 }

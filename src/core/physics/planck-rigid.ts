@@ -8,7 +8,6 @@
  * fields these keep up to date.
  */
 import { PrismaticJoint, RevoluteJoint, Settings, type TimeStep } from 'planck';
-import { IX, IY, K_OWN, K_PIVOT, K_PRISMATIC, inverseDeterminant } from './planck-flat';
 import { TRIG, trigOfPosition } from './planck-trig';
 
 interface V {
@@ -192,12 +191,6 @@ function readMasses(j: JointState, m: Masses): void {
   m.iB = j.m_bodyB.m_invI;
 }
 
-/** The accumulated impulse (x, y) of a rigid joint back from planck-flat.ts's F at o. */
-function storeImpulse(j: JointState, F: Float64Array, o: number): void {
-  j.m_impulse.x = F[o + IX];
-  j.m_impulse.y = F[o + IY];
-}
-
 /** A pivot (revolute joint) without limit or motor. */
 export class RigidPivot extends RevoluteJoint {
   private readonly ms = newMasses();
@@ -270,33 +263,6 @@ export class RigidPivot extends RevoluteJoint {
     R[R_LA] = rAx * iy - rAy * ix;
     R[R_LB] = rBx * iy - rBy * ix;
     push(j, this.ms);
-  }
-
-  /** This substep's solver constants for planck-flat.ts (after initVelocityConstraints). */
-  loadFlat(F: Float64Array, o: number): number {
-    const ms = this.ms;
-    F[o] = ms.mA;
-    F[o + 1] = ms.mB;
-    F[o + 2] = ms.iA;
-    F[o + 3] = ms.iB;
-    F[o + 4] = this.rAx;
-    F[o + 5] = this.rAy;
-    F[o + 6] = this.rBx;
-    F[o + 7] = this.rBy;
-    F[o + 8] = this.k11;
-    F[o + 9] = this.k12;
-    F[o + 10] = this.k12;
-    F[o + 11] = this.k22;
-    inverseDeterminant(F, o);
-    const I = this.st.m_impulse;
-    F[o + IX] = I.x;
-    F[o + IY] = I.y;
-    return K_PIVOT;
-  }
-
-  /** The accumulated impulse back from planck-flat.ts. */
-  storeFlat(F: Float64Array, o: number): void {
-    storeImpulse(this.st, F, o);
   }
 
   override solvePositionConstraints(): boolean {
@@ -509,38 +475,6 @@ export class RigidPrismatic extends PrismaticJoint {
     R[R_LA] = LA;
     R[R_LB] = LB;
     push(j, this.ms);
-  }
-
-  /**
-   * This substep's solver constants for planck-flat.ts (after initVelocityConstraints), or
-   * K_OWN where the velocity solve takes another path (motor, active limit).
-   */
-  loadFlat(F: Float64Array, o: number): number {
-    const j = this.st;
-    if (j.m_enableMotor || (j.m_enableLimit && j.m_limitState != INACTIVE)) return K_OWN;
-    const ms = this.ms;
-    F[o] = ms.mA;
-    F[o + 1] = ms.mB;
-    F[o + 2] = ms.iA;
-    F[o + 3] = ms.iB;
-    F[o + 4] = j.m_perp.x;
-    F[o + 5] = j.m_perp.y;
-    F[o + 6] = j.m_s1;
-    F[o + 7] = j.m_s2;
-    const K = this.K;
-    F[o + 8] = K[EXX];
-    F[o + 9] = K[EYX];
-    F[o + 10] = K[EXY];
-    F[o + 11] = K[EYY];
-    inverseDeterminant(F, o);
-    F[o + IX] = j.m_impulse.x;
-    F[o + IY] = j.m_impulse.y;
-    return K_PRISMATIC;
-  }
-
-  /** The accumulated impulse back from planck-flat.ts. */
-  storeFlat(F: Float64Array, o: number): void {
-    storeImpulse(this.st, F, o);
   }
 
   override solvePositionConstraints(): boolean {

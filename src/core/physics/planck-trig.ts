@@ -22,20 +22,17 @@ export interface TrigBody {
   sm_c1: number;
   /** The slot the next new angle goes to. */
   sm_slot: number;
-  /** planck-flat.ts: 3 x the body's index in the island being built. */
-  sm_index: number;
 }
 
 /** sin, cos of the last lookup. */
 export const TRIG = new Float64Array(2);
 
 /**
- * Gives a body its (empty) slots and planck-flat.ts's island index; called once, right after
- * planck creates it, so every body of the world has the same fields (one hidden class).
+ * Gives a body its (empty) slots; called once, right after planck creates it, so every body of
+ * the world has the same fields (one hidden class).
  */
-export function addBodySlots(body: object): void {
+export function addTrigSlots(body: object): void {
   const b = body as TrigBody;
-  b.sm_index = -1;
   b.sm_k0 = NaN;
   b.sm_s0 = 0;
   b.sm_c0 = 1;

@@ -1,19 +1,18 @@
 /**
- * planck-flat.ts runs an island's velocity iterations over flat arrays; with it switched off the
- * same islands run through the joints' and contacts' own methods (planck-island.ts's object
- * path, itself checked against planck in planck-island.test.ts). The two must agree to the last
- * bit: (1) a busy world with every kernel (soft springs of all modes, pivots, prismatic joints
- * with and without an active limit, planck's own limited revolute joint and a prismatic motor
- * solved in place by their own methods, one- and two-point contacts) hashed after every step;
- * (2) every example scene in public/examples played on planck, all bodies, contact impulses and
- * joint impulses hashed after every substep.
+ * planck-contact.ts solves the contacts of an island's velocity iterations with its own scalar
+ * kernels; with it switched off the same islands run planck's Contact.solveVelocityConstraint
+ * (planck-island.ts's path, itself checked against planck in planck-island.test.ts). The two
+ * must agree to the last bit: (1) a busy world (a jointed chain of every joint kind swung over
+ * static ground, boxes and circles landing: one-point and two-point block-solved contacts, some
+ * with restitution) hashed after every step; (2) every example scene in public/examples played
+ * on planck, all bodies, contact impulses and joint impulses hashed after every substep.
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { afterEach, describe, expect, it } from 'vitest';
 import { Box, Circle, RevoluteJoint, Vec2, World, type Body } from 'planck';
 import { installIslandSolver } from '../../src/core/physics/planck-island';
-import { flatSolver, K_ANGLE, K_OWN, K_PIVOT, K_POINT, K_PRISMATIC, K_SCALAR, STRIDE } from '../../src/core/physics/planck-flat';
+import { contactSolver } from '../../src/core/physics/planck-contact';
 import { RigidPivot, RigidPrismatic } from '../../src/core/physics/planck-rigid';
 import { SoftSpringJoint } from '../../src/core/physics/planck-joint';
 import { Random } from '../../src/core/util/random';
@@ -86,12 +85,12 @@ function hashWorld(world: World, h: Hash): { touching1: number; touching2: numbe
 }
 
 afterEach(() => {
-  flatSolver.enabled = true;
+  contactSolver.enabled = true;
 });
 
 /** A kinematic driver swinging a jointed chain over static ground, loose boxes and circles landing on it. */
-function run(flat: boolean): { hashes: number[]; kinds: Set<number>; touching1: number; touching2: number; nonFinite: number } {
-  flatSolver.enabled = flat;
+function run(ours: boolean): { hashes: number[]; touching1: number; touching2: number; nonFinite: number } {
+  contactSolver.enabled = ours;
   const world = new World({ gravity: Vec2(0, 9.8), allowSleep: false, warmStarting: true, continuousPhysics: true, subStepping: false, blockSolve: true });
   installIslandSolver(world);
   const r = new Random(11);
@@ -119,8 +118,6 @@ function run(flat: boolean): { hashes: number[]; kinds: Set<number>; touching1: 
     b.createFixture({ shape: i % 2 ? new Circle(0.15) : new Box(0.22, 0.12), density: 1, friction: 0.4, restitution: i % 3 ? 0 : 0.3 });
   }
   const hashes: number[] = [];
-  const kinds = new Set<number>();
-  const F = new Float64Array(STRIDE);
   let touching1 = 0, touching2 = 0, nonFinite = 0;
   for (let step = 0; step < 400; step++) {
     const t = step / 120;
@@ -134,27 +131,22 @@ function run(flat: boolean): { hashes: number[]; kinds: Set<number>; touching1: 
     touching2 += n.touching2;
     nonFinite += h.nonFinite;
     hashes.push(h.h);
-    for (let j = world.getJointList(); j; j = j.getNext()) {
-      const fj = j as unknown as { loadFlat?: (F: Float64Array, o: number) => number };
-      kinds.add(fj.loadFlat ? fj.loadFlat(F, 0) : K_OWN);
-    }
   }
-  return { hashes, kinds, touching1, touching2, nonFinite };
+  return { hashes, touching1, touching2, nonFinite };
 }
 
-describe('planck flat velocity solver', () => {
-  it('matches the object path bit for bit, every kernel and the in-place fallbacks exercised', () => {
-    const objects = run(false);
-    const flat = run(true);
-    expect(flat.hashes).toEqual(objects.hashes);
-    expect(flat.nonFinite).toBe(0);
-    for (const k of [K_POINT, K_SCALAR, K_ANGLE, K_PIVOT, K_PRISMATIC, K_OWN]) expect(flat.kinds.has(k), `kernel ${k}`).toBe(true);
+describe('planck contact solver', () => {
+  it("matches planck's contact solve bit for bit", () => {
+    const planck = run(false);
+    const ours = run(true);
+    expect(ours.hashes).toEqual(planck.hashes);
+    expect(ours.nonFinite).toBe(0);
     // One-point (circles) and two-point (boxes, block solver) contacts touched on many steps.
-    expect(flat.touching1).toBeGreaterThan(400);
-    expect(flat.touching2).toBeGreaterThan(400);
+    expect(ours.touching1).toBeGreaterThan(400);
+    expect(ours.touching2).toBeGreaterThan(400);
   });
 
-  it('plays every example scene the same as the object path, substep for substep', async () => {
+  it("plays every example scene the same as planck's contact solve, substep for substep", async () => {
     const examples = JSON.parse(readFileSync(join(EXAMPLES_DIR, 'index.json'), 'utf8')) as { name: string }[];
     const step = World.prototype.step;
     let h = new Hash();
@@ -171,8 +163,8 @@ describe('planck flat velocity solver', () => {
         const loaded = loadCharacter(name);
         loaded.doc.simulation.backend = 'planck';
         const perf = loadPerformance(join(EXAMPLES_DIR, name, 'performance.json'), loaded.doc);
-        const play = async (flat: boolean): Promise<{ hash: number; nonFinite: number }> => {
-          flatSolver.enabled = flat;
+        const play = async (ours: boolean): Promise<{ hash: number; nonFinite: number }> => {
+          contactSolver.enabled = ours;
           h = new Hash();
           const secondary = await createSecondaryMotion(loaded.prepared, { backend: 'planck' });
           const sim = new Simulation(loaded.prepared, { secondary });
