@@ -150,21 +150,32 @@ function pushArms(F: Float64Array, o: number, r: number, A: Vel, B: Vel): void {
   B.w += F[o + C_IB] * LB;
 }
 
-/** The friction part of solveVelocityConstraint for the point at q, on V (block-solved contacts). */
-function solveTangent(F: Float64Array, o: number, q: number, A: Vel, B: Vel): void {
-  const nx = F[o + C_NX], ny = F[o + C_NY];
-  const tx = 1 * ny, ty = -1 * nx;
-  const rAx = F[q + P_RAX], rAy = F[q + P_RAY], rBx = F[q + P_RBX], rBy = F[q + P_RBY];
+/**
+ * The relative velocity at the point at q into DV, as planck builds it: dv = 0, += vB,
+ * += wB × rB, -= vA, -= wA × rA (component by component, in that order).
+ */
+const DV = new Float64Array(2);
+function relativeVelocity(F: Float64Array, q: number, A: Vel, B: Vel): void {
   const wA = A.w, wB = B.w;
   let dvx = 0, dvy = 0;
   dvx += B.v.x;
   dvy += B.v.y;
-  dvx += -wB * rBy;
-  dvy += wB * rBx;
+  dvx += -wB * F[q + P_RBY];
+  dvy += wB * F[q + P_RBX];
   dvx -= A.v.x;
   dvy -= A.v.y;
-  dvx -= -wA * rAy;
-  dvy -= wA * rAx;
+  dvx -= -wA * F[q + P_RAY];
+  dvy -= wA * F[q + P_RAX];
+  DV[0] = dvx;
+  DV[1] = dvy;
+}
+
+/** The friction part of solveVelocityConstraint for the point at q. */
+function solveTangent(F: Float64Array, o: number, q: number, A: Vel, B: Vel): void {
+  const nx = F[o + C_NX], ny = F[o + C_NY];
+  const tx = 1 * ny, ty = -1 * nx;
+  relativeVelocity(F, q, A, B);
+  const dvx = DV[0], dvy = DV[1];
   const vt = dvx * tx + dvy * ty - F[o + C_TS];
   let lambda = F[q + P_TM] * -vt;
   const maxFriction = F[o + C_FR] * F[q + P_NI];
@@ -194,24 +205,10 @@ function solveContactBlock(F: Float64Array, o: number, A: Vel, B: Vel): void {
   const vAx = A.v.x, vAy = A.v.y, wA = A.w;
   const vBx = B.v.x, vBy = B.v.y, wB = B.w;
   const ax = F[q1 + P_NI], ay = F[q2 + P_NI];
-  let d1x = 0, d1y = 0;
-  d1x += vBx;
-  d1y += vBy;
-  d1x += -wB * r1By;
-  d1y += wB * r1Bx;
-  d1x -= vAx;
-  d1y -= vAy;
-  d1x -= -wA * r1Ay;
-  d1y -= wA * r1Ax;
-  let d2x = 0, d2y = 0;
-  d2x += vBx;
-  d2y += vBy;
-  d2x += -wB * r2By;
-  d2y += wB * r2Bx;
-  d2x -= vAx;
-  d2y -= vAy;
-  d2x -= -wA * r2Ay;
-  d2y -= wA * r2Ax;
+  relativeVelocity(F, q1, A, B);
+  const d1x = DV[0], d1y = DV[1];
+  relativeVelocity(F, q2, A, B);
+  const d2x = DV[0], d2y = DV[1];
   const vn1 = d1x * nx + d1y * ny;
   const vn2 = d2x * nx + d2y * ny;
   let bx = vn1 - F[q1 + P_VB], by = vn2 - F[q2 + P_VB];
@@ -261,17 +258,8 @@ function solveContactOne(F: Float64Array, o: number, A: Vel, B: Vel): void {
   const q = o + C_P0;
   solveTangent(F, o, q, A, B);
   const nx = F[o + C_NX], ny = F[o + C_NY];
-  const rAx = F[q + P_RAX], rAy = F[q + P_RAY], rBx = F[q + P_RBX], rBy = F[q + P_RBY];
-  const wA = A.w, wB = B.w;
-  let dvx = 0, dvy = 0;
-  dvx += B.v.x;
-  dvy += B.v.y;
-  dvx += -wB * rBy;
-  dvy += wB * rBx;
-  dvx -= A.v.x;
-  dvy -= A.v.y;
-  dvx -= -wA * rAy;
-  dvy -= wA * rAx;
+  relativeVelocity(F, q, A, B);
+  const dvx = DV[0], dvy = DV[1];
   const vn = dvx * nx + dvy * ny;
   const ni = F[q + P_NI];
   let lambda = -F[q + P_NM] * (vn - F[q + P_VB]);
