@@ -1,7 +1,7 @@
 /**
- * planck-contact.ts solves the contacts of an island's velocity iterations with its own scalar
- * kernels; with it switched off the same islands run planck's Contact.solveVelocityConstraint
- * (planck-island.ts's path, itself checked against planck in planck-island.test.ts). The two
+ * planck-contact.ts solves the contacts of an island's velocity and position iterations with its
+ * own scalar code; with it switched off the same islands run planck's solveVelocityConstraint and
+ * solvePositionConstraint (planck-island.ts's path, checked against planck in planck-island.test.ts). The two
  * must agree to the last bit: (1) a busy world (a jointed chain of every joint kind swung over
  * static ground, boxes and circles landing: one-point and two-point block-solved contacts, some
  * with restitution) hashed after every step; (2) every example scene in public/examples played

@@ -19,7 +19,7 @@
  * every iteration all joints, then all contacts. Contacts with one point, or two with the block
  * solver, get the kernels below; any other (planck's block solver off) keeps planck's method.
  */
-import type { TimeStep } from 'planck';
+import { Settings, type TimeStep } from 'planck';
 
 interface V {
   x: number;
@@ -308,3 +308,121 @@ export function solveVelocities(step: TimeStep, joints: readonly JointState[], c
   }
 }
 const EMPTY: Vel = { v: { x: 0, y: 0 }, w: 0 };
+
+/** The planck contact fields the position solve reads (set by planck's initConstraint). */
+export interface PositionContact {
+  m_fixtureA: { m_body: { c_position: { c: V; a: number } } };
+  m_fixtureB: { m_body: { c_position: { c: V; a: number } } };
+  p_localPoints: V[];
+  p_localNormal: V;
+  p_localPoint: V;
+  p_localCenterA: V;
+  p_localCenterB: V;
+  p_type: number;
+  p_radiusA: number;
+  p_radiusB: number;
+  p_pointCount: number;
+  p_invMassA: number;
+  p_invMassB: number;
+  p_invIA: number;
+  p_invIB: number;
+}
+
+/** planck's ManifoldType. */
+const E_CIRCLES = 0, E_FACE_A = 1, E_FACE_B = 2;
+
+/** The smallest separation of the last contactPositions pass (planck's minSeparation, from 0). */
+export const SEPARATION = new Float64Array(1);
+
+/**
+ * One position iteration over an island's contacts: planck's Contact.solvePositionConstraint
+ * (the non-TOI path) for each, in order, the bodies' solver positions read from and written to
+ * their objects; the island's smallest separation, Math.min over the contacts' from 0 as
+ * planck's solveIsland takes it, into SEPARATION[0]. planck reads its three SettingsInternal
+ * getters per point; here they are computed once per pass, the same way.
+ */
+export function contactPositions(contacts: readonly PositionContact[]): void {
+  const baumgarte = Settings.baumgarte;
+  const linearSlop = Settings.linearSlop * Settings.lengthUnitsPerMeter;
+  const maxLinearCorrection = Settings.maxLinearCorrection * Settings.lengthUnitsPerMeter;
+  let islandMin = 0;
+  for (let k = 0; k < contacts.length; ++k) {
+    const c = contacts[k];
+    const positionA = c.m_fixtureA.m_body.c_position, positionB = c.m_fixtureB.m_body.c_position;
+    const lcA = c.p_localCenterA, lcB = c.p_localCenterB;
+    const mA = c.p_invMassA, iA = c.p_invIA, mB = c.p_invMassB, iB = c.p_invIB;
+    let cAx = positionA.c.x, cAy = positionA.c.y, aA = positionA.a;
+    let cBx = positionB.c.x, cBy = positionB.c.y, aB = positionB.a;
+    let minSeparation = 0;
+    const type = c.p_type;
+    const lp = c.p_localPoint, ln = c.p_localNormal;
+    const rA_ = c.p_radiusA, rB_ = c.p_radiusB;
+    const n = type === E_CIRCLES || type === E_FACE_A || type === E_FACE_B ? c.p_pointCount : 0;
+    for (let j = 0; j < n; ++j) {
+      // planck's getTransform(xf, localCenter, c, a) for both bodies.
+      const qAc = Math.cos(aA), qAs = Math.sin(aA);
+      const pAx = cAx - (qAc * lcA.x - qAs * lcA.y), pAy = cAy - (qAs * lcA.x + qAc * lcA.y);
+      const qBc = Math.cos(aB), qBs = Math.sin(aB);
+      const pBx = cBx - (qBc * lcB.x - qBs * lcB.y), pBy = cBy - (qBs * lcB.x + qBc * lcB.y);
+      let nx: number, ny: number, px: number, py: number, separation: number;
+      if (type === E_CIRCLES) {
+        const v = c.p_localPoints[0];
+        const ax = qAc * lp.x - qAs * lp.y + pAx, ay = qAs * lp.x + qAc * lp.y + pAy;
+        const bx = qBc * v.x - qBs * v.y + pBx, by = qBs * v.x + qBc * v.y + pBy;
+        nx = bx - ax;
+        ny = by - ay;
+        const length = Math.sqrt(nx * nx + ny * ny);
+        if (length > 0) {
+          const inv = 1 / length;
+          nx *= inv;
+          ny *= inv;
+        }
+        px = 0.5 * ax + 0.5 * bx;
+        py = 0.5 * ay + 0.5 * by;
+        separation = bx * nx + by * ny - (ax * nx + ay * ny) - rA_ - rB_;
+      } else {
+        const v = c.p_localPoints[j];
+        // faceA: plane on A, clip point on B; faceB the other way round, normal flipped after.
+        const faceA = type === E_FACE_A;
+        const fc = faceA ? qAc : qBc, fs = faceA ? qAs : qBs, fpx = faceA ? pAx : pBx, fpy = faceA ? pAy : pBy;
+        const oc = faceA ? qBc : qAc, os = faceA ? qBs : qAs, opx = faceA ? pBx : pAx, opy = faceA ? pBy : pAy;
+        nx = fc * ln.x - fs * ln.y;
+        ny = fs * ln.x + fc * ln.y;
+        const planeX = fc * lp.x - fs * lp.y + fpx, planeY = fs * lp.x + fc * lp.y + fpy;
+        px = oc * v.x - os * v.y + opx;
+        py = os * v.x + oc * v.y + opy;
+        separation = px * nx + py * ny - (planeX * nx + planeY * ny) - rA_ - rB_;
+        if (!faceA) {
+          nx = -nx;
+          ny = -ny;
+        }
+      }
+      const rAx = px - cAx, rAy = py - cAy;
+      const rBx = px - cBx, rBy = py - cBy;
+      minSeparation = Math.min(minSeparation, separation);
+      // clamp(baumgarte * (separation + linearSlop), -maxLinearCorrection, 0)
+      const x = baumgarte * (separation + linearSlop);
+      const lo = -maxLinearCorrection;
+      const C = x < lo ? lo : x > 0 ? 0 : x;
+      const rnA = rAx * ny - rAy * nx;
+      const rnB = rBx * ny - rBy * nx;
+      const K = mA + mB + iA * rnA * rnA + iB * rnB * rnB;
+      const impulse = K > 0 ? -C / K : 0;
+      const Px = impulse * nx, Py = impulse * ny;
+      cAx -= mA * Px;
+      cAy -= mA * Py;
+      aA -= iA * (rAx * Py - rAy * Px);
+      cBx += mB * Px;
+      cBy += mB * Py;
+      aB += iB * (rBx * Py - rBy * Px);
+    }
+    positionA.c.x = cAx;
+    positionA.c.y = cAy;
+    positionA.a = aA;
+    positionB.c.x = cBx;
+    positionB.c.y = cBy;
+    positionB.a = aB;
+    islandMin = Math.min(islandMin, minSeparation);
+  }
+  SEPARATION[0] = islandMin;
+}

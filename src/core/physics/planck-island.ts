@@ -24,7 +24,7 @@
  */
 import { Body, Settings, type TimeStep, type World } from 'planck';
 import { TRIG, addTrigSlots, trigOfSweepEnd } from './planck-trig';
-import { contactSolver, solveVelocities, type ContactState as SolverContact } from './planck-contact';
+import { SEPARATION, contactPositions, contactSolver, solveVelocities, type ContactState as SolverContact, type PositionContact } from './planck-contact';
 
 interface V {
   x: number;
@@ -325,9 +325,14 @@ function solveIsland(world: WorldState, step: TimeStep, island: Island): void {
   const linearSlop = Settings.linearSlop * L;
   for (let i = 0; i < step.positionIterations; ++i) {
     let minSeparation = 0;
-    for (let j = 0; j < contacts.length; ++j) {
-      const separation = contacts[j].solvePositionConstraint(step);
-      minSeparation = Math.min(minSeparation, separation);
+    if (contactSolver.enabled) {
+      contactPositions(contacts as unknown as PositionContact[]);
+      minSeparation = SEPARATION[0];
+    } else {
+      for (let j = 0; j < contacts.length; ++j) {
+        const separation = contacts[j].solvePositionConstraint(step);
+        minSeparation = Math.min(minSeparation, separation);
+      }
     }
     const contactsOkay = minSeparation >= -3 * linearSlop;
     let jointsOkay = true;
