@@ -33,17 +33,24 @@ export const TRIG = new Float64Array(2);
  */
 export function addTrigSlots(body: object): void {
   const b = body as TrigBody;
+  // NaN, not 0 or 1: a field that starts as a small integer changes representation (and the
+  // bodies' hidden class) at its first double.
   b.sm_k0 = NaN;
-  b.sm_s0 = 0;
-  b.sm_c0 = 1;
+  b.sm_s0 = NaN;
+  b.sm_c0 = NaN;
   b.sm_k1 = NaN;
-  b.sm_s1 = 0;
-  b.sm_c1 = 1;
+  b.sm_s1 = NaN;
+  b.sm_c1 = NaN;
   b.sm_slot = 0;
 }
 
-/** sin and cos of `a` for body b into TRIG, from b's slots or computed (and kept). */
-function lookup(b: TrigBody, a: number): void {
+/**
+ * sin and cos of one of b's angles into TRIG, from b's slots or computed (and kept). The angle
+ * is picked by `which` (0: the solver angle, 1: the sweep's end) and read here: passed in as a
+ * double it would be boxed whenever V8 does not inline this function.
+ */
+function lookup(b: TrigBody, which: number): void {
+  const a = which === 0 ? b.c_position.a : (1 - 1) * b.m_sweep.a0 + 1 * b.m_sweep.a;
   if (a !== 0) {
     if (a === b.sm_k0) {
       TRIG[0] = b.sm_s0;
@@ -75,13 +82,10 @@ function lookup(b: TrigBody, a: number): void {
 
 /** sin, cos of the body's solver angle (c_position.a). */
 export function trigOfPosition(body: object): void {
-  const b = body as TrigBody;
-  lookup(b, b.c_position.a);
+  lookup(body as TrigBody, 0);
 }
 
 /** sin, cos of planck's Sweep.getTransform(xf, 1) angle, (1 - 1)·a0 + 1·a. */
 export function trigOfSweepEnd(body: object): void {
-  const b = body as TrigBody;
-  const sw = b.m_sweep;
-  lookup(b, (1 - 1) * sw.a0 + 1 * sw.a);
+  lookup(body as TrigBody, 1);
 }
