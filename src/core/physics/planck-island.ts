@@ -21,6 +21,11 @@
  * activity or wakefulness changes (Body's setType / setActive / setAwake report it, and the kept
  * bodies are checked per step); any of these and the search runs again, giving the same islands
  * in the same order as planck's.
+ *
+ * Inside an island the contacts' velocity and position iterations run in planck-contact.ts's
+ * scalar code, the end-of-step transform keeps its sin/cos for the next substep's joints
+ * (planck-trig.ts), and bodies without fixtures skip planck's synchronizeFixtures (it only fills
+ * a scratch transform for them).
  */
 import { Body, Settings, type TimeStep, type World } from 'planck';
 import { TRIG, addTrigSlots, trigOfSweepEnd } from './planck-trig';
