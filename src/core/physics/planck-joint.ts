@@ -11,6 +11,7 @@
  */
 import { Joint, Vec2 as PVec2, type Body, type TimeStep } from 'planck';
 import { softInto, wrapAngle } from './soft';
+import { TRIG, trigOfPosition } from './planck-trig';
 
 export type SoftMode = 'point' | 'distance' | 'axis' | 'angle';
 
@@ -155,10 +156,13 @@ export class SoftSpringJoint extends Joint {
       this.active = k > 0;
       this.biasX = biasRate * wrapAngle(aB - aA - this.rest);
     } else {
-      const ca = Math.cos(aA);
-      const sa = Math.sin(aA);
-      const cb = Math.cos(aB);
-      const sb = Math.sin(aB);
+      // Math.cos / Math.sin of aA and aB, remembered per body (planck-trig.ts).
+      trigOfPosition(A);
+      const ca = TRIG[1];
+      const sa = TRIG[0];
+      trigOfPosition(B);
+      const cb = TRIG[1];
+      const sb = TRIG[0];
       const lcA = A.m_sweep.localCenter;
       const lcB = B.m_sweep.localCenter;
       const pax = this.lax - lcA.x;

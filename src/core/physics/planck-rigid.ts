@@ -8,6 +8,7 @@
  * fields these keep up to date.
  */
 import { PrismaticJoint, RevoluteJoint, Settings, type TimeStep } from 'planck';
+import { TRIG, trigOfPosition } from './planck-trig';
 
 interface V {
   x: number;
@@ -73,8 +74,30 @@ const R_VX = 16, R_VY = 17, R_VZ = 18, R_OX = 19, R_OY = 20, R_OZ = 21;
  */
 function arms(j: JointState, m: Masses): void {
   const aA = j.m_bodyA.c_position.a, aB = j.m_bodyB.c_position.a;
-  const sA = (R[R_SA] = Math.sin(aA)), cA = (R[R_CA] = Math.cos(aA));
-  const sB = (R[R_SB] = Math.sin(aB)), cB = (R[R_CB] = Math.cos(aB));
+  R[R_SA] = Math.sin(aA);
+  R[R_CA] = Math.cos(aA);
+  R[R_SB] = Math.sin(aB);
+  R[R_CB] = Math.cos(aB);
+  armsFrom(j, m);
+}
+
+/**
+ * arms at the start of a substep (initVelocityConstraints): the angles' sin and cos as
+ * planck-trig.ts remembers them (every joint of a body asks for the same angle then).
+ */
+function armsInit(j: JointState, m: Masses): void {
+  trigOfPosition(j.m_bodyA);
+  R[R_SA] = TRIG[0];
+  R[R_CA] = TRIG[1];
+  trigOfPosition(j.m_bodyB);
+  R[R_SB] = TRIG[0];
+  R[R_CB] = TRIG[1];
+  armsFrom(j, m);
+}
+
+/** The rest of arms, from the rotations in R[R_SA..R_CB]. */
+function armsFrom(j: JointState, m: Masses): void {
+  const sA = R[R_SA], cA = R[R_CA], sB = R[R_SB], cB = R[R_CB];
   const pax = j.m_localAnchorA.x - m.lcA.x, pay = j.m_localAnchorA.y - m.lcA.y;
   const pbx = j.m_localAnchorB.x - m.lcB.x, pby = j.m_localAnchorB.y - m.lcB.y;
   R[R_RAX] = cA * pax - sA * pay;
@@ -188,7 +211,7 @@ export class RigidPivot extends RevoluteJoint {
     const j = this.st;
     readMasses(j, this.ms);
     const A = j.m_bodyA, B = j.m_bodyB;
-    arms(j, this.ms);
+    armsInit(j, this.ms);
     const rAx = (this.rAx = R[R_RAX]), rAy = (this.rAy = R[R_RAY]), rBx = (this.rBx = R[R_RBX]), rBy = (this.rBy = R[R_RBY]);
     const ms = this.ms, mA = ms.mA, mB = ms.mB, iA = ms.iA, iB = ms.iB;
     this.k11 = mA + mB + rAy * rAy * iA + rBy * rBy * iB;
@@ -318,7 +341,7 @@ export class RigidPrismatic extends PrismaticJoint {
     if (j.m_enableMotor) return super.initVelocityConstraints(step);
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
-    arms(j, this.ms);
+    armsInit(j, this.ms);
     const sA = R[R_SA], qcA = R[R_CA], rAx = R[R_RAX], rAy = R[R_RAY], rBx = R[R_RBX], rBy = R[R_RBY];
     let dx = 0, dy = 0;
     dx += 1 * cB.x + 1 * rBx;
