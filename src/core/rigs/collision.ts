@@ -18,6 +18,7 @@ import type { PrimaryFrame } from '../sim/simulation';
 import { CATEGORY_COLLISION, CATEGORY_PARTICLE, readPositionsLenient, type RigContext, type RigRuntime } from './context';
 import { COLLISION_DENSITY, COLLISION_THICKNESS, stretchSpring } from './params';
 import { RestReferences } from './restReferences';
+import { hypot } from '../math/hypot';
 
 interface Segment {
   a: number;
@@ -177,7 +178,7 @@ export class CollisionRig implements RigRuntime {
     const w = this.ctx.world, q = this.endPos;
     readPositionsLenient(w, this.ends, q);
     for (let k = 0; k < this.segments.length; k++) {
-      if (Math.hypot(q[4 * k + 2] - q[4 * k], q[4 * k + 3] - q[4 * k + 1]) > 4 * this.segments[k].length) return false;
+      if (hypot(q[4 * k + 2] - q[4 * k], q[4 * k + 3] - q[4 * k + 1]) > 4 * this.segments[k].length) return false;
     }
     return true;
   }

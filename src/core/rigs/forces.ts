@@ -40,15 +40,36 @@ export class Wind {
 
   /** Air velocity at time t (s) and position (x, y), px/s. */
   velocity(t: number, x: number, y: number, out: [number, number] = [0, 0]): [number, number] {
+    const xy = this.one;
+    xy[0] = x;
+    xy[1] = y;
+    this.velocities(t, xy, 1, xy);
+    out[0] = xy[0];
+    out[1] = xy[1];
+    return out;
+  }
+
+  private readonly one = new Float64Array(2);
+
+  /**
+   * Air velocity at time t (s) at n positions (xy = x0, y0, x1, y1, … px), written into out the
+   * same way (px/s; out may be xy). One call for all the particles or handles of a frame: a call
+   * per point costs an allocation per coordinate (V8 boxes a double passed to a call it does not
+   * inline).
+   */
+  velocities(t: number, xy: Float64Array, n: number, out: Float64Array): void {
     const { speed, direction, randomness } = this.def;
     const dx = Math.cos(direction), dy = Math.sin(direction);
-    // A gust front moves downwind at the wind speed.
-    const local = t - (x * dx + y * dy) / Math.max(speed, 30);
-    const s = speed * Math.max(0, 1 + randomness * 0.9 * this.speedNoise.sample(local * this.rate));
-    const a = direction + randomness * 0.5 * this.dirNoise.sample(local * this.rate + 17.3);
-    out[0] = s * Math.cos(a);
-    out[1] = s * Math.sin(a);
-    return out;
+    const front = Math.max(speed, 30);
+    for (let i = 0; i < n; i++) {
+      const x = xy[2 * i], y = xy[2 * i + 1];
+      // A gust front moves downwind at the wind speed.
+      const local = t - (x * dx + y * dy) / front;
+      const s = speed * Math.max(0, 1 + randomness * 0.9 * this.speedNoise.sample(local * this.rate));
+      const a = direction + randomness * 0.5 * this.dirNoise.sample(local * this.rate + 17.3);
+      out[2 * i] = s * Math.cos(a);
+      out[2 * i + 1] = s * Math.sin(a);
+    }
   }
 }
 

@@ -32,6 +32,7 @@
  * No object or array is created per frame; particles and segments whose boxes over the frame do not meet
  * are skipped. The same input gives the same output bit for bit.
  */
+import { hypot } from '../math/hypot';
 
 export interface SweepSegment {
   /** Indices into the handle position arrays (x, y interleaved). */
@@ -135,7 +136,7 @@ export class ParticleSweep {
         // The segment nearest the end of the path (for a particle left on a centre line).
         const fx = bx1 - ax1, fy = by1 - ay1, f2 = fx * fx + fy * fy;
         const w = f2 > 1e-12 ? Math.min(1, Math.max(0, ((x1 - ax1) * fx + (y1 - ay1) * fy) / f2)) : 0;
-        const d = Math.hypot(x1 - ax1 - fx * w, y1 - ay1 - fy * w);
+        const d = hypot(x1 - ax1 - fx * w, y1 - ay1 - fy * w);
         if (d < this.nd) (this.nd = d), (this.ns = s), (this.nw = w);
       }
       // c(t) = cross(b(t) - a(t), p(t) - a(t)), quadratic in t: c0 + c1 t + c2 t^2.
@@ -212,7 +213,7 @@ export class ParticleSweep {
       const ax0 = prev[2 * S.a], ay0 = prev[2 * S.a + 1], bx0 = prev[2 * S.b], by0 = prev[2 * S.b + 1];
       const ax1 = cur[2 * S.a], ay1 = cur[2 * S.a + 1], bx1 = cur[2 * S.b], by1 = cur[2 * S.b + 1];
       const ex0 = bx0 - ax0, ey0 = by0 - ay0, ex1 = bx1 - ax1, ey1 = by1 - ay1;
-      const l0 = Math.hypot(ex0, ey0), l1 = Math.hypot(ex1, ey1);
+      const l0 = hypot(ex0, ey0), l1 = hypot(ex1, ey1);
       let side = this.mside;
       if (S.outside && l0 > 1e-9 && Math.abs((ex0 * (y0 - ay0) - ey0 * (x0 - ax0)) / l0) < clear) side = S.outside;
       const gap = clear + 0.5;
@@ -238,7 +239,7 @@ export class ParticleSweep {
         if (j >= 0) {
           const J = segments[j];
           const jax = cur[2 * J.a], jay = cur[2 * J.a + 1], jex = cur[2 * J.b] - jax, jey = cur[2 * J.b + 1] - jay;
-          const jl = Math.hypot(jex, jey);
+          const jl = hypot(jex, jey);
           if (jl > 1e-9) {
             const jnx = (-jey / jl) * side, jny = (jex / jl) * side;
             const dj = (px - jax) * jnx + (py - jay) * jny;
@@ -253,7 +254,7 @@ export class ParticleSweep {
                 if (us >= 0 && us <= 1 && uj >= 0 && uj <= 1) {
                   px = X;
                   py = Y;
-                  const h = Math.hypot(nx + jnx, ny + jny);
+                  const h = hypot(nx + jnx, ny + jny);
                   if (h > 1e-9) (mx = (nx + jnx) / h), (my = (ny + jny) / h);
                 }
               }
@@ -323,13 +324,13 @@ export class ParticleSweep {
     const S = segments[this.ns], w = this.nw;
     const ax1 = cur[2 * S.a], ay1 = cur[2 * S.a + 1], ex1 = cur[2 * S.b] - ax1, ey1 = cur[2 * S.b + 1] - ay1;
     const ax0 = prev[2 * S.a], ay0 = prev[2 * S.a + 1], ex0 = prev[2 * S.b] - ax0, ey0 = prev[2 * S.b + 1] - ay0;
-    const l1 = Math.hypot(ex1, ey1);
+    const l1 = hypot(ex1, ey1);
     if (l1 < 1e-9) return false;
     const cx = ax1 + ex1 * w, cy = ay1 + ey1 * w;
     const c1 = ex1 * (y1 - ay1) - ey1 * (x1 - ax1), c0 = ex0 * (y0 - ay0) - ey0 * (x0 - ax0);
     const side = c1 > 0 ? 1 : c1 < 0 ? -1 : c0 >= 0 ? 1 : -1;
     let nx = (-ey1 / l1) * side, ny = (ex1 / l1) * side;
-    const dx = x1 - cx, dy = y1 - cy, d = Math.hypot(dx, dy);
+    const dx = x1 - cx, dy = y1 - cy, d = hypot(dx, dy);
     // Beyond an end (at a free tip): straight away from it.
     if ((w <= 0 || w >= 1) && d > 1e-6) (nx = dx / d), (ny = dy / d);
     const px = cx + nx * gap, py = cy + ny * gap;
@@ -388,7 +389,7 @@ export class ParticleSweep {
       const ax = cur[2 * S.a], ay = cur[2 * S.a + 1], ex = cur[2 * S.b] - ax, ey = cur[2 * S.b + 1] - ay;
       const l2 = ex * ex + ey * ey;
       const w = l2 > 1e-12 ? Math.min(1, Math.max(0, ((x - ax) * ex + (y - ay) * ey) / l2)) : 0;
-      best = Math.min(best, Math.hypot(x - ax - ex * w, y - ay - ey * w));
+      best = Math.min(best, hypot(x - ax - ex * w, y - ay - ey * w));
     }
     return best;
   }
@@ -440,7 +441,7 @@ export class ParticleSweep {
         if ((e === 0 ? this.before[r] : this.after[r]) >= 0) continue;
         const end = e === 0 ? R.a : R.b, other = e === 0 ? R.b : R.a;
         const ex = cur[2 * end], ey = cur[2 * end + 1], dx = ex - cur[2 * other], dy = ey - cur[2 * other + 1];
-        const l = Math.hypot(dx, dy);
+        const l = hypot(dx, dy);
         if (l < 1e-9) continue;
         const ox = (dx / l) * gap, oy = (dy / l) * gap;
         if (this.free(segments, prev, cur, x0, y0, ex + ox, ey + oy)) return true;

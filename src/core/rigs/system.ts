@@ -117,7 +117,9 @@ export class RigSystem implements SecondaryMotion {
   private readonly tangles: TangleWatch;
   private readonly sweep = new ParticleSweep();
   private readonly force: [number, number] = [0, 0];
-  private readonly windVelocity: [number, number] = [0, 0];
+  /** The wind at each response handle (x, y per slot) and at each particle, refilled per frame. */
+  private readonly windAtResponses: Float64Array;
+  private windAtParticles = new Float64Array(0);
   private readonly onSweepHit = (i: number, c: SweepHit): void => {
     const body = this.emitted.alive[i].body, at = this.force;
     at[0] = c.x;
@@ -183,6 +185,7 @@ export class RigSystem implements SecondaryMotion {
     this.tangles = new TangleWatch(boundaries.map((r) => ({ slots: r.responses.map((h) => slot.get(h)!), closed: r.def.closed === true, setPassThrough: (on: boolean) => r.setPassThrough(on) })), drawn);
     this.updatePretension();
     this.velocities = new Float64Array(2 * this.responseList.length);
+    this.windAtResponses = new Float64Array(2 * this.responseList.length);
     this.limit = 3 * Math.hypot(doc.size[0], doc.size[1]);
     const isResponse = new Set(this.responseList);
     this.primaryList = doc.handles.map((_, i) => i).filter((i) => !isResponse.has(i));
@@ -359,11 +362,23 @@ export class RigSystem implements SecondaryMotion {
 
   private applyForces(frame: PrimaryFrame): void {
     const w = this.world;
-    const [gx, gy] = this.gravity;
+    const gx = this.gravity[0], gy = this.gravity[1];
     const hasGravity = gx !== 0 || gy !== 0;
-    if (this.wind) w.readVelocities(this.responseIds, this.velocities);
-    const v = this.windVelocity;
-    for (let i = 0; i < this.responseList.length; i++) {
+    const wind = this.wind;
+    const p = frame.primary;
+    const n = this.responseList.length;
+    // The air's velocity at every response handle's primary position, in one call.
+    const air = this.windAtResponses;
+    if (wind) {
+      w.readVelocities(this.responseIds, this.velocities);
+      for (let i = 0; i < n; i++) {
+        const hi = this.responseList[i];
+        air[2 * i] = p[3 * hi];
+        air[2 * i + 1] = p[3 * hi + 1];
+      }
+      wind.velocities(this.time, air, n, air);
+    }
+    for (let i = 0; i < n; i++) {
       const hi = this.responseList[i];
       const body = this.responseIds[i];
       let fx = 0, fy = 0;
@@ -371,16 +386,14 @@ export class RigSystem implements SecondaryMotion {
         // The artwork is drawn as it hangs: in the layer's rest orientation the rest springs are
         // pre-tensioned against gravity, so the drawn pose is the equilibrium; as the layer turns
         // the compensation turns with it and the part sags towards the real down.
-        const a = frame.primary[3 * hi + 2];
+        const a = p[3 * hi + 2];
         const c = Math.cos(a), s = Math.sin(a);
         fx -= HANDLE_MASS * (c * gx - s * gy);
         fy -= HANDLE_MASS * (s * gx + c * gy);
       }
-      if (this.wind) {
-        const p = frame.primary;
-        this.wind.velocity(this.time, p[3 * hi], p[3 * hi + 1], v);
-        fx += WIND_DRAG * HANDLE_MASS * (v[0] - this.velocities[2 * i]);
-        fy += WIND_DRAG * HANDLE_MASS * (v[1] - this.velocities[2 * i + 1]);
+      if (wind) {
+        fx += WIND_DRAG * HANDLE_MASS * (air[2 * i] - this.velocities[2 * i]);
+        fy += WIND_DRAG * HANDLE_MASS * (air[2 * i + 1] - this.velocities[2 * i + 1]);
       }
       if (fx !== 0 || fy !== 0) {
         this.force[0] = fx;
@@ -388,15 +401,17 @@ export class RigSystem implements SecondaryMotion {
         w.applyForce(body, this.force);
       }
     }
-    if (this.wind && this.emitted.alive.length > 0) {
-      const n = this.emitted.read(true);
+    if (wind && this.emitted.alive.length > 0) {
+      const m = this.emitted.read(true);
       const pos = this.emitted.positions, vel = this.emitted.velocities, alive = this.emitted.alive;
+      if (this.windAtParticles.length < 2 * m) this.windAtParticles = new Float64Array(Math.max(2 * m, 2 * this.windAtParticles.length));
+      const v = this.windAtParticles;
+      wind.velocities(this.time, pos, m, v);
       const f = this.force;
-      for (let i = 0; i < n; i++) {
-        this.wind.velocity(this.time, pos[2 * i], pos[2 * i + 1], v);
-        const m = alive[i].mass;
-        f[0] = WIND_DRAG * m * (v[0] - vel[2 * i]);
-        f[1] = WIND_DRAG * m * (v[1] - vel[2 * i + 1]);
+      for (let i = 0; i < m; i++) {
+        const mass = alive[i].mass;
+        f[0] = WIND_DRAG * mass * (v[2 * i] - vel[2 * i]);
+        f[1] = WIND_DRAG * mass * (v[2 * i + 1] - vel[2 * i + 1]);
         w.applyForce(alive[i].body, f);
       }
     }
