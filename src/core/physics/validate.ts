@@ -47,6 +47,31 @@ function optional<T>(v: T | undefined, fallback: T, check: (name: string, x: unk
   return v === undefined ? fallback : check(name, v);
 }
 
+// The checks of a definition's fields (shapes, filters: a body made per emitted particle): a value
+// that passes costs no string; the field's name (`owner.key`) is built only to throw.
+const finite = (v: unknown): v is number => typeof v === 'number' && Number.isFinite(v);
+
+function finiteField(owner: string, key: string, v: unknown, fallback: number): number {
+  if (v === undefined) return fallback;
+  return finite(v) ? v : checkFinite(`${owner}.${key}`, v);
+}
+
+function nonNegativeField(owner: string, key: string, v: unknown, fallback: number): number {
+  if (v === undefined) return fallback;
+  return finite(v) && v >= 0 ? v : checkNonNegative(`${owner}.${key}`, v);
+}
+
+function positiveField(owner: string, key: string, v: unknown): number {
+  return finite(v) && v > 0 ? v : checkPositive(`${owner}.${key}`, v);
+}
+
+function bitsField(owner: string, key: string, v: unknown, fallback: number): number {
+  if (v === undefined) return fallback;
+  if (finite(v) && Number.isInteger(v) && v >= 0 && v <= 0xffff) return v;
+  const x = checkFinite(`${owner}.${key}`, v);
+  throw new Error(`physics: ${owner}.${key} must be an integer in 0..0xffff, got ${x}`);
+}
+
 export interface NormalizedFilter {
   category: number;
   mask: number;
@@ -54,17 +79,11 @@ export interface NormalizedFilter {
 }
 
 export function normalizeFilter(name: string, f: CollisionFilter | undefined): NormalizedFilter {
-  const bits = (n: string, v: unknown, dflt: number): number => {
-    if (v === undefined) return dflt;
-    const x = checkFinite(n, v);
-    if (!Number.isInteger(x) || x < 0 || x > 0xffff) throw new Error(`physics: ${n} must be an integer in 0..0xffff, got ${x}`);
-    return x;
-  };
-  const group = f?.group === undefined ? 0 : checkFinite(`${name}.group`, f.group);
+  const group = finiteField(name, 'group', f?.group, 0);
   if (!Number.isInteger(group) || group < -32768 || group > 32767) {
     throw new Error(`physics: ${name}.group must be an integer in -32768..32767, got ${group}`);
   }
-  return { category: bits(`${name}.category`, f?.category, 1), mask: bits(`${name}.mask`, f?.mask, 0xffff), group };
+  return { category: bitsField(name, 'category', f?.category, 1), mask: bitsField(name, 'mask', f?.mask, 0xffff), group };
 }
 
 export interface NormalizedShape {
@@ -81,29 +100,40 @@ export interface NormalizedShape {
   filter: NormalizedFilter;
 }
 
-export function normalizeShape(name: string, s: ShapeDef): NormalizedShape {
+/** `body.shapes[i]` and `body.shapes[i].filter`, made once per index. */
+const shapeNames: string[] = [];
+const filterNames: string[] = [];
+
+function shapeName(i: number): string {
+  while (shapeNames.length <= i) {
+    const n = `body.shapes[${shapeNames.length}]`;
+    shapeNames.push(n);
+    filterNames.push(`${n}.filter`);
+  }
+  return shapeNames[i];
+}
+
+export function normalizeShape(name: string, s: ShapeDef, filterName = `${name}.filter`): NormalizedShape {
   if (s === null || typeof s !== 'object') throw new Error(`physics: ${name} must be a shape definition`);
-  const [ox, oy] = s.offset === undefined ? [0, 0] : checkVec(`${name}.offset`, s.offset);
-  const common = {
-    ox,
-    oy,
-    density: optional(s.density, 0, checkNonNegative, `${name}.density`),
-    friction: optional(s.friction, DEFAULT_FRICTION, checkNonNegative, `${name}.friction`),
-    restitution: optional(s.restitution, 0, checkNonNegative, `${name}.restitution`),
-    filter: normalizeFilter(`${name}.filter`, s.filter),
-  };
+  let ox = 0, oy = 0;
+  if (s.offset !== undefined) {
+    const o = checkPair(`${name}.offset`, s.offset);
+    ox = o[0];
+    oy = o[1];
+  }
+  const density = nonNegativeField(name, 'density', s.density, 0);
+  const friction = nonNegativeField(name, 'friction', s.friction, DEFAULT_FRICTION);
+  const restitution = nonNegativeField(name, 'restitution', s.restitution, 0);
+  const filter = normalizeFilter(filterName, s.filter);
   if (s.type === 'box') {
-    return {
-      type: 'box',
-      hx: checkPositive(`${name}.halfWidth`, s.halfWidth),
-      hy: checkPositive(`${name}.halfHeight`, s.halfHeight),
-      angle: optional(s.angle, 0, checkFinite, `${name}.angle`),
-      ...common,
-    };
+    const hx = positiveField(name, 'halfWidth', s.halfWidth);
+    const hy = positiveField(name, 'halfHeight', s.halfHeight);
+    const angle = finiteField(name, 'angle', s.angle, 0);
+    return { type: 'box', hx, hy, angle, ox, oy, density, friction, restitution, filter };
   }
   if (s.type === 'circle') {
-    const r = checkPositive(`${name}.radius`, s.radius);
-    return { type: 'circle', hx: r, hy: r, angle: 0, ...common };
+    const r = positiveField(name, 'radius', s.radius);
+    return { type: 'circle', hx: r, hy: r, angle: 0, ox, oy, density, friction, restitution, filter };
   }
   throw new Error(`physics: ${name}.type must be 'box' or 'circle'`);
 }
@@ -131,8 +161,14 @@ export function normalizeBody(def: BodyDef): NormalizedBody {
   if (def.kind !== 'dynamic' && def.kind !== 'kinematic' && def.kind !== 'static') {
     throw new Error(`physics: body.kind must be 'dynamic', 'kinematic' or 'static', got ${String(def.kind)}`);
   }
-  const [x, y] = checkVec('body.position', def.position);
-  const [vx, vy] = def.velocity === undefined ? [0, 0] : checkVec('body.velocity', def.velocity);
+  const position = checkPair('body.position', def.position);
+  const x = position[0], y = position[1];
+  let vx = 0, vy = 0;
+  if (def.velocity !== undefined) {
+    const v = checkPair('body.velocity', def.velocity);
+    vx = v[0];
+    vy = v[1];
+  }
   return {
     kind: def.kind,
     x,
@@ -148,6 +184,6 @@ export function normalizeBody(def: BodyDef): NormalizedBody {
     angularDamping: optional(def.angularDamping, 0, checkNonNegative, 'body.angularDamping'),
     gravityScale: optional(def.gravityScale, 1, checkFinite, 'body.gravityScale'),
     bullet: !!def.bullet,
-    shapes: (def.shapes ?? []).map((s, i) => normalizeShape(`body.shapes[${i}]`, s)),
+    shapes: (def.shapes ?? []).map((s, i) => normalizeShape(shapeName(i), s, filterNames[i])),
   };
 }

@@ -9,7 +9,7 @@
  */
 import type { EmitterDef, ForcesDef } from '../format/types';
 import { EMITTER_OMITTED } from '../format/defaults';
-import type { BodyId, PhysicsWorld } from '../physics/types';
+import type { BodyDef, BodyId, PhysicsWorld } from '../physics/types';
 import { Random } from '../util/random';
 import { CATEGORY_COLLISION, CATEGORY_PARTICLE } from './context';
 import { gravityVector } from './forces';
@@ -84,6 +84,9 @@ function grow(b: Float64Array, x: number, y: number, h: number): void {
   if (y + h > b[3]) b[3] = y + h;
 }
 
+/** A particle's body definition, with its one circle at hand. */
+type SpawnDef = BodyDef & { position: [number, number]; velocity: [number, number]; shape: { type: 'circle'; radius: number; density: number; friction: number; restitution: number; filter: { category: number; mask: number } } };
+
 export class Particles {
   readonly alive: Particle[] = [];
   private readonly carry: number[];
@@ -92,6 +95,10 @@ export class Particles {
   readonly positions = new Float64Array(2 * MAX_PARTICLES);
   readonly velocities = new Float64Array(2 * MAX_PARTICLES);
   private readonly ids: BodyId[] = [];
+  /** Records of destroyed particles, taken again by the next spawns. */
+  private readonly spare: Particle[] = [];
+  /** Per emitter, the body definition its particles are made from (refilled per spawn). */
+  private readonly spawnDefs: SpawnDef[] = [];
   private nextId = 0;
   /** Particles retired so far because they could never be seen again (`retire`). */
   retired = 0;
@@ -123,7 +130,10 @@ export class Particles {
   }
 
   reset(): void {
-    for (const p of this.alive) this.world.destroyBody(p.body);
+    for (const p of this.alive) {
+      this.world.destroyBody(p.body);
+      this.spare.push(p);
+    }
     this.alive.length = 0;
     this.carry.fill(0);
     this.nextId = 0;
@@ -187,7 +197,7 @@ export class Particles {
    * which particles that can never come back are retired.
    */
   beforeStep(dt: number, segments?: readonly SweepSegment[], pos?: Float64Array): void {
-    const [W, H] = this.stage;
+    const W = this.stage[0], H = this.stage[1];
     const margin = Math.max(W, H);
     const box = this.fillBox(segments, pos);
     // Velocities only when some particle may be retired (index i of alive matches).
@@ -204,8 +214,10 @@ export class Particles {
         gone = true;
         this.retired++;
       }
-      if (gone) this.world.destroyBody(p.body);
-      else this.alive[keep++] = p;
+      if (gone) {
+        this.world.destroyBody(p.body);
+        this.spare.push(p);
+      } else this.alive[keep++] = p;
     }
     this.alive.length = keep;
     for (let i = 0; i < this.emitters.length; i++) {
@@ -217,21 +229,43 @@ export class Particles {
         if (this.alive.length >= MAX_PARTICLES) {
           const old = this.alive.shift()!;
           this.world.destroyBody(old.body);
+          this.spare.push(old);
         }
         const u = this.rng.next();
         const x = e.a[0] + (e.b[0] - e.a[0]) * u;
         const y = e.a[1] + (e.b[1] - e.a[1]) * u;
-        const body = this.world.createBody({
-          kind: 'dynamic',
-          position: [x, y],
-          velocity: [e.speed * Math.cos(e.direction), e.speed * Math.sin(e.direction)],
-          bullet: true,
-          fixedRotation: true,
-          shapes: [{ type: 'circle', radius: e.radius, density: PARTICLE_DENSITY, friction: e.friction ?? EMITTER_OMITTED.friction, restitution: e.bounce ?? EMITTER_OMITTED.bounce, filter: { category: CATEGORY_PARTICLE, mask: CATEGORY_COLLISION } }],
-        });
-        this.alive.push({ body, emitter: i, age: 0, id: this.nextId++, px: x, py: y, radius: e.radius, bounce: e.bounce ?? EMITTER_OMITTED.bounce, mass: this.world.getMass(body) });
+        const body = this.world.createBody(this.spawnDef(i, e, x, y));
+        const p = this.spare.pop() ?? { body, emitter: i, age: 0, id: 0, px: x, py: y, radius: e.radius, bounce: 0, mass: 0 };
+        p.body = body;
+        p.emitter = i;
+        p.age = 0;
+        p.id = this.nextId++;
+        p.px = x;
+        p.py = y;
+        p.radius = e.radius;
+        p.bounce = e.bounce ?? EMITTER_OMITTED.bounce;
+        p.mass = this.world.getMass(body);
+        this.alive.push(p);
       }
     }
+  }
+
+  /** Emitter i's particle body at (x, y): its definition, made once and refilled. */
+  private spawnDef(i: number, e: EmitterDef, x: number, y: number): SpawnDef {
+    let d = this.spawnDefs[i];
+    if (!d) {
+      const filter = { category: CATEGORY_PARTICLE, mask: CATEGORY_COLLISION };
+      const shape = { type: 'circle' as const, radius: 1, density: PARTICLE_DENSITY, friction: 0, restitution: 0, filter };
+      d = this.spawnDefs[i] = { kind: 'dynamic', position: [0, 0], velocity: [0, 0], bullet: true, fixedRotation: true, shapes: [shape], shape };
+    }
+    d.position[0] = x;
+    d.position[1] = y;
+    d.velocity[0] = e.speed * Math.cos(e.direction);
+    d.velocity[1] = e.speed * Math.sin(e.direction);
+    d.shape.radius = e.radius;
+    d.shape.friction = e.friction ?? EMITTER_OMITTED.friction;
+    d.shape.restitution = e.bounce ?? EMITTER_OMITTED.bounce;
+    return d;
   }
 
   /** Body ids of the alive particles (one array, refilled). */
