@@ -47,6 +47,8 @@ export interface TakesAutomation {
   trace(take: Take): Promise<Trace>;
   resimulate(take: Take, changes: Resimulation): Take;
   export(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<ExportedFile>;
+  /** Stops the live stage until the next export or bare encoder run restarts it (the benchmark starts each export on a quiet machine). */
+  pauseLive(): void;
   /** The benchmark's yardstick: ms one bare encoder takes for the export's frames (src/export/export.ts). */
   bareEncoder(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<BareEncoderResult>;
   /** Export frames `ks` drawn by the CPU rasteriser against the Pixi stage's (src/export/export.ts). */
@@ -141,6 +143,7 @@ function RenderPage() {
         const { blob: _blob, ...meta } = r;
         return { ...meta, base64: encodeBase64(bytes), bytes: bytes.length };
       },
+      pauseLive: () => state!.player.stop(),
       bareEncoder: async (take, options) => {
         // As during an export (TakesController.export), the live stage does not draw meanwhile.
         state!.player.stop();
