@@ -20,7 +20,7 @@ import type { VideoCodec } from 'mediabunny';
 import type { PreparedCharacter } from '../core/sim/prepare';
 import { TakeReplay } from '../core/take/replay';
 import type { Take } from '../core/take/types';
-import { NO_WORKER_WEBGL, PROGRESS_MS, captureFor, emptyTiming, wallClock, type DrawWith, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
+import { NO_WORKER_WEBGL, REPORT_MS, captureFor, emptyTiming, wallClock, type DrawWith, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
 import { SEEK_COST, defaultWorkers, exportSchedule, keyFrameInterval, minRangeFrames, splitFrames, type FrameRange } from './plan';
 import { VideoMuxer, joinGif, rangesJoinable } from './mux';
 import { OffscreenStage, frameDrawer, type Background } from './offscreen';
@@ -51,7 +51,7 @@ export interface ExportOptions {
    * or missing, WebGL where there is a GPU.
    */
   drawWith?: DrawWith | 'auto';
-  /** Called as frames are done (at most every 100 ms, and at the last) with the frames done, the total and the estimated seconds left. */
+  /** Called as frames are done (at most every 250 ms, the first 250 ms after the start, and at the last) with the frames done, the total and the estimated seconds left. */
   onProgress?: (done: number, total: number, etaSeconds?: number) => void;
   signal?: AbortSignal;
 }
@@ -201,7 +201,7 @@ interface Plan {
 
 /**
  * Counts frames done over all ranges; reports progress with an estimate of the time left (at
- * most every PROGRESS_MS). The
+ * most every REPORT_MS, the first REPORT_MS after the start). The
  * workers' per-frame calls come over their own message ports, so some may arrive after a range's
  * result, or after a cancel: `finish()` reports the whole count once the ranges are in, `stop()`
  * ends an export that failed, and later calls are ignored either way (a late report would show
@@ -210,13 +210,14 @@ interface Plan {
 function progressCounter(total: number, t0: number, report?: ExportOptions['onProgress']): ((frames?: number) => void) & { finish(): void; stop(): void } {
   let done = 0;
   let finished = false;
-  let reportedAt = -Infinity;
+  // The first report REPORT_MS after the start: an export done sooner shows only its end.
+  let reportedAt = t0;
   const tick = (frames = 1) => {
     if (finished || done >= total) return;
     done = Math.min(total, done + frames);
     const now = performance.now();
-    // At most every PROGRESS_MS (and the last frame): each report may redraw the page's UI, on the CPU the export uses.
-    if (done < total && now - reportedAt < PROGRESS_MS) return;
+    // At most every REPORT_MS (and the last frame): each report may redraw the page's UI, on the CPU the export uses.
+    if (done < total && now - reportedAt < REPORT_MS) return;
     reportedAt = now;
     const elapsed = (now - t0) / 1000;
     report?.(done, total, (elapsed / done) * (total - done));
