@@ -18,7 +18,7 @@
  *   (BENCH_RUNS=5, BENCH_LATENCY=realtime to try that mode, BENCH_PAGE=1 for the page rows,
  *   BENCH_DRAW=cpu or webgl for only those rows, BENCH_SECONDS=10 for a longer take,
  *   BENCH_WORKERS=n for at most n workers, export and bare encoder alike, BENCH_THREADS=1 for CPU
- *   per thread, BENCH_QUIET=0 to skip waiting for a quiet GPU before each call, E2E_DIST=dist-x to
+ *   per thread, BENCH_QUIET=0 to skip waiting for a quiet GPU before each call, BENCH_UI=0 for the exporter without the takes panel, E2E_DIST=dist-x to
  *   serve that build instead of building one)
  */
 import { loadavg } from 'node:os';
@@ -102,8 +102,8 @@ const THREADS = process.env.BENCH_THREADS === '1';
 /** Names of threads seen ("kind name"), by "pid/tid", read when first seen (a bare encoder's threads are gone by the end). */
 const threadNames = new Map<string, string>();
 
-/** CPU ms (schedstat) of every thread of these processes, by "pid/tid". */
-function threadCpu(pids: number[]): Map<string, number> {
+/** CPU ms (schedstat) of every thread of these processes, by "pid/tid"; `rename`: read the names again (a new thread is renamed after it starts). */
+function threadCpu(pids: number[], rename = false): Map<string, number> {
   const out = new Map<string, number>();
   for (const p of pids) {
     let tids: string[];
@@ -116,7 +116,7 @@ function threadCpu(pids: number[]): Map<string, number> {
       const key = `${p}/${t}`;
       try {
         out.set(key, Number(readFileSync(`/proc/${p}/task/${t}/schedstat`, 'utf8').split(' ')[0]) / 1e6);
-        if (!threadNames.has(key)) threadNames.set(key, `${processKind(p)} ${readFileSync(`/proc/${p}/task/${t}/comm`, 'utf8').trim()}`);
+        if (rename || !threadNames.has(key)) threadNames.set(key, `${processKind(p)} ${readFileSync(`/proc/${p}/task/${t}/comm`, 'utf8').trim()}`);
       } catch {
         // gone meanwhile
       }
@@ -137,19 +137,19 @@ async function sampledCpu<T>(call: () => Promise<T>): Promise<{ value: T; cpu: (
   const pids = linux ? descendants(process.pid) : [];
   const samples: [number, number][] = [];
   const perThread: [number, Map<string, number>][] = [];
-  const sample = () => {
+  const sample = (last = false) => {
     const t = now();
     samples.push([t, pids.reduce((s, p) => s + processCpu(p), 0)]);
-    if (THREADS) perThread.push([t, threadCpu(pids)]);
+    if (THREADS) perThread.push([t, threadCpu(pids, last)]);
   };
   sample();
-  const timer = setInterval(sample, 5);
+  const timer = setInterval(() => sample(), 5);
   let value: T;
   try {
     value = await call();
   } finally {
     clearInterval(timer);
-    sample();
+    sample(true);
   }
   /** A sampled series read at time t, linear between samples. */
   const at = (series: [number, number][], t: number) => {
@@ -175,6 +175,12 @@ async function sampledCpu<T>(call: () => Promise<T>): Promise<{ value: T; cpu: (
   return { value, cpu: (from, to) => (linux ? at(samples, to) - at(samples, from) : NaN), threads };
 }
 
+/**
+ * BENCH_UI=0: the exporter alone (`exportWithoutUi`), not through the takes panel, whose
+ * progress bar repaints the page (each page frame costs this software compositor 40–60 ms of
+ * CPU); the bare encoder repaints nothing.
+ */
+const UI = process.env.BENCH_UI !== '0';
 /** BENCH_QUIET=0: call the export right after the bare encoder, with the live stage still drawing (as the benchmark used to). */
 const QUIET = process.env.BENCH_QUIET !== '0';
 
@@ -225,7 +231,9 @@ export async function run(): Promise<void> {
           const ex = new Map<string, number>(), bt = new Map<string, number>();
           for (let i = 0; i <= RUNS; i++) {
             if (QUIET) await quiet(page);
-            const { value: r, cpu, threads } = await sampledCpu(() => page.evaluate(([t, o]) => window.__takes!.export(t, o).then(({ base64: _b, ...m }) => m), [take, options] as const));
+            const { value: r, cpu, threads } = await sampledCpu(() =>
+              UI ? page.evaluate(([t, o]) => window.__takes!.export(t, o).then(({ base64: _b, ...m }) => m), [take, options] as const) : page.evaluate(([t, o]) => window.__takes!.exportWithoutUi(t, o), [take, options] as const),
+            );
             if (r.frames !== FRAMES) throw new Error(`export gave ${r.frames} frames, expected ${FRAMES}`);
             if (renderIn === 'worker' && r.drawnWith !== drawWith) throw new Error(`export drew with ${r.drawnWith}, asked for ${drawWith}`);
             // The bare encoder right after each export, so both see the same machine load.
@@ -257,12 +265,12 @@ export async function run(): Promise<void> {
       }
     }
     const load1 = loadavg()[0];
-    console.log(`\n## export (headless Chromium, software WebGL, airplane take of ${FRAMES} frames at 24 FPS, latency mode ${LATENCY}; ${QUIET ? "each call on a quiet GPU" : "export right after the bare encoder"}; medians of ${RUNS}; 1-minute load average ${load0.toFixed(2)} at the start, ${load1.toFixed(2)} at the end)\n`);
+    console.log(`\n## export (headless Chromium, software WebGL, airplane take of ${FRAMES} frames at 24 FPS, latency mode ${LATENCY}; ${UI ? 'exported through the takes panel' : 'the exporter alone, no UI'}, ${QUIET ? 'each call on a quiet GPU' : 'export right after the bare encoder'}; medians of ${RUNS}; 1-minute load average ${load0.toFixed(2)} at the start, ${load1.toFixed(2)} at the end)\n`);
     console.log(table(rows));
     console.log('\nWhere the time went (the median run; wall ms: prepare, setup (the slowest range), return, mux; the rest summed over the workers):\n');
     console.log(table(where));
     if (THREADS) {
-      console.log('\nCPU ms per run by thread (schedstat, mean of the runs; a thread that was gone before it was first sampled reads "?"):\n');
+      console.log('\nCPU ms per run by thread (schedstat, mean of the runs; named as at the end, or when first seen if gone by then):\n');
       console.log(table(threadRows));
     }
   } finally {

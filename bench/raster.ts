@@ -6,7 +6,7 @@
  * milliseconds per frame (process CPU time, which the machine's load does not inflate the way it
  * inflates wall time), the wall median, the share of the frame's pixels redrawn and the
  * simulation's CPU time per frame.
- *   npx tsx bench/raster.ts [example…]      or   npm run bench -- raster
+ *   npx tsx bench/raster.ts [example…]      or   npm run bench -- raster   (BENCH_PASSES=n: n timed passes, medians)
  */
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
@@ -19,6 +19,8 @@ import { documentTextures } from '../src/node/textures';
 import { summarize, table } from './stats';
 
 const FRAMES = 48;
+/** BENCH_PASSES=n: each way timed n times over the take, medians printed (the load makes one pass noisy). */
+const PASSES = Math.max(1, Number(process.env.BENCH_PASSES ?? 1));
 
 export async function run(names = process.argv.slice(2).filter((a) => !a.startsWith('-') && a !== 'raster')): Promise<void> {
   const examples = names.length ? names : ['airplane', 'rain', 'blink', 'dancer'];
@@ -55,11 +57,15 @@ export async function run(names = process.argv.slice(2).filter((a) => !a.startsW
         replay.destroy();
         return { cpu: drawCpu / FRAMES, wall: summarize(wall).median, sim: simCpu / FRAMES, redrawn: (100 * redrawn) / (FRAMES * w * h) };
       };
-      // A warm-up pass first (the rasteriser's code compiled), then each way.
+      // A warm-up pass first (the rasteriser's code compiled), then each way, PASSES times (medians).
       await pass(true);
-      const full = await pass(false);
-      const inc = await pass(true);
-      rows.push([name, `${w}x${h}`, triangles, full.cpu, full.wall, inc.cpu, inc.wall, inc.redrawn, inc.sim]);
+      const fulls = [], incs = [];
+      for (let i = 0; i < PASSES; i++) {
+        fulls.push(await pass(false));
+        incs.push(await pass(true));
+      }
+      const med = (xs: { cpu: number; wall: number; sim: number }[], k: 'cpu' | 'wall' | 'sim') => summarize(xs.map((x) => x[k])).median;
+      rows.push([name, `${w}x${h}`, triangles, med(fulls, 'cpu'), med(fulls, 'wall'), med(incs, 'cpu'), med(incs, 'wall'), incs[0].redrawn, med(incs, 'sim')]);
     }
   }
   console.log(`\n## raster (export frames on the CPU in Node, ${FRAMES} frames of each example's performance, document background; 1-minute load average ${loadavg()[0].toFixed(2)})\n`);

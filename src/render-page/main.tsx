@@ -21,7 +21,7 @@ import { TakeReplay, replayHashes } from '../core/take/replay';
 import { captureFrame, type Trace } from '../core/sim/trace';
 import { parseTake } from '../core/take/validate';
 import type { Take } from '../core/take/types';
-import { bareEncoderMs, rasterAgainstStage, type BareEncoderResult, type ExportOptions, type ExportResult, type FrameComparison } from '../export/export';
+import { bareEncoderMs, exportTake, rasterAgainstStage, type BareEncoderResult, type ExportOptions, type ExportResult, type FrameComparison } from '../export/export';
 import { decodeShare, embedImages, encodeShare, shareUrl } from '../io/share';
 import { decodeBase64, encodeBase64 } from '../core/util/base64';
 import type { CharacterDocument } from '../core/format/types';
@@ -47,6 +47,12 @@ export interface TakesAutomation {
   trace(take: Take): Promise<Trace>;
   resimulate(take: Take, changes: Resimulation): Take;
   export(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<ExportedFile>;
+  /**
+   * The exporter alone, without the takes panel (no progress shown, nothing on the page
+   * changes; the live stage stopped meanwhile as the panel's export does): the benchmark's
+   * BENCH_UI=0, to tell the exporter's cost from the page's repaints.
+   */
+  exportWithoutUi(take: Take, options: Omit<ExportOptions, 'onProgress' | 'signal'>): Promise<Omit<ExportResult, 'blob'> & { bytes: number }>;
   /** Stops the live stage until the next export or bare encoder run restarts it (the benchmark starts each export on a quiet machine). */
   pauseLive(): void;
   /** The benchmark's yardstick: ms one bare encoder takes for the export's frames (src/export/export.ts). */
@@ -142,6 +148,15 @@ function RenderPage() {
         const bytes = new Uint8Array(await r.blob.arrayBuffer());
         const { blob: _blob, ...meta } = r;
         return { ...meta, base64: encodeBase64(bytes), bytes: bytes.length };
+      },
+      exportWithoutUi: async (take, options) => {
+        state!.player.stop();
+        try {
+          const { blob, ...meta } = await exportTake(state!.loaded.prepared, state!.loaded.textures, parseTake(take), options);
+          return { ...meta, bytes: blob.size };
+        } finally {
+          state!.player.start();
+        }
       },
       pauseLive: () => state!.player.stop(),
       bareEncoder: async (take, options) => {
