@@ -55,17 +55,6 @@ export const emptyTiming = (): RangeTiming => ({ setupMs: 0, startMs: 0, replayM
 /** The shortest time between two progress reports from a worker to the page, ms. */
 export const PROGRESS_MS = 100;
 
-/**
- * The shortest time between two progress reports to the exporter's caller, and from the start
- * to the first, ms. Each report repaints the page's progress bar, and a page frame costs a
- * software compositor (SwiftShader: every machine without a GPU) 40–60 ms of CPU at a
- * 1400×900 viewport, on the cores the export uses: reported every 100 ms, the repaints took a
- * third of a short export's CPU (docs/takes.md, Measurements, fourth pass). Four a second
- * still moves the bar and the estimate (whole seconds) smoothly; an export shorter than this
- * reports only its end.
- */
-export const REPORT_MS = 250;
-
 /** Milliseconds on a clock shared by the page and its workers. */
 export const wallClock = (): number => performance.timeOrigin + performance.now();
 

@@ -20,9 +20,10 @@ import type { VideoCodec } from 'mediabunny';
 import type { PreparedCharacter } from '../core/sim/prepare';
 import { TakeReplay } from '../core/take/replay';
 import type { Take } from '../core/take/types';
-import { NO_WORKER_WEBGL, REPORT_MS, captureFor, emptyTiming, wallClock, type DrawWith, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
+import { NO_WORKER_WEBGL, captureFor, emptyTiming, wallClock, type DrawWith, encodeGifRange, encodeVideoRange, type CodecChoice, type EncodedRange, type ExportFormat, type ExportWorkerApi, type RangeRequest, type RangeTiming } from './encode';
 import { SEEK_COST, defaultWorkers, exportSchedule, keyFrameInterval, minRangeFrames, splitFrames, type FrameRange } from './plan';
 import { VideoMuxer, joinGif, rangesJoinable } from './mux';
+import { progressCounter } from './progress';
 import { OffscreenStage, frameDrawer, type Background } from './offscreen';
 import { cssColour, rasterTexture } from './pixels';
 import { RasterStage } from './rasterStage';
@@ -197,42 +198,6 @@ interface Plan {
   schedule: number[];
   choice: CodecChoice | null;
   drawWith: DrawWith;
-}
-
-/**
- * Counts frames done over all ranges; reports progress with an estimate of the time left (at
- * most every REPORT_MS, the first REPORT_MS after the start). The
- * workers' per-frame calls come over their own message ports, so some may arrive after a range's
- * result, or after a cancel: `finish()` reports the whole count once the ranges are in, `stop()`
- * ends an export that failed, and later calls are ignored either way (a late report would show
- * an export in progress that has ended).
- */
-function progressCounter(total: number, t0: number, report?: ExportOptions['onProgress']): ((frames?: number) => void) & { finish(): void; stop(): void } {
-  let done = 0;
-  let finished = false;
-  // The first report REPORT_MS after the start: an export done sooner shows only its end.
-  let reportedAt = t0;
-  const tick = (frames = 1) => {
-    if (finished || done >= total) return;
-    done = Math.min(total, done + frames);
-    const now = performance.now();
-    // At most every REPORT_MS (and the last frame): each report may redraw the page's UI, on the CPU the export uses.
-    if (done < total && now - reportedAt < REPORT_MS) return;
-    reportedAt = now;
-    const elapsed = (now - t0) / 1000;
-    report?.(done, total, (elapsed / done) * (total - done));
-  };
-  return Object.assign(tick, {
-    finish() {
-      if (finished) return;
-      finished = true;
-      if (done < total) report?.(total, total, 0);
-    },
-    /** Reports nothing more (the export failed or was cancelled: ticks still in flight from its workers are dropped). */
-    stop() {
-      finished = true;
-    },
-  });
 }
 
 function sumTiming(ranges: EncodedRange[], wall: Pick<ExportTiming, 'prepareMs' | 'returnMs' | 'muxMs' | 'yieldMs'>): ExportTiming {
