@@ -52,7 +52,7 @@ export interface RangeTiming {
 
 export const emptyTiming = (): RangeTiming => ({ setupMs: 0, startMs: 0, replayMs: 0, texturesMs: 0, seekMs: 0, simulateMs: 0, drawMs: 0, captureMs: 0, encodeWaitMs: 0, flushMs: 0 });
 
-/** The shortest time between two progress reports (from a worker, and to the exporter's caller), ms. */
+/** The shortest time between two progress reports from a worker to the page, ms. */
 export const PROGRESS_MS = 100;
 
 /** Milliseconds on a clock shared by the page and its workers. */
