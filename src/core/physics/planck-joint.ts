@@ -89,6 +89,13 @@ export class SoftSpringJoint extends Joint {
   /** Accumulated impulses (x, y for point; x only for the scalar modes). */
   private ix = 0;
   private iy = 0;
+  /**
+   * The impulse apply() applies, handed over in fields: as arguments of a call TurboFan does not
+   * inline, each double was boxed (≈ 44 kB a frame on the octopus, 4 substeps × 8 iterations × 393
+   * springs). NaN at first so the fields hold doubles from the start.
+   */
+  private impulseX = NaN;
+  private impulseY = NaN;
 
   constructor(bodyA: Body, bodyB: Body, o: SoftJointOptions) {
     super({ collideConnected: true }, bodyA, bodyB);
@@ -220,7 +227,9 @@ export class SoftSpringJoint extends Joint {
     if (step.warmStarting) {
       this.ix *= step.dtRatio;
       this.iy *= step.dtRatio;
-      this.apply(this.ix, this.iy);
+      this.impulseX = this.ix;
+      this.impulseY = this.iy;
+      this.apply();
     } else {
       this.ix = 0;
       this.iy = 0;
@@ -228,7 +237,9 @@ export class SoftSpringJoint extends Joint {
   }
 
   /** Apply an impulse (scalar modes use only x) to both bodies' solver velocities. */
-  private apply(px: number, py: number): void {
+  /** Applies the impulse in impulseX/Y (impulseX only for the scalar modes) to both bodies. */
+  private apply(): void {
+    const px = this.impulseX, py = this.impulseY;
     const vA = this.vA;
     const vB = this.vB;
     const m = this.m;
@@ -268,7 +279,9 @@ export class SoftSpringJoint extends Joint {
       const cdot = vB.w - vA.w;
       const imp = -this.massScale * this.mass * (cdot + this.biasX) - this.impulseScale * this.ix;
       this.ix += imp;
-      this.apply(imp, 0);
+      this.impulseX = imp;
+      this.impulseY = 0;
+      this.apply();
       return;
     }
     const a = vA.v, b = vB.v;
@@ -281,13 +294,17 @@ export class SoftSpringJoint extends Joint {
       const impY = -this.massScale * by - this.impulseScale * this.iy;
       this.ix += impX;
       this.iy += impY;
-      this.apply(impX, impY);
+      this.impulseX = impX;
+      this.impulseY = impY;
+      this.apply();
       return;
     }
     const cdot = this.ux * (b.x - a.x) + this.uy * (b.y - a.y) + this.a2 * vB.w - this.a1 * vA.w;
     const imp = -this.massScale * this.mass * (cdot + this.biasX) - this.impulseScale * this.ix;
     this.ix += imp;
-    this.apply(imp, 0);
+    this.impulseX = imp;
+    this.impulseY = 0;
+    this.apply();
   }
 
   solvePositionConstraints(): boolean {
