@@ -24,8 +24,7 @@
  *
  * Inside an island the contacts' velocity and position iterations run in planck-contact.ts's
  * scalar code, the end-of-step transform keeps its sin/cos for the next substep's joints
- * (planck-trig.ts), and bodies without fixtures skip planck's synchronizeFixtures (it only fills
- * a scratch transform for them).
+ * (planck-trig.ts). (The broad-phase synchronisation after the solve is planck-broadphase.ts's.)
  */
 import { Body, Settings, type TimeStep, type World } from 'planck';
 import { TRIG, addTrigSlots, trigOfSweepEnd } from './planck-trig';
@@ -399,15 +398,6 @@ function hookBodies(): void {
         if (cache) cache.valid = false;
       }
       return out;
-    };
-  }
-  // World.step synchronises every moved body's fixtures with the broad-phase; for a body without
-  // fixtures planck still computes its start-of-step transform (a sin and a cos) into a scratch
-  // transform nothing else reads. Rig handles and references have no fixtures.
-  const synchronizeFixtures = proto.synchronizeFixtures;
-  if (typeof synchronizeFixtures === 'function') {
-    proto.synchronizeFixtures = function (this: { m_fixtureList: unknown }): void {
-      if (this.m_fixtureList !== null) synchronizeFixtures.call(this);
     };
   }
 }
