@@ -11,7 +11,7 @@
  * the last bit; the run must make proxies escape their fat AABBs and create and end contacts.
  */
 import { describe, expect, it } from 'vitest';
-import { Box, Circle, Edge, Vec2, World, type Body, type Fixture } from 'planck';
+import { Box, Circle, Edge, Vec2, World, type Body, type Fixture, type FixtureDef } from 'planck';
 import { Random } from '../../src/core/util/random';
 import { installBroadPhase } from '../../src/core/physics/planck-broadphase';
 
@@ -52,8 +52,8 @@ function build(ours: boolean): Scene {
   if (ours) installBroadPhase(world);
   const r = new Random(11);
   const fixtures: Fixture[] = [];
-  const fix = (b: Body, def: Parameters<Body['createFixture']>[0]): Fixture => {
-    const f = b.createFixture(def as never);
+  const fix = (b: Body, def: FixtureDef): Fixture => {
+    const f = b.createFixture(def);
     fixtures.push(f);
     return f;
   };
