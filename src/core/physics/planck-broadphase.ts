@@ -395,33 +395,44 @@ const C1 = 0, S1 = 1, X1 = 2, Y1 = 3, C2 = 4, S2 = 5, X2 = 6, Y2 = 7;
 /** The start transform as an object, for planck's own Fixture.synchronize (edge, chain). */
 const xf1: TransformState = { p: { x: 0, y: 0 }, q: { c: 1, s: 0 } };
 
+/** cos and sin of startRotation's angle. */
+export const ROT = new Float64Array(2);
+
 /**
- * Sweep.getTransform(xf, 0) into X[C1..Y1]: the angle (1 - 0)·a0 + 0·a and the origin
- * (1 - 0)·c0 + 0·c less the rotated local centre, in planck's arithmetic. The sine and cosine
- * of the angle: ±0 has sine ±0 and cosine 1 (exactly, by the spec); other angles are looked up
- * in the body's planck-trig slots (the previous substep's end angle is this one's start) and
- * computed when not there. The slots are read, never written.
+ * cos and sin of the angle of planck's Sweep.getTransform(xf, 0), (1 - 0)·a0 + 0·a, into ROT.
+ * ±0 has sine ±0 and cosine 1 (exactly, by the spec); other angles are looked up in the body's
+ * planck-trig slots (the previous substep's end angle is this one's start: the island solver
+ * looked it up last) and computed when not there. The slots are read, never written.
+ */
+export function startRotation(body: object): void {
+  const sw = (body as BodyState).m_sweep;
+  const angle = (1 - 0) * sw.a0 + 0 * sw.a;
+  if (angle === 0) {
+    ROT[0] = 1;
+    ROT[1] = angle;
+    return;
+  }
+  const t = body as TrigBody;
+  if (angle === t.sm_k0) {
+    ROT[0] = t.sm_c0;
+    ROT[1] = t.sm_s0;
+  } else if (angle === t.sm_k1) {
+    ROT[0] = t.sm_c1;
+    ROT[1] = t.sm_s1;
+  } else {
+    ROT[0] = Math.cos(angle);
+    ROT[1] = Math.sin(angle);
+  }
+}
+
+/**
+ * Sweep.getTransform(xf, 0) into X[C1..Y1]: startRotation's angle, and the origin
+ * (1 - 0)·c0 + 0·c less the rotated local centre, in planck's arithmetic.
  */
 function startTransform(body: BodyState): void {
+  startRotation(body);
+  const c = ROT[0], s = ROT[1];
   const sw = body.m_sweep;
-  const angle = (1 - 0) * sw.a0 + 0 * sw.a;
-  let c: number, s: number;
-  if (angle === 0) {
-    c = 1;
-    s = angle;
-  } else {
-    const t = body as unknown as TrigBody;
-    if (angle === t.sm_k0) {
-      s = t.sm_s0;
-      c = t.sm_c0;
-    } else if (angle === t.sm_k1) {
-      s = t.sm_s1;
-      c = t.sm_c1;
-    } else {
-      c = Math.cos(angle);
-      s = Math.sin(angle);
-    }
-  }
   const lc = sw.localCenter;
   let x = (1 - 0) * sw.c0.x + 0 * sw.c.x;
   let y = (1 - 0) * sw.c0.y + 0 * sw.c.y;

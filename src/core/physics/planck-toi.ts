@@ -21,6 +21,7 @@
  * Edge and chain shapes are left to planck.
  */
 import { Settings, type World } from 'planck';
+import { ROT, startRotation } from './planck-broadphase';
 
 interface V {
   x: number;
@@ -87,8 +88,16 @@ const PA = 0, PB = 4;
 /** The world point pointGap measures, its result, the travels, the slop. */
 const PX = 8, PY = 9, GAP = 10, TA = 11, TB = 12, TC = 13, SLOP = 14;
 
-function startPose(sw: SweepState, o: number): void {
-  const c = Math.cos(sw.a0), s = Math.sin(sw.a0);
+/**
+ * The body's pose at its sweep's start into S[o..]: the rotation of (1 - 0)·a0 + 0·a (a0 itself
+ * for finite angles but ±0, whose sine's sign does not matter to a bound), from the sines the
+ * island solver kept (planck-broadphase.ts's startRotation: no sin/cos for the drops' angle 0,
+ * nor for a turning body's, looked up at the end of the previous substep).
+ */
+function startPose(body: BodyState, o: number): void {
+  startRotation(body);
+  const sw = body.m_sweep;
+  const c = ROT[0], s = ROT[1];
   S[o] = c;
   S[o + 1] = s;
   S[o + 2] = sw.c0.x - (c * sw.localCenter.x - s * sw.localCenter.y);
@@ -209,9 +218,10 @@ export function surelyClear(c: ContactState, slop: number): boolean {
 /** surelyClear with the slop in S[SLOP]. */
 function clear(c: ContactState): boolean {
   const sa = c.m_fixtureA.m_shape, sb = c.m_fixtureB.m_shape;
-  const swA = c.m_fixtureA.m_body.m_sweep, swB = c.m_fixtureB.m_body.m_sweep;
-  startPose(swA, PA);
-  startPose(swB, PB);
+  const bA = c.m_fixtureA.m_body, bB = c.m_fixtureB.m_body;
+  const swA = bA.m_sweep, swB = bB.m_sweep;
+  startPose(bA, PA);
+  startPose(bB, PB);
   coreGap(sa, sb);
   const gap = S[GAP];
   if (!(gap > 0)) return false;
@@ -252,14 +262,21 @@ function circleTravelOn(swP: SweepState, swC: SweepState, c: ShapeState): void {
 }
 
 /**
- * The contacts planck would query, in its own terms (enabled, no sensor, one body active, one
- * body a bullet or not dynamic), that surelyClear settles: marked as planck marks a computed
- * "no impact". Run only at the start of a step's TOI phase, when every sweep starts at alpha 0.
+ * planck's reset of every contact's TOI state, and of the contacts planck would then query, in
+ * its own terms (enabled, no sensor, one body active, one body a bullet or not dynamic), those
+ * that surelyClear settles: marked as planck marks a computed "no impact". Run only at the start
+ * of a step's TOI phase, after the bodies' reset (every sweep starts at alpha 0). Returns how
+ * many candidates are left for planck's TimeOfImpact.
  */
-function settleClearContacts(world: WorldState): void {
+function resetAndSettle(world: WorldState): number {
   S[SLOP] = Settings.linearSlop * Settings.lengthUnitsPerMeter;
+  let left = 0;
   for (let c = world.m_contactList; c; c = c.m_next) {
-    if (!c.m_enabledFlag || c.m_toiFlag) continue;
+    c.m_toiFlag = false;
+    c.m_islandFlag = false;
+    c.m_toiCount = 0;
+    c.m_toi = 1;
+    if (!c.m_enabledFlag) continue;
     const fA = c.m_fixtureA, fB = c.m_fixtureB;
     if (fA.m_isSensor || fB.m_isSensor) continue;
     const bA = fA.m_body, bB = fB.m_body;
@@ -272,14 +289,19 @@ function settleClearContacts(world: WorldState): void {
     if (clear(c)) {
       c.m_toi = 1;
       c.m_toiFlag = true;
+    } else {
+      left++;
     }
   }
+  return left;
 }
 
 /**
  * Installs the first pass on a world: at the start of each step's TOI phase it does planck's own
- * reset (island flags, alpha0, TOI caches), settles the clear contacts, and hands over to planck
- * with the reset marked done. Does nothing if planck's internals are not as expected.
+ * reset (island flags, alpha0, TOI caches) and settles the clear contacts. If none is left,
+ * planck's loop would walk the contacts, find every alpha 1 and only mark the step complete:
+ * that is done here instead. Otherwise planck's loop runs with the reset marked done. Does
+ * nothing if planck's internals are not as expected.
  */
 export function installToiFirstPass(w: World): void {
   const world = w as unknown as WorldState;
@@ -292,13 +314,7 @@ export function installToiFirstPass(w: World): void {
         b.m_islandFlag = false;
         b.m_sweep.alpha0 = 0;
       }
-      for (let c = world.m_contactList; c; c = c.m_next) {
-        c.m_toiFlag = false;
-        c.m_islandFlag = false;
-        c.m_toiCount = 0;
-        c.m_toi = 1;
-      }
-      settleClearContacts(world);
+      if (resetAndSettle(world) === 0) return;
       // planck's loop skips its own reset (done above) and sets the flag again when it ends.
       world.m_stepComplete = false;
     }
