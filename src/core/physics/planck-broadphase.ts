@@ -395,18 +395,20 @@ const C1 = 0, S1 = 1, X1 = 2, Y1 = 3, C2 = 4, S2 = 5, X2 = 6, Y2 = 7;
 /** The start transform as an object, for planck's own Fixture.synchronize (edge, chain). */
 const xf1: TransformState = { p: { x: 0, y: 0 }, q: { c: 1, s: 0 } };
 
-/** cos and sin of startRotation's angle. */
+/** cos and sin of sweepRotation's angle. */
 export const ROT = new Float64Array(2);
 
 /**
- * cos and sin of the angle of planck's Sweep.getTransform(xf, 0), (1 - 0)·a0 + 0·a, into ROT.
- * ±0 has sine ±0 and cosine 1 (exactly, by the spec); other angles are looked up in the body's
- * planck-trig slots (the previous substep's end angle is this one's start: the island solver
- * looked it up last) and computed when not there. The slots are read, never written.
+ * cos and sin of the angle of planck's Sweep.getTransform(xf, beta) for beta = `which` (0 or 1):
+ * (1 - 0)·a0 + 0·a or (1 - 1)·a0 + 1·a, into ROT. ±0 has sine ±0 and cosine 1 (exactly, by the
+ * spec); other angles are looked up in the body's planck-trig slots (the island solver looked
+ * up each body's end angle last, which is also the next substep's start angle) and computed when
+ * not there. The slots are read, never written. The angle is read here, not passed: a double
+ * argument is boxed whenever V8 does not inline the call.
  */
-export function startRotation(body: object): void {
+export function sweepRotation(body: object, which: number): void {
   const sw = (body as BodyState).m_sweep;
-  const angle = (1 - 0) * sw.a0 + 0 * sw.a;
+  const angle = which === 0 ? (1 - 0) * sw.a0 + 0 * sw.a : (1 - 1) * sw.a0 + 1 * sw.a;
   if (angle === 0) {
     ROT[0] = 1;
     ROT[1] = angle;
@@ -426,11 +428,11 @@ export function startRotation(body: object): void {
 }
 
 /**
- * Sweep.getTransform(xf, 0) into X[C1..Y1]: startRotation's angle, and the origin
+ * Sweep.getTransform(xf, 0) into X[C1..Y1]: sweepRotation's start angle, and the origin
  * (1 - 0)·c0 + 0·c less the rotated local centre, in planck's arithmetic.
  */
 function startTransform(body: BodyState): void {
-  startRotation(body);
+  sweepRotation(body, 0);
   const c = ROT[0], s = ROT[1];
   const sw = body.m_sweep;
   const lc = sw.localCenter;

@@ -21,7 +21,7 @@
  * Edge and chain shapes are left to planck.
  */
 import { Settings, type World } from 'planck';
-import { ROT, startRotation } from './planck-broadphase';
+import { ROT, sweepRotation } from './planck-broadphase';
 
 interface V {
   x: number;
@@ -89,19 +89,20 @@ const PA = 0, PB = 4;
 const PX = 8, PY = 9, GAP = 10, TA = 11, TB = 12, TC = 13, SLOP = 14;
 
 /**
- * The body's pose at its sweep's start into S[o..]: the rotation of (1 - 0)·a0 + 0·a (a0 itself
- * for finite angles but ±0, whose sine's sign does not matter to a bound), from the sines the
- * island solver kept (planck-broadphase.ts's startRotation: no sin/cos for the drops' angle 0,
- * nor for a turning body's, looked up at the end of the previous substep).
+ * The body's pose at its sweep's start (`which` 0) or end (1) into S[o..]: the rotation of
+ * Sweep.getTransform's angle (a0 or a for finite angles but ±0, whose sine's sign does not matter
+ * to a bound) from planck-broadphase.ts's sweepRotation (no sin/cos for the drops' angle 0, nor
+ * for angles the island solver has looked up), the origin the centre less the rotated local centre.
  */
-function startPose(body: BodyState, o: number): void {
-  startRotation(body);
+function pose(body: BodyState, which: number, o: number): void {
+  sweepRotation(body, which);
   const sw = body.m_sweep;
   const c = ROT[0], s = ROT[1];
+  const cx = which === 0 ? sw.c0.x : sw.c.x, cy = which === 0 ? sw.c0.y : sw.c.y;
   S[o] = c;
   S[o + 1] = s;
-  S[o + 2] = sw.c0.x - (c * sw.localCenter.x - s * sw.localCenter.y);
-  S[o + 3] = sw.c0.y - (s * sw.localCenter.x + c * sw.localCenter.y);
+  S[o + 2] = cx - (c * sw.localCenter.x - s * sw.localCenter.y);
+  S[o + 3] = cy - (s * sw.localCenter.x + c * sw.localCenter.y);
 }
 
 /**
@@ -220,8 +221,8 @@ function clear(c: ContactState): boolean {
   const sa = c.m_fixtureA.m_shape, sb = c.m_fixtureB.m_shape;
   const bA = c.m_fixtureA.m_body, bB = c.m_fixtureB.m_body;
   const swA = bA.m_sweep, swB = bB.m_sweep;
-  startPose(bA, PA);
-  startPose(bB, PB);
+  pose(bA, 0, PA);
+  pose(bB, 0, PB);
   coreGap(sa, sb);
   const gap = S[GAP];
   if (!(gap > 0)) return false;
@@ -240,7 +241,18 @@ function clear(c: ContactState): boolean {
     circleTravelOn(swB, swA, sa);
     move = Math.min(move, S[TC]);
   }
-  return gap - move > target + tolerance + margin;
+  const need = target + tolerance + margin;
+  if (gap - move > need) return true;
+  // Every travel bound above bounds a speed (per unit of sweep time), so the core distance d(t)
+  // is Lipschitz with constant `move`: d(t) >= d(0) - move·t and d(t) >= d(1) - move·(1 - t), and
+  // the larger of the two is at least their mean, (d(0) + d(1) - move) / 2, and at least
+  // d(1) - move. With the gap at the end of the sweeps that settles drops sliding along a
+  // surface (gap about the same at both ends) moving up to twice as far.
+  pose(bA, 1, PA);
+  pose(bB, 1, PB);
+  coreGap(sa, sb);
+  const end = S[GAP];
+  return Math.max(end - move, 0.5 * (gap + end - move)) > need;
 }
 
 /**
