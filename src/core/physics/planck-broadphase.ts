@@ -31,6 +31,9 @@
  *   effect (the same body, both bodies non-dynamic, Fixture.shouldCollide false) are skipped;
  *   every other pair goes to the world's createContact with planck's arguments, in planck's order.
  *
+ * BroadPhase.testOverlap (each contact, each substep, in World.updateContacts) reads the two fat
+ * AABBs from the index directly.
+ *
  * Worlds keep planck's own code for anything else: edge and chain fixtures go through planck's
  * Fixture.synchronize (with this file's tree underneath), and a world without the install keeps
  * planck's broad phase entirely. Non-finite positions flow exactly as in planck (the engine's
@@ -112,6 +115,7 @@ interface BroadPhaseState {
   m_tree: TreeState;
   m_moveBuffer: (number | null)[];
   bufferMove(id: number): void;
+  testOverlap(idA: number, idB: number): boolean;
 }
 interface WorldState {
   m_broadPhase: BroadPhaseState;
@@ -629,6 +633,17 @@ export function installBroadPhase(w: World): void {
   if (typeof TreeNode !== 'function' || typeof (Body.prototype as unknown as Record<string, unknown>).synchronizeFixtures !== 'function') return;
   installTree(tree);
   hookBodies();
+  // BroadPhase.testOverlap (World.updateContacts, every contact every substep): the two fat
+  // AABBs straight from the index (planck: two getFatAABB calls), then AABB.testOverlap.
+  bp.testOverlap = function (idA: number, idB: number): boolean {
+    const a = tree.m_nodes[idA].aabb, b = tree.m_nodes[idB].aabb;
+    return !(
+      b.lowerBound.x - a.upperBound.x > 0 ||
+      b.lowerBound.y - a.upperBound.y > 0 ||
+      a.lowerBound.x - b.upperBound.x > 0 ||
+      a.lowerBound.y - b.upperBound.y > 0
+    );
+  };
   world.findNewContacts = function (): void {
     findNewContacts(world);
   };
