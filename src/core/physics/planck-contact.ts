@@ -1,25 +1,33 @@
 /**
- * planck's contact velocity solve (Contact.solveVelocityConstraint) redone in scalars: each
- * contact's per-step constants (normal, friction, the points' arms, masses, biases, impulses;
- * set by planck's own initConstraint / initVelocityConstraint / warmStartConstraint) are copied
- * once per substep into a Float64Array, the velocity iterations read them from there and the
- * bodies' solver velocities straight from their objects, and the accumulated impulses go back
- * to the contact after the iterations. The algorithm is Box2D's sequential impulses with the
- * two-point block solver (Erin Catto, Dirk Gregorius), as planck.js (MIT) ports it; this is our
- * own code doing the same arithmetic, operation for operation in planck's order (its relative
- * velocity 0 + vB + wB × rB − vA − wA × rA, its clamps), so the results are the same to the last
- * bit (tests/physics/planck-contact.test.ts: against planck's own method on a busy world and on
- * every example scene).
+ * planck's contact constraints (Contact.initConstraint, initVelocityConstraint,
+ * warmStartConstraint, solveVelocityConstraint, storeConstraintImpulses, solvePositionConstraint)
+ * redone in scalars over packed arrays. prepareContacts reads each contact's manifold and bodies
+ * once per substep and writes the per-step constants (normal, friction, the points' arms,
+ * normal and tangent masses, restitution biases, warm-start impulses, the block solver's K and
+ * its inverse; for the position iterations the manifold's local geometry, radii, centres and
+ * masses) straight into Float64Arrays, then applies the warm start; the velocity iterations read
+ * them from there and the bodies' solver velocities straight from their objects; storeImpulses
+ * writes the accumulated impulses back into the manifold's points. The algorithm is Box2D's
+ * (Erin Catto's sequential impulses with the two-point block solver by Dirk Gregorius, its
+ * world manifold and non-linear Gauss-Seidel position correction) as planck.js (MIT) ports it;
+ * this is our own code doing the same arithmetic, operation for operation in planck's order (its
+ * world manifold's midpoints, its relative velocity 0 + vB + wB × rB − vA − wA × rA, its clamps,
+ * its condition-number test that drops a two-point contact to one point), so the results are the
+ * same to the last bit (tests/physics/planck-contact.test.ts: against planck's own methods on a
+ * busy world and on every example scene).
  *
- * What it saves: planck copies the velocities into module Vec2s and back per contact per
- * iteration, and builds the relative velocity and the impulse through small vector helpers;
- * on the rain scene the contact solve took half of the velocity iterations' time.
+ * What it saves: planck copies the manifold into the contact's v_ and p_ fields, recycles them
+ * first, builds a WorldManifold and every intermediate through module Vec2s and small vector
+ * helpers, and copies the velocities into Vec2s and back per contact per iteration. None of
+ * planck's v_ / p_ fields is written here (nothing else reads them: planck's TOI solver sets them
+ * again for its own sub-steps). Islands this cannot take (planck's block solver off, a manifold
+ * with no points) run planck's methods, all of them.
  *
  * Joints stay on their own methods (planck-joint.ts, planck-rigid.ts), in planck's order:
- * every iteration all joints, then all contacts. Contacts with one point, or two with the block
- * solver, get the kernels below; any other (planck's block solver off) keeps planck's method.
+ * every iteration all joints, then all contacts.
  */
 import { Settings, type TimeStep } from 'planck';
+import { TRIG, trigOfPosition } from './planck-trig';
 
 interface V {
   x: number;
@@ -30,45 +38,36 @@ interface Vel {
   v: V;
   w: number;
 }
-interface VelocityPoint {
-  rA: V;
-  rB: V;
+interface BodyState {
+  m_invMass: number;
+  m_invI: number;
+  m_sweep: { localCenter: V };
+  c_position: { c: V; a: number };
+  c_velocity: Vel;
+}
+interface ManifoldPointState {
+  localPoint: V;
   normalImpulse: number;
   tangentImpulse: number;
-  normalMass: number;
-  tangentMass: number;
-  velocityBias: number;
-}
-interface Mat22State {
-  ex: V;
-  ey: V;
 }
 /** The planck contact fields read here (untyped in planck's declarations). */
 export interface ContactState {
-  m_fixtureA: { m_body: { c_velocity: Vel } };
-  m_fixtureB: { m_body: { c_velocity: Vel } };
-  v_points: VelocityPoint[];
-  v_normal: V;
-  v_normalMass: Mat22State;
-  v_K: Mat22State;
-  v_pointCount: number;
-  v_tangentSpeed: number;
-  v_friction: number;
-  v_invMassA: number;
-  v_invMassB: number;
-  v_invIA: number;
-  v_invIB: number;
-  solveVelocityConstraint(step: TimeStep): void;
+  m_fixtureA: { m_body: BodyState; m_shape: { m_radius: number } };
+  m_fixtureB: { m_body: BodyState; m_shape: { m_radius: number } };
+  m_manifold: { type: number; localNormal: V; localPoint: V; points: ManifoldPointState[]; pointCount: number };
+  m_friction: number;
+  m_restitution: number;
+  m_tangentSpeed: number;
 }
 export interface JointState {
   solveVelocityConstraints(step: TimeStep): void;
 }
 
-/** Switch for the tests (planck's method is the reference). */
+/** Switch for the tests (planck's methods are the reference). */
 export const contactSolver = { enabled: true };
 
-/** Kernels: one point; two points with the block solver; planck's own method. */
-const C_ONE = 1, C_BLOCK = 2, C_OWN = 9;
+/** Kernels: one point; two points with the block solver. */
+const C_ONE = 1, C_BLOCK = 2;
 
 /** Doubles per contact and the offsets inside one: masses, normal, friction, tangent speed. */
 const CS = 34;
@@ -79,58 +78,266 @@ const P_RAX = 0, P_RAY = 1, P_RBX = 2, P_RBY = 3, P_NM = 4, P_TM = 5, P_VB = 6, 
 /** The block solver's K and its inverse (ex.x, ex.y, ey.x, ey.y). */
 const C_K = 26, C_NMM = 30;
 
+/**
+ * Doubles per contact for the position iterations (planck's p_ fields): manifold type and point
+ * count, local normal, local point, the two local points, both local centres, radii, masses.
+ */
+const PS = 20;
+const Q_TYPE = 0, Q_N = 1, Q_LNX = 2, Q_LNY = 3, Q_LPX = 4, Q_LPY = 5, Q_P0 = 6;
+const Q_LCA = 10, Q_LCB = 12, Q_RA = 14, Q_RB = 15, Q_MA = 16, Q_IA = 17, Q_MB = 18, Q_IB = 19;
+
+/** planck's ManifoldType. */
+const E_CIRCLES = 0, E_FACE_A = 1, E_FACE_B = 2;
+/** planck's EPSILON. */
+const EPSILON = 1e-9;
+
 /** Scratch grown as needed, shared by every world (islands are solved one at a time). */
 let CF = new Float64Array(CS * 32);
+let PF = new Float64Array(PS * 32);
 let CK = new Int32Array(32);
 const VA: Vel[] = [];
 const VB: Vel[] = [];
+/** The step's dtRatio and velocity threshold (read once; a double argument would be boxed). */
+const G = new Float64Array(2);
+/** The world manifold's points (x, y) of the contact being set up. */
+const W = new Float64Array(4);
 
-/** The contact's per-step constants (after planck's initVelocityConstraint and warm start) into CF. */
-function loadContact(c: ContactState, F: Float64Array, o: number, blockSolve: boolean): number {
-  const n = c.v_pointCount;
-  if (n !== 1 && !(n === 2 && blockSolve)) return C_OWN;
-  F[o + C_MA] = c.v_invMassA;
-  F[o + C_IA] = c.v_invIA;
-  F[o + C_MB] = c.v_invMassB;
-  F[o + C_IB] = c.v_invIB;
-  F[o + C_NX] = c.v_normal.x;
-  F[o + C_NY] = c.v_normal.y;
-  F[o + C_FR] = c.v_friction;
-  F[o + C_TS] = c.v_tangentSpeed;
+/**
+ * planck's initConstraint and initVelocityConstraint for the contact at F[o..], P[po..]: masses,
+ * friction, the manifold's local data, then the world manifold (Manifold.getWorldManifold at
+ * the bodies' solver poses) and per point the arms, effective masses, restitution bias and the
+ * warm-start impulses (dtRatio times the manifold's). Returns the kernel.
+ */
+function initContact(c: ContactState, F: Float64Array, o: number, P: Float64Array, po: number, warm: boolean): number {
+  const bodyA = c.m_fixtureA.m_body, bodyB = c.m_fixtureB.m_body;
+  const m = c.m_manifold;
+  const n = m.pointCount;
+  const mA = bodyA.m_invMass, mB = bodyB.m_invMass, iA = bodyA.m_invI, iB = bodyB.m_invI;
+  const radiusA = c.m_fixtureA.m_shape.m_radius, radiusB = c.m_fixtureB.m_shape.m_radius;
+  const lcA = bodyA.m_sweep.localCenter, lcB = bodyB.m_sweep.localCenter;
+  const type = m.type;
+  const ln = m.localNormal, lp = m.localPoint;
+  F[o + C_MA] = mA;
+  F[o + C_MB] = mB;
+  F[o + C_IA] = iA;
+  F[o + C_IB] = iB;
+  F[o + C_FR] = c.m_friction;
+  F[o + C_TS] = c.m_tangentSpeed;
+  P[po + Q_TYPE] = type;
+  P[po + Q_N] = n;
+  P[po + Q_LNX] = ln.x;
+  P[po + Q_LNY] = ln.y;
+  P[po + Q_LPX] = lp.x;
+  P[po + Q_LPY] = lp.y;
+  for (let j = 0; j < 2; j++) {
+    const v = m.points[j].localPoint;
+    P[po + Q_P0 + 2 * j] = j < n ? v.x : 0;
+    P[po + Q_P0 + 2 * j + 1] = j < n ? v.y : 0;
+  }
+  P[po + Q_LCA] = lcA.x;
+  P[po + Q_LCA + 1] = lcA.y;
+  P[po + Q_LCB] = lcB.x;
+  P[po + Q_LCB + 1] = lcB.y;
+  P[po + Q_RA] = radiusA;
+  P[po + Q_RB] = radiusB;
+  P[po + Q_MA] = mA;
+  P[po + Q_IA] = iA;
+  P[po + Q_MB] = mB;
+  P[po + Q_IB] = iB;
+
+  // The bodies' transforms at their solver poses (planck's getTransform).
+  const posA = bodyA.c_position, posB = bodyB.c_position;
+  const cAx = posA.c.x, cAy = posA.c.y, cBx = posB.c.x, cBy = posB.c.y;
+  trigOfPosition(bodyA);
+  const qAs = TRIG[0], qAc = TRIG[1];
+  trigOfPosition(bodyB);
+  const qBs = TRIG[0], qBc = TRIG[1];
+  const pAx = cAx - (qAc * lcA.x - qAs * lcA.y), pAy = cAy - (qAs * lcA.x + qAc * lcA.y);
+  const pBx = cBx - (qBc * lcB.x - qBs * lcB.y), pBy = cBy - (qBs * lcB.x + qBc * lcB.y);
+
+  // The world manifold: normal and the points midway between the two surfaces.
+  let nx = 0, ny = 0;
+  if (type === E_CIRCLES) {
+    nx = 1;
+    ny = 0;
+    const v = m.points[0].localPoint;
+    const ax = qAc * lp.x - qAs * lp.y + pAx, ay = qAs * lp.x + qAc * lp.y + pAy;
+    const bx = qBc * v.x - qBs * v.y + pBx, by = qBs * v.x + qBc * v.y + pBy;
+    const dx = bx - ax, dy = by - ay;
+    const lengthSqr = dx * dx + dy * dy;
+    if (lengthSqr > EPSILON * EPSILON) {
+      const inv = 1 / Math.sqrt(lengthSqr);
+      nx = inv * dx;
+      ny = inv * dy;
+    }
+    const sAx = ax + radiusA * nx, sAy = ay + radiusA * ny;
+    const sBx = bx + -radiusB * nx, sBy = by + -radiusB * ny;
+    W[0] = 0.5 * sAx + 0.5 * sBx;
+    W[1] = 0.5 * sAy + 0.5 * sBy;
+  } else {
+    // faceA: the plane on A, the clip points on B; faceB the other way round, normal flipped after.
+    const faceA = type === E_FACE_A;
+    const fc = faceA ? qAc : qBc, fs = faceA ? qAs : qBs, fpx = faceA ? pAx : pBx, fpy = faceA ? pAy : pBy;
+    const oc = faceA ? qBc : qAc, os = faceA ? qBs : qAs, opx = faceA ? pBx : pAx, opy = faceA ? pBy : pAy;
+    const rPlane = faceA ? radiusA : radiusB, rClip = faceA ? radiusB : radiusA;
+    nx = fc * ln.x - fs * ln.y;
+    ny = fs * ln.x + fc * ln.y;
+    const planeX = fc * lp.x - fs * lp.y + fpx, planeY = fs * lp.x + fc * lp.y + fpy;
+    for (let j = 0; j < n; j++) {
+      const v = m.points[j].localPoint;
+      const clipX = oc * v.x - os * v.y + opx, clipY = os * v.x + oc * v.y + opy;
+      const d = (clipX - planeX) * nx + (clipY - planeY) * ny;
+      const k = rPlane - d;
+      const sPx = clipX + k * nx, sPy = clipY + k * ny;
+      const sCx = clipX + -rClip * nx, sCy = clipY + -rClip * ny;
+      // planck's midpoint is 0.5·cA + 0.5·cB: the plane side is A's on faceA, B's on faceB.
+      W[2 * j] = faceA ? 0.5 * sPx + 0.5 * sCx : 0.5 * sCx + 0.5 * sPx;
+      W[2 * j + 1] = faceA ? 0.5 * sPy + 0.5 * sCy : 0.5 * sCy + 0.5 * sPy;
+    }
+    if (!faceA) {
+      nx = -nx;
+      ny = -ny;
+    }
+  }
+  F[o + C_NX] = nx;
+  F[o + C_NY] = ny;
+
+  const velA = bodyA.c_velocity, velB = bodyB.c_velocity;
+  const vAx = velA.v.x, vAy = velA.v.y, wA = velA.w;
+  const vBx = velB.v.x, vBy = velB.v.y, wB = velB.w;
+  const tx = 1 * ny, ty = -1 * nx;
+  const restitution = c.m_restitution;
+  const dtRatio = G[0], threshold = G[1];
   for (let j = 0; j < n; j++) {
-    const p = c.v_points[j];
     const q = o + C_P0 + j * C_PS;
-    F[q + P_RAX] = p.rA.x;
-    F[q + P_RAY] = p.rA.y;
-    F[q + P_RBX] = p.rB.x;
-    F[q + P_RBY] = p.rB.y;
-    F[q + P_NM] = p.normalMass;
-    F[q + P_TM] = p.tangentMass;
-    F[q + P_VB] = p.velocityBias;
-    F[q + P_NI] = p.normalImpulse;
-    F[q + P_TI] = p.tangentImpulse;
+    const rAx = W[2 * j] - cAx, rAy = W[2 * j + 1] - cAy;
+    const rBx = W[2 * j] - cBx, rBy = W[2 * j + 1] - cBy;
+    F[q + P_RAX] = rAx;
+    F[q + P_RAY] = rAy;
+    F[q + P_RBX] = rBx;
+    F[q + P_RBY] = rBy;
+    const rnA = rAx * ny - rAy * nx;
+    const rnB = rBx * ny - rBy * nx;
+    const kNormal = mA + mB + iA * rnA * rnA + iB * rnB * rnB;
+    F[q + P_NM] = kNormal > 0 ? 1 / kNormal : 0;
+    const rtA = rAx * ty - rAy * tx;
+    const rtB = rBx * ty - rBy * tx;
+    const kTangent = mA + mB + iA * rtA * rtA + iB * rtB * rtB;
+    F[q + P_TM] = kTangent > 0 ? 1 / kTangent : 0;
+    let vRel = 0;
+    vRel += nx * vBx + ny * vBy;
+    vRel += nx * (-wB * rBy) + ny * (wB * rBx);
+    vRel -= nx * vAx + ny * vAy;
+    vRel -= nx * (-wA * rAy) + ny * (wA * rAx);
+    F[q + P_VB] = vRel < -threshold ? -restitution * vRel : 0;
+    const mp = m.points[j];
+    F[q + P_NI] = warm ? dtRatio * mp.normalImpulse : 0;
+    F[q + P_TI] = warm ? dtRatio * mp.tangentImpulse : 0;
   }
   if (n === 1) return C_ONE;
-  const K = c.v_K, M = c.v_normalMass;
-  F[o + C_K] = K.ex.x;
-  F[o + C_K + 1] = K.ex.y;
-  F[o + C_K + 2] = K.ey.x;
-  F[o + C_K + 3] = K.ey.y;
-  F[o + C_NMM] = M.ex.x;
-  F[o + C_NMM + 1] = M.ex.y;
-  F[o + C_NMM + 2] = M.ey.x;
-  F[o + C_NMM + 3] = M.ey.y;
+  // Two points: the block solver's K, kept only while well conditioned (else one point).
+  const q1 = o + C_P0, q2 = o + C_P0 + C_PS;
+  const rn1A = F[q1 + P_RAX] * ny - F[q1 + P_RAY] * nx;
+  const rn1B = F[q1 + P_RBX] * ny - F[q1 + P_RBY] * nx;
+  const rn2A = F[q2 + P_RAX] * ny - F[q2 + P_RAY] * nx;
+  const rn2B = F[q2 + P_RBX] * ny - F[q2 + P_RBY] * nx;
+  const k11 = mA + mB + iA * rn1A * rn1A + iB * rn1B * rn1B;
+  const k22 = mA + mB + iA * rn2A * rn2A + iB * rn2B * rn2B;
+  const k12 = mA + mB + iA * rn1A * rn2A + iB * rn1B * rn2B;
+  if (!(k11 * k11 < 1000 * (k11 * k22 - k12 * k12))) return C_ONE;
+  F[o + C_K] = k11;
+  F[o + C_K + 1] = k12;
+  F[o + C_K + 2] = k12;
+  F[o + C_K + 3] = k22;
+  let det = k11 * k22 - k12 * k12;
+  if (det !== 0) det = 1 / det;
+  F[o + C_NMM] = det * k22;
+  F[o + C_NMM + 1] = -det * k12;
+  F[o + C_NMM + 2] = -det * k12;
+  F[o + C_NMM + 3] = det * k11;
   return C_BLOCK;
 }
 
-function storeContact(c: ContactState, F: Float64Array, o: number): void {
-  for (let j = 0; j < c.v_pointCount; j++) {
-    const p = c.v_points[j];
+/** planck's warmStartConstraint: the kept impulses applied to both bodies' solver velocities. */
+function warmStart(F: Float64Array, o: number, n: number, A: Vel, B: Vel): void {
+  const mA = F[o + C_MA], iA = F[o + C_IA], mB = F[o + C_MB], iB = F[o + C_IB];
+  const nx = F[o + C_NX], ny = F[o + C_NY];
+  const tx = 1 * ny, ty = -1 * nx;
+  let vAx = A.v.x, vAy = A.v.y, wA = A.w;
+  let vBx = B.v.x, vBy = B.v.y, wB = B.w;
+  for (let j = 0; j < n; j++) {
     const q = o + C_P0 + j * C_PS;
-    p.normalImpulse = F[q + P_NI];
-    p.tangentImpulse = F[q + P_TI];
+    const ni = F[q + P_NI], ti = F[q + P_TI];
+    const Px = ni * nx + ti * tx, Py = ni * ny + ti * ty;
+    wA -= iA * (F[q + P_RAX] * Py - F[q + P_RAY] * Px);
+    vAx -= mA * Px;
+    vAy -= mA * Py;
+    wB += iB * (F[q + P_RBX] * Py - F[q + P_RBY] * Px);
+    vBx += mB * Px;
+    vBy += mB * Py;
+  }
+  A.v.x = vAx;
+  A.v.y = vAy;
+  A.w = wA;
+  B.v.x = vBx;
+  B.v.y = vBy;
+  B.w = wB;
+}
+
+/** Manifold types and point counts prepareContacts handles (planck's other cases do nothing or are unreachable). */
+function supported(c: ContactState): boolean {
+  const m = c.m_manifold;
+  const t = m.type;
+  return (m.pointCount === 1 || m.pointCount === 2) && (t === E_CIRCLES || t === E_FACE_A || t === E_FACE_B);
+}
+
+/**
+ * An island's contacts set up for the velocity and position iterations (planck's
+ * initConstraint and initVelocityConstraint for every contact, then warmStartConstraint for
+ * every contact, as its solveIsland orders them). False, having changed nothing, when the island
+ * needs planck's methods: its block solver off, or a contact without manifold points.
+ */
+export function prepareContacts(step: TimeStep, contacts: readonly ContactState[]): boolean {
+  if (!step.blockSolve) return false;
+  const nc = contacts.length;
+  for (let c = 0; c < nc; c++) if (!supported(contacts[c])) return false;
+  if (CK.length < nc) {
+    CK = new Int32Array(nc * 2);
+    CF = new Float64Array(CS * nc * 2);
+    PF = new Float64Array(PS * nc * 2);
+  }
+  const F = CF, K = CK, P = PF;
+  const warm = !!step.warmStarting;
+  G[0] = step.dtRatio;
+  G[1] = Settings.velocityThreshold * Settings.lengthUnitsPerMeter;
+  for (let c = 0; c < nc; c++) {
+    const contact = contacts[c];
+    K[c] = initContact(contact, F, c * CS, P, c * PS, warm);
+    VA[c] = contact.m_fixtureA.m_body.c_velocity;
+    VB[c] = contact.m_fixtureB.m_body.c_velocity;
+  }
+  if (warm) for (let c = 0; c < nc; c++) warmStart(F, c * CS, K[c], VA[c], VB[c]);
+  return true;
+}
+
+/**
+ * planck's storeConstraintImpulses: the accumulated impulses into the manifold's points (only
+ * the first when the block solver dropped the second), and the scratch lets go of the bodies.
+ */
+export function storeImpulses(contacts: readonly ContactState[]): void {
+  const F = CF, K = CK;
+  for (let c = 0; c < contacts.length; c++) {
+    const points = contacts[c].m_manifold.points;
+    for (let j = 0; j < K[c]; j++) {
+      const q = c * CS + C_P0 + j * C_PS;
+      points[j].normalImpulse = F[q + P_NI];
+      points[j].tangentImpulse = F[q + P_TI];
+    }
+    VA[c] = EMPTY;
+    VB[c] = EMPTY;
   }
 }
+const EMPTY: Vel = { v: { x: 0, y: 0 }, w: 0 };
 
 /**
  * The impulse P = (Q[0], Q[1]) on both bodies as planck applies it: vA -= mA·P, wA -= iA·(rA × P),
@@ -272,72 +479,36 @@ function solveContactOne(F: Float64Array, o: number, A: Vel, B: Vel): void {
 }
 
 /**
- * planck's velocity iterations of one island (after the contacts' and joints' init and warm
- * start): every iteration all joints' solveVelocityConstraints, then all contacts.
+ * planck's velocity iterations of one island, after prepareContacts and the joints' init:
+ * every iteration all joints' solveVelocityConstraints, then all contacts.
  */
 export function solveVelocities(step: TimeStep, joints: readonly JointState[], contacts: readonly ContactState[]): void {
   const nc = contacts.length;
-  if (CK.length < nc) {
-    CK = new Int32Array(nc * 2);
-    CF = new Float64Array(CS * nc * 2);
-  }
   const F = CF, K = CK;
-  const blockSolve = !!step.blockSolve;
-  for (let c = 0; c < nc; c++) {
-    const contact = contacts[c];
-    K[c] = loadContact(contact, F, c * CS, blockSolve);
-    VA[c] = contact.m_fixtureA.m_body.c_velocity;
-    VB[c] = contact.m_fixtureB.m_body.c_velocity;
-  }
   const nj = joints.length;
   const iterations = step.velocityIterations;
   for (let it = 0; it < iterations; ++it) {
     for (let j = 0; j < nj; ++j) joints[j].solveVelocityConstraints(step);
     for (let c = 0; c < nc; ++c) {
-      const kind = K[c];
-      if (kind === C_ONE) solveContactOne(F, c * CS, VA[c], VB[c]);
-      else if (kind === C_BLOCK) solveContactBlock(F, c * CS, VA[c], VB[c]);
-      else contacts[c].solveVelocityConstraint(step);
+      if (K[c] === C_ONE) solveContactOne(F, c * CS, VA[c], VB[c]);
+      else solveContactBlock(F, c * CS, VA[c], VB[c]);
     }
   }
-  for (let c = 0; c < nc; c++) if (K[c] !== C_OWN) storeContact(contacts[c], F, c * CS);
-  // Let go of the bodies (the scratch outlives the world).
-  for (let c = 0; c < nc; c++) {
-    VA[c] = EMPTY;
-    VB[c] = EMPTY;
-  }
 }
-const EMPTY: Vel = { v: { x: 0, y: 0 }, w: 0 };
 
-/** The planck contact fields the position solve reads (set by planck's initConstraint). */
+/** The bodies of a contact, for the position solve. */
 export interface PositionContact {
   m_fixtureA: { m_body: { c_position: { c: V; a: number } } };
   m_fixtureB: { m_body: { c_position: { c: V; a: number } } };
-  p_localPoints: V[];
-  p_localNormal: V;
-  p_localPoint: V;
-  p_localCenterA: V;
-  p_localCenterB: V;
-  p_type: number;
-  p_radiusA: number;
-  p_radiusB: number;
-  p_pointCount: number;
-  p_invMassA: number;
-  p_invMassB: number;
-  p_invIA: number;
-  p_invIB: number;
 }
-
-/** planck's ManifoldType. */
-const E_CIRCLES = 0, E_FACE_A = 1, E_FACE_B = 2;
 
 /** The smallest separation of the last contactPositions pass (planck's minSeparation, from 0). */
 export const SEPARATION = new Float64Array(1);
 
 /**
- * One position iteration over an island's contacts: planck's Contact.solvePositionConstraint
- * (the non-TOI path) for each, in order, the bodies' solver positions read from and written to
- * their objects; the island's smallest separation, Math.min over the contacts' from 0 as
+ * One position iteration over an island's contacts (after prepareContacts): planck's
+ * Contact.solvePositionConstraint (the non-TOI path) for each, in order, from the packed p_
+ * data, the bodies' solver positions read from and written to their objects; the island's smallest separation, Math.min over the contacts' from 0 as
  * planck's solveIsland takes it, into SEPARATION[0]. planck reads its three SettingsInternal
  * getters per point; here they are computed once per pass, the same way.
  */
@@ -346,29 +517,32 @@ export function contactPositions(contacts: readonly PositionContact[]): void {
   const linearSlop = Settings.linearSlop * Settings.lengthUnitsPerMeter;
   const maxLinearCorrection = Settings.maxLinearCorrection * Settings.lengthUnitsPerMeter;
   let islandMin = 0;
+  const P = PF;
   for (let k = 0; k < contacts.length; ++k) {
     const c = contacts[k];
     const positionA = c.m_fixtureA.m_body.c_position, positionB = c.m_fixtureB.m_body.c_position;
-    const lcA = c.p_localCenterA, lcB = c.p_localCenterB;
-    const mA = c.p_invMassA, iA = c.p_invIA, mB = c.p_invMassB, iB = c.p_invIB;
+    const po = k * PS;
+    const lcAx = P[po + Q_LCA], lcAy = P[po + Q_LCA + 1], lcBx = P[po + Q_LCB], lcBy = P[po + Q_LCB + 1];
+    const mA = P[po + Q_MA], iA = P[po + Q_IA], mB = P[po + Q_MB], iB = P[po + Q_IB];
     let cAx = positionA.c.x, cAy = positionA.c.y, aA = positionA.a;
     let cBx = positionB.c.x, cBy = positionB.c.y, aB = positionB.a;
     let minSeparation = 0;
-    const type = c.p_type;
-    const lp = c.p_localPoint, ln = c.p_localNormal;
-    const rA_ = c.p_radiusA, rB_ = c.p_radiusB;
-    const n = type === E_CIRCLES || type === E_FACE_A || type === E_FACE_B ? c.p_pointCount : 0;
+    const type = P[po + Q_TYPE];
+    const lpx = P[po + Q_LPX], lpy = P[po + Q_LPY], lnx = P[po + Q_LNX], lny = P[po + Q_LNY];
+    const rA_ = P[po + Q_RA], rB_ = P[po + Q_RB];
+    // prepareContacts took only circles / faceA / faceB manifolds.
+    const n = P[po + Q_N];
     for (let j = 0; j < n; ++j) {
       // planck's getTransform(xf, localCenter, c, a) for both bodies.
       const qAc = Math.cos(aA), qAs = Math.sin(aA);
-      const pAx = cAx - (qAc * lcA.x - qAs * lcA.y), pAy = cAy - (qAs * lcA.x + qAc * lcA.y);
+      const pAx = cAx - (qAc * lcAx - qAs * lcAy), pAy = cAy - (qAs * lcAx + qAc * lcAy);
       const qBc = Math.cos(aB), qBs = Math.sin(aB);
-      const pBx = cBx - (qBc * lcB.x - qBs * lcB.y), pBy = cBy - (qBs * lcB.x + qBc * lcB.y);
+      const pBx = cBx - (qBc * lcBx - qBs * lcBy), pBy = cBy - (qBs * lcBx + qBc * lcBy);
       let nx: number, ny: number, px: number, py: number, separation: number;
       if (type === E_CIRCLES) {
-        const v = c.p_localPoints[0];
-        const ax = qAc * lp.x - qAs * lp.y + pAx, ay = qAs * lp.x + qAc * lp.y + pAy;
-        const bx = qBc * v.x - qBs * v.y + pBx, by = qBs * v.x + qBc * v.y + pBy;
+        const vx = P[po + Q_P0], vy = P[po + Q_P0 + 1];
+        const ax = qAc * lpx - qAs * lpy + pAx, ay = qAs * lpx + qAc * lpy + pAy;
+        const bx = qBc * vx - qBs * vy + pBx, by = qBs * vx + qBc * vy + pBy;
         nx = bx - ax;
         ny = by - ay;
         const length = Math.sqrt(nx * nx + ny * ny);
@@ -381,16 +555,16 @@ export function contactPositions(contacts: readonly PositionContact[]): void {
         py = 0.5 * ay + 0.5 * by;
         separation = bx * nx + by * ny - (ax * nx + ay * ny) - rA_ - rB_;
       } else {
-        const v = c.p_localPoints[j];
+        const vx = P[po + Q_P0 + 2 * j], vy = P[po + Q_P0 + 2 * j + 1];
         // faceA: plane on A, clip point on B; faceB the other way round, normal flipped after.
         const faceA = type === E_FACE_A;
         const fc = faceA ? qAc : qBc, fs = faceA ? qAs : qBs, fpx = faceA ? pAx : pBx, fpy = faceA ? pAy : pBy;
         const oc = faceA ? qBc : qAc, os = faceA ? qBs : qAs, opx = faceA ? pBx : pAx, opy = faceA ? pBy : pAy;
-        nx = fc * ln.x - fs * ln.y;
-        ny = fs * ln.x + fc * ln.y;
-        const planeX = fc * lp.x - fs * lp.y + fpx, planeY = fs * lp.x + fc * lp.y + fpy;
-        px = oc * v.x - os * v.y + opx;
-        py = os * v.x + oc * v.y + opy;
+        nx = fc * lnx - fs * lny;
+        ny = fs * lnx + fc * lny;
+        const planeX = fc * lpx - fs * lpy + fpx, planeY = fs * lpx + fc * lpy + fpy;
+        px = oc * vx - os * vy + opx;
+        py = os * vx + oc * vy + opy;
         separation = px * nx + py * ny - (planeX * nx + planeY * ny) - rA_ - rB_;
         if (!faceA) {
           nx = -nx;

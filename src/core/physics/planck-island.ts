@@ -29,7 +29,7 @@
  */
 import { Body, Settings, type TimeStep, type World } from 'planck';
 import { TRIG, addTrigSlots, trigOfSweepEnd } from './planck-trig';
-import { SEPARATION, contactPositions, contactSolver, solveVelocities, type ContactState as SolverContact, type PositionContact } from './planck-contact';
+import { SEPARATION, contactPositions, contactSolver, prepareContacts, solveVelocities, storeImpulses, type ContactState as SolverContact, type PositionContact } from './planck-contact';
 
 interface V {
   x: number;
@@ -278,20 +278,25 @@ function solveIsland(world: WorldState, step: TimeStep, island: Island): void {
     v.v.y = vy;
     v.w = w;
   }
-  for (let i = 0; i < contacts.length; ++i) contacts[i].initConstraint(step);
-  for (let i = 0; i < contacts.length; ++i) contacts[i].initVelocityConstraint(step);
-  if (step.warmStarting) {
-    for (let i = 0; i < contacts.length; ++i) contacts[i].warmStartConstraint(step);
+  // The contacts' init and warm start: planck-contact.ts's, or planck's methods where it declines.
+  const ours = contactSolver.enabled && prepareContacts(step, contacts as unknown as SolverContact[]);
+  if (!ours) {
+    for (let i = 0; i < contacts.length; ++i) contacts[i].initConstraint(step);
+    for (let i = 0; i < contacts.length; ++i) contacts[i].initVelocityConstraint(step);
+    if (step.warmStarting) {
+      for (let i = 0; i < contacts.length; ++i) contacts[i].warmStartConstraint(step);
+    }
   }
   for (let i = 0; i < joints.length; ++i) joints[i].initVelocityConstraints(step);
-  if (contacts.length > 0 && contactSolver.enabled) solveVelocities(step, joints, contacts as unknown as SolverContact[]);
+  if (contacts.length > 0 && ours) solveVelocities(step, joints, contacts as unknown as SolverContact[]);
   else {
     for (let i = 0; i < step.velocityIterations; ++i) {
       for (let j = 0; j < joints.length; ++j) joints[j].solveVelocityConstraints(step);
       for (let j = 0; j < contacts.length; ++j) contacts[j].solveVelocityConstraint(step);
     }
   }
-  for (let i = 0; i < contacts.length; ++i) contacts[i].storeConstraintImpulses(step);
+  if (ours) storeImpulses(contacts as unknown as SolverContact[]);
+  else for (let i = 0; i < contacts.length; ++i) contacts[i].storeConstraintImpulses(step);
   // SettingsInternal's caps, as its getters compute them.
   const L = Settings.lengthUnitsPerMeter;
   const maxTranslation = Settings.maxTranslation * L;
@@ -330,7 +335,7 @@ function solveIsland(world: WorldState, step: TimeStep, island: Island): void {
   const linearSlop = Settings.linearSlop * L;
   for (let i = 0; i < step.positionIterations; ++i) {
     let minSeparation = 0;
-    if (contactSolver.enabled) {
+    if (ours) {
       contactPositions(contacts as unknown as PositionContact[]);
       minSeparation = SEPARATION[0];
     } else {

@@ -13,6 +13,7 @@ import { SoftSpringJoint } from './planck-joint';
 import { RigidPivot, RigidPrismatic } from './planck-rigid';
 import { installToiFirstPass } from './planck-toi';
 import { installIslandSolver } from './planck-island';
+import { installNarrowPhase } from './planck-narrow';
 import type { BodyId, JointId, PivotDef, PrismaticDef, Vec2, WorldOptions } from './types';
 
 interface PlanckBody extends BodyRecBase {
@@ -55,6 +56,7 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
     keepSolverCapacity(this.world);
     installToiFirstPass(this.world);
     installIslandSolver(this.world);
+    installNarrowPhase(this.world);
   }
 
   private v(x: number, y: number): PVec2 {
