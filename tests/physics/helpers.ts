@@ -53,3 +53,38 @@ export function pendulum(w: PhysicsWorld, L: number, angle0: number): BodyId {
   w.createPivot({ bodyA: pivot, bodyB: bob, anchor: [0, 0] });
   return bob;
 }
+
+/** FNV-1a over the bits of every double given (and a count of the non-finite ones). */
+export class BitHash {
+  private readonly f = new Float64Array(1);
+  private readonly u = new Uint32Array(this.f.buffer);
+  h = 0x811c9dc5;
+  nonFinite = 0;
+  add(x: number): void {
+    if (!Number.isFinite(x)) this.nonFinite++;
+    this.f[0] = x;
+    this.h = Math.imul(this.h ^ this.u[0], 16777619) >>> 0;
+    this.h = Math.imul(this.h ^ this.u[1], 16777619) >>> 0;
+  }
+}
+
+interface BodyListInternals {
+  m_next: BodyListInternals | null;
+  m_sweep: { c: { x: number; y: number }; a: number };
+  m_linearVelocity: { x: number; y: number };
+  m_angularVelocity: number;
+  m_awakeFlag: boolean;
+}
+
+/** Every body of a planck world: position, angle, velocities and (with `awake`) its awake flag. */
+export function hashBodies(world: object, h: BitHash, awake = false): void {
+  for (let b = (world as { m_bodyList: BodyListInternals | null }).m_bodyList; b; b = b.m_next) {
+    h.add(b.m_sweep.c.x);
+    h.add(b.m_sweep.c.y);
+    h.add(b.m_sweep.a);
+    h.add(b.m_linearVelocity.x);
+    h.add(b.m_linearVelocity.y);
+    h.add(b.m_angularVelocity);
+    if (awake) h.add(b.m_awakeFlag ? 1 : 0);
+  }
+}

@@ -1,10 +1,12 @@
 /**
- * planck-contact.ts solves the contacts of an island's velocity and position iterations with its
- * own scalar code; with it switched off the same islands run planck's solveVelocityConstraint and
- * solvePositionConstraint (planck-island.ts's path, checked against planck in planck-island.test.ts). The two
- * must agree to the last bit: (1) a busy world (a jointed chain of every joint kind swung over
- * static ground, boxes and circles landing: one-point and two-point block-solved contacts, some
- * with restitution) hashed after every step; (2) every example scene in public/examples played
+ * planck-contact.ts sets up and solves the contacts of an island's velocity and position
+ * iterations with its own scalar code; with it switched off the same islands run planck's
+ * initConstraint, initVelocityConstraint, warmStartConstraint, solveVelocityConstraint,
+ * storeConstraintImpulses and solvePositionConstraint (planck-island.ts's path, checked against
+ * planck in planck-island.test.ts). The two must agree to the last bit (the examples also with
+ * planck-narrow.ts's contact update against planck's): (1) a busy world (a jointed chain of
+ * every joint kind swung over static ground, boxes and circles landing: one-point and two-point
+ * block-solved contacts, some with restitution) hashed after every step; (2) every example scene in public/examples played
  * on planck, all bodies, contact impulses and joint impulses hashed after every substep.
  */
 import { readFileSync } from 'node:fs';
@@ -13,51 +15,25 @@ import { afterEach, describe, expect, it } from 'vitest';
 import { Box, Circle, RevoluteJoint, Vec2, World, type Body } from 'planck';
 import { installIslandSolver } from '../../src/core/physics/planck-island';
 import { contactSolver } from '../../src/core/physics/planck-contact';
+import { narrowPhase } from '../../src/core/physics/planck-narrow';
 import { RigidPivot, RigidPrismatic } from '../../src/core/physics/planck-rigid';
 import { SoftSpringJoint } from '../../src/core/physics/planck-joint';
 import { Random } from '../../src/core/util/random';
+import { BitHash as Hash, hashBodies } from './helpers';
 import { EXAMPLES_DIR, loadCharacter, loadPerformance } from '../../src/node/load';
 import { Simulation } from '../../src/core/sim/simulation';
 import { applyScript } from '../../src/core/sim/trace';
 import { createSecondaryMotion } from '../../src/core/rigs/index';
 
-/** FNV-1a over the bits of every double given. */
-class Hash {
-  private readonly f = new Float64Array(1);
-  private readonly u = new Uint32Array(this.f.buffer);
-  h = 0x811c9dc5;
-  nonFinite = 0;
-  add(x: number): void {
-    if (!Number.isFinite(x)) this.nonFinite++;
-    this.f[0] = x;
-    this.h = Math.imul(this.h ^ this.u[0], 16777619) >>> 0;
-    this.h = Math.imul(this.h ^ this.u[1], 16777619) >>> 0;
-  }
-}
-
 interface WorldInternals {
-  m_bodyList: BodyInternals | null;
   m_contactList: { m_next: unknown; m_touchingFlag: boolean; m_manifold: { pointCount: number; points: { normalImpulse: number; tangentImpulse: number }[] } } | null;
   m_jointList: { m_next: unknown; m_impulse?: { x: number; y: number; z?: number } | number; ix?: number; iy?: number } | null;
-}
-interface BodyInternals {
-  m_next: BodyInternals | null;
-  m_sweep: { c: { x: number; y: number }; a: number };
-  m_linearVelocity: { x: number; y: number };
-  m_angularVelocity: number;
 }
 
 /** Every body's state, every contact's and joint's accumulated impulses. */
 function hashWorld(world: World, h: Hash): { touching1: number; touching2: number } {
   const w = world as unknown as WorldInternals;
-  for (let b = w.m_bodyList; b; b = b.m_next) {
-    h.add(b.m_sweep.c.x);
-    h.add(b.m_sweep.c.y);
-    h.add(b.m_sweep.a);
-    h.add(b.m_linearVelocity.x);
-    h.add(b.m_linearVelocity.y);
-    h.add(b.m_angularVelocity);
-  }
+  hashBodies(world, h);
   let touching1 = 0, touching2 = 0;
   for (let c = w.m_contactList; c; c = c.m_next as typeof c) {
     const m = c.m_manifold;
@@ -86,6 +62,7 @@ function hashWorld(world: World, h: Hash): { touching1: number; touching2: numbe
 
 afterEach(() => {
   contactSolver.enabled = true;
+  narrowPhase.enabled = true;
 });
 
 /** A kinematic driver swinging a jointed chain over static ground, loose boxes and circles landing on it. */
@@ -165,6 +142,7 @@ describe('planck contact solver', () => {
         const perf = loadPerformance(join(EXAMPLES_DIR, name, 'performance.json'), loaded.doc);
         const play = async (ours: boolean): Promise<{ hash: number; nonFinite: number }> => {
           contactSolver.enabled = ours;
+          narrowPhase.enabled = ours;
           h = new Hash();
           const secondary = await createSecondaryMotion(loaded.prepared, { backend: 'planck' });
           const sim = new Simulation(loaded.prepared, { secondary });
