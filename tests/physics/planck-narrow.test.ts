@@ -7,12 +7,15 @@
  * manifold field (type, local normal and point, every point's local point, impulses and feature
  * ids), every touching flag, every begin/end report and every body's pose and velocity, after
  * every step, on worlds where circles, boxes, triangles and hexagons land, slide, stack, are
- * thrown apart, filtered out, destroyed, and hit at bullet speed (the TOI solver's updates).
+ * thrown apart, filtered out, destroyed, and hit at bullet speed (the TOI solver's updates);
+ * also the impulses planck reports to post-solve listeners. And one contact at a time: random
+ * manifolds (circles, faceA, faceB; one or two points, some two points a hair apart, where
+ * planck's block solver drops the second) set up, warm-started, solved and stored by both.
  */
 import { describe, expect, it } from 'vitest';
-import { Box, Circle, Edge, Polygon, Vec2, World, type Body, type Contact, type Shape } from 'planck';
+import { Box, Circle, Edge, Polygon, TimeStep, Vec2, World, type Body, type Contact, type Shape } from 'planck';
 import { installIslandSolver } from '../../src/core/physics/planck-island';
-import { contactSolver } from '../../src/core/physics/planck-contact';
+import { contactSolver, prepareContacts, solveVelocities, storeImpulses } from '../../src/core/physics/planck-contact';
 import { installNarrowPhase, narrowPhase } from '../../src/core/physics/planck-narrow';
 import { Random } from '../../src/core/util/random';
 import { BitHash as Hash, hashBodies } from './helpers';
@@ -102,6 +105,7 @@ interface Options {
   ours: boolean;
   allowSleep?: boolean;
   preSolve?: boolean;
+  postSolve?: boolean;
 }
 interface Run {
   hashes: number[];
@@ -131,6 +135,13 @@ function run(opts: Options): Run {
     world.on('pre-solve', (_c: Contact, old: { pointCount: number }) => {
       preSolves++;
       events.push(3, old.pointCount);
+    });
+  }
+  let postHash = new Hash();
+  if (opts.postSolve) {
+    world.on('post-solve', (_c: Contact, impulse: { normalImpulses: number[]; tangentImpulses: number[] }) => {
+      for (const x of impulse.normalImpulses) postHash.add(x);
+      for (const x of impulse.tangentImpulses) postHash.add(x);
     });
   }
   const r = new Random(7);
@@ -172,6 +183,10 @@ function run(opts: Options): Run {
     hashWorld(world, h, seen);
     nonFinite += h.nonFinite;
     hashes.push(h.h);
+    if (opts.postSolve) {
+      hashes.push(postHash.h);
+      postHash = new Hash();
+    }
   }
   return { hashes, events, nonFinite, seen, preSolves };
 }
@@ -201,7 +216,7 @@ describe('planck narrow phase and contact set-up', () => {
     }
   });
 
-  it('leaves a world that sleeps, and one with pre-solve listeners, as planck leaves them', () => {
+  it('leaves a world that sleeps, and one with pre-solve listeners, as planck leaves them; reports the same post-solve impulses', () => {
     try {
       const sleepy = [run({ ours: false, allowSleep: true }), run({ ours: true, allowSleep: true })];
       expect(sleepy[1].hashes).toEqual(sleepy[0].hashes);
@@ -210,9 +225,113 @@ describe('planck narrow phase and contact set-up', () => {
       expect(pre[1].hashes).toEqual(pre[0].hashes);
       expect(pre[1].events).toEqual(pre[0].events);
       expect(pre[1].preSolves).toBeGreaterThan(1000);
+      const post = [run({ ours: false, postSolve: true }), run({ ours: true, postSolve: true })];
+      expect(post[1].hashes).toEqual(post[0].hashes);
     } finally {
       contactSolver.enabled = true;
       narrowPhase.enabled = true;
     }
+  });
+});
+
+interface SolverBody {
+  m_sweep: { c: V; a: number };
+  c_position: { c: V; a: number };
+  c_velocity: { v: V; w: number };
+}
+interface PlanckContact {
+  m_manifold: ContactInternals['m_manifold'];
+  m_fixtureA: { m_body: SolverBody };
+  m_fixtureB: { m_body: SolverBody };
+  v_pointCount: number;
+  v_points: { normalImpulse: number; tangentImpulse: number }[];
+  initConstraint(step: TimeStep): void;
+  initVelocityConstraint(step: TimeStep): void;
+  warmStartConstraint(step: TimeStep): void;
+  solveVelocityConstraint(step: TimeStep): void;
+  storeConstraintImpulses(step: TimeStep): void;
+}
+
+describe('planck contact set-up, one contact at a time', () => {
+  it("gives planck's impulses and velocities for random manifolds, also where the block solver drops a point", () => {
+    const r = new Random(5);
+    const step = new TimeStep();
+    step.reset(1 / 240);
+    step.reset(1 / 240);
+    step.velocityIterations = 8;
+    step.warmStarting = true;
+    step.blockSolve = true;
+    let dropped = 0, blocks = 0, ones = 0;
+    for (let trial = 0; trial < 600; trial++) {
+      const world = new World({ gravity: Vec2(0, 0), allowSleep: false });
+      const kind = trial % 3;
+      const a = world.createBody({ type: trial % 4 === 0 ? 'static' : 'dynamic', position: Vec2(r.range(-1, 1), r.range(-1, 1)), angle: r.range(-3, 3) });
+      const b = world.createBody({ type: 'dynamic', position: Vec2(r.range(-1, 1), r.range(-1, 1)), angle: r.range(-3, 3) });
+      a.createFixture({ shape: kind === 0 ? new Circle(r.range(0.1, 0.5)) : new Box(r.range(0.05, 1), r.range(0.05, 1)), density: r.range(0.5, 2), friction: r.range(0, 1), restitution: r.range(0, 0.8) });
+      b.createFixture({ shape: kind === 2 ? new Box(r.range(0.05, 1), r.range(0.05, 1)) : new Circle(Vec2(r.range(-0.1, 0.1), 0), r.range(0.1, 0.5)), density: r.range(0.5, 2), friction: r.range(0, 1) });
+      world.step(0); // makes the contact (fat boxes overlap: the bodies are close)
+      const c = (world as unknown as { m_contactList: PlanckContact | null }).m_contactList;
+      if (!c) continue;
+      // A manifold as the narrow phase would leave it: type by the pair, 1 or 2 points, sometimes
+      // two points a hair apart (ill-conditioned K: planck drops the second).
+      const m = c.m_manifold;
+      m.type = kind === 0 ? 0 : r.next() < 0.5 ? 1 : 2;
+      m.pointCount = kind === 0 ? 1 : r.next() < 0.3 ? 1 : 2;
+      m.localNormal.x = Math.cos(trial);
+      m.localNormal.y = Math.sin(trial);
+      m.localPoint.x = r.range(-0.5, 0.5);
+      m.localPoint.y = r.range(-0.5, 0.5);
+      const close = trial % 5 === 0;
+      for (let j = 0; j < 2; j++) {
+        const p = m.points[j];
+        p.localPoint.x = close && j === 1 ? m.points[0].localPoint.x + 1e-7 : r.range(-0.5, 0.5);
+        p.localPoint.y = close && j === 1 ? m.points[0].localPoint.y : r.range(-0.5, 0.5);
+        p.normalImpulse = r.range(0, 2);
+        p.tangentImpulse = r.range(-1, 1);
+      }
+      const bodies = [c.m_fixtureA.m_body, c.m_fixtureB.m_body];
+      const start = bodies.map(() => [r.range(-2, 2), r.range(-2, 2), r.range(-3, 3)]);
+      const play = (ours: boolean): number[] => {
+        bodies.forEach((body, i) => {
+          body.c_position.c.x = body.m_sweep.c.x;
+          body.c_position.c.y = body.m_sweep.c.y;
+          body.c_position.a = body.m_sweep.a;
+          body.c_velocity.v.x = start[i][0];
+          body.c_velocity.v.y = start[i][1];
+          body.c_velocity.w = start[i][2];
+        });
+        const saved = m.points.map((p) => [p.normalImpulse, p.tangentImpulse]);
+        const contacts = [c] as unknown as Parameters<typeof prepareContacts>[1];
+        for (const p of c.v_points) p.normalImpulse = p.tangentImpulse = NaN;
+        if (ours) {
+          expect(prepareContacts(step, contacts)).toBe(true);
+          solveVelocities(step, [], contacts);
+          storeImpulses(contacts);
+        } else {
+          c.initConstraint(step);
+          c.initVelocityConstraint(step);
+          c.warmStartConstraint(step);
+          if (c.v_pointCount === 1 && m.pointCount === 2) dropped++;
+          else if (c.v_pointCount === 2) blocks++;
+          else ones++;
+          for (let i = 0; i < step.velocityIterations; i++) c.solveVelocityConstraint(step);
+          c.storeConstraintImpulses(step);
+        }
+        // The manifold's impulses, those planck's ContactImpulse reports, the velocities.
+        const out = [...m.points.flatMap((p) => [p.normalImpulse, p.tangentImpulse]), ...c.v_points.flatMap((p) => [p.normalImpulse, p.tangentImpulse]), ...bodies.flatMap((body) => [body.c_velocity.v.x, body.c_velocity.v.y, body.c_velocity.w])];
+        m.points.forEach((p, j) => {
+          p.normalImpulse = saved[j][0];
+          p.tangentImpulse = saved[j][1];
+        });
+        return out;
+      };
+      const planck = play(false);
+      const ours = play(true);
+      expect(ours.every((x) => Number.isFinite(x))).toBe(true);
+      expect(ours, `trial ${trial}`).toEqual(planck);
+    }
+    expect(dropped).toBeGreaterThan(20);
+    expect(blocks).toBeGreaterThan(50);
+    expect(ones).toBeGreaterThan(100);
   });
 });

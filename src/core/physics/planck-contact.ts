@@ -18,9 +18,10 @@
  *
  * What it saves: planck copies the manifold into the contact's v_ and p_ fields, recycles them
  * first, builds a WorldManifold and every intermediate through module Vec2s and small vector
- * helpers, and copies the velocities into Vec2s and back per contact per iteration. None of
- * planck's v_ / p_ fields is written here (nothing else reads them: planck's TOI solver sets them
- * again for its own sub-steps). Islands this cannot take (planck's block solver off, a manifold
+ * helpers, and copies the velocities into Vec2s and back per contact per iteration. Of planck's
+ * v_ / p_ fields only the points' impulses are written here (planck's ContactImpulse reads them
+ * for post-solve listeners; nothing else reads the rest, planck's TOI solver sets them again for
+ * its own sub-steps). Islands this cannot take (planck's block solver off, a manifold
  * with no points) run planck's methods, all of them.
  *
  * Joints stay on their own methods (planck-joint.ts, planck-rigid.ts), in planck's order:
@@ -58,6 +59,8 @@ export interface ContactState {
   m_friction: number;
   m_restitution: number;
   m_tangentSpeed: number;
+  /** planck's velocity constraint points: only their impulses are kept up (for ContactImpulse). */
+  v_points: { normalImpulse: number; tangentImpulse: number }[];
 }
 export interface JointState {
   solveVelocityConstraints(step: TimeStep): void;
@@ -325,13 +328,22 @@ export function prepareContacts(step: TimeStep, contacts: readonly ContactState[
  * the first when the block solver dropped the second), and the scratch lets go of the bodies.
  */
 export function storeImpulses(contacts: readonly ContactState[]): void {
-  const F = CF, K = CK;
+  const F = CF, K = CK, P = PF;
   for (let c = 0; c < contacts.length; c++) {
-    const points = contacts[c].m_manifold.points;
-    for (let j = 0; j < K[c]; j++) {
+    const contact = contacts[c];
+    const points = contact.m_manifold.points, vPoints = contact.v_points;
+    const n = P[c * PS + Q_N];
+    for (let j = 0; j < 2; j++) {
       const q = c * CS + C_P0 + j * C_PS;
-      points[j].normalImpulse = F[q + P_NI];
-      points[j].tangentImpulse = F[q + P_TI];
+      const ni = j < n ? F[q + P_NI] : 0, ti = j < n ? F[q + P_TI] : 0;
+      if (j < K[c]) {
+        points[j].normalImpulse = ni;
+        points[j].tangentImpulse = ti;
+      }
+      // What planck's ContactImpulse reports to post-solve listeners: the solved impulses, a
+      // dropped second point's warm-start value, 0 past the manifold's points.
+      vPoints[j].normalImpulse = ni;
+      vPoints[j].tangentImpulse = ti;
     }
     VA[c] = EMPTY;
     VB[c] = EMPTY;
