@@ -14,6 +14,7 @@ import { RigidPivot, RigidPrismatic } from './planck-rigid';
 import { installToiFirstPass } from './planck-toi';
 import { installIslandSolver } from './planck-island';
 import { installBroadPhase } from './planck-broadphase';
+import { installNarrowPhase } from './planck-narrow';
 import type { BodyId, JointId, PivotDef, PrismaticDef, Vec2, WorldOptions } from './types';
 
 interface PlanckBody extends BodyRecBase {
@@ -57,6 +58,7 @@ export class PlanckWorld extends WorldBase<PlanckBody, PlanckJoint> {
     installToiFirstPass(this.world);
     installIslandSolver(this.world);
     installBroadPhase(this.world);
+    installNarrowPhase(this.world);
   }
 
   private v(x: number, y: number): PVec2 {
