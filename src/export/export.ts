@@ -52,7 +52,7 @@ export interface ExportOptions {
    * or missing, WebGL where there is a GPU.
    */
   drawWith?: DrawWith | 'auto';
-  /** Called as frames are done (at most every 250 ms, the first 250 ms after the start, and at the last) with the frames done, the total and the estimated seconds left. */
+  /** Called as frames are done (at most once a second, the first a second after the start, and at the last: progress.ts REPORT_MS) with the frames done, the total and the estimated seconds left. */
   onProgress?: (done: number, total: number, etaSeconds?: number) => void;
   signal?: AbortSignal;
 }

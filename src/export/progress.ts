@@ -2,14 +2,15 @@
 
 /**
  * The shortest time between two progress reports to the exporter's caller, and from the start
- * to the first, ms. Each report repaints the page's progress bar, and where the page is
+ * to the first, ms. Each report repaints the page's progress row, and where the page is
  * composited in software (SwiftShader, as in the benchmarks here) a page frame costs 35–60 ms
- * of CPU at a 1400×900 viewport, on the cores the export uses: reported every 100 ms, the
- * repaints took a fifth to a third of a short export's CPU (docs/takes.md, Measurements, fourth
- * pass). Four a second still move the bar and the estimate (whole seconds) smoothly; an
- * export done sooner than this reports only its end.
+ * of CPU at a 1400×900 viewport, on the cores the export uses, whatever changes and however the
+ * row is layered (docs/takes.md, Measurements, fourth and fifth pass): reported every 100 ms, the
+ * repaints took a fifth to a third of a short export's CPU, every 250 ms still a sixth of a
+ * 10-second take's. Once a second matches what the panel shows: the time left in whole seconds
+ * and the frames done. An export done sooner than this reports only its end.
  */
-export const REPORT_MS = 250;
+export const REPORT_MS = 1000;
 
 /**
  * Counts frames done over all ranges; reports progress with an estimate of the time left (at

@@ -18,17 +18,18 @@ describe('progressCounter', () => {
     const reports: [number, number, number | undefined][] = [];
     at(1000);
     const tick = progressCounter(48, 1000, (d, t, eta) => reports.push([d, t, eta]));
-    // A frame every 10 ms.
+    // A frame every REPORT_MS / 25 ms.
+    const step = REPORT_MS / 25;
     for (let k = 1; k <= 48; k++) {
-      at(1000 + 10 * k);
+      at(1000 + step * k);
       tick();
     }
     tick.finish();
-    // The first report at 250 ms (frame 25), none in the next 250 ms, then the end (frame 48 at 480 ms).
+    // The first report at REPORT_MS (frame 25), none in the next REPORT_MS, then the end (frame 48).
     expect(reports.map((r) => r[0])).toEqual([25, 48]);
     expect(reports[0][1]).toBe(48);
-    // 25 frames in 0.25 s: 23 left take 0.23 s.
-    expect(reports[0][2]).toBeCloseTo(0.23, 9);
+    // 25 frames in REPORT_MS: the 23 left take 23 steps.
+    expect(reports[0][2]).toBeCloseTo((23 * step) / 1000, 9);
     expect(reports[1][2]).toBe(0);
   });
 
@@ -50,12 +51,13 @@ describe('progressCounter', () => {
     const reports: number[] = [];
     at(0);
     const tick = progressCounter(1000, 0, (d) => reports.push(d));
+    // 3 frames every REPORT_MS / 25 ms, for 8 REPORT_MS: a report every REPORT_MS.
+    const step = REPORT_MS / 25;
     for (let k = 1; k <= 200; k++) {
-      at(10 * k);
+      at(step * k);
       tick(3);
     }
-    // 2 s of ticks: reports at 250, 500, …, 2000 ms.
-    expect(reports.length).toBe(Math.floor(2000 / REPORT_MS));
+    expect(reports.length).toBe(8);
     expect(reports[0]).toBe(75);
     expect(reports.at(-1)).toBe(600);
     tick.stop();

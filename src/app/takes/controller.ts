@@ -350,7 +350,8 @@ export class TakesController {
         ...options,
         signal: abort.signal,
         onProgress: (done, total, eta) => {
-          if (done === total || done % 2 === 0) this.set({ exporting: { done, total, ...(eta !== undefined ? { eta } : {}) } });
+          // Every report shown: the exporter sends one at most once a second (progress.ts REPORT_MS), each a page repaint.
+          this.set({ exporting: { done, total, ...(eta !== undefined ? { eta } : {}) } });
         },
       });
       const lostAlpha = options.background?.kind === 'transparent' && !r.transparent;
