@@ -6,8 +6,8 @@
  * composited in software (SwiftShader, as in the benchmarks here) a page frame costs 35–60 ms
  * of CPU at a 1400×900 viewport, on the cores the export uses, whatever changes and however the
  * row is layered (docs/takes.md, Measurements, fourth and fifth pass): reported every 100 ms, the
- * repaints took a fifth to a third of a short export's CPU, every 250 ms still a sixth of a
- * 10-second take's. Once a second matches what the panel shows: the time left in whole seconds
+ * repaints took a fifth to a third of a short export's CPU; every 250 ms, the 1–3 s export of a
+ * 10-second take still repainted 4–12 times. Once a second matches what the panel shows: the time left in whole seconds
  * and the frames done. An export done sooner than this reports only its end.
  */
 export const REPORT_MS = 1000;
