@@ -6,9 +6,17 @@
  * operation in the same order, so the results are the same to the last bit (traces do not
  * change). A prismatic motor (unused here) is left to planck's code, which reads the same state
  * fields these keep up to date.
+ *
+ * As for the springs (planck-joint.ts), the velocity steps are module functions over the joint's
+ * own Float64Array `k` (constants of the substep, accumulated impulses) and an array of solver
+ * velocities at offsets a and b: planck-joints-packed.ts runs them over the island's velocities,
+ * the methods over a copy of the two bodies' velocities. The accumulated impulse also stays in
+ * planck's m_impulse (written back after the velocity iterations), which planck's reaction
+ * force and motor code read. The position steps read and write the bodies' solver positions.
  */
-import { PrismaticJoint, RevoluteJoint, Settings, type TimeStep } from 'planck';
+import { PrismaticJoint, RevoluteJoint, Settings, Vec2, type TimeStep } from 'planck';
 import { TRIG, trigOfPosition } from './planck-trig';
+import { V6, loadPair, storePair, type BodyInternals } from './planck-joint';
 
 interface V {
   x: number;
@@ -17,17 +25,10 @@ interface V {
 interface V3 extends V {
   z: number;
 }
-interface BodyState {
-  m_invMass: number;
-  m_invI: number;
-  m_sweep: { localCenter: V };
-  c_position: { c: V; a: number };
-  c_velocity: { v: V; w: number };
-}
 /** The planck joint state these solvers read and write (untyped in planck's declarations). */
 interface JointState {
-  m_bodyA: BodyState;
-  m_bodyB: BodyState;
+  m_bodyA: BodyInternals;
+  m_bodyB: BodyInternals;
   m_localAnchorA: V;
   m_localAnchorB: V;
   m_impulse: V3;
@@ -37,19 +38,30 @@ interface JointState {
 interface PrismaticState extends JointState {
   m_localXAxisA: V;
   m_localYAxisA: V;
-  m_axis: V;
-  m_perp: V;
-  m_a1: number;
-  m_a2: number;
-  m_s1: number;
-  m_s2: number;
-  m_motorMass: number;
   m_enableLimit: boolean;
   m_enableMotor: boolean;
   m_limitState: number;
   m_lowerTranslation: number;
   m_upperTranslation: number;
 }
+
+/** Iteration kernels, after planck-joint.ts's SOFT_*: pivot, slider, slider at its limit. */
+export const PIVOT = 4, PRISM = 5, PRISM_LIMIT = 6;
+
+/**
+ * `k` of both joints starts with the bodies' inverse masses and the accumulated impulse (planck's
+ * m_impulse x, y, z). Pivot: the arms rA, rB, the 2x2 point-constraint mass matrix (planck's
+ * m_mass ex.x, ey.x = ex.y, ey.y) and the inverse of its determinant. Slider: axis, perpendicular,
+ * their lever arms (planck's m_axis, m_perp, m_a1, m_a2, m_s1, m_s2), the 3x3 mass matrix
+ * (planck's m_K by columns), the inverse determinant of its upper 2x2, the limit state, and for
+ * the limit kernel the inverse determinant of the 3x3.
+ */
+const MA = 0, MB = 1, IA = 2, IB = 3, IX = 4, IY = 5, IZ = 6;
+const RAX = 7, RAY = 8, RBX = 9, RBY = 10, K11 = 11, K12 = 12, K22 = 13, DET = 14;
+const PIVOT_SIZE = 15;
+const AXX = 7, AXY = 8, PXX = 9, PXY = 10, PA1 = 11, PA2 = 12, PS1 = 13, PS2 = 14, KM = 15, DET2 = 24, LIM = 25;
+const DET3 = 26;
+const PRISM_SIZE = 27;
 
 /**
  * Scratch shared by the helpers below (the solvers run one joint at a time). A double passed to,
@@ -72,51 +84,67 @@ const R_VX = 16, R_VY = 17, R_VZ = 18, R_OX = 19, R_OY = 20, R_OZ = 21;
  * Rot.neo(a) and Rot.mulVec2(q, localAnchor - localCenter)), at the solver positions' angles,
  * into R[R_SA..R_RBY].
  */
-function arms(j: JointState, m: Masses): void {
+function arms(j: JointState): void {
   const aA = j.m_bodyA.c_position.a, aB = j.m_bodyB.c_position.a;
   R[R_SA] = Math.sin(aA);
   R[R_CA] = Math.cos(aA);
   R[R_SB] = Math.sin(aB);
   R[R_CB] = Math.cos(aB);
-  armsFrom(j, m);
+  armsFrom(j);
 }
 
 /**
  * arms at the start of a substep (initVelocityConstraints): the angles' sin and cos as
  * planck-trig.ts remembers them (every joint of a body asks for the same angle then).
  */
-function armsInit(j: JointState, m: Masses): void {
+function armsInit(j: JointState): void {
   trigOfPosition(j.m_bodyA);
   R[R_SA] = TRIG[0];
   R[R_CA] = TRIG[1];
   trigOfPosition(j.m_bodyB);
   R[R_SB] = TRIG[0];
   R[R_CB] = TRIG[1];
-  armsFrom(j, m);
+  armsFrom(j);
 }
 
 /** The rest of arms, from the rotations in R[R_SA..R_CB]. */
-function armsFrom(j: JointState, m: Masses): void {
+function armsFrom(j: JointState): void {
   const sA = R[R_SA], cA = R[R_CA], sB = R[R_SB], cB = R[R_CB];
-  const pax = j.m_localAnchorA.x - m.lcA.x, pay = j.m_localAnchorA.y - m.lcA.y;
-  const pbx = j.m_localAnchorB.x - m.lcB.x, pby = j.m_localAnchorB.y - m.lcB.y;
+  const lcA = j.m_bodyA.m_sweep.localCenter, lcB = j.m_bodyB.m_sweep.localCenter;
+  const pax = j.m_localAnchorA.x - lcA.x, pay = j.m_localAnchorA.y - lcA.y;
+  const pbx = j.m_localAnchorB.x - lcB.x, pby = j.m_localAnchorB.y - lcB.y;
   R[R_RAX] = cA * pax - sA * pay;
   R[R_RAY] = sA * pax + cA * pay;
   R[R_RBX] = cB * pbx - sB * pby;
   R[R_RBY] = sB * pbx + cB * pby;
 }
 
+/** The bodies' inverse masses into k (planck's initVelocityConstraints copies them into the joint). */
+function readMasses(j: JointState, k: Float64Array): void {
+  k[MA] = j.m_bodyA.m_invMass;
+  k[MB] = j.m_bodyB.m_invMass;
+  k[IA] = j.m_bodyA.m_invI;
+  k[IB] = j.m_bodyB.m_invI;
+}
+
+/** The accumulated impulse of k into planck's m_impulse. */
+function storeImpulse(j: JointState, k: Float64Array): void {
+  const I = j.m_impulse;
+  I.x = k[IX];
+  I.y = k[IY];
+  I.z = k[IZ];
+}
+
 /**
- * A 3x3 matrix by columns, planck's Mat33 ex, ey, ez: K[0..2] = ex.x, ex.y, ex.z, and so on.
- * In a Float64Array of the joint's own: stored into planck's Mat33 (Vec3 columns) or into a
- * {x, y, z} literal (a hidden class the whole program shares), a double could be boxed anew.
+ * A 3x3 matrix by columns, planck's Mat33 ex, ey, ez: K[o + 0..2] = ex.x, ex.y, ex.z, and so on.
+ * In a Float64Array: stored into planck's Mat33 (Vec3 columns) or into a {x, y, z} literal (a
+ * hidden class the whole program shares), a double could be boxed anew.
  */
-type M33 = Float64Array;
 const EXX = 0, EXY = 1, EXZ = 2, EYX = 3, EYY = 4, EYZ = 5, EZX = 6, EZY = 7, EZZ = 8;
 
-/** The prismatic joint's 3x3 mass matrix (planck's m_K, built the same way) into K, from m and R[R_S1..R_A2]. */
-function fillK(K: M33, m: Masses): void {
-  const mA = m.mA, mB = m.mB, iA = m.iA, iB = m.iB;
+/** The prismatic joint's 3x3 mass matrix (planck's m_K, built the same way) into K at o, from the masses in k and R[R_S1..R_A2]. */
+function fillK(K: Float64Array, o: number, k: Float64Array): void {
+  const mA = k[MA], mB = k[MB], iA = k[IA], iB = k[IB];
   const s1 = R[R_S1], s2 = R[R_S2], a1 = R[R_A1], a2 = R[R_A2];
   const k11 = mA + mB + iA * s1 * s1 + iB * s2 * s2;
   const k12 = iA * s1 + iB * s2;
@@ -125,83 +153,106 @@ function fillK(K: M33, m: Masses): void {
   if (k22 == 0) k22 = 1;
   const k23 = iA * a1 + iB * a2;
   const k33 = mA + mB + iA * a1 * a1 + iB * a2 * a2;
-  K[EXX] = k11;
-  K[EXY] = k12;
-  K[EXZ] = k13;
-  K[EYX] = k12;
-  K[EYY] = k22;
-  K[EYZ] = k23;
-  K[EZX] = k13;
-  K[EZY] = k23;
-  K[EZZ] = k33;
+  K[o + EXX] = k11;
+  K[o + EXY] = k12;
+  K[o + EXZ] = k13;
+  K[o + EYX] = k12;
+  K[o + EYY] = k22;
+  K[o + EYZ] = k23;
+  K[o + EZX] = k13;
+  K[o + EZY] = k23;
+  K[o + EZZ] = k33;
 }
 
 /**
- * The impulse in R (linear R_PX, R_PY, angular parts R_LA, R_LB) on the solver velocities, as planck applies it:
- * vA.subMul(mA, P), wA -= iA·LA, vB.addMul(mB, P), wB += iB·LB. push and shift stay two
- * functions (and apart from planck-joint.ts's apply): one shared body would pick the fields
- * (v/w or c/a) by name at run time, a keyed access per term on the hottest path.
+ * The impulse in R (linear R_PX, R_PY, angular parts R_LA, R_LB) on the velocities at a and b, as
+ * planck applies it: vA.subMul(mA, P), wA -= iA·LA, vB.addMul(mB, P), wB += iB·LB.
  */
-function push(j: JointState, m: Masses): void {
-  const A = j.m_bodyA.c_velocity, B = j.m_bodyB.c_velocity;
+function push(k: Float64Array, V: Float64Array, a: number, b: number): void {
   const Px = R[R_PX], Py = R[R_PY];
-  A.v.x -= m.mA * Px;
-  A.v.y -= m.mA * Py;
-  A.w -= m.iA * R[R_LA];
-  B.v.x += m.mB * Px;
-  B.v.y += m.mB * Py;
-  B.w += m.iB * R[R_LB];
+  V[a] -= k[MA] * Px;
+  V[a + 1] -= k[MA] * Py;
+  V[a + 2] -= k[IA] * R[R_LA];
+  V[b] += k[MB] * Px;
+  V[b + 1] += k[MB] * Py;
+  V[b + 2] += k[IB] * R[R_LB];
 }
 
-/** The same on the solver positions (position correction; apart from push for the reason given there). */
-function shift(j: JointState, m: Masses): void {
+/** The same on the solver positions (position correction). */
+function shift(j: JointState, k: Float64Array): void {
   const A = j.m_bodyA.c_position, B = j.m_bodyB.c_position;
   const Px = R[R_PX], Py = R[R_PY];
-  A.c.x -= m.mA * Px;
-  A.c.y -= m.mA * Py;
-  A.a -= m.iA * R[R_LA];
-  B.c.x += m.mB * Px;
-  B.c.y += m.mB * Py;
-  B.a += m.iB * R[R_LB];
+  A.c.x -= k[MA] * Px;
+  A.c.y -= k[MA] * Py;
+  A.a -= k[IA] * R[R_LA];
+  B.c.x += k[MB] * Px;
+  B.c.y += k[MB] * Py;
+  B.a += k[IB] * R[R_LB];
 }
 
-/**
- * The bodies' mass properties as planck's initVelocityConstraints copies them into the joint
- * (m_localCenterA, m_invMassA, ...). Kept in a small object of the joint's own: written into
- * planck's joint (some forty fields, these added late) every double stored allocated a new
- * heap number, ~45 bytes per joint per substep.
- */
-interface Masses {
-  lcA: V;
-  lcB: V;
-  mA: number;
-  mB: number;
-  iA: number;
-  iB: number;
+/** planck's RevoluteJoint.initVelocityConstraints without limit and motor, warm start on V at a, b. */
+export function initPivot(p: RigidPivot, step: TimeStep, V: Float64Array, a: number, b: number): number {
+  const j = p as unknown as JointState, k = p.k;
+  readMasses(j, k);
+  armsInit(j);
+  const rAx = (k[RAX] = R[R_RAX]), rAy = (k[RAY] = R[R_RAY]), rBx = (k[RBX] = R[R_RBX]), rBy = (k[RBY] = R[R_RBY]);
+  const mA = k[MA], mB = k[MB], iA = k[IA], iB = k[IB];
+  const k11 = (k[K11] = mA + mB + rAy * rAy * iA + rBy * rBy * iB);
+  const k12 = (k[K12] = -rAy * rAx * iA - rBy * rBx * iB);
+  const k22 = (k[K22] = mA + mB + rAx * rAx * iA + rBx * rBx * iB);
+  // Mat33.solve22's determinant, the same every iteration of the substep.
+  let det = k11 * k22 - k12 * k12;
+  if (det !== 0) det = 1 / det;
+  k[DET] = det;
+  j.m_motorImpulse = 0;
+  const I = j.m_impulse;
+  if (step.warmStarting) {
+    const px = (k[IX] = I.x * step.dtRatio);
+    const py = (k[IY] = I.y * step.dtRatio);
+    k[IZ] = I.z * step.dtRatio;
+    j.m_motorImpulse *= step.dtRatio;
+    R[R_PX] = px;
+    R[R_PY] = py;
+    R[R_LA] = rAx * py - rAy * px + j.m_motorImpulse + k[IZ];
+    R[R_LB] = rBx * py - rBy * px + j.m_motorImpulse + k[IZ];
+    push(k, V, a, b);
+  } else {
+    k[IX] = 0;
+    k[IY] = 0;
+    k[IZ] = 0;
+    j.m_motorImpulse = 0;
+  }
+  return PIVOT;
 }
 
-const newMasses = (): Masses => ({ lcA: { x: 0, y: 0 }, lcB: { x: 0, y: 0 }, mA: 0.5, mB: 0.5, iA: 0.5, iB: 0.5 });
-
-function readMasses(j: JointState, m: Masses): void {
-  m.lcA = j.m_bodyA.m_sweep.localCenter;
-  m.lcB = j.m_bodyB.m_sweep.localCenter;
-  m.mA = j.m_bodyA.m_invMass;
-  m.mB = j.m_bodyB.m_invMass;
-  m.iA = j.m_bodyA.m_invI;
-  m.iB = j.m_bodyB.m_invI;
+/** One velocity iteration of a pivot: the point constraint's impulse -K⁻¹·Cdot (Mat33.solve22). */
+export function solvePivot(k: Float64Array, V: Float64Array, a: number, b: number): void {
+  const vAx = V[a], vAy = V[a + 1], wA = V[a + 2];
+  const vBx = V[b], vBy = V[b + 1], wB = V[b + 2];
+  const rAx = k[RAX], rAy = k[RAY], rBx = k[RBX], rBy = k[RBY];
+  // Cdot = 0 + vB + wB × rB - vA - wA × rA, as planck sums it.
+  let cx = 0, cy = 0;
+  cx += 1 * vBx + 1 * (-wB * rBy);
+  cy += 1 * vBy + 1 * (wB * rBx);
+  cx -= 1 * vAx + 1 * (-wA * rAy);
+  cy -= 1 * vAy + 1 * (wA * rAx);
+  const vx = -cx, vy = -cy;
+  const a11 = k[K11], a12 = k[K12], a22 = k[K22], det = k[DET];
+  const ix = det * (a22 * vx - a12 * vy);
+  const iy = det * (a11 * vy - a12 * vx);
+  k[IX] += ix;
+  k[IY] += iy;
+  R[R_PX] = ix;
+  R[R_PY] = iy;
+  R[R_LA] = rAx * iy - rAy * ix;
+  R[R_LB] = rBx * iy - rBy * ix;
+  push(k, V, a, b);
 }
 
 /** A pivot (revolute joint) without limit or motor. */
 export class RigidPivot extends RevoluteJoint {
-  private readonly ms = newMasses();
-  private rAx = 0;
-  private rAy = 0;
-  private rBx = 0;
-  private rBy = 0;
-  /** The 2x2 point-constraint mass matrix (planck's m_mass ex.x, ey.x = ex.y, ey.y). */
-  private k11 = 0;
-  private k12 = 0;
-  private k22 = 0;
+  /** Per-substep constants and the accumulated impulse (layout above). */
+  readonly k = new Float64Array(PIVOT_SIZE);
 
   private get st(): JointState {
     return this as unknown as JointState;
@@ -209,67 +260,25 @@ export class RigidPivot extends RevoluteJoint {
 
   override initVelocityConstraints(step: TimeStep): void {
     const j = this.st;
-    readMasses(j, this.ms);
-    const A = j.m_bodyA, B = j.m_bodyB;
-    armsInit(j, this.ms);
-    const rAx = (this.rAx = R[R_RAX]), rAy = (this.rAy = R[R_RAY]), rBx = (this.rBx = R[R_RBX]), rBy = (this.rBy = R[R_RBY]);
-    const ms = this.ms, mA = ms.mA, mB = ms.mB, iA = ms.iA, iB = ms.iB;
-    this.k11 = mA + mB + rAy * rAy * iA + rBy * rBy * iB;
-    this.k12 = -rAy * rAx * iA - rBy * rBx * iB;
-    this.k22 = mA + mB + rAx * rAx * iA + rBx * rBx * iB;
-    j.m_motorImpulse = 0;
-    const I = j.m_impulse;
-    if (step.warmStarting) {
-      I.x *= step.dtRatio;
-      I.y *= step.dtRatio;
-      I.z *= step.dtRatio;
-      j.m_motorImpulse *= step.dtRatio;
-      const px = I.x, py = I.y;
-      R[R_PX] = px;
-      R[R_PY] = py;
-      R[R_LA] = rAx * py - rAy * px + j.m_motorImpulse + I.z;
-      R[R_LB] = rBx * py - rBy * px + j.m_motorImpulse + I.z;
-      push(j, this.ms);
-    } else {
-      I.x = 0;
-      I.y = 0;
-      I.z = 0;
-      j.m_motorImpulse = 0;
-    }
+    const b = loadPair(j.m_bodyA, j.m_bodyB, V6);
+    initPivot(this, step, V6, 0, b);
+    storePair(j.m_bodyA, j.m_bodyB, V6);
+    storeImpulse(j, this.k);
   }
 
   override solveVelocityConstraints(): void {
     const j = this.st;
-    const A = j.m_bodyA, B = j.m_bodyB;
-    const vA = A.c_velocity.v, vB = B.c_velocity.v;
-    const wA = A.c_velocity.w, wB = B.c_velocity.w;
-    const { rAx, rAy, rBx, rBy } = this;
-    let cx = 0, cy = 0;
-    cx += 1 * vB.x + 1 * (-wB * rBy);
-    cy += 1 * vB.y + 1 * (wB * rBx);
-    cx -= 1 * vA.x + 1 * (-wA * rAy);
-    cy -= 1 * vA.y + 1 * (wA * rAx);
-    // Mat33.solve22 of -Cdot.
-    const vx = -cx, vy = -cy;
-    const a11 = this.k11, a12 = this.k12, a21 = this.k12, a22 = this.k22;
-    let det = a11 * a22 - a12 * a21;
-    if (det !== 0) det = 1 / det;
-    const ix = det * (a22 * vx - a12 * vy);
-    const iy = det * (a11 * vy - a21 * vx);
-    j.m_impulse.x += ix;
-    j.m_impulse.y += iy;
-    R[R_PX] = ix;
-    R[R_PY] = iy;
-    R[R_LA] = rAx * iy - rAy * ix;
-    R[R_LB] = rBx * iy - rBy * ix;
-    push(j, this.ms);
+    const b = loadPair(j.m_bodyA, j.m_bodyB, V6);
+    solvePivot(this.k, V6, 0, b);
+    storePair(j.m_bodyA, j.m_bodyB, V6);
+    storeImpulse(j, this.k);
   }
 
   override solvePositionConstraints(): boolean {
-    const j = this.st;
+    const j = this.st, k = this.k;
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
-    arms(j, this.ms);
+    arms(j);
     const rAx = R[R_RAX], rAy = R[R_RAY], rBx = R[R_RBX], rBy = R[R_RBY];
     let Cx = 0, Cy = 0;
     Cx += 1 * cB.x + 1 * rBx;
@@ -277,7 +286,7 @@ export class RigidPivot extends RevoluteJoint {
     Cx -= 1 * cA.x + 1 * rAx;
     Cy -= 1 * cA.y + 1 * rAy;
     const positionError = Math.sqrt(Cx * Cx + Cy * Cy);
-    const ms = this.ms, mA = ms.mA, mB = ms.mB, iA = ms.iA, iB = ms.iB;
+    const mA = k[MA], mB = k[MB], iA = k[IA], iB = k[IB];
     // Mat22.solve of C, negated.
     const a = mA + mB + iA * rAy * rAy + iB * rBy * rBy;
     const c = -iA * rAx * rAy - iB * rBx * rBy;
@@ -291,16 +300,15 @@ export class RigidPivot extends RevoluteJoint {
     R[R_PY] = iy;
     R[R_LA] = rAx * iy - rAy * ix;
     R[R_LB] = rBx * iy - rBy * ix;
-    shift(j, this.ms);
+    shift(j, k);
     return positionError <= Settings.linearSlop * Settings.lengthUnitsPerMeter && 0 <= Settings.angularSlop;
   }
 }
 
 const INACTIVE = 0, AT_LOWER = 1, AT_UPPER = 2, EQUAL = 3;
 
-
-/** planck's Mat33.solve33 of (R[R_VX], R[R_VY], R[R_VZ]), into R[R_OX..R_OZ] (same operations, same order). */
-function solve33(K: M33): void {
+/** planck's Mat33.solve33 of K (at offset 0) and (R[R_VX], R[R_VY], R[R_VZ]), into R[R_OX..R_OZ] (same operations, same order). */
+function solve33(K: Float64Array): void {
   const vx = R[R_VX], vy = R[R_VY], vz = R[R_VZ];
   let cx = K[EYY] * K[EZZ] - K[EYZ] * K[EZY];
   let cy = K[EYZ] * K[EZX] - K[EYX] * K[EZZ];
@@ -318,172 +326,231 @@ function solve33(K: M33): void {
   R[R_OZ] = det * (K[EXX] * cx + K[EXY] * cy + K[EXZ] * cz);
 }
 
+/**
+ * planck's PrismaticJoint.initVelocityConstraints without motor (the limit's state machine
+ * included), warm start on V at a, b. Returns PRISM, or PRISM_LIMIT when the limit is active.
+ */
+export function initPrismatic(p: RigidPrismatic, step: TimeStep, V: Float64Array, a: number, b: number): number {
+  const j = p as unknown as PrismaticState, k = p.k;
+  readMasses(j, k);
+  const A = j.m_bodyA, B = j.m_bodyB;
+  const cA = A.c_position.c, cB = B.c_position.c;
+  armsInit(j);
+  const sA = R[R_SA], qcA = R[R_CA], rAx = R[R_RAX], rAy = R[R_RAY], rBx = R[R_RBX], rBy = R[R_RBY];
+  let dx = 0, dy = 0;
+  dx += 1 * cB.x + 1 * rBx;
+  dy += 1 * cB.y + 1 * rBy;
+  dx -= 1 * cA.x + 1 * rAx;
+  dy -= 1 * cA.y + 1 * rAy;
+  const X = j.m_localXAxisA, Y = j.m_localYAxisA;
+  const axx = (k[AXX] = qcA * X.x - sA * X.y), axy = (k[AXY] = sA * X.x + qcA * X.y);
+  const a1 = (k[PA1] = (dx + rAx) * axy - (dy + rAy) * axx);
+  const a2 = (k[PA2] = rBx * axy - rBy * axx);
+  // planck's m_motorMass is for the motor only (planck's own code, which computes it itself).
+  const pxx = (k[PXX] = qcA * Y.x - sA * Y.y), pxy = (k[PXY] = sA * Y.x + qcA * Y.y);
+  const s1 = (k[PS1] = (dx + rAx) * pxy - (dy + rAy) * pxx);
+  const s2 = (k[PS2] = rBx * pxy - rBy * pxx);
+  R[R_S1] = s1;
+  R[R_S2] = s2;
+  R[R_A1] = a1;
+  R[R_A2] = a2;
+  fillK(k, KM, k);
+  // Mat33.solve22's determinant (upper 2x2 of K), the same every iteration.
+  {
+    const a11 = k[KM + EXX], a12 = k[KM + EYX], a21 = k[KM + EXY], a22 = k[KM + EYY];
+    let det = a11 * a22 - a12 * a21;
+    if (det !== 0) det = 1 / det;
+    k[DET2] = det;
+  }
+  const I = j.m_impulse;
+  let iz = I.z;
+  if (j.m_enableLimit) {
+    const jointTranslation = axx * dx + axy * dy;
+    if (Math.abs(j.m_upperTranslation - j.m_lowerTranslation) < 2 * (Settings.linearSlop * Settings.lengthUnitsPerMeter)) {
+      j.m_limitState = EQUAL;
+    } else if (jointTranslation <= j.m_lowerTranslation) {
+      if (j.m_limitState != AT_LOWER) {
+        j.m_limitState = AT_LOWER;
+        iz = 0;
+      }
+    } else if (jointTranslation >= j.m_upperTranslation) {
+      if (j.m_limitState != AT_UPPER) {
+        j.m_limitState = AT_UPPER;
+        iz = 0;
+      }
+    } else {
+      j.m_limitState = INACTIVE;
+      iz = 0;
+    }
+  } else {
+    j.m_limitState = INACTIVE;
+    iz = 0;
+  }
+  k[LIM] = j.m_limitState;
+  const kind = j.m_enableLimit && j.m_limitState != INACTIVE ? PRISM_LIMIT : PRISM;
+  if (kind === PRISM_LIMIT) {
+    // Mat33.solve33's inverse determinant depends on K only: once per substep.
+    const o = KM;
+    const cx = k[o + EYY] * k[o + EZZ] - k[o + EYZ] * k[o + EZY];
+    const cy = k[o + EYZ] * k[o + EZX] - k[o + EYX] * k[o + EZZ];
+    const cz = k[o + EYX] * k[o + EZY] - k[o + EYY] * k[o + EZX];
+    let det = k[o + EXX] * cx + k[o + EXY] * cy + k[o + EXZ] * cz;
+    if (det !== 0) det = 1 / det;
+    k[DET3] = det;
+  }
+  j.m_motorImpulse = 0;
+  if (step.warmStarting) {
+    const ix = (k[IX] = I.x * step.dtRatio);
+    k[IY] = I.y * step.dtRatio;
+    iz = k[IZ] = iz * step.dtRatio;
+    j.m_motorImpulse *= step.dtRatio;
+    const axial = j.m_motorImpulse + iz;
+    R[R_PX] = ix * pxx + axial * axx;
+    R[R_PY] = ix * pxy + axial * axy;
+    R[R_LA] = ix * s1 + k[IY] + axial * a1;
+    R[R_LB] = ix * s2 + k[IY] + axial * a2;
+    push(k, V, a, b);
+  } else {
+    k[IX] = 0;
+    k[IY] = 0;
+    k[IZ] = 0;
+    j.m_motorImpulse = 0;
+  }
+  return kind;
+}
+
+/** The impulse (dx, dy, dz) of a slider iteration into R and on the velocities. */
+function pushSlider(k: Float64Array, V: Float64Array, a: number, b: number, kind: number): void {
+  const dx = R[R_OX], dy = R[R_OY];
+  const px = k[PXX], py = k[PXY];
+  if (kind === PRISM) {
+    R[R_PX] = dx * px;
+    R[R_PY] = dx * py;
+    R[R_LA] = dx * k[PS1] + dy;
+    R[R_LB] = dx * k[PS2] + dy;
+  } else {
+    const dz = R[R_OZ];
+    R[R_PX] = dx * px + dz * k[AXX];
+    R[R_PY] = dx * py + dz * k[AXY];
+    R[R_LA] = dx * k[PS1] + dy + dz * k[PA1];
+    R[R_LB] = dx * k[PS2] + dy + dz * k[PA2];
+  }
+  push(k, V, a, b);
+}
+
+/** One velocity iteration of a slider without active limit: the 2x2 block (perpendicular, angle). */
+export function solvePrismatic(k: Float64Array, V: Float64Array, a: number, b: number): void {
+  const vAx = V[a], vAy = V[a + 1], wA = V[a + 2];
+  const vBx = V[b], vBy = V[b + 1], wB = V[b + 2];
+  const px = k[PXX], py = k[PXY];
+  let c1x = 0;
+  c1x += px * vBx + py * vBy + k[PS2] * wB;
+  c1x -= px * vAx + py * vAy + k[PS1] * wA;
+  const c1y = wB - wA;
+  // Mat33.solve22 of -Cdot1.
+  const a11 = k[KM + EXX], a12 = k[KM + EYX], a21 = k[KM + EXY], a22 = k[KM + EYY], det = k[DET2];
+  const vx = -c1x, vy = -c1y;
+  const dfx = det * (a22 * vx - a12 * vy);
+  const dfy = det * (a11 * vy - a21 * vx);
+  k[IX] += dfx;
+  k[IY] += dfy;
+  R[R_OX] = dfx;
+  R[R_OY] = dfy;
+  pushSlider(k, V, a, b, PRISM);
+}
+
+/**
+ * One velocity iteration of a slider at its limit: the 3x3 block, the axial impulse clamped to
+ * the limit's side, the 2x2 block re-solved with it (planck's order of operations).
+ */
+export function solvePrismaticLimit(k: Float64Array, V: Float64Array, a: number, b: number): void {
+  const vAx = V[a], vAy = V[a + 1], wA = V[a + 2];
+  const vBx = V[b], vBy = V[b + 1], wB = V[b + 2];
+  const px = k[PXX], py = k[PXY], axx = k[AXX], axy = k[AXY];
+  let c1x = 0;
+  c1x += px * vBx + py * vBy + k[PS2] * wB;
+  c1x -= px * vAx + py * vAy + k[PS1] * wA;
+  const c1y = wB - wA;
+  let cdot2 = 0;
+  cdot2 += axx * vBx + axy * vBy + k[PA2] * wB;
+  cdot2 -= axx * vAx + axy * vAy + k[PA1] * wA;
+  const f1x = k[IX], f1y = k[IY], f1z = k[IZ];
+  // Mat33.solve33 of -(Cdot1, Cdot2), its determinant precomputed (initPrismatic). Only the
+  // axial component is kept: planck adds the other two to the impulse and then overwrites it
+  // with the 2x2 re-solve below, so they reach nothing.
+  const vx = -c1x, vy = -c1y, vz = -cdot2;
+  const o = KM;
+  const cx = k[o + EYY] * vz - k[o + EYZ] * vy;
+  const cy = k[o + EYZ] * vx - k[o + EYX] * vz;
+  const cz = k[o + EYX] * vy - k[o + EYY] * vx;
+  let iz = f1z + k[DET3] * (k[o + EXX] * cx + k[o + EXY] * cy + k[o + EXZ] * cz);
+  const lim = k[LIM];
+  if (lim == AT_LOWER) iz = Math.max(iz, 0);
+  else if (lim == AT_UPPER) iz = Math.min(iz, 0);
+  k[IZ] = iz;
+  const bb = -(iz - f1z);
+  const bx = -1 * c1x + bb * k[o + EZX], by = -1 * c1y + bb * k[o + EZY];
+  const a11 = k[o + EXX], a12 = k[o + EYX], a21 = k[o + EXY], a22 = k[o + EYY], det2 = k[DET2];
+  const ix = det2 * (a22 * bx - a12 * by) + f1x;
+  const iy = det2 * (a11 * by - a21 * bx) + f1y;
+  k[IX] = ix;
+  k[IY] = iy;
+  R[R_OX] = ix - f1x;
+  R[R_OY] = iy - f1y;
+  R[R_OZ] = iz - f1z;
+  pushSlider(k, V, a, b, PRISM_LIMIT);
+}
+
 /** A prismatic joint without motor (limits allowed). */
 export class RigidPrismatic extends PrismaticJoint {
-  private readonly ms = newMasses();
-  /**
-   * The velocity solve's 3x3 mass matrix, planck's m_K kept here instead (planck's own solver,
-   * which reads m_K, runs only with the motor on, and then its own initVelocityConstraints
-   * builds m_K).
-   */
-  private readonly K: M33 = new Float64Array(9);
+  /** Per-substep constants and the accumulated impulse (layout above). */
+  readonly k = new Float64Array(PRISM_SIZE);
   /** The position solve's own 3x3 matrix (planck builds a new one per call). */
-  private readonly K3: M33 = new Float64Array(9);
+  private readonly K3 = new Float64Array(9);
+  /** The kernel of this substep's iterations on the planck-method path. */
+  private kind = PRISM;
 
   private get st(): PrismaticState {
     return this as unknown as PrismaticState;
   }
 
+  /** planck's reaction force, from the axis and perpendicular kept in k (planck's m_axis, m_perp are not updated). */
+  override getReactionForce(inv_dt: number): Vec2 {
+    const j = this.st, k = this.k, I = j.m_impulse;
+    if (j.m_enableMotor) return super.getReactionForce(inv_dt);
+    const axial = j.m_motorImpulse + I.z;
+    return Vec2((I.x * k[PXX] + axial * k[AXX]) * inv_dt, (I.x * k[PXY] + axial * k[AXY]) * inv_dt);
+  }
+
   override initVelocityConstraints(step: TimeStep): void {
     const j = this.st;
-    // The position solve below reads the masses whichever velocity solver runs.
-    readMasses(j, this.ms);
-    if (j.m_enableMotor) return super.initVelocityConstraints(step);
-    const A = j.m_bodyA, B = j.m_bodyB;
-    const cA = A.c_position.c, cB = B.c_position.c;
-    armsInit(j, this.ms);
-    const sA = R[R_SA], qcA = R[R_CA], rAx = R[R_RAX], rAy = R[R_RAY], rBx = R[R_RBX], rBy = R[R_RBY];
-    let dx = 0, dy = 0;
-    dx += 1 * cB.x + 1 * rBx;
-    dy += 1 * cB.y + 1 * rBy;
-    dx -= 1 * cA.x + 1 * rAx;
-    dy -= 1 * cA.y + 1 * rAy;
-    const ms = this.ms, mA = ms.mA, mB = ms.mB, iA = ms.iA, iB = ms.iB;
-    const X = j.m_localXAxisA, Y = j.m_localYAxisA;
-    const axx = qcA * X.x - sA * X.y, axy = sA * X.x + qcA * X.y;
-    j.m_axis.x = axx;
-    j.m_axis.y = axy;
-    const a1 = (j.m_a1 = (dx + rAx) * axy - (dy + rAy) * axx);
-    const a2 = (j.m_a2 = rBx * axy - rBy * axx);
-    j.m_motorMass = mA + mB + iA * a1 * a1 + iB * a2 * a2;
-    if (j.m_motorMass > 0) j.m_motorMass = 1 / j.m_motorMass;
-    const pxx = qcA * Y.x - sA * Y.y, pxy = sA * Y.x + qcA * Y.y;
-    j.m_perp.x = pxx;
-    j.m_perp.y = pxy;
-    const s1 = (j.m_s1 = (dx + rAx) * pxy - (dy + rAy) * pxx);
-    const s2 = (j.m_s2 = rBx * pxy - rBy * pxx);
-    R[R_S1] = s1;
-    R[R_S2] = s2;
-    R[R_A1] = a1;
-    R[R_A2] = a2;
-    fillK(this.K, ms);
-    const I = j.m_impulse;
-    if (j.m_enableLimit) {
-      const jointTranslation = axx * dx + axy * dy;
-      if (Math.abs(j.m_upperTranslation - j.m_lowerTranslation) < 2 * (Settings.linearSlop * Settings.lengthUnitsPerMeter)) {
-        j.m_limitState = EQUAL;
-      } else if (jointTranslation <= j.m_lowerTranslation) {
-        if (j.m_limitState != AT_LOWER) {
-          j.m_limitState = AT_LOWER;
-          I.z = 0;
-        }
-      } else if (jointTranslation >= j.m_upperTranslation) {
-        if (j.m_limitState != AT_UPPER) {
-          j.m_limitState = AT_UPPER;
-          I.z = 0;
-        }
-      } else {
-        j.m_limitState = INACTIVE;
-        I.z = 0;
-      }
-    } else {
-      j.m_limitState = INACTIVE;
-      I.z = 0;
+    if (j.m_enableMotor) {
+      // The position solve below reads the masses whichever velocity solver runs.
+      readMasses(j, this.k);
+      return super.initVelocityConstraints(step);
     }
-    j.m_motorImpulse = 0;
-    if (step.warmStarting) {
-      I.x *= step.dtRatio;
-      I.y *= step.dtRatio;
-      I.z *= step.dtRatio;
-      j.m_motorImpulse *= step.dtRatio;
-      const axial = j.m_motorImpulse + I.z;
-      const Px = I.x * pxx + axial * axx, Py = I.x * pxy + axial * axy;
-      const LA = I.x * s1 + I.y + axial * a1;
-      const LB = I.x * s2 + I.y + axial * a2;
-      R[R_PX] = Px;
-      R[R_PY] = Py;
-      R[R_LA] = LA;
-      R[R_LB] = LB;
-      push(j, this.ms);
-    } else {
-      I.x = 0;
-      I.y = 0;
-      I.z = 0;
-      j.m_motorImpulse = 0;
-    }
+    const b = loadPair(j.m_bodyA, j.m_bodyB, V6);
+    this.kind = initPrismatic(this, step, V6, 0, b);
+    storePair(j.m_bodyA, j.m_bodyB, V6);
+    storeImpulse(j, this.k);
   }
 
   override solveVelocityConstraints(step: TimeStep): void {
     const j = this.st;
     if (j.m_enableMotor) return super.solveVelocityConstraints(step);
-    const A = j.m_bodyA, B = j.m_bodyB;
-    const vA = A.c_velocity.v, vB = B.c_velocity.v;
-    const wA = A.c_velocity.w, wB = B.c_velocity.w;
-    const px = j.m_perp.x, py = j.m_perp.y, s1 = j.m_s1, s2 = j.m_s2;
-    let c1x = 0;
-    c1x += px * vB.x + py * vB.y + s2 * wB;
-    c1x -= px * vA.x + py * vA.y + s1 * wA;
-    const c1y = wB - wA;
-    const K = this.K;
-    if (j.m_enableLimit && j.m_limitState != INACTIVE) {
-      let cdot2 = 0;
-      cdot2 += j.m_axis.x * vB.x + j.m_axis.y * vB.y + j.m_a2 * wB;
-      cdot2 -= j.m_axis.x * vA.x + j.m_axis.y * vA.y + j.m_a1 * wA;
-      const I = j.m_impulse;
-      const f1x = I.x, f1y = I.y, f1z = I.z;
-      R[R_VX] = -c1x;
-      R[R_VY] = -c1y;
-      R[R_VZ] = -cdot2;
-      solve33(K);
-      I.x += R[R_OX];
-      I.y += R[R_OY];
-      I.z += R[R_OZ];
-      if (j.m_limitState == AT_LOWER) I.z = Math.max(I.z, 0);
-      else if (j.m_limitState == AT_UPPER) I.z = Math.min(I.z, 0);
-      const b = -(I.z - f1z);
-      const bx = -1 * c1x + b * K[EZX], by = -1 * c1y + b * K[EZY];
-      const a11 = K[EXX], a12 = K[EYX], a21 = K[EXY], a22 = K[EYY];
-      let det = a11 * a22 - a12 * a21;
-      if (det !== 0) det = 1 / det;
-      I.x = det * (a22 * bx - a12 * by) + f1x;
-      I.y = det * (a11 * by - a21 * bx) + f1y;
-      const dx = I.x - f1x, dy = I.y - f1y, dz = I.z - f1z;
-      const Px = dx * px + dz * j.m_axis.x, Py = dx * py + dz * j.m_axis.y;
-      const LA = dx * s1 + dy + dz * j.m_a1;
-      const LB = dx * s2 + dy + dz * j.m_a2;
-      R[R_PX] = Px;
-      R[R_PY] = Py;
-      R[R_LA] = LA;
-      R[R_LB] = LB;
-      push(j, this.ms);
-      return;
-    }
-    // Mat33.solve22 of -Cdot1.
-    const a11 = K[EXX], a12 = K[EYX], a21 = K[EXY], a22 = K[EYY];
-    let det = a11 * a22 - a12 * a21;
-    if (det !== 0) det = 1 / det;
-    const vx = -c1x, vy = -c1y;
-    const dfx = det * (a22 * vx - a12 * vy);
-    const dfy = det * (a11 * vy - a21 * vx);
-    j.m_impulse.x += dfx;
-    j.m_impulse.y += dfy;
-    const Px = dfx * px, Py = dfx * py;
-    const LA = dfx * s1 + dfy;
-    const LB = dfx * s2 + dfy;
-    R[R_PX] = Px;
-    R[R_PY] = Py;
-    R[R_LA] = LA;
-    R[R_LB] = LB;
-    push(j, this.ms);
+    const b = loadPair(j.m_bodyA, j.m_bodyB, V6);
+    if (this.kind === PRISM_LIMIT) solvePrismaticLimit(this.k, V6, 0, b);
+    else solvePrismatic(this.k, V6, 0, b);
+    storePair(j.m_bodyA, j.m_bodyB, V6);
+    storeImpulse(j, this.k);
   }
 
   override solvePositionConstraints(): boolean {
-    const j = this.st;
+    const j = this.st, k = this.k;
     const A = j.m_bodyA, B = j.m_bodyB;
     const cA = A.c_position.c, cB = B.c_position.c;
     const aA = A.c_position.a, aB = B.c_position.a;
-    const ms = this.ms, mA = ms.mA, mB = ms.mB, iA = ms.iA, iB = ms.iB;
-    arms(j, this.ms);
+    arms(j);
     const sA = R[R_SA], qcA = R[R_CA], rAx = R[R_RAX], rAy = R[R_RAY], rBx = R[R_RBX], rBy = R[R_RBY];
     const dx = cB.x + rBx - (cA.x + rAx), dy = cB.y + rBy - (cA.y + rAy);
     const X = j.m_localXAxisA, Y = j.m_localYAxisA;
@@ -524,7 +591,7 @@ export class RigidPrismatic extends PrismaticJoint {
     R[R_S2] = s2;
     R[R_A1] = a1;
     R[R_A2] = a2;
-    fillK(K, ms);
+    fillK(K, 0, k);
     if (active) {
       R[R_VX] = -C1x;
       R[R_VY] = -C1y;
@@ -543,14 +610,16 @@ export class RigidPrismatic extends PrismaticJoint {
       iy = det * (a * vy - c * vx);
       iz = 0;
     }
-    const Px = ix * pxx + iz * axx, Py = ix * pxy + iz * axy;
-    const LA = ix * s1 + iy + iz * a1;
-    const LB = ix * s2 + iy + iz * a2;
-    R[R_PX] = Px;
-    R[R_PY] = Py;
-    R[R_LA] = LA;
-    R[R_LB] = LB;
-    shift(j, this.ms);
+    R[R_PX] = ix * pxx + iz * axx;
+    R[R_PY] = ix * pxy + iz * axy;
+    R[R_LA] = ix * s1 + iy + iz * a1;
+    R[R_LB] = ix * s2 + iy + iz * a2;
+    shift(j, k);
     return linearError <= Settings.linearSlop * Settings.lengthUnitsPerMeter && angularError <= Settings.angularSlop;
   }
+}
+
+/** Writes the joint's accumulated impulse back into planck's m_impulse (after the packed iterations). */
+export function storeRigidImpulse(j: RigidPivot | RigidPrismatic): void {
+  storeImpulse(j as unknown as JointState, j.k);
 }
