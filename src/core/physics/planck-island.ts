@@ -30,7 +30,6 @@
 import { Body, Settings, type TimeStep, type World } from 'planck';
 import { TRIG, addTrigSlots, trigOfSweepEnd } from './planck-trig';
 import { SEPARATION, contactPositions, contactSolver, solveVelocities, type ContactState as SolverContact, type PositionContact } from './planck-contact';
-import { PACKED_PASS, finishJointsPacked, initJointsPacked, iterateJointsPacked, jointPacking, newJointPack, packJoints, type JointPack, type PackedBody, type PackedContact, type PackedJoint } from './planck-joints-packed';
 
 interface V {
   x: number;
@@ -119,17 +118,13 @@ interface WorldState {
   m_solver: SolverState;
 }
 
-/**
- * One island as planck's search builds it; `rigid`: its joints with position constraints;
- * `pack`: its joints' packing for planck-joints-packed.ts.
- */
+/** One island as planck's search builds it; `rigid`: its joints with position constraints. */
 interface Island {
   bodies: BodyState[];
   types: string[];
   contacts: ContactState[];
   joints: JointState[];
   rigid: JointState[];
-  pack: JointPack;
 }
 
 interface IslandCache {
@@ -147,7 +142,7 @@ function copyInto<T>(dst: T[], src: readonly T[]): void {
 
 /** Records the island just found as the cache's next one. */
 function keep(cache: IslandCache, bodies: BodyState[], contacts: ContactState[], joints: JointState[]): Island {
-  if (cache.count === cache.islands.length) cache.islands.push({ bodies: [], types: [], contacts: [], joints: [], rigid: [], pack: newJointPack() });
+  if (cache.count === cache.islands.length) cache.islands.push({ bodies: [], types: [], contacts: [], joints: [], rigid: [] });
   const island = cache.islands[cache.count++];
   copyInto(island.bodies, bodies);
   copyInto(island.contacts, contacts);
@@ -158,7 +153,6 @@ function keep(cache: IslandCache, bodies: BodyState[], contacts: ContactState[],
   let n = 0;
   for (let i = 0; i < joints.length; i++) if (!joints[i].softOnly) rigid[n++] = joints[i];
   while (rigid.length > n) rigid.pop();
-  packJoints(island.pack, island.bodies as unknown as PackedBody[], island.joints as unknown as PackedJoint[], island.contacts as unknown as PackedContact[]);
   return island;
 }
 
@@ -289,20 +283,14 @@ function solveIsland(world: WorldState, step: TimeStep, island: Island): void {
   if (step.warmStarting) {
     for (let i = 0; i < contacts.length; ++i) contacts[i].warmStartConstraint(step);
   }
-  // The joints' init and velocity iterations over packed arrays (planck-joints-packed.ts), in
-  // planck's order: every iteration all joints, then all contacts.
-  const packed = joints.length > 0 && island.pack.ok && jointPacking.enabled;
-  if (packed) initJointsPacked(step, island.pack, bodies as unknown as PackedBody[], joints as unknown as PackedJoint[]);
-  else for (let i = 0; i < joints.length; ++i) joints[i].initVelocityConstraints(step);
-  if (contacts.length > 0 && contactSolver.enabled) solveVelocities(step, packed ? PACKED_PASS : joints, contacts as unknown as SolverContact[]);
+  for (let i = 0; i < joints.length; ++i) joints[i].initVelocityConstraints(step);
+  if (contacts.length > 0 && contactSolver.enabled) solveVelocities(step, joints, contacts as unknown as SolverContact[]);
   else {
     for (let i = 0; i < step.velocityIterations; ++i) {
-      if (packed) iterateJointsPacked(step);
-      else for (let j = 0; j < joints.length; ++j) joints[j].solveVelocityConstraints(step);
+      for (let j = 0; j < joints.length; ++j) joints[j].solveVelocityConstraints(step);
       for (let j = 0; j < contacts.length; ++j) contacts[j].solveVelocityConstraint(step);
     }
   }
-  if (packed) finishJointsPacked();
   for (let i = 0; i < contacts.length; ++i) contacts[i].storeConstraintImpulses(step);
   // SettingsInternal's caps, as its getters compute them.
   const L = Settings.lengthUnitsPerMeter;
@@ -447,12 +435,8 @@ export function installIslandSolver(w: World): void {
     (world as unknown as Record<string, unknown>)[name] = function (this: unknown, ...a: unknown[]): unknown {
       cache.valid = false;
       const out = planckMethod.apply(this, a);
-      // Every body of the world gets its sin/cos slots and its island index (planck-joints-packed.ts)
-      // at once (one hidden class for all).
-      if (name === 'createBody' && out) {
-        addTrigSlots(out);
-        (out as PackedBody).sm_island = -1;
-      }
+      // Every body of the world gets its sin/cos slots at once (one hidden class for all).
+      if (name === 'createBody' && out) addTrigSlots(out);
       return out;
     };
   }

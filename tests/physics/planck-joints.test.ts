@@ -1,29 +1,19 @@
 /**
- * planck-joints-packed.ts runs the joints' part of the island solve over packed arrays; it must
- * give the same bits as (1) planck's own RevoluteJoint / PrismaticJoint on planck's own solver,
- * (2) for the soft springs, which planck lacks, a reference spring written here against planck's
- * body objects (the spring as it was before the packed pass), and (3) the joints' own planck
- * methods (the same kernels one joint at a time) on every example scene.
- * The scenes mix springs of every mode, pivots, sliders with and without limits, planck's own
- * limited revolute joints and a prismatic motor (planck's methods inside the packed pass),
- * contacts on jointed bodies (velocities copied between the packed array and the bodies every
- * iteration) and joints and bodies made and removed on the way (islands packed again).
+ * The planck joints we run (planck-rigid.ts's RigidPivot / RigidPrismatic, planck-joint.ts's
+ * SoftSpringJoint) inside our island solver (planck-island.ts) must give the same bits as (1)
+ * planck's own RevoluteJoint / PrismaticJoint on planck's own solver and (2) for the soft
+ * springs, which planck lacks, a reference spring written here against planck's body objects.
+ * The scene mixes springs of every mode, pivots, sliders with and without limits, planck's own
+ * limited revolute joints and a prismatic motor, contacts on jointed bodies, and joints and
+ * bodies made and removed on the way (islands searched again).
  */
-import { readFileSync } from 'node:fs';
-import { join } from 'node:path';
-import { afterEach, describe, expect, it } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import { Box, Circle, Joint, PrismaticJoint, RevoluteJoint, Vec2, World, type Body, type TimeStep } from 'planck';
 import { softInto, wrapAngle } from '../../src/core/physics/soft';
 import { installIslandSolver } from '../../src/core/physics/planck-island';
-import { contactSolver } from '../../src/core/physics/planck-contact';
-import { jointPacking } from '../../src/core/physics/planck-joints-packed';
 import { RigidPivot, RigidPrismatic } from '../../src/core/physics/planck-rigid';
-import { SoftSpringJoint, type SoftJointOptions } from '../../src/core/physics/planck-joint';
+import { SoftSpringJoint, type BodyInternals, type SoftJointOptions } from '../../src/core/physics/planck-joint';
 import { Random } from '../../src/core/util/random';
-import { EXAMPLES_DIR, loadCharacter, loadPerformance } from '../../src/node/load';
-import { Simulation } from '../../src/core/sim/simulation';
-import { applyScript } from '../../src/core/sim/trace';
-import { createSecondaryMotion } from '../../src/core/rigs/index';
 
 interface JointInternals {
   m_next: JointInternals | null;
@@ -50,31 +40,6 @@ function state(world: World): number[] {
   return out;
 }
 
-/** FNV-1a over the bits of every double given; counts the non-finite ones. */
-class Hash {
-  private readonly f = new Float64Array(1);
-  private readonly u = new Uint32Array(this.f.buffer);
-  h = 0x811c9dc5;
-  nonFinite = 0;
-  addAll(xs: number[]): void {
-    for (const x of xs) {
-      if (!Number.isFinite(x)) this.nonFinite++;
-      this.f[0] = x;
-      this.h = Math.imul(this.h ^ this.u[0], 16777619) >>> 0;
-      this.h = Math.imul(this.h ^ this.u[1], 16777619) >>> 0;
-    }
-  }
-}
-
-
-interface BodyObjects {
-  m_invMass: number;
-  m_invI: number;
-  m_sweep: { localCenter: { x: number; y: number } };
-  c_position: { c: { x: number; y: number }; a: number };
-  c_velocity: { v: { x: number; y: number }; w: number };
-}
-
 /**
  * The reference spring: Box2D v3's soft step (soft.ts's coefficients) in the operation order the
  * engine has always used, read and written through planck's body objects, one joint at a time.
@@ -82,8 +47,8 @@ interface BodyObjects {
 class ReferenceSpring extends Joint {
   readonly softOnly = true;
   private readonly o: SoftJointOptions;
-  private readonly A: BodyObjects;
-  private readonly B: BodyObjects;
+  private readonly A: BodyInternals;
+  private readonly B: BodyInternals;
   private on = false;
   private sc = { massScale: 0, impulseScale: 0 };
   private r = [0, 0, 0, 0];
@@ -96,8 +61,8 @@ class ReferenceSpring extends Joint {
   constructor(a: Body, b: Body, o: SoftJointOptions) {
     super({ collideConnected: true }, a, b);
     this.o = o;
-    this.A = a as unknown as BodyObjects;
-    this.B = b as unknown as BodyObjects;
+    this.A = a as unknown as BodyInternals;
+    this.B = b as unknown as BodyInternals;
   }
   getAnchorA(): Vec2 {
     return Vec2(0, 0);
@@ -222,25 +187,12 @@ class ReferenceSpring extends Joint {
   }
 }
 
-afterEach(() => {
-  jointPacking.enabled = true;
-  contactSolver.enabled = true;
-});
-
-/** Calls of the springs' own solveVelocityConstraints (none when the packed pass runs them). */
-let springMethodCalls = 0;
-const springSolve = SoftSpringJoint.prototype.solveVelocityConstraints;
-SoftSpringJoint.prototype.solveVelocityConstraints = function (this: SoftSpringJoint, ...a: Parameters<typeof springSolve>) {
-  springMethodCalls++;
-  return springSolve.apply(this, a);
-};
-
 interface Options {
   /** planck's RevoluteJoint / PrismaticJoint (true) or ours. */
   planckJoints: boolean;
   /** The reference spring instead of SoftSpringJoint. */
   referenceSprings?: boolean;
-  /** Install our island solver (packed joints when jointPacking.enabled). */
+  /** Install our island solver. */
   island: boolean;
   springs: boolean;
 }
@@ -322,7 +274,7 @@ function firstDifference(a: number[][], b: number[][]): string | null {
   return null;
 }
 
-describe('planck packed joint pass', () => {
+describe('planck joints in our island solver', () => {
   it("matches planck's RevoluteJoint and PrismaticJoint on planck's solver bit for bit", () => {
     const planck = play({ planckJoints: true, island: false, springs: false });
     const ours = play({ planckJoints: false, island: true, springs: false });
@@ -341,64 +293,4 @@ describe('planck packed joint pass', () => {
     expect(firstDifference(reference, ours)).toBeNull();
     expect(ours[ours.length - 1].every(Number.isFinite)).toBe(true);
   });
-
-  for (const contacts of [true, false]) {
-    it(`springs of every mode with rigid joints: the same as the joints' own methods (planck-contact ${contacts ? 'on' : 'off'})`, () => {
-      contactSolver.enabled = contacts;
-      jointPacking.enabled = false;
-      springMethodCalls = 0;
-      const methods = play({ planckJoints: false, island: true, springs: true });
-      expect(springMethodCalls).toBeGreaterThan(0);
-      jointPacking.enabled = true;
-      springMethodCalls = 0;
-      const packed = play({ planckJoints: false, island: true, springs: true });
-      // The packed pass ran every spring (none through its method).
-      expect(springMethodCalls).toBe(0);
-      expect(firstDifference(methods, packed)).toBeNull();
-      expect(packed[packed.length - 1].every(Number.isFinite)).toBe(true);
-    });
-  }
-
-  it("plays every example scene the same as the joints' own methods, substep for substep", async () => {
-    const examples = JSON.parse(readFileSync(join(EXAMPLES_DIR, 'index.json'), 'utf8')) as { name: string }[];
-    const step = World.prototype.step;
-    let h = new Hash();
-    World.prototype.step = function (this: World, ...a: Parameters<World['step']>) {
-      const out = step.apply(this, a);
-      h.addAll(state(this));
-      return out;
-    };
-    let springs = 0;
-    try {
-      for (const { name } of examples) {
-        const loaded = loadCharacter(name);
-        loaded.doc.simulation.backend = 'planck';
-        const perf = loadPerformance(join(EXAMPLES_DIR, name, 'performance.json'), loaded.doc);
-        const run = async (packed: boolean): Promise<{ hash: number; nonFinite: number }> => {
-          jointPacking.enabled = packed;
-          h = new Hash();
-          const secondary = await createSecondaryMotion(loaded.prepared, { backend: 'planck' });
-          const sim = new Simulation(loaded.prepared, { secondary });
-          sim.reset();
-          for (let f = 0; f < 120; f++) {
-            applyScript(sim, perf, f);
-            if (f === 0) sim.reset(true);
-            else sim.step();
-          }
-          sim.destroy();
-          return { hash: h.h, nonFinite: h.nonFinite };
-        };
-        springMethodCalls = 0;
-        const a = await run(false);
-        springs += springMethodCalls;
-        const b = await run(true);
-        expect(b.hash, name).toBe(a.hash);
-        expect(b.nonFinite, name).toBe(0);
-      }
-    } finally {
-      World.prototype.step = step;
-    }
-    // The examples' rigs are made of springs.
-    expect(springs).toBeGreaterThan(10000);
-  }, 240_000);
 });
