@@ -16,7 +16,7 @@ import { TRIG, trigOfPosition } from './planck-trig';
 export type SoftMode = 'point' | 'distance' | 'axis' | 'angle';
 
 /** The planck body internals the solver exposes to joints (stripped from planck's typings). */
-interface BodyInternals {
+export interface BodyInternals {
   m_invMass: number;
   m_invI: number;
   m_sweep: { localCenter: { x: number; y: number } };
