@@ -41,11 +41,8 @@
  */
 import { Body, Settings, TreeNode, type World } from 'planck';
 import type { TrigBody } from './planck-trig';
+import type { ShapeState, SweepState, V, XF } from './planck-internals';
 
-interface V {
-  x: number;
-  y: number;
-}
 interface AABBState {
   lowerBound: V;
   upperBound: V;
@@ -78,23 +75,12 @@ interface FixtureState {
   m_filterMaskBits: number;
   synchronize(broadPhase: unknown, xf1: unknown, xf2: unknown): void;
 }
-interface ShapeState {
-  m_type: string;
-  m_radius: number;
-  m_p: V;
-  m_vertices: V[];
-  m_count: number;
-}
-interface TransformState {
-  p: V;
-  q: { c: number; s: number };
-}
 interface BodyState {
   m_type: string;
   m_world: WorldState;
   m_fixtureList: FixtureState | null;
-  m_sweep: { localCenter: V; c0: V; c: V; a0: number; a: number };
-  m_xf: TransformState;
+  m_sweep: SweepState;
+  m_xf: XF;
 }
 interface TreeState {
   m_root: NodeState | null;
@@ -397,7 +383,7 @@ const D = new Float64Array(2);
 const X = new Float64Array(8);
 const C1 = 0, S1 = 1, X1 = 2, Y1 = 3, C2 = 4, S2 = 5, X2 = 6, Y2 = 7;
 /** The start transform as an object, for planck's own Fixture.synchronize (edge, chain). */
-const xf1: TransformState = { p: { x: 0, y: 0 }, q: { c: 1, s: 0 } };
+const xf1: XF = { p: { x: 0, y: 0 }, q: { c: 1, s: 0 } };
 
 /** cos and sin of sweepRotation's angle. */
 export const ROT = new Float64Array(2);

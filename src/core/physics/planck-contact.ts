@@ -29,11 +29,8 @@
  */
 import { Settings, type TimeStep } from 'planck';
 import { TRIG, trigOfPosition } from './planck-trig';
+import type { V } from './planck-internals';
 
-interface V {
-  x: number;
-  y: number;
-}
 /** A body's solver velocity (planck's Velocity: v, w). */
 interface Vel {
   v: V;

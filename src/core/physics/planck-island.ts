@@ -29,18 +29,15 @@
 import { Body, Settings, type TimeStep, type World } from 'planck';
 import { TRIG, addTrigSlots, trigOfSweepEnd } from './planck-trig';
 import { SEPARATION, contactPositions, contactSolver, prepareContacts, solveVelocities, storeImpulses, type ContactState as SolverContact, type PositionContact } from './planck-contact';
+import type { SweepState, V, XF } from './planck-internals';
 
-interface V {
-  x: number;
-  y: number;
-}
 interface BodyState {
   m_type: string;
   m_islandFlag: boolean;
   m_awakeFlag: boolean;
   m_activeFlag: boolean;
-  m_sweep: { c: V; a: number; c0: V; a0: number; localCenter: V };
-  m_xf: { p: V; q: { c: number; s: number } };
+  m_sweep: SweepState;
+  m_xf: XF;
   m_linearVelocity: V;
   m_angularVelocity: number;
   m_gravityScale: number;

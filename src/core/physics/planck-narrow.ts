@@ -25,25 +25,8 @@
  * results in the scratch arrays.
  */
 import { Contact, Settings, World } from 'planck';
+import type { ShapeState, V, XF } from './planck-internals';
 
-interface V {
-  x: number;
-  y: number;
-}
-interface XF {
-  p: V;
-  q: { c: number; s: number };
-}
-interface ShapeState {
-  m_type: string;
-  m_radius: number;
-  /** Circle centre (local). */
-  m_p: V;
-  /** Polygon vertices and outward face normals (local). */
-  m_vertices: V[];
-  m_normals: V[];
-  m_count: number;
-}
 interface BodyState {
   m_xf: XF;
   setAwake(flag: boolean): void;

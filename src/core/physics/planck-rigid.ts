@@ -9,11 +9,8 @@
  */
 import { PrismaticJoint, RevoluteJoint, Settings, type TimeStep } from 'planck';
 import { TRIG, trigOfPosition } from './planck-trig';
+import type { V } from './planck-internals';
 
-interface V {
-  x: number;
-  y: number;
-}
 interface V3 extends V {
   z: number;
 }
