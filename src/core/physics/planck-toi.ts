@@ -19,9 +19,18 @@
  * largest separating-axis gap over both polygons' face normals. Travel of a core point over the
  * sweep (c0 -> c, a0 -> a) is at most |c - c0| + |a - a0| * (its distance from the centre of mass).
  * Edge and chain shapes are left to planck.
+ *
+ * The candidates the bound does not settle (drops touching or about to touch a part), between
+ * circles and polygons, get their alpha from planck-distance.ts's scalar copy of TimeOfImpact
+ * (bit-identical, no garbage) before planck's loop starts; planck's own TimeOfImpact then runs
+ * only for other shapes and for contacts planck re-queries after a TOI sub-step.
  */
 import { Settings, type World } from 'planck';
 import { ROT, sweepRotation } from './planck-broadphase';
+import { isProxyShape, setProxy, timeOfImpact, TOI_STATE, TOI_T, TOI_TOUCHING } from './planck-distance';
+
+/** planck's EPSILON. */
+const EPSILON = 1e-9;
 
 interface V {
   x: number;
@@ -277,12 +286,16 @@ function circleTravelOn(swP: SweepState, swC: SweepState, c: ShapeState): void {
  * planck's reset of every contact's TOI state, and of the contacts planck would then query, in
  * its own terms (enabled, no sensor, one body active, one body a bullet or not dynamic), those
  * that surelyClear settles: marked as planck marks a computed "no impact". Run only at the start
- * of a step's TOI phase, after the bodies' reset (every sweep starts at alpha 0). Returns how
- * many candidates are left for planck's TimeOfImpact.
+ * of a step's TOI phase, after the bodies' reset (every sweep starts at alpha 0). The other
+ * candidates between circles and polygons get their alpha here too, from planck-distance.ts's
+ * scalar TimeOfImpact (the value planck's loop would compute in its first pass: no body has
+ * advanced yet). Returns 0 when planck's loop would find nothing to do (every candidate settled,
+ * none with an alpha it would advance to), otherwise a positive number.
  */
 function resetAndSettle(world: WorldState): number {
   S[SLOP] = Settings.linearSlop * Settings.lengthUnitsPerMeter;
   let left = 0;
+  let minAlpha = 1;
   for (let c = world.m_contactList; c; c = c.m_next) {
     c.m_toiFlag = false;
     c.m_islandFlag = false;
@@ -301,11 +314,31 @@ function resetAndSettle(world: WorldState): number {
     if (clear(c)) {
       c.m_toi = 1;
       c.m_toiFlag = true;
-    } else {
-      left++;
+      continue;
     }
+    const sa = fA.m_shape, sb = fB.m_shape;
+    if (!isProxyShape(sa) || !isProxyShape(sb)) {
+      left++;
+      continue;
+    }
+    // planck's loop at its first pass: every sweep starts at alpha0 = 0, so no advance; the
+    // TimeOfImpact over the whole step, alpha = alpha0 + (1 - alpha0)·t when touching, else 1.
+    setProxy(0, sa);
+    setProxy(1, sb);
+    if (!timeOfImpact(bA.m_sweep, bB.m_sweep, 1)) {
+      left++;
+      continue;
+    }
+    const alpha0 = bA.m_sweep.alpha0;
+    const alpha = TOI_STATE[0] === TOI_TOUCHING ? Math.min(alpha0 + (1 - alpha0) * TOI_T[0], 1) : 1;
+    c.m_toi = alpha;
+    c.m_toiFlag = true;
+    if (alpha < minAlpha) minAlpha = alpha;
   }
-  return left;
+  // planck's loop would find no contact to advance to (none below 1, or the least within
+  // 10 EPSILON of it) and only mark the step complete.
+  if (left === 0 && !(minAlpha < 1 && !(1 - 10 * EPSILON < minAlpha))) return 0;
+  return left + 1;
 }
 
 /**
