@@ -4,11 +4,12 @@
  * sweeps, whenever surelyClear says "clear", planck's own TimeOfImpact must not report touching
  * (and the pass must settle a good share of the pairs, or it saves nothing); (2) a busy world
  * (bullet circles raining onto a spinning kinematic paddle, static ground, tumbling boxes) run
- * with and without the pass ends bit for bit the same, with real impacts along the way and far
- * fewer TimeOfImpact calls.
+ * with and without the pass ends bit for bit the same, with real impacts along the way and no
+ * call of planck's own TimeOfImpact (all queries go to planck-distance.ts's); with an edge ground
+ * (left to planck) too.
  */
 import { describe, expect, it } from 'vitest';
-import { Box, Circle, DistanceProxy, Settings, Sweep, TimeOfImpact, TOIInput, TOIOutput, TOIOutputState, Vec2, World, stats, type Shape } from 'planck';
+import { Box, Circle, DistanceProxy, Edge, Settings, Sweep, TimeOfImpact, TOIInput, TOIOutput, TOIOutputState, Vec2, World, stats, type Shape } from 'planck';
 import { Random } from '../../src/core/util/random';
 import { installToiFirstPass, surelyClear, type ContactState } from '../../src/core/physics/planck-toi';
 
@@ -77,7 +78,7 @@ describe('planck TOI first pass', () => {
     expect(settled).toBeGreaterThan((N - touching) * 0.4);
   });
 
-  function run(firstPass: boolean): { hash: number[]; toiCalls: number; impacts: number } {
+  function run(firstPass: boolean, edgeGround = false): { hash: number[]; toiCalls: number; impacts: number } {
     const world = new World({ gravity: Vec2(0, 9.8), allowSleep: false, warmStarting: true, continuousPhysics: true, subStepping: false, blockSolve: true });
     let impacts = 0;
     const solver = (world as unknown as { m_solver: { solveIslandTOI: (...a: unknown[]) => void } }).m_solver;
@@ -88,7 +89,7 @@ describe('planck TOI first pass', () => {
     };
     if (firstPass) installToiFirstPass(world);
     const ground = world.createBody({ type: 'static', position: Vec2(0, 8) });
-    ground.createFixture({ shape: new Box(12, 0.05), friction: 0.4 });
+    ground.createFixture({ shape: edgeGround ? new Edge(Vec2(-12, 0), Vec2(12, 0)) : new Box(12, 0.05), friction: 0.4 });
     const paddle = world.createBody({ type: 'kinematic', position: Vec2(0, 4), angularVelocity: 3 });
     paddle.createFixture({ shape: new Box(2, 0.04) });
     const r = rng(3);
@@ -110,12 +111,25 @@ describe('planck TOI first pass', () => {
     return { hash, toiCalls: stats.toiCalls - before, impacts };
   }
 
-  it('leaves a busy world bit for bit as planck alone leaves it, with far fewer TimeOfImpact calls', () => {
+  it('leaves a busy world bit for bit as planck alone leaves it, with no call of planck TimeOfImpact', () => {
     const plain = run(false), fast = run(true);
     expect(plain.impacts).toBeGreaterThan(20);
     expect(fast.impacts).toBe(plain.impacts);
     expect(fast.hash.length).toBe(plain.hash.length);
     for (let i = 0; i < plain.hash.length; i++) expect(Object.is(fast.hash[i], plain.hash[i]), `value ${i}`).toBe(true);
+    // Circles and boxes only: every query (first pass and re-queries after each TOI sub-step)
+    // went to planck-distance.ts's TimeOfImpact.
+    expect(fast.toiCalls).toBe(0);
+    expect(plain.toiCalls).toBeGreaterThan(1000);
+  });
+
+  it('stays bit for bit with an edge ground, whose contacts are left to planck', () => {
+    const plain = run(false, true), fast = run(true, true);
+    expect(plain.impacts).toBeGreaterThan(20);
+    expect(fast.impacts).toBe(plain.impacts);
+    expect(fast.hash.length).toBe(plain.hash.length);
+    for (let i = 0; i < plain.hash.length; i++) expect(Object.is(fast.hash[i], plain.hash[i]), `value ${i}`).toBe(true);
+    expect(fast.toiCalls).toBeGreaterThan(0);
     expect(fast.toiCalls).toBeLessThan(plain.toiCalls * 0.5);
   });
 });

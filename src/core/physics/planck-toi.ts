@@ -43,6 +43,7 @@ interface SweepState {
   a0: number;
   a: number;
   alpha0: number;
+  advance(alpha: number): void;
 }
 interface BodyState {
   m_type: string;
@@ -79,6 +80,8 @@ export interface ContactState {
 }
 interface WorldState {
   m_stepComplete: boolean;
+  m_subStepping: boolean;
+  findNewContacts(): void;
   m_bodyList: BodyState | null;
   m_contactList: ContactState | null;
   m_solver: { solveWorldTOI: (step: unknown) => void };
@@ -283,6 +286,68 @@ function circleTravelOn(swP: SweepState, swC: SweepState, c: ShapeState): void {
 }
 
 /**
+ * planck's loop's filter for an enabled contact it may query: no sensor, at least one body
+ * awake and not static, at least one a bullet or not dynamic.
+ */
+function candidate(c: ContactState): boolean {
+  const fA = c.m_fixtureA, fB = c.m_fixtureB;
+  if (fA.m_isSensor || fB.m_isSensor) return false;
+  const bA = fA.m_body, bB = fB.m_body;
+  const activeA = bA.m_awakeFlag && bA.m_type !== 'static';
+  const activeB = bB.m_awakeFlag && bB.m_type !== 'static';
+  if (!activeA && !activeB) return false;
+  const collideA = bA.m_bulletFlag || bA.m_type !== 'dynamic';
+  const collideB = bB.m_bulletFlag || bB.m_type !== 'dynamic';
+  return collideA || collideB;
+}
+
+/**
+ * One TOI candidate whose bodies' sweeps start at the same alpha0 (planck's loop has advanced
+ * the one behind, or the step has just begun): its alpha as planck's loop computes it, stored as
+ * planck stores it (m_toi, m_toiFlag). Settled by the bound when surely clear, otherwise, for
+ * circles and polygons, by the scalar TimeOfImpact over the rest of the sweeps (alpha =
+ * alpha0 + (1 - alpha0)·t when touching, else 1). Returns false, changing nothing, for other
+ * shapes and unusable (NaN) sweeps: planck's own loop queries those.
+ */
+function settle(c: ContactState): boolean {
+  if (clear(c)) {
+    c.m_toi = 1;
+    c.m_toiFlag = true;
+    return true;
+  }
+  const sa = c.m_fixtureA.m_shape, sb = c.m_fixtureB.m_shape;
+  if (!isProxyShape(sa) || !isProxyShape(sb)) return false;
+  const swA = c.m_fixtureA.m_body.m_sweep;
+  setProxy(0, sa);
+  setProxy(1, sb);
+  if (!timeOfImpact(swA, c.m_fixtureB.m_body.m_sweep, 1)) return false;
+  const alpha0 = swA.alpha0;
+  c.m_toi = TOI_STATE[0] === TOI_TOUCHING ? Math.min(alpha0 + (1 - alpha0) * TOI_T[0], 1) : 1;
+  c.m_toiFlag = true;
+  return true;
+}
+
+/**
+ * The contacts planck's loop re-queries after a TOI sub-step (those whose m_toiFlag it cleared:
+ * the sub-step's bodies' contacts, and new ones), done first in the loop's own order with its
+ * own filters and its own sweep advances (Sweep.advance of the body behind, as the loop does
+ * before each query), so the loop then finds them cached. Runs right after the sub-step's
+ * findNewContacts, where the loop's next walk starts. Stops at the first contact it cannot
+ * settle: from there on planck's walk does the advances and queries itself, in its order.
+ */
+function requery(world: WorldState): void {
+  S[SLOP] = Settings.linearSlop * Settings.lengthUnitsPerMeter;
+  const maxSubSteps = Settings.maxSubSteps;
+  for (let c = world.m_contactList; c; c = c.m_next) {
+    if (!c.m_enabledFlag || c.m_toiCount > maxSubSteps || c.m_toiFlag || !candidate(c)) continue;
+    const swA = c.m_fixtureA.m_body.m_sweep, swB = c.m_fixtureB.m_body.m_sweep;
+    if (swA.alpha0 < swB.alpha0) swA.advance(swB.alpha0);
+    else if (swB.alpha0 < swA.alpha0) swB.advance(swA.alpha0);
+    if (!settle(c)) return;
+  }
+}
+
+/**
  * planck's reset of every contact's TOI state, and of the contacts planck would then query, in
  * its own terms (enabled, no sensor, one body active, one body a bullet or not dynamic), those
  * that surelyClear settles: marked as planck marks a computed "no impact". Run only at the start
@@ -301,39 +366,12 @@ function resetAndSettle(world: WorldState): number {
     c.m_islandFlag = false;
     c.m_toiCount = 0;
     c.m_toi = 1;
-    if (!c.m_enabledFlag) continue;
-    const fA = c.m_fixtureA, fB = c.m_fixtureB;
-    if (fA.m_isSensor || fB.m_isSensor) continue;
-    const bA = fA.m_body, bB = fB.m_body;
-    const activeA = bA.m_awakeFlag && bA.m_type !== 'static';
-    const activeB = bB.m_awakeFlag && bB.m_type !== 'static';
-    if (!activeA && !activeB) continue;
-    const collideA = bA.m_bulletFlag || bA.m_type !== 'dynamic';
-    const collideB = bB.m_bulletFlag || bB.m_type !== 'dynamic';
-    if (!collideA && !collideB) continue;
-    if (clear(c)) {
-      c.m_toi = 1;
-      c.m_toiFlag = true;
-      continue;
-    }
-    const sa = fA.m_shape, sb = fB.m_shape;
-    if (!isProxyShape(sa) || !isProxyShape(sb)) {
+    if (!c.m_enabledFlag || !candidate(c)) continue;
+    if (!settle(c)) {
       left++;
       continue;
     }
-    // planck's loop at its first pass: every sweep starts at alpha0 = 0, so no advance; the
-    // TimeOfImpact over the whole step, alpha = alpha0 + (1 - alpha0)·t when touching, else 1.
-    setProxy(0, sa);
-    setProxy(1, sb);
-    if (!timeOfImpact(bA.m_sweep, bB.m_sweep, 1)) {
-      left++;
-      continue;
-    }
-    const alpha0 = bA.m_sweep.alpha0;
-    const alpha = TOI_STATE[0] === TOI_TOUCHING ? Math.min(alpha0 + (1 - alpha0) * TOI_T[0], 1) : 1;
-    c.m_toi = alpha;
-    c.m_toiFlag = true;
-    if (alpha < minAlpha) minAlpha = alpha;
+    if (c.m_toi < minAlpha) minAlpha = c.m_toi;
   }
   // planck's loop would find no contact to advance to (none below 1, or the least within
   // 10 EPSILON of it) and only mark the step complete.
@@ -345,7 +383,8 @@ function resetAndSettle(world: WorldState): number {
  * Installs the first pass on a world: at the start of each step's TOI phase it does planck's own
  * reset (island flags, alpha0, TOI caches) and settles the clear contacts. If none is left,
  * planck's loop would walk the contacts, find every alpha 1 and only mark the step complete:
- * that is done here instead. Otherwise planck's loop runs with the reset marked done. Does
+ * that is done here instead. Otherwise planck's loop runs with the reset marked done, and after
+ * each of its TOI sub-steps the contacts it will re-query are settled first (requery). Does
  * nothing if planck's internals are not as expected.
  */
 export function installToiFirstPass(w: World): void {
@@ -363,6 +402,20 @@ export function installToiFirstPass(w: World): void {
       // planck's loop skips its own reset (done above) and sets the flag again when it ends.
       world.m_stepComplete = false;
     }
-    planckToi.call(this, step);
+    // For the loop's run, its findNewContacts at the end of each TOI sub-step is followed by
+    // requery (unless sub-stepping: then the loop stops there and queries nothing more).
+    innerFind = world.findNewContacts;
+    world.findNewContacts = findThenRequery;
+    try {
+      planckToi.call(this, step);
+    } finally {
+      world.findNewContacts = innerFind;
+      innerFind = null;
+    }
+  };
+  let innerFind: (() => void) | null = null;
+  const findThenRequery = function (): void {
+    innerFind!.call(world);
+    if (!world.m_subStepping) requery(world);
   };
 }
