@@ -145,18 +145,23 @@ function setVertex(k: number, iA: number, iB: number): void {
   SV[o + WY] = by - ay;
 }
 
-/** Simplex.getMetric: 0, the edge length, or the signed doubled area (cross(w2 - w1, w3 - w1)). */
-function metric(): number {
+/**
+ * Simplex.getMetric into MET[0]: 0, the edge length, or the signed doubled area
+ * (cross(w2 - w1, w3 - w1)). Results go through scratch, not return values: a double returned
+ * from a call V8 does not inline is boxed into a new heap number.
+ */
+const MET = new Float64Array(1);
+function metric(): void {
   if (count === 2) {
     const dx = SV[WX] - SV[7 + WX], dy = SV[WY] - SV[7 + WY];
-    return Math.sqrt(dx * dx + dy * dy);
-  }
-  if (count === 3) {
+    MET[0] = Math.sqrt(dx * dx + dy * dy);
+  } else if (count === 3) {
     const ex = SV[7 + WX] - SV[WX], ey = SV[7 + WY] - SV[WY];
     const fx = SV[14 + WX] - SV[WX], fy = SV[14 + WY] - SV[WY];
-    return ex * fy - ey * fx;
+    MET[0] = ex * fy - ey * fx;
+  } else {
+    MET[0] = 0;
   }
-  return 0;
 }
 
 // ---- The simplex cache (SimplexCache): metric, count and up to three index pairs.
@@ -181,7 +186,8 @@ function readCache(): void {
   }
   if (count > 1) {
     const metric1 = CACHE[0];
-    const metric2 = metric();
+    metric();
+    const metric2 = MET[0];
     if (metric2 < 0.5 * metric1 || 2 * metric1 < metric2 || metric2 < EPSILON) count = 0;
   }
   if (count === 0) {
@@ -193,7 +199,8 @@ function readCache(): void {
 
 /** Simplex.writeCache. */
 function writeCache(): void {
-  CACHE[0] = metric();
+  metric();
+  CACHE[0] = MET[0];
   cacheCount = count;
   for (let i = 0; i < count; ++i) {
     CACHE_I[i * 2] = SI[i * 2];
@@ -429,8 +436,12 @@ function loadSweep(sw: SweepLike, o: number): void {
   SW[o + A0] = m;
 }
 
-/** Sweep.getTransform(xf, beta) of sweep copy `o` into XF[x..x+3]. */
-function sweepTransform(o: number, beta: number, x: number): void {
+/** The time of the next sweepTransform / separation (scratch: a double argument is boxed when V8 does not inline the call). */
+const BETA = new Float64Array(1);
+
+/** Sweep.getTransform(xf, beta) of sweep copy `o` into XF[x..x+3], beta = BETA[0]. */
+function sweepTransform(o: number, x: number): void {
+  const beta = BETA[0];
   const angle = (1 - beta) * SW[o + A0] + beta * SW[o + A1];
   const c = Math.cos(angle), s = Math.sin(angle);
   let px = (1 - beta) * SW[o + C0X] + beta * SW[o + CX];
@@ -453,13 +464,13 @@ const SEP = new Float64Array(4);
 const LPX = 0, LPY = 1, AXX = 2, AXY = 3;
 
 /**
- * SeparationFunction.initialize from the cache at time t1: one point pair gives the axis
+ * SeparationFunction.initialize from the cache at time BETA[0]: one point pair gives the axis
  * between the two points; two points on one shape give that face's normal (pointing to the
  * other shape) through the face's midpoint.
  */
-function initSeparation(t1: number): void {
-  sweepTransform(0, t1, 0);
-  sweepTransform(8, t1, 4);
+function initSeparation(): void {
+  sweepTransform(0, 0);
+  sweepTransform(8, 4);
   if (cacheCount === 1) {
     sepType = POINTS;
     const la = vertsA[CACHE_I[0]], lb = vertsB[CACHE_I[1]];
@@ -521,13 +532,15 @@ function faceAxis(p1: V, p2: V): void {
 }
 
 /**
- * SeparationFunction.compute: the separation along the axis at time t; with `find` the deepest
+ * SeparationFunction.compute: the separation along the axis at time BETA[0]; with `find` the deepest
  * points (support vertices against the axis) are looked up first (findMinSeparation), without it
- * the last ones are reused (evaluate). NaN if a support search found no vertex.
+ * the last ones are reused (evaluate). Into SEPV[0] (not returned: see MET); NaN if a support
+ * search found no vertex.
  */
-function separation(find: boolean, t: number): number {
-  sweepTransform(0, t, 0);
-  sweepTransform(8, t, 4);
+const SEPV = new Float64Array(1);
+function separation(find: boolean): void {
+  sweepTransform(0, 0);
+  sweepTransform(8, 4);
   const ac = XF[0], as = XF[1], bc = XF[4], bs = XF[5];
   if (sepType === POINTS) {
     const ax = SEP[AXX], ay = SEP[AXY];
@@ -536,11 +549,15 @@ function separation(find: boolean, t: number): number {
       sepIndexA = support(vertsA, countA, ac * ax + as * ay, -as * ax + ac * ay);
       sepIndexB = support(vertsB, countB, bc * nx + bs * ny, -bs * nx + bc * ny);
     }
-    if (sepIndexA < 0 || sepIndexB < 0) return NaN;
+    if (sepIndexA < 0 || sepIndexB < 0) {
+      SEPV[0] = NaN;
+      return;
+    }
     const la = vertsA[sepIndexA], lb = vertsB[sepIndexB];
     const pax = ac * la.x - as * la.y + XF[2], pay = as * la.x + ac * la.y + XF[3];
     const pbx = bc * lb.x - bs * lb.y + XF[6], pby = bs * lb.x + bc * lb.y + XF[7];
-    return pbx * ax + pby * ay - (pax * ax + pay * ay);
+    SEPV[0] = pbx * ax + pby * ay - (pax * ax + pay * ay);
+    return;
   }
   if (sepType === FACE_A) {
     const nx = ac * SEP[AXX] - as * SEP[AXY], ny = as * SEP[AXX] + ac * SEP[AXY];
@@ -551,10 +568,14 @@ function separation(find: boolean, t: number): number {
       sepIndexA = -1;
       sepIndexB = support(vertsB, countB, bc * mx + bs * my, -bs * mx + bc * my);
     }
-    if (sepIndexB < 0) return NaN;
+    if (sepIndexB < 0) {
+      SEPV[0] = NaN;
+      return;
+    }
     const lb = vertsB[sepIndexB];
     const pbx = bc * lb.x - bs * lb.y + XF[6], pby = bs * lb.x + bc * lb.y + XF[7];
-    return pbx * nx + pby * ny - (pax * nx + pay * ny);
+    SEPV[0] = pbx * nx + pby * ny - (pax * nx + pay * ny);
+    return;
   }
   const nx = bc * SEP[AXX] - bs * SEP[AXY], ny = bs * SEP[AXX] + bc * SEP[AXY];
   const lx = SEP[LPX], ly = SEP[LPY];
@@ -564,10 +585,13 @@ function separation(find: boolean, t: number): number {
     sepIndexB = -1;
     sepIndexA = support(vertsA, countA, ac * mx + as * my, -as * mx + ac * my);
   }
-  if (sepIndexA < 0) return NaN;
+  if (sepIndexA < 0) {
+    SEPV[0] = NaN;
+    return;
+  }
   const la = vertsA[sepIndexA];
   const pax = ac * la.x - as * la.y + XF[2], pay = as * la.x + ac * la.y + XF[3];
-  return pax * nx + pay * ny - (pbx * nx + pby * ny);
+  SEPV[0] = pax * nx + pay * ny - (pbx * nx + pby * ny);
 }
 
 /** TOIOutputState's values. */
@@ -610,8 +634,9 @@ export function timeOfImpact(sweepA: SweepLike, sweepB: SweepLike, tMax: number)
   sepIndexA = -1;
   sepIndexB = -1;
   for (;;) {
-    sweepTransform(0, t1, 0);
-    sweepTransform(8, t1, 4);
+    BETA[0] = t1;
+    sweepTransform(0, 0);
+    sweepTransform(8, 4);
     if (!distance(false)) return false;
     const d = OUT[4];
     if (d !== d) return false;
@@ -625,12 +650,15 @@ export function timeOfImpact(sweepA: SweepLike, sweepB: SweepLike, tMax: number)
       tOut = t1;
       break;
     }
-    initSeparation(t1);
+    BETA[0] = t1;
+    initSeparation();
     let done = false;
     let t2 = tMax;
     let pushBackIter = 0;
     for (;;) {
-      let s2 = separation(true, t2);
+      BETA[0] = t2;
+      separation(true);
+      let s2 = SEPV[0];
       if (s2 !== s2) return false;
       if (s2 > target + tolerance) {
         state = TOI_SEPARATED;
@@ -642,7 +670,9 @@ export function timeOfImpact(sweepA: SweepLike, sweepB: SweepLike, tMax: number)
         t1 = t2;
         break;
       }
-      let s1 = separation(false, t1);
+      BETA[0] = t1;
+      separation(false);
+      let s1 = SEPV[0];
       if (s1 !== s1) return false;
       if (s1 < target - tolerance) {
         state = TOI_FAILED;
@@ -664,7 +694,9 @@ export function timeOfImpact(sweepA: SweepLike, sweepB: SweepLike, tMax: number)
         if (rootIterCount & 1) t = a1 + (target - s1) * (a2 - a1) / (s2 - s1);
         else t = 0.5 * (a1 + a2);
         ++rootIterCount;
-        const s3 = separation(false, t);
+        BETA[0] = t;
+        separation(false);
+        const s3 = SEPV[0];
         if (s3 !== s3) return false;
         if (Math.abs(s3 - target) < tolerance) {
           t2 = t;
