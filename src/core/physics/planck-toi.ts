@@ -19,9 +19,18 @@
  * largest separating-axis gap over both polygons' face normals. Travel of a core point over the
  * sweep (c0 -> c, a0 -> a) is at most |c - c0| + |a - a0| * (its distance from the centre of mass).
  * Edge and chain shapes are left to planck.
+ *
+ * The candidates the bound does not settle (drops touching or about to touch a part), between
+ * circles and polygons, get their alpha from planck-distance.ts's scalar copy of TimeOfImpact
+ * (bit-identical, no garbage) before planck's loop starts; planck's own TimeOfImpact then runs
+ * only for other shapes and for contacts planck re-queries after a TOI sub-step.
  */
 import { Settings, type World } from 'planck';
 import { ROT, sweepRotation } from './planck-broadphase';
+import { isProxyShape, setProxy, timeOfImpact, TOI_STATE, TOI_T, TOI_TOUCHING } from './planck-distance';
+
+/** planck's EPSILON. */
+const EPSILON = 1e-9;
 
 interface V {
   x: number;
@@ -34,6 +43,7 @@ interface SweepState {
   a0: number;
   a: number;
   alpha0: number;
+  advance(alpha: number): void;
 }
 interface BodyState {
   m_type: string;
@@ -70,6 +80,8 @@ export interface ContactState {
 }
 interface WorldState {
   m_stepComplete: boolean;
+  m_subStepping: boolean;
+  findNewContacts(): void;
   m_bodyList: BodyState | null;
   m_contactList: ContactState | null;
   m_solver: { solveWorldTOI: (step: unknown) => void };
@@ -274,45 +286,105 @@ function circleTravelOn(swP: SweepState, swC: SweepState, c: ShapeState): void {
 }
 
 /**
+ * planck's loop's filter for an enabled contact it may query: no sensor, at least one body
+ * awake and not static, at least one a bullet or not dynamic.
+ */
+function candidate(c: ContactState): boolean {
+  const fA = c.m_fixtureA, fB = c.m_fixtureB;
+  if (fA.m_isSensor || fB.m_isSensor) return false;
+  const bA = fA.m_body, bB = fB.m_body;
+  const activeA = bA.m_awakeFlag && bA.m_type !== 'static';
+  const activeB = bB.m_awakeFlag && bB.m_type !== 'static';
+  if (!activeA && !activeB) return false;
+  const collideA = bA.m_bulletFlag || bA.m_type !== 'dynamic';
+  const collideB = bB.m_bulletFlag || bB.m_type !== 'dynamic';
+  return collideA || collideB;
+}
+
+/**
+ * One TOI candidate whose bodies' sweeps start at the same alpha0 (planck's loop has advanced
+ * the one behind, or the step has just begun): its alpha as planck's loop computes it, stored as
+ * planck stores it (m_toi, m_toiFlag). Settled by the bound when surely clear, otherwise, for
+ * circles and polygons, by the scalar TimeOfImpact over the rest of the sweeps (alpha =
+ * alpha0 + (1 - alpha0)·t when touching, else 1). Returns false, changing nothing, for other
+ * shapes and unusable (NaN) sweeps: planck's own loop queries those.
+ */
+function settle(c: ContactState): boolean {
+  if (clear(c)) {
+    c.m_toi = 1;
+    c.m_toiFlag = true;
+    return true;
+  }
+  const sa = c.m_fixtureA.m_shape, sb = c.m_fixtureB.m_shape;
+  if (!isProxyShape(sa) || !isProxyShape(sb)) return false;
+  const swA = c.m_fixtureA.m_body.m_sweep;
+  setProxy(0, sa);
+  setProxy(1, sb);
+  if (!timeOfImpact(swA, c.m_fixtureB.m_body.m_sweep, 1)) return false;
+  const alpha0 = swA.alpha0;
+  c.m_toi = TOI_STATE[0] === TOI_TOUCHING ? Math.min(alpha0 + (1 - alpha0) * TOI_T[0], 1) : 1;
+  c.m_toiFlag = true;
+  return true;
+}
+
+/**
+ * The contacts planck's loop re-queries after a TOI sub-step (those whose m_toiFlag it cleared:
+ * the sub-step's bodies' contacts, and new ones), done first in the loop's own order with its
+ * own filters and its own sweep advances (Sweep.advance of the body behind, as the loop does
+ * before each query), so the loop then finds them cached. Runs right after the sub-step's
+ * findNewContacts, where the loop's next walk starts. Stops at the first contact it cannot
+ * settle: from there on planck's walk does the advances and queries itself, in its order.
+ */
+function requery(world: WorldState): void {
+  S[SLOP] = Settings.linearSlop * Settings.lengthUnitsPerMeter;
+  const maxSubSteps = Settings.maxSubSteps;
+  for (let c = world.m_contactList; c; c = c.m_next) {
+    if (!c.m_enabledFlag || c.m_toiCount > maxSubSteps || c.m_toiFlag || !candidate(c)) continue;
+    const swA = c.m_fixtureA.m_body.m_sweep, swB = c.m_fixtureB.m_body.m_sweep;
+    if (swA.alpha0 < swB.alpha0) swA.advance(swB.alpha0);
+    else if (swB.alpha0 < swA.alpha0) swB.advance(swA.alpha0);
+    if (!settle(c)) return;
+  }
+}
+
+/**
  * planck's reset of every contact's TOI state, and of the contacts planck would then query, in
  * its own terms (enabled, no sensor, one body active, one body a bullet or not dynamic), those
  * that surelyClear settles: marked as planck marks a computed "no impact". Run only at the start
- * of a step's TOI phase, after the bodies' reset (every sweep starts at alpha 0). Returns how
- * many candidates are left for planck's TimeOfImpact.
+ * of a step's TOI phase, after the bodies' reset (every sweep starts at alpha 0). The other
+ * candidates between circles and polygons get their alpha here too, from planck-distance.ts's
+ * scalar TimeOfImpact (the value planck's loop would compute in its first pass: no body has
+ * advanced yet). Returns 0 when planck's loop would find nothing to do (every candidate settled,
+ * none with an alpha it would advance to), otherwise a positive number.
  */
 function resetAndSettle(world: WorldState): number {
   S[SLOP] = Settings.linearSlop * Settings.lengthUnitsPerMeter;
   let left = 0;
+  let minAlpha = 1;
   for (let c = world.m_contactList; c; c = c.m_next) {
     c.m_toiFlag = false;
     c.m_islandFlag = false;
     c.m_toiCount = 0;
     c.m_toi = 1;
-    if (!c.m_enabledFlag) continue;
-    const fA = c.m_fixtureA, fB = c.m_fixtureB;
-    if (fA.m_isSensor || fB.m_isSensor) continue;
-    const bA = fA.m_body, bB = fB.m_body;
-    const activeA = bA.m_awakeFlag && bA.m_type !== 'static';
-    const activeB = bB.m_awakeFlag && bB.m_type !== 'static';
-    if (!activeA && !activeB) continue;
-    const collideA = bA.m_bulletFlag || bA.m_type !== 'dynamic';
-    const collideB = bB.m_bulletFlag || bB.m_type !== 'dynamic';
-    if (!collideA && !collideB) continue;
-    if (clear(c)) {
-      c.m_toi = 1;
-      c.m_toiFlag = true;
-    } else {
+    if (!c.m_enabledFlag || !candidate(c)) continue;
+    if (!settle(c)) {
       left++;
+      continue;
     }
+    if (c.m_toi < minAlpha) minAlpha = c.m_toi;
   }
-  return left;
+  // planck's loop would find no contact to advance to (none below 1, or the least within
+  // 10 EPSILON of it) and only mark the step complete.
+  if (left === 0 && !(minAlpha < 1 && !(1 - 10 * EPSILON < minAlpha))) return 0;
+  return left + 1;
 }
 
 /**
  * Installs the first pass on a world: at the start of each step's TOI phase it does planck's own
  * reset (island flags, alpha0, TOI caches) and settles the clear contacts. If none is left,
  * planck's loop would walk the contacts, find every alpha 1 and only mark the step complete:
- * that is done here instead. Otherwise planck's loop runs with the reset marked done. Does
+ * that is done here instead. Otherwise planck's loop runs with the reset marked done, and after
+ * each of its TOI sub-steps the contacts it will re-query are settled first (requery). Does
  * nothing if planck's internals are not as expected.
  */
 export function installToiFirstPass(w: World): void {
@@ -330,6 +402,20 @@ export function installToiFirstPass(w: World): void {
       // planck's loop skips its own reset (done above) and sets the flag again when it ends.
       world.m_stepComplete = false;
     }
-    planckToi.call(this, step);
+    // For the loop's run, its findNewContacts at the end of each TOI sub-step is followed by
+    // requery (unless sub-stepping: then the loop stops there and queries nothing more).
+    innerFind = world.findNewContacts;
+    world.findNewContacts = findThenRequery;
+    try {
+      planckToi.call(this, step);
+    } finally {
+      world.findNewContacts = innerFind;
+      innerFind = null;
+    }
+  };
+  let innerFind: (() => void) | null = null;
+  const findThenRequery = function (): void {
+    innerFind!.call(world);
+    if (!world.m_subStepping) requery(world);
   };
 }
