@@ -13,25 +13,12 @@
  * chain shapes are left to planck.
  */
 import { Settings } from 'planck';
+import type { ShapeState, SweepState, V } from './planck-internals';
 
-interface V {
-  x: number;
-  y: number;
-}
-export interface ProxyShape {
-  m_type: string;
-  m_radius: number;
-  m_p: V;
-  m_vertices: V[];
-  m_count: number;
-}
-export interface SweepLike {
-  localCenter: V;
-  c0: V;
-  c: V;
-  a0: number;
-  a: number;
-}
+/** What a distance proxy reads of a circle or polygon shape. */
+export type ProxyShape = Pick<ShapeState, 'm_type' | 'm_radius' | 'm_p' | 'm_vertices' | 'm_count'>;
+/** What the sweeps' transforms read. */
+export type SweepLike = Pick<SweepState, 'localCenter' | 'c0' | 'c' | 'a0' | 'a'>;
 
 /** planck's EPSILON. */
 const EPSILON = 1e-9;

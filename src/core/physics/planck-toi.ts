@@ -28,21 +28,12 @@
 import { Settings, type World } from 'planck';
 import { ROT, sweepRotation } from './planck-broadphase';
 import { isProxyShape, setProxy, timeOfImpact, TOI_STATE, TOI_T, TOI_TOUCHING } from './planck-distance';
+import type { ShapeState, SweepState as PlanckSweep, V } from './planck-internals';
 
 /** planck's EPSILON. */
 const EPSILON = 1e-9;
 
-interface V {
-  x: number;
-  y: number;
-}
-interface SweepState {
-  localCenter: V;
-  c0: V;
-  c: V;
-  a0: number;
-  a: number;
-  alpha0: number;
+interface SweepState extends PlanckSweep {
   advance(alpha: number): void;
 }
 interface BodyState {
@@ -52,16 +43,6 @@ interface BodyState {
   m_islandFlag: boolean;
   m_sweep: SweepState;
   m_next: BodyState | null;
-}
-interface ShapeState {
-  m_type: string;
-  m_radius: number;
-  /** Circle centre (local). */
-  m_p: V;
-  /** Polygon vertices and face normals (local). */
-  m_vertices: V[];
-  m_normals: V[];
-  m_count: number;
 }
 interface FixtureState {
   m_isSensor: boolean;
