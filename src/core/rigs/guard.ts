@@ -15,6 +15,7 @@ import { FollowRig } from './follow';
 import { CollisionRig } from './collision';
 import { restSpring, WIND_DRAG } from './params';
 import { hypot } from '../math/hypot';
+import { Recent } from '../util/recent';
 
 /** A rig torn or folded for this long (in 24-FPS frames) is put back at rest. */
 const BROKEN_FRAMES_24 = 6;
@@ -40,7 +41,7 @@ export class RigGuard {
   private readonly followOf: FollowRig[];
   private readonly anyRestHeld: boolean;
   /** Recent largest relative deviation of rest-held handles from their references, per frame. */
-  private readonly jamHistory: number[] = [];
+  private readonly jamHistory = new Recent();
   /** The rest-held handle farthest (relative to its allowance) from its reference, last check. */
   jamWorst = -1;
 
@@ -137,7 +138,7 @@ export class RigGuard {
     for (let i = 0; i < p.length; i += 3) moved = Math.max(moved, Math.abs(p[i] - this.lastPrimary[i]), Math.abs(p[i + 1] - this.lastPrimary[i + 1]));
     this.lastPrimary.set(p);
     this.stillSeconds = moved < 0.05 ? this.stillSeconds + frame.dt : 0;
-    if (this.stillSeconds === 0) this.jamHistory.length = 0;
+    if (this.stillSeconds === 0) this.jamHistory.clear();
     if (this.stillSeconds < JAM_STILL_SECONDS || !this.anyRestHeld) return false;
     let speed = 0, dev = 0;
     this.jamWorst = -1;
@@ -159,10 +160,8 @@ export class RigGuard {
     }
     // Stuck, not merely slow: no closer than a moment ago (a creeping, overdamped return is fine).
     const history = this.jamHistory;
-    history.push(dev);
-    const window = Math.round(JAM_STILL_SECONDS / frame.dt);
-    if (history.length > window) history.shift();
-    const progressing = history.length < window || dev < 0.9 * history[0];
+    history.push(dev, Math.max(1, Math.round(JAM_STILL_SECONDS / frame.dt)));
+    const progressing = !history.full() || dev < 0.9 * history.oldest();
     return speed < JAM_SPEED && dev > 1 && !progressing;
   }
 
@@ -175,7 +174,7 @@ export class RigGuard {
   reset(frame: PrimaryFrame): void {
     this.brokenFrames = 0;
     this.stillSeconds = 0;
-    this.jamHistory.length = 0;
+    this.jamHistory.clear();
     this.lastPrimary.set(frame.primary);
   }
 }
