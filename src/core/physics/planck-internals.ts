@@ -1,7 +1,7 @@
 /**
  * The shapes of planck.js's private objects that our scalar replacements (planck-broadphase,
- * planck-contact, planck-island, planck-narrow, planck-rigid, planck-toi) read and write: planck's
- * own field names (`m_` prefixes included), declared once here. Each module declares its narrower
+ * planck-contact, planck-distance, planck-island, planck-narrow, planck-rigid, planck-toi) read
+ * and write: planck's own field names (`m_` prefixes included), declared once here. Each module declares its narrower
  * views of bodies, fixtures and contacts next to the code that uses them; the small value types
  * they share live here.
  */
