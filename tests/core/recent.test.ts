@@ -42,7 +42,7 @@ describe('Recent', () => {
     expect(ring.oldest()).toBe(3);
     ring.clear();
     expect(ring.count).toBe(0);
-    expect(() => ring.push(1, 0)).toThrow(/window must be an integer >= 1, got 0/);
+    expect(() => ring.push(1, 0)).toThrow(/size must be an integer >= 1, got 0/);
     expect(() => ring.push(1, 2.5)).toThrow(/got 2.5/);
   });
 });
