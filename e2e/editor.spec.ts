@@ -331,13 +331,14 @@ test('two simultaneous touches move two control handles', async ({ page }) => {
     [a[0] + moveA[0], a[1] + moveA[1]],
     [b[0] + moveB[0], b[1] + moveB[1]],
   ]);
-  await page.waitForTimeout(300);
+  // Both handles reach their fingers while the fingers hold still (polled: on a loaded machine
+  // the last move can land a few frames late; a move that never lands fails here).
+  const off = (id: string, p: [number, number], m: [number, number]) =>
+    page.evaluate((h) => window.__sm!.handleClient(h), id).then((q) => (q ? Math.hypot(q[0] - (p[0] + m[0]), q[1] - (p[1] + m[1])) : Infinity));
+  await expect.poll(() => off('plane-control', a, moveA), { timeout: 5000 }).toBeLessThan(2);
+  await expect.poll(() => off(second, b, moveB), { timeout: 5000 }).toBeLessThan(2);
   const held = await page.evaluate(() => window.__sm!.held().map((h) => h.id).sort());
   expect(held).toEqual([second, 'plane-control'].sort());
-  const pa = (await page.evaluate(() => window.__sm!.handleClient('plane-control')))!;
-  const pb = (await page.evaluate((id) => window.__sm!.handleClient(id), second))!;
   await touch('touchEnd', []);
-  expect(Math.hypot(pa[0] - (a[0] + moveA[0]), pa[1] - (a[1] + moveA[1]))).toBeLessThan(2);
-  expect(Math.hypot(pb[0] - (b[0] + moveB[0]), pb[1] - (b[1] + moveB[1]))).toBeLessThan(2);
 });
 });
