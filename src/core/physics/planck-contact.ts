@@ -29,20 +29,14 @@
  */
 import { Settings, type TimeStep } from 'planck';
 import { TRIG, trigOfPosition } from './planck-trig';
-import type { V } from './planck-internals';
+import type { SolverBodyState, V } from './planck-internals';
 
 /** A body's solver velocity (planck's Velocity: v, w). */
 interface Vel {
   v: V;
   w: number;
 }
-interface BodyState {
-  m_invMass: number;
-  m_invI: number;
-  m_sweep: { localCenter: V };
-  c_position: { c: V; a: number };
-  c_velocity: Vel;
-}
+type BodyState = SolverBodyState;
 interface ManifoldPointState {
   localPoint: V;
   normalImpulse: number;

@@ -45,3 +45,12 @@ export interface ShapeState {
   m_normals: V[];
   m_count: number;
 }
+
+/** What the island solver's constraints read of a body: its masses and its solver position and velocity (planck's Position, Velocity). */
+export interface SolverBodyState {
+  m_invMass: number;
+  m_invI: number;
+  m_sweep: { localCenter: V };
+  c_position: { c: V; a: number };
+  c_velocity: { v: V; w: number };
+}

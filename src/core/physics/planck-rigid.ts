@@ -9,18 +9,12 @@
  */
 import { PrismaticJoint, RevoluteJoint, Settings, type TimeStep } from 'planck';
 import { TRIG, trigOfPosition } from './planck-trig';
-import type { V } from './planck-internals';
+import type { SolverBodyState, V } from './planck-internals';
 
 interface V3 extends V {
   z: number;
 }
-interface BodyState {
-  m_invMass: number;
-  m_invI: number;
-  m_sweep: { localCenter: V };
-  c_position: { c: V; a: number };
-  c_velocity: { v: V; w: number };
-}
+type BodyState = SolverBodyState;
 /** The planck joint state these solvers read and write (untyped in planck's declarations). */
 interface JointState {
   m_bodyA: BodyState;
